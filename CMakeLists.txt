@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(pdeode VERSION 0.1.0 LANGUAGES CXX C
+        DESCRIPTION "PDE-ODE cascades: plugins, Sylvester and backstepping designs, simulation")
+
+if(POLICY CMP0167)
+  cmake_policy(SET CMP0167 NEW)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PDEODE_BUILD_TESTS "Build the test suite" ON)
+option(PDEODE_BUILD_BENCHMARKS "Build the benchmarks under tools/bench" ON)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+# Every dependency comes from a Debian 12 package (tools/setup.sh installs them).
+find_package(Boost 1.74 REQUIRED CONFIG)               # Boost::headers (Boost.DLL is header-only)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)                         # target `yaml-cpp` in 0.7
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)            # FindHDF5: Debian ships no CMake config
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixsparse sunlinsolklu)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+
+# Where the build puts plugins; the host searches it first (framework/src/plugin/discovery.cpp).
+set(PDEODE_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/plugins)
+set(PDEODE_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/pdeode/plugins)
+
+include(PdeodeWarnings)
+add_subdirectory(framework)
+include(PdeodePlugin)
+add_subdirectory(plugins)
+add_subdirectory(tools)
+
+if(PDEODE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(PdeodePackage)

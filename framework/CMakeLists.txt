@@ -1,0 +1,37 @@
+# The pdeode framework library: interfaces, numerics, synthesis, simulation, storage, scenarios.
+# Shared, so that the host and every plugin see one spdlog registry and one set of type_infos.
+configure_file(include/pdeode/core/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/pdeode/core/version.h @ONLY)
+
+add_library(pdeode_framework SHARED
+  src/core/error.cpp
+  src/core/expression.cpp
+  src/core/logging.cpp
+  src/pde/parameters.cpp
+  src/pde/operator.cpp
+  src/plugin/registry.cpp
+  src/scenario/yaml_document.cpp
+)
+add_library(pdeode::framework ALIAS pdeode_framework)
+set_target_properties(pdeode_framework PROPERTIES
+  OUTPUT_NAME pdeode
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME framework)
+
+target_include_directories(pdeode_framework PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(pdeode_framework PUBLIC cxx_std_17)
+# Must be identical in every target: it changes the type boost::dll::fs::path (ODR).
+target_compile_definitions(pdeode_framework
+  PUBLIC BOOST_DLL_USE_STD_FS
+  PRIVATE PDEODE_PLUGIN_BUILD_DIR="${PDEODE_PLUGIN_BUILD_DIR}"
+          PDEODE_PLUGIN_INSTALL_DIR="${PDEODE_PLUGIN_INSTALL_DIR}")
+target_link_libraries(pdeode_framework
+  PUBLIC Boost::headers Eigen3::Eigen spdlog::spdlog ${CMAKE_DL_LIBS}
+  PRIVATE yaml-cpp PkgConfig::MUPARSER pdeode_warnings)
+
+add_subdirectory(src/numerics)
+add_subdirectory(src/synthesis)

@@ -1,0 +1,125 @@
+#pragma once
+/// @file
+/// The operator interface: what a PDE plugin is.
+///
+/// A plugin turns validated parameters into a regular linear system (A, B, C, D) on a state
+/// space Z with m inputs and q outputs (paper, Section 2):
+///     ż = A z + B u,    y = C_Λ z + D u,    G(s) = C_Λ (sI − A)^{-1} B + D.
+/// Every design and every simulation sees a PDE only through `PdeModel`, in two views:
+///  - the exact view, for design: G(s) at complex s, known eigenvalues, and the finitely many
+///    eigenvalues with Re ≥ 0 with their eigenfunction data (so the framework can move them into
+///    the ODE, as in the paper's Example 5.1);
+///  - the discrete view, for simulation: sparse A_h, B_h, C_h, D_h at a resolution N, the nodes,
+///    the Gram matrix of the state-space norm and the map from state to physical profiles.
+/// The interface is linear on purpose: the host assembles every closed loop as one sparse matrix.
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+
+#include <complex>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pdeode/core/logging.h"
+#include "pdeode/pde/parameters.h"
+
+namespace pdeode {
+
+using Complex = std::complex<double>;
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+/// Where the PDE sits in the cascade. Actuator: ẇ = Ew + F C_Λ z, ż = Az + Bu.
+/// Sensor: ẇ = Ew + Fu, ż = Az + B(Gw + Hu), y = C_Λ z.
+enum class Role { kActuator, kSensor };
+const char* ToString(Role role);
+
+/// Integrator hint: stiff diffusion-like spectrum, or wave-like (keep the wave, don't smear it).
+enum class StiffnessClass { kParabolic, kHyperbolic };
+const char* ToString(StiffnessClass stiffness);
+
+/// Static facts about a configured model.
+struct ModelInfo {
+  std::vector<Role> roles;                ///< roles this configuration supports
+  std::vector<std::string> input_names;   ///< m entries, e.g. "z_x(1)"
+  std::vector<std::string> output_names;  ///< q entries, e.g. "z(0)"
+  StiffnessClass stiffness{StiffnessClass::kParabolic};
+  int default_resolution{100};            ///< N used when a scenario gives none
+  double declared_order{2.0};             ///< |G_h(s) − G(s)| = O(N^-order) at fixed s
+  /// Re of the rightmost point of σ(A) once the unstable modes are removed (≤ 0 means the
+  /// stable part is exponentially stable with that margin; used by the conformance check).
+  double stable_part_abscissa{0.0};
+  /// False where B is not admissible (e.g. Dirichlet boundary input for diffusion): the design
+  /// then inserts the first-order input filter of Remark 3.5.
+  bool input_admissible{true};
+  std::string description;                ///< one line: the PDE and its boundary conditions
+};
+
+/// An eigenvalue of A with Re ≥ 0 and what the framework needs to move it into the ODE
+/// (paper, discussion below Assumption 3.1 and Example 5.1): the mode's output coupling C φ and
+/// its input coupling ⟨B, ψ⟩, with ψ the adjoint eigenfunction normalised by ⟨φ, ψ⟩ = 1. The
+/// discrete projection onto the mode is computed by the framework from A_h (left and right
+/// eigenvectors), so the plugin states only the exact data.
+/// Example 5.1: λ = 0, φ = ψ = 1, C φ = φ(0) = 1, ⟨B, ψ⟩ = ψ(1) = 1.
+struct UnstableMode {
+  double eigenvalue{0.0};             ///< real (complex pairs are not yet supported)
+  Eigen::VectorXd output_coupling;    ///< C φ, q entries
+  Eigen::RowVectorXd input_coupling;  ///< ⟨B, ψ⟩, m entries
+  std::string description;            ///< e.g. "φ0 = 1 (Neumann-Neumann constant mode)"
+};
+
+/// A physical field reconstructed from the discrete state: values = map · state.
+struct ProfileMap {
+  std::string name;  ///< "z", or "displacement" / "velocity" for the wave
+  SparseMatrix map;  ///< (number of nodes) × N
+};
+
+/// The discrete view at one resolution.
+struct DiscreteSystem {
+  SparseMatrix A;      ///< N × N
+  SparseMatrix B;      ///< N × m
+  SparseMatrix C;      ///< q × N
+  SparseMatrix D;      ///< q × m
+  Eigen::VectorXd nodes;    ///< coordinates of the profile points
+  SparseMatrix gram;        ///< N × N weight matrix: ‖z‖² = zᵀ W z (L², or energy H¹×L²)
+  std::vector<ProfileMap> profiles;
+  int state_size() const { return static_cast<int>(A.rows()); }
+};
+
+/// A configured PDE: one parameter set, immutable. Created by a PdePlugin.
+class __attribute__((visibility("default"))) PdeModel {
+ public:
+  virtual ~PdeModel() = default;
+
+  virtual ModelInfo Info() const = 0;
+
+  /// G(s) = C_Λ (sI − A)^{-1} B + D, a q × m matrix, for s ∈ ρ(A). Includes the unstable modes.
+  virtual Eigen::MatrixXcd TransferFunction(Complex s) const = 0;
+
+  /// dG/ds where the plugin has it in closed form; empty matrix otherwise.
+  virtual Eigen::MatrixXcd TransferFunctionDerivative(Complex /*s*/) const { return {}; }
+
+  /// The first `count` eigenvalues of A in order of decreasing real part (empty if unknown).
+  virtual std::vector<Complex> KnownEigenvalues(int /*count*/) const { return {}; }
+
+  /// Eigenvalues with Re ≥ 0, with coupling data (empty when A is exponentially stable).
+  virtual std::vector<UnstableMode> UnstableModes() const { return {}; }
+
+  /// The discrete view at resolution N (N ≥ 2; the number of states may differ from N).
+  virtual DiscreteSystem Discretize(int resolution) const = 0;
+};
+
+/// One PDE family (what a plugin library provides): its schema and a model factory.
+class __attribute__((visibility("default"))) PdePlugin {
+ public:
+  virtual ~PdePlugin() = default;
+  /// One paragraph: the PDE family, its boundary conditions, its discretization.
+  virtual std::string Description() const = 0;
+  virtual const ParameterSchema& Schema() const = 0;
+  /// Builds a model from validated parameters.
+  /// @throws InputError for a combination of values the plugin does not support.
+  virtual std::unique_ptr<PdeModel> CreateModel(const ParameterSet& parameters,
+                                                const HostServices& services) const = 0;
+};
+
+}  // namespace pdeode

@@ -1,0 +1,1 @@
+# Numerical building blocks (free functions on Eigen types); see framework/include/pdeode/numerics.

@@ -1,0 +1,279 @@
+#include "pdeode/plugin/registry.h"
+
+#include <boost/dll/library_info.hpp>
+#include <boost/dll/shared_library.hpp>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <system_error>
+
+#include "pdeode/core/error.h"
+#include "pdeode/core/logging.h"
+#include "pdeode/plugin/abi.h"
+
+namespace fs = std::filesystem;
+
+namespace pdeode {
+
+/// A loaded library and the plugin object created from it. Member order matters: `plugin_`
+/// (code from the library) is destroyed before `library_` unloads it.
+class LoadedPlugin {
+ public:
+  LoadedPlugin(boost::dll::shared_library library, std::unique_ptr<PdePlugin> plugin,
+               std::string name, std::string version, fs::path file)
+      : library_(std::move(library)),
+        plugin_(std::move(plugin)),
+        name_(std::move(name)),
+        version_(std::move(version)),
+        file_(std::move(file)) {}
+  ~LoadedPlugin() { plugin_.reset(); }
+
+  const PdePlugin& plugin() const { return *plugin_; }
+  const std::string& name() const { return name_; }
+  const std::string& version() const { return version_; }
+  const fs::path& file() const { return file_; }
+
+ private:
+  boost::dll::shared_library library_;
+  std::unique_ptr<PdePlugin> plugin_;
+  std::string name_;
+  std::string version_;
+  fs::path file_;
+};
+
+void LibraryHoldingDeleter::operator()(const PdeModel* model) const {
+  delete model;  // runs the plugin's destructor while `plugin` still holds the library
+}
+
+namespace {
+
+constexpr const char* kDescriptorAlias = "pdeode_plugin_descriptor";
+constexpr const char* kFactoryAlias = "pdeode_create_plugin";
+
+bool LooksLikeSharedLibrary(const fs::path& file) {
+  const std::string name = file.filename().string();
+  return file.extension() == ".so" || name.find(".so.") != std::string::npos ||
+         file.extension() == ".dylib";
+}
+
+/// Reads the exported symbols of the library's "boostdll" section without running any of its
+/// code. Returns false if the file is not a shared library Boost.DLL can parse.
+bool ReadAliases(const fs::path& file, std::vector<std::string>* aliases) {
+  try {
+    boost::dll::library_info info(file, /*throw_if_not_native=*/true);
+    *aliases = info.symbols("boostdll");
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+std::vector<fs::path> PluginRegistry::DefaultSearchPath() {
+  std::vector<fs::path> path;
+  if (fs::is_directory(PDEODE_PLUGIN_BUILD_DIR)) {
+    path.emplace_back(PDEODE_PLUGIN_BUILD_DIR);
+  } else {
+    path.emplace_back(PDEODE_PLUGIN_INSTALL_DIR);
+  }
+  if (const char* env = std::getenv("PDEODE_PLUGIN_PATH")) {
+    std::stringstream entries(env);
+    std::string entry;
+    while (std::getline(entries, entry, ':')) {
+      if (!entry.empty()) path.emplace_back(entry);
+    }
+  }
+  return path;
+}
+
+PluginRegistry::PluginRegistry(std::shared_ptr<spdlog::logger> logger)
+    : logger_(logger ? std::move(logger) : GetLogger("pdeode.plugins")) {}
+
+PluginRegistry::~PluginRegistry() = default;
+
+std::shared_ptr<const LoadedPlugin> PluginRegistry::Load(const fs::path& file) const {
+  const std::string where = file.string();
+  std::vector<std::string> aliases;
+  if (!ReadAliases(file, &aliases)) {
+    throw PluginError(fmt::format("{}: not a shared library (cannot read its symbol table)", where));
+  }
+  const auto has = [&](const char* alias) {
+    return std::find(aliases.begin(), aliases.end(), alias) != aliases.end();
+  };
+  if (!has(kDescriptorAlias)) {
+    throw PluginError(fmt::format(
+        "{}: shared library is not a pdeode plugin (no '{}' symbol; plugins end their source "
+        "with PDEODE_REGISTER_PLUGIN)",
+        where, kDescriptorAlias));
+  }
+
+  boost::dll::shared_library library;
+  try {
+    library.load(file, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
+  } catch (const std::system_error& error) {
+    throw PluginError(fmt::format("{}: cannot be loaded: {}", where, error.what()));
+  }
+
+  // The descriptor is plain data: read and check it before touching any C++ in the plugin.
+  const auto& descriptor = library.get_alias<const PdeodePluginDescriptor>(kDescriptorAlias);
+  if (descriptor.abi_version != kPluginAbiVersion) {
+    throw PluginError(fmt::format(
+        "{}: plugin ABI version {} does not match this host's ABI version {}; rebuild the plugin "
+        "against this pdeode",
+        where, descriptor.abi_version, kPluginAbiVersion));
+  }
+  if (descriptor.struct_size != sizeof(PdeodePluginDescriptor)) {
+    throw PluginError(fmt::format("{}: plugin descriptor has size {}, expected {}", where,
+                                  descriptor.struct_size, sizeof(PdeodePluginDescriptor)));
+  }
+  const std::string name = descriptor.plugin_name ? descriptor.plugin_name : "";
+  const std::string version = descriptor.plugin_version ? descriptor.plugin_version : "";
+  const std::string fingerprint =
+      descriptor.build_fingerprint ? descriptor.build_fingerprint : "";
+  if (name.empty()) {
+    throw PluginError(fmt::format("{}: plugin descriptor has no plugin name", where));
+  }
+  if (fingerprint != PDEODE_BUILD_FINGERPRINT) {
+    throw PluginError(fmt::format(
+        "{}: plugin '{}' was built differently from this host (plugin: '{}'; host: '{}'); "
+        "rebuild it with the same compiler and pdeode",
+        where, name, fingerprint, PDEODE_BUILD_FINGERPRINT));
+  }
+  if (!has(kFactoryAlias)) {
+    throw PluginError(fmt::format("{}: plugin '{}' exports no factory symbol '{}'", where, name,
+                                  kFactoryAlias));
+  }
+  auto& factory = library.get_alias<PluginFactory>(kFactoryAlias);
+  std::unique_ptr<PdePlugin> plugin;
+  try {
+    plugin.reset(factory());
+  } catch (const std::exception& error) {
+    throw PluginError(
+        fmt::format("{}: the factory of plugin '{}' threw: {}", where, name, error.what()));
+  } catch (...) {
+    throw PluginError(
+        fmt::format("{}: the factory of plugin '{}' threw a non-standard exception", where, name));
+  }
+  if (!plugin) {
+    throw PluginError(fmt::format("{}: the factory of plugin '{}' returned null", where, name));
+  }
+  return std::make_shared<const LoadedPlugin>(std::move(library), std::move(plugin), name,
+                                              version, fs::absolute(file));
+}
+
+void PluginRegistry::Register(std::shared_ptr<const LoadedPlugin> plugin) {
+  const auto it = plugins_.find(plugin->name());
+  if (it != plugins_.end()) {
+    if (fs::equivalent(it->second->file(), plugin->file())) return;
+    logger_->warn("plugin '{}' found twice: {} and {}; using the first", plugin->name(),
+                  it->second->file().string(), plugin->file().string());
+    return;
+  }
+  logger_->debug("loaded plugin '{}' {} from {}", plugin->name(), plugin->version(),
+                 plugin->file().string());
+  plugins_.emplace(plugin->name(), std::move(plugin));
+}
+
+void PluginRegistry::ScanFolder(const fs::path& folder) {
+  searched_.push_back(folder);
+  std::error_code error;
+  if (!fs::is_directory(folder, error)) {
+    logger_->debug("plugin folder {} does not exist; skipped", folder.string());
+    return;
+  }
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder, error)) {
+    if (entry.is_regular_file(error)) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());  // deterministic order, hence deterministic precedence
+  for (const auto& file : files) {
+    if (!LooksLikeSharedLibrary(file)) {
+      logger_->debug("{}: not a shared library name; skipped", file.string());
+      continue;
+    }
+    std::vector<std::string> aliases;
+    if (!ReadAliases(file, &aliases)) {
+      logger_->debug("{}: not a readable shared library; skipped", file.string());
+      continue;
+    }
+    if (std::find(aliases.begin(), aliases.end(), kDescriptorAlias) == aliases.end()) {
+      logger_->debug("{}: not a pdeode plugin; skipped", file.string());
+      continue;
+    }
+    try {
+      Register(Load(file));
+    } catch (const PluginError& broken) {
+      // A broken plugin in a search folder must not stop the others from loading.
+      logger_->warn("{}", broken.what());
+    }
+  }
+}
+
+void PluginRegistry::ScanDefaultPath() {
+  for (const auto& folder : DefaultSearchPath()) ScanFolder(folder);
+}
+
+std::string PluginRegistry::LoadFile(const fs::path& file) {
+  std::error_code error;
+  if (!fs::is_regular_file(file, error)) {
+    throw PluginError(fmt::format("{}: plugin file does not exist", file.string()));
+  }
+  auto plugin = Load(file);
+  std::string name = plugin->name();
+  Register(std::move(plugin));
+  return name;
+}
+
+std::vector<PluginListing> PluginRegistry::List() const {
+  std::vector<PluginListing> listing;
+  for (const auto& [name, loaded] : plugins_) {
+    listing.push_back({name, loaded->version(), loaded->file(), loaded->plugin().Description(),
+                       &loaded->plugin().Schema()});
+  }
+  return listing;
+}
+
+bool PluginRegistry::Has(const std::string& name) const { return plugins_.count(name) > 0; }
+
+std::shared_ptr<const LoadedPlugin> PluginRegistry::Find(const std::string& name) const {
+  const auto it = plugins_.find(name);
+  if (it != plugins_.end()) return it->second;
+  std::string known;
+  for (const auto& entry : plugins_) known += (known.empty() ? "" : ", ") + entry.first;
+  std::string folders;
+  for (const auto& folder : searched_) folders += (folders.empty() ? "" : ", ") + folder.string();
+  throw InputError(fmt::format(
+      "unknown plugin '{}'; loaded plugins: {}; searched: {} (add a folder with "
+      "PDEODE_PLUGIN_PATH or pde.plugin_path)",
+      name, known.empty() ? "none" : known, folders.empty() ? "nothing" : folders));
+}
+
+const PdePlugin& PluginRegistry::Get(const std::string& name) const {
+  return Find(name)->plugin();
+}
+
+PdeModelPtr PluginRegistry::CreateModel(const std::string& name,
+                                        const std::map<std::string, RawParameter>& raw,
+                                        const std::string& key_path) const {
+  auto loaded = Find(name);
+  const ParameterSet parameters = ValidateParameters(loaded->plugin().Schema(), raw, name, key_path);
+  HostServices services{GetLogger("pdeode.plugin." + name)};
+  std::unique_ptr<PdeModel> model;
+  try {
+    model = loaded->plugin().CreateModel(parameters, services);
+  } catch (const Error&) {
+    throw;  // already a user-facing message
+  } catch (const std::exception& error) {
+    throw PluginError(fmt::format("plugin '{}' ({}) failed to create a model: {}", name,
+                                  loaded->file().string(), error.what()));
+  }
+  PDEODE_DEMAND_MSG(model != nullptr, "plugin '{}' returned a null model", name);
+  return PdeModelPtr(model.release(), LibraryHoldingDeleter{std::move(loaded)});
+}
+
+}  // namespace pdeode

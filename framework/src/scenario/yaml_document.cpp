@@ -1,0 +1,274 @@
+#include "pdeode/scenario/yaml_document.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "pdeode/core/error.h"
+
+namespace pdeode {
+
+namespace {
+
+std::string JoinKey(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string FormatMark(const std::string& source, const YAML::Mark& mark) {
+  if (mark.is_null()) return source;
+  return fmt::format("{}:{}:{}", source, mark.line + 1, mark.column + 1);
+}
+
+// YAML spellings of non-finite numbers; strtod would accept "inf" and "nan" too.
+bool IsNonFiniteSpelling(const std::string& text) {
+  std::string lower;
+  for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* bad : {".inf", "+.inf", "-.inf", ".nan", "inf", "-inf", "+inf", "nan",
+                          "infinity", "-infinity"}) {
+    if (lower == bad) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+ScenarioNode::ScenarioNode(std::shared_ptr<const Source> source, const YAML::Node& node,
+                           std::string path)
+    : source_(std::move(source)), node_(std::make_unique<YAML::Node>(node)), path_(std::move(path)) {}
+
+ScenarioNode::~ScenarioNode() = default;
+
+ScenarioNode::ScenarioNode(const ScenarioNode& other)
+    : source_(other.source_), node_(std::make_unique<YAML::Node>(*other.node_)), path_(other.path_) {}
+
+ScenarioNode& ScenarioNode::operator=(const ScenarioNode& other) {
+  if (this != &other) {
+    source_ = other.source_;
+    node_ = std::make_unique<YAML::Node>(*other.node_);
+    path_ = other.path_;
+  }
+  return *this;
+}
+
+ScenarioNode ScenarioNode::LoadString(const std::string& text, const std::string& source_name) {
+  auto source = std::make_shared<Source>(Source{source_name, text});
+  try {
+    YAML::Node root = YAML::Load(text);
+    return ScenarioNode(std::move(source), root, "");
+  } catch (const YAML::Exception& error) {
+    throw InputError(fmt::format("{}: YAML syntax error: {}", FormatMark(source_name, error.mark),
+                                 error.msg));
+  }
+}
+
+ScenarioNode ScenarioNode::LoadFile(const std::filesystem::path& file) {
+  std::ifstream stream(file);
+  if (!stream) {
+    throw InputError(fmt::format("{}: cannot open scenario file", file.string()));
+  }
+  std::stringstream buffer;
+  buffer << stream.rdbuf();
+  return LoadString(buffer.str(), file.string());
+}
+
+ScenarioNode ScenarioNode::Child(const YAML::Node& node, const std::string& path) const {
+  return ScenarioNode(source_, node, path);
+}
+
+std::string ScenarioNode::Location() const { return FormatMark(source_->name, node_->Mark()); }
+
+void ScenarioNode::Fail(const std::string& message) const {
+  if (path_.empty()) throw InputError(fmt::format("{}: {}", Location(), message));
+  throw InputError(fmt::format("{}: {}: {}", Location(), path_, message));
+}
+
+bool ScenarioNode::IsMap() const { return node_->IsMap(); }
+bool ScenarioNode::IsSequence() const { return node_->IsSequence(); }
+bool ScenarioNode::IsScalar() const { return node_->IsScalar(); }
+bool ScenarioNode::IsNull() const { return !node_->IsDefined() || node_->IsNull(); }
+
+std::string ScenarioNode::Describe() const {
+  if (IsNull()) return "nothing";
+  if (IsMap()) return "a map";
+  if (IsSequence()) return "a sequence";
+  return fmt::format("the scalar '{}'", node_->Scalar());
+}
+
+std::vector<std::pair<std::string, ScenarioNode>> ScenarioNode::Entries() const {
+  if (!IsMap()) Fail(fmt::format("expected a map of keys, got {}", Describe()));
+  std::vector<std::pair<std::string, ScenarioNode>> entries;
+  std::set<std::string> seen;
+  for (const auto& entry : *node_) {
+    if (!entry.first.IsScalar()) {
+      Child(entry.first, path_).Fail("keys must be plain names");
+    }
+    const std::string key = entry.first.Scalar();
+    if (!seen.insert(key).second) {
+      Child(entry.first, JoinKey(path_, key)).Fail("duplicate key");
+    }
+    entries.emplace_back(key, Child(entry.second, JoinKey(path_, key)));
+  }
+  return entries;
+}
+
+void ScenarioNode::ExpectKeys(std::initializer_list<const char*> allowed) const {
+  std::set<std::string> allowed_set(allowed.begin(), allowed.end());
+  std::string allowed_text;
+  for (const char* key : allowed) allowed_text += (allowed_text.empty() ? "" : ", ") + std::string(key);
+  if (!IsMap()) Fail(fmt::format("expected a map with keys {}, got {}", allowed_text, Describe()));
+  std::set<std::string> seen;
+  for (const auto& entry : *node_) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "?";
+    const ScenarioNode key_node = Child(entry.first, JoinKey(path_, key));
+    if (allowed_set.count(key) == 0) {
+      key_node.Fail(fmt::format("unknown key; expected one of: {}", allowed_text));
+    }
+    if (!seen.insert(key).second) key_node.Fail("duplicate key");
+  }
+}
+
+bool ScenarioNode::Has(const std::string& key) const {
+  return IsMap() && (*node_)[key].IsDefined();
+}
+
+std::optional<ScenarioNode> ScenarioNode::Optional(const std::string& key) const {
+  if (!IsMap()) Fail(fmt::format("expected a map, got {}", Describe()));
+  const YAML::Node child = (*node_)[key];
+  if (!child.IsDefined()) return std::nullopt;
+  return Child(child, JoinKey(path_, key));
+}
+
+ScenarioNode ScenarioNode::Required(const std::string& key) const {
+  auto child = Optional(key);
+  if (!child) Fail(fmt::format("missing required key '{}'", key));
+  return *child;
+}
+
+std::vector<ScenarioNode> ScenarioNode::Elements() const {
+  if (!IsSequence()) Fail(fmt::format("expected a sequence, got {}", Describe()));
+  std::vector<ScenarioNode> elements;
+  for (std::size_t i = 0; i < node_->size(); ++i) {
+    elements.push_back(Child((*node_)[i], fmt::format("{}[{}]", path_, i)));
+  }
+  return elements;
+}
+
+std::string ScenarioNode::AsString() const {
+  if (!IsScalar()) Fail(fmt::format("expected a scalar, got {}", Describe()));
+  return node_->Scalar();
+}
+
+double ScenarioNode::AsReal() const {
+  if (!IsScalar()) Fail(fmt::format("expected a number, got {}", Describe()));
+  const std::string& text = node_->Scalar();
+  if (IsNonFiniteSpelling(text)) Fail(fmt::format("expected a finite number, got '{}'", text));
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) {
+    Fail(fmt::format("expected a number, got '{}'", text));
+  }
+  if (errno == ERANGE || !std::isfinite(value)) {
+    Fail(fmt::format("expected a finite number, got '{}'", text));
+  }
+  return value;
+}
+
+long long ScenarioNode::AsInteger() const {
+  if (!IsScalar()) Fail(fmt::format("expected an integer, got {}", Describe()));
+  const std::string& text = node_->Scalar();
+  errno = 0;
+  char* end = nullptr;
+  const long long value = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
+    Fail(fmt::format("expected an integer, got '{}'", text));
+  }
+  return value;
+}
+
+bool ScenarioNode::AsBoolean() const {
+  const std::string text = AsString();
+  if (text == "true") return true;
+  if (text == "false") return false;
+  Fail(fmt::format("expected true or false, got '{}'", text));
+}
+
+std::string ScenarioNode::AsChoice(std::initializer_list<const char*> choices) const {
+  const std::string text = AsString();
+  std::string listed;
+  for (const char* choice : choices) {
+    if (text == choice) return text;
+    listed += (listed.empty() ? "" : ", ") + std::string(choice);
+  }
+  Fail(fmt::format("unknown value '{}'; expected one of: {}", text, listed));
+}
+
+Eigen::VectorXd ScenarioNode::AsVector(int expected_size) const {
+  Eigen::VectorXd vector;
+  if (IsScalar() && expected_size <= 1) {
+    vector.resize(1);
+    vector(0) = AsReal();
+  } else {
+    const auto elements = Elements();
+    vector.resize(static_cast<Eigen::Index>(elements.size()));
+    for (std::size_t i = 0; i < elements.size(); ++i) vector(i) = elements[i].AsReal();
+  }
+  if (expected_size >= 0 && vector.size() != expected_size) {
+    Fail(fmt::format("has {} entries, expected {}", vector.size(), expected_size));
+  }
+  return vector;
+}
+
+Eigen::MatrixXd ScenarioNode::AsMatrix(int rows, int cols) const {
+  const auto row_nodes = Elements();
+  // A flat list of numbers is one row (only where one row is expected or allowed).
+  const bool flat = !row_nodes.empty() && row_nodes.front().IsScalar();
+  Eigen::MatrixXd matrix;
+  if (flat) {
+    if (rows > 1) {
+      Fail(fmt::format("expected a {}x{} matrix written as a list of rows, e.g. [[1, 0], [0, 1]]",
+                       rows, cols < 0 ? 0 : cols));
+    }
+    matrix = AsVector(cols).transpose();
+  } else {
+    const int row_count = static_cast<int>(row_nodes.size());
+    if (rows >= 0 && row_count != rows) {
+      Fail(fmt::format("has {} rows, expected {}", row_count, rows));
+    }
+    int col_count = cols;
+    for (int i = 0; i < row_count; ++i) {
+      const auto entries = row_nodes[i].Elements();
+      if (col_count < 0) col_count = static_cast<int>(entries.size());
+      if (static_cast<int>(entries.size()) != col_count) {
+        row_nodes[i].Fail(fmt::format("row {} has {} entries, expected {}{}", i + 1,
+                                      entries.size(), col_count,
+                                      cols < 0 ? " (rows must have equal length)" : ""));
+      }
+      if (i == 0) matrix.resize(row_count, col_count);
+      for (int j = 0; j < col_count; ++j) matrix(i, j) = entries[j].AsReal();
+    }
+    if (row_count == 0) matrix.resize(0, cols < 0 ? 0 : cols);
+  }
+  if (rows >= 0 && matrix.rows() != rows) {
+    Fail(fmt::format("has {} rows, expected {}", matrix.rows(), rows));
+  }
+  return matrix;
+}
+
+std::map<std::string, RawParameter> ScenarioNode::AsRawParameters() const {
+  std::map<std::string, RawParameter> raw;
+  if (IsNull()) return raw;
+  for (const auto& [key, value] : Entries()) {
+    if (!value.IsScalar()) value.Fail(fmt::format("expected a single value, got {}", value.Describe()));
+    raw[key] = RawParameter{value.AsString(), value.Location()};
+  }
+  return raw;
+}
+
+}  // namespace pdeode

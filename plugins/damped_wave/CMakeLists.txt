@@ -1,0 +1,1 @@
+# damped_wave plugin

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# pdeode_add_test(NAME <name> SOURCES <file>... [LIBS <lib>...])
+function(pdeode_add_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE pdeode_framework pdeode_warnings GTest::gtest
+                        GTest::gmock GTest::gtest_main ${ARG_LIBS})
+  target_include_directories(${ARG_NAME} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${ARG_NAME} PRIVATE
+    PDEODE_TEST_PLUGIN_DIR="${PDEODE_PLUGIN_BUILD_DIR}"
+    PDEODE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    PDEODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(plugin_abi)
+add_subdirectory(scenario)
+add_subdirectory(plugins)
+add_subdirectory(numerics)

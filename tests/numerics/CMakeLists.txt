@@ -1,0 +1,1 @@
+# Unit tests of framework/include/pdeode/numerics (owned with that folder).

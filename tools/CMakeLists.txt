@@ -1,0 +1,13 @@
+# The `pdeode` command line host. It links the framework only: plugins are discovered at run time.
+add_executable(pdeode_cli
+  pdeode/main.cpp
+  pdeode/command_plugins.cpp
+)
+set_target_properties(pdeode_cli PROPERTIES OUTPUT_NAME pdeode
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(pdeode_cli PRIVATE pdeode_framework CLI11::CLI11 pdeode_warnings)
+install(TARGETS pdeode_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(PDEODE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# Benchmarks: run by hand, each prints its figures (see tools/bench/README.md).
