@@ -1,1 +1,19 @@
-# plugin_abi tests
+# A real plugin and four deliberately broken ones, built into their own folder (never the
+# build's plugin folder, so `pdeode plugins` does not see them).
+set(ABI_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+
+pdeode_add_plugin(NAME abi_good SOURCES good_plugin.cpp OUTPUT_DIRECTORY ${ABI_PLUGIN_DIR})
+pdeode_add_plugin(NAME abi_wrong_version SOURCES wrong_version_plugin.cpp
+                  OUTPUT_DIRECTORY ${ABI_PLUGIN_DIR})
+pdeode_add_plugin(NAME abi_missing_factory SOURCES missing_factory_plugin.cpp
+                  OUTPUT_DIRECTORY ${ABI_PLUGIN_DIR})
+pdeode_add_plugin(NAME abi_throwing_factory SOURCES throwing_factory_plugin.cpp
+                  OUTPUT_DIRECTORY ${ABI_PLUGIN_DIR})
+# A shared library that is no plugin at all.
+add_library(abi_not_a_plugin MODULE not_a_plugin.cpp)
+set_target_properties(abi_not_a_plugin PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${ABI_PLUGIN_DIR})
+
+pdeode_add_test(NAME plugin_abi_test SOURCES registry_test.cpp)
+target_compile_definitions(plugin_abi_test PRIVATE ABI_PLUGIN_DIR="${ABI_PLUGIN_DIR}")
+add_dependencies(plugin_abi_test abi_good abi_wrong_version abi_missing_factory
+                 abi_throwing_factory abi_not_a_plugin)

@@ -1,6 +1,5 @@
 #include "pdeode/plugin/registry.h"
 
-#include <boost/dll/library_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -60,16 +59,29 @@ bool LooksLikeSharedLibrary(const fs::path& file) {
          file.extension() == ".dylib";
 }
 
-/// Reads the exported symbols of the library's "boostdll" section without running any of its
-/// code. Returns false if the file is not a shared library Boost.DLL can parse.
-bool ReadAliases(const fs::path& file, std::vector<std::string>* aliases) {
+/// Opens `file` as a shared library and checks that it exports the pdeode descriptor.
+/// Returns false with `reason` set when the file is no library or a library that is no plugin:
+/// both are skipped quietly when scanning folders, and are errors when a file is named.
+/// (Boost 1.74's library_info could read the symbols without loading the library, but it
+/// misreads small ELF files, so the library is opened with dlopen; it runs only static
+/// initializers of a foreign library, never any pdeode code.)
+bool OpenPluginLibrary(const fs::path& file, boost::dll::shared_library* library,
+                       std::string* reason) {
   try {
-    boost::dll::library_info info(file, /*throw_if_not_native=*/true);
-    *aliases = info.symbols("boostdll");
-    return true;
-  } catch (const std::exception&) {
+    library->load(file, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
+  } catch (const std::system_error& error) {
+    *reason = fmt::format("not a loadable shared library ({})", error.what());
     return false;
   }
+  if (!library->has(kDescriptorAlias)) {
+    *reason = fmt::format(
+        "shared library is not a pdeode plugin (no '{}' symbol; plugins end their source with "
+        "PDEODE_REGISTER_PLUGIN)",
+        kDescriptorAlias);
+    library->unload();
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -97,28 +109,17 @@ PluginRegistry::PluginRegistry(std::shared_ptr<spdlog::logger> logger)
 PluginRegistry::~PluginRegistry() = default;
 
 std::shared_ptr<const LoadedPlugin> PluginRegistry::Load(const fs::path& file) const {
-  const std::string where = file.string();
-  std::vector<std::string> aliases;
-  if (!ReadAliases(file, &aliases)) {
-    throw PluginError(fmt::format("{}: not a shared library (cannot read its symbol table)", where));
-  }
-  const auto has = [&](const char* alias) {
-    return std::find(aliases.begin(), aliases.end(), alias) != aliases.end();
-  };
-  if (!has(kDescriptorAlias)) {
-    throw PluginError(fmt::format(
-        "{}: shared library is not a pdeode plugin (no '{}' symbol; plugins end their source "
-        "with PDEODE_REGISTER_PLUGIN)",
-        where, kDescriptorAlias));
-  }
-
   boost::dll::shared_library library;
-  try {
-    library.load(file, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
-  } catch (const std::system_error& error) {
-    throw PluginError(fmt::format("{}: cannot be loaded: {}", where, error.what()));
+  std::string reason;
+  if (!OpenPluginLibrary(file, &library, &reason)) {
+    throw PluginError(fmt::format("{}: {}", file.string(), reason));
   }
+  return Instantiate(std::move(library), file);
+}
 
+std::shared_ptr<const LoadedPlugin> PluginRegistry::Instantiate(boost::dll::shared_library library,
+                                                                const fs::path& file) const {
+  const std::string where = file.string();
   // The descriptor is plain data: read and check it before touching any C++ in the plugin.
   const auto& descriptor = library.get_alias<const PdeodePluginDescriptor>(kDescriptorAlias);
   if (descriptor.abi_version != kPluginAbiVersion) {
@@ -144,7 +145,7 @@ std::shared_ptr<const LoadedPlugin> PluginRegistry::Load(const fs::path& file) c
         "rebuild it with the same compiler and pdeode",
         where, name, fingerprint, PDEODE_BUILD_FINGERPRINT));
   }
-  if (!has(kFactoryAlias)) {
+  if (!library.has(kFactoryAlias)) {
     throw PluginError(fmt::format("{}: plugin '{}' exports no factory symbol '{}'", where, name,
                                   kFactoryAlias));
   }
@@ -196,17 +197,14 @@ void PluginRegistry::ScanFolder(const fs::path& folder) {
       logger_->debug("{}: not a shared library name; skipped", file.string());
       continue;
     }
-    std::vector<std::string> aliases;
-    if (!ReadAliases(file, &aliases)) {
-      logger_->debug("{}: not a readable shared library; skipped", file.string());
-      continue;
-    }
-    if (std::find(aliases.begin(), aliases.end(), kDescriptorAlias) == aliases.end()) {
-      logger_->debug("{}: not a pdeode plugin; skipped", file.string());
+    boost::dll::shared_library library;
+    std::string reason;
+    if (!OpenPluginLibrary(file, &library, &reason)) {
+      logger_->debug("{}: {}; skipped", file.string(), reason);
       continue;
     }
     try {
-      Register(Load(file));
+      Register(Instantiate(std::move(library), file));
     } catch (const PluginError& broken) {
       // A broken plugin in a search folder must not stop the others from loading.
       logger_->warn("{}", broken.what());

@@ -18,6 +18,9 @@
 
 #include "pdeode/pde/operator.h"
 
+namespace boost::dll {
+class shared_library;
+}
 namespace spdlog {
 class logger;
 }
@@ -76,6 +79,8 @@ class PluginRegistry {
  private:
   std::shared_ptr<const LoadedPlugin> Find(const std::string& name) const;
   std::shared_ptr<const LoadedPlugin> Load(const std::filesystem::path& file) const;
+  std::shared_ptr<const LoadedPlugin> Instantiate(boost::dll::shared_library library,
+                                                  const std::filesystem::path& file) const;
   void Register(std::shared_ptr<const LoadedPlugin> plugin);
 
   std::shared_ptr<spdlog::logger> logger_;
