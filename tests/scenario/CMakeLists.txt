@@ -1,1 +1,1 @@
-# scenario tests
+pdeode_add_test(NAME yaml_document_test SOURCES yaml_document_test.cpp)

@@ -1,0 +1,62 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "pdeode/core/error.h"
+#include "pdeode/pde/parameters.h"
+
+using ::testing::HasSubstr;
+
+namespace pdeode {
+namespace {
+
+ParameterSchema MakeSchema() {
+  ParameterSchema schema;
+  schema.AddReal("length", 1.0, "m", "rod length", 0.0, std::nullopt, true)
+      .AddInteger("modes", 3, "modes kept", 1, 50)
+      .AddBoolean("lumped", false, "lumped mass")
+      .AddChoice("left_bc", "neumann", {"dirichlet", "neumann", "robin"}, "BC at x = 0")
+      .AddExpression("a", "1", "m^2/s", "diffusivity");
+  return schema;
+}
+
+std::string ErrorOf(const std::map<std::string, RawParameter>& raw) {
+  try {
+    ValidateParameters(MakeSchema(), raw, "diffusion", "pde.parameters");
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(Parameters, DefaultsAndConversions) {
+  const auto set = ValidateParameters(
+      MakeSchema(), {{"length", {"2.5", ""}}, {"modes", {"7", ""}}, {"lumped", {"true", ""}},
+                     {"left_bc", {"robin", ""}}, {"a", {"1 + x", ""}}},
+      "diffusion", "pde.parameters");
+  EXPECT_DOUBLE_EQ(set.GetReal("length"), 2.5);
+  EXPECT_EQ(set.GetInteger("modes"), 7);
+  EXPECT_TRUE(set.GetBoolean("lumped"));
+  EXPECT_EQ(set.GetString("left_bc"), "robin");
+  EXPECT_EQ(set.GetString("a"), "1 + x");
+  const auto defaults = ValidateParameters(MakeSchema(), {}, "diffusion", "pde.parameters");
+  EXPECT_DOUBLE_EQ(defaults.GetReal("length"), 1.0);
+  EXPECT_FALSE(defaults.IsSet("length"));
+}
+
+TEST(Parameters, EachKindOfBadValueHasItsMessage) {
+  EXPECT_THAT(ErrorOf({{"length", {"-1", "f.yaml:2:11"}}}),
+              HasSubstr("f.yaml:2:11: pde.parameters.length (plugin 'diffusion'): value -1 is out "
+                        "of range; expected (0, inf) [m]"));
+  EXPECT_THAT(ErrorOf({{"modes", {"2.5", ""}}}), HasSubstr("expected an integer, got '2.5'"));
+  EXPECT_THAT(ErrorOf({{"modes", {"60", ""}}}), HasSubstr("out of range; expected [1, 50]"));
+  EXPECT_THAT(ErrorOf({{"lumped", {"1", ""}}}), HasSubstr("expected true or false"));
+  EXPECT_THAT(ErrorOf({{"left_bc", {"periodic", ""}}}),
+              HasSubstr("unknown value 'periodic'; expected one of dirichlet|neumann|robin"));
+  EXPECT_THAT(ErrorOf({{"a", {"1 +", ""}}}), HasSubstr("does not parse"));
+  EXPECT_THAT(ErrorOf({{"kappa", {"1", ""}}}),
+              HasSubstr("pde.parameters.kappa (plugin 'diffusion'): unknown parameter; accepted: "
+                        "length, modes, lumped, left_bc, a"));
+}
+
+}  // namespace
+}  // namespace pdeode
