@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,5 +28,9 @@ struct HostContext {
 using CommandAction = std::function<int()>;
 
 CommandAction AddPluginsCommand(CLI::App& app, HostContext& context);
+CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context);
+
+/// Parses `key=value` strings (from --set) into raw parameters for a schema.
+std::map<std::string, RawParameter> ParseAssignments(const std::vector<std::string>& assignments);
 
 }  // namespace pdeode::cli

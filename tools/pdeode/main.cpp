@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
     actions.emplace(app.get_subcommands({}).back(), std::move(action));
   };
   add(cli::AddPluginsCommand(app, context));
+  add(cli::AddPluginCheckCommand(app, context));
 
   try {
     app.parse(argc, argv);
