@@ -11,6 +11,9 @@ add_library(pdeode_framework SHARED
   src/pde/conformance.cpp
   src/pde/operator.cpp
   src/plugin/registry.cpp
+  src/scenario/scenario.cpp
+  src/storage/design_record.cpp
+  src/storage/h5_file.cpp
   src/scenario/yaml_document.cpp
 )
 add_library(pdeode::framework ALIAS pdeode_framework)
@@ -32,7 +35,7 @@ target_compile_definitions(pdeode_framework
           PDEODE_PLUGIN_INSTALL_DIR="${PDEODE_PLUGIN_INSTALL_DIR}")
 target_link_libraries(pdeode_framework
   PUBLIC Boost::headers Eigen3::Eigen spdlog::spdlog ${CMAKE_DL_LIBS}
-  PRIVATE yaml-cpp PkgConfig::MUPARSER pdeode_warnings)
+  PRIVATE yaml-cpp PkgConfig::MUPARSER hdf5::hdf5 pdeode_warnings)
 
 add_subdirectory(src/numerics)
 add_subdirectory(src/synthesis)

@@ -3,6 +3,7 @@ add_executable(pdeode_cli
   pdeode/main.cpp
   pdeode/command_plugins.cpp
   pdeode/command_plugin_check.cpp
+  pdeode/command_design.cpp
 )
 set_target_properties(pdeode_cli PROPERTIES OUTPUT_NAME pdeode
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   };
   add(cli::AddPluginsCommand(app, context));
   add(cli::AddPluginCheckCommand(app, context));
+  add(cli::AddDesignCommand(app, context));
 
   try {
     app.parse(argc, argv);

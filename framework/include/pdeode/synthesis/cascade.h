@@ -1,0 +1,70 @@
+#pragma once
+/// @file
+/// The cascade a design works on: the scenario's plant and the plugin's PDE, with
+///  - the finitely many unstable PDE modes moved into the ODE (paper, below Assumption 3.1 and
+///    Example 5.1; Remarks 3.6 / 4.5 supply the J terms this creates), and
+///  - where the plugin declares B not admissible, the first-order input filter of Remark 3.5
+///    (ẋ_u = −x_u + v, u = x_u) placed in front of the PDE (actuator case).
+/// Both are done on the exact view (transfer function) and on the discrete view alike.
+
+#include <Eigen/Dense>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pdeode/pde/operator.h"
+#include "pdeode/scenario/scenario.h"
+
+namespace pdeode::synthesis {
+
+/// The plant after the unstable PDE modes were moved in. Sizes (actuator): E n×n, F n×q,
+/// J n×m, G p×n, H p×q. Sensor: E n×n, F n×m_u, G q×n, H q×m_u, J p×n.
+struct AugmentedPlant {
+  Eigen::MatrixXd E, F, G, H, J;
+  Eigen::Index original_states{0};  ///< n of the scenario's plant; the rest are PDE modes
+};
+
+/// The PDE as the design sees it: stable (after moving modes), possibly filtered.
+class DesignPde {
+ public:
+  DesignPde(const PdeModel& model, Role role, int resolution);
+
+  /// G_s(s): the stable part's transfer function, divided by (s + 1) when filtered.
+  Eigen::MatrixXcd Transfer(Complex s) const;
+  /// The growth bound the contour must stay right of (< 0).
+  double stable_abscissa() const { return stable_abscissa_; }
+  const std::vector<UnstableMode>& moved_modes() const { return moved_modes_; }
+  bool filtered() const { return filtered_; }
+  int inputs() const { return inputs_; }    ///< m (of the PDE as designed for)
+  int outputs() const { return outputs_; }  ///< q
+
+  /// The discrete view used by the design and the simulation: the plugin's, plus the filter
+  /// state (last m states) when filtered. Unstable modes stay in it; `mode_right` (N × k) and
+  /// `mode_left` (N × k) are A_h's right and left eigenvectors at them, mode_leftᵀ mode_right = I.
+  const DiscreteSystem& discrete() const { return discrete_; }
+  const Eigen::MatrixXd& mode_right() const { return mode_right_; }
+  const Eigen::MatrixXd& mode_left() const { return mode_left_; }
+  const Eigen::VectorXd& discrete_mode_eigenvalues() const { return discrete_mode_eigenvalues_; }
+  const PdeModel& model() const { return model_; }
+  const ModelInfo& info() const { return info_; }
+
+ private:
+  const PdeModel& model_;
+  ModelInfo info_;
+  std::vector<UnstableMode> moved_modes_;
+  bool filtered_{false};
+  int inputs_{0};
+  int outputs_{0};
+  double stable_abscissa_{-1.0};
+  DiscreteSystem discrete_;
+  Eigen::MatrixXd mode_right_, mode_left_;
+  Eigen::VectorXd discrete_mode_eigenvalues_;
+};
+
+/// Checks the scenario's plant against the PDE's sizes and moves the unstable modes in.
+/// @throws InputError at the offending key for wrong dimensions; DesignError for unsupported
+///         combinations (unstable modes with a filtered input).
+AugmentedPlant AugmentPlant(const PlantSection& plant, const DesignPde& pde, Role role);
+
+}  // namespace pdeode::synthesis

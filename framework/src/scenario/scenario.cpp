@@ -1,0 +1,219 @@
+#include "pdeode/scenario/scenario.h"
+
+#include <fmt/format.h>
+
+#include "pdeode/core/error.h"
+
+namespace pdeode {
+
+void MatrixEntry::Fail(const ScenarioNode& fallback, const std::string& message) const {
+  if (node) node->Fail(message);
+  fallback.Fail(message);
+}
+
+const char* ToString(DesignMethod method) {
+  return method == DesignMethod::kSylvester ? "sylvester" : "backstepping";
+}
+
+const char* ToString(DesignType type) {
+  switch (type) {
+    case DesignType::kState: return "state";
+    case DesignType::kOutput: return "output";
+    case DesignType::kObserver: return "observer";
+  }
+  return "?";
+}
+
+namespace {
+
+/// A matrix key; a flat list [a, b, c] is read as a column when the key names a column-shaped
+/// matrix by convention (F, J in the actuator case are n × 1 for one input), otherwise as a row.
+MatrixEntry ReadMatrix(const ScenarioNode& parent, const std::string& key, bool flat_is_column) {
+  MatrixEntry entry;
+  entry.node = parent.Optional(key);
+  if (!entry.node) return entry;
+  const auto& node = *entry.node;
+  if (node.IsScalar()) {
+    entry.value = Eigen::MatrixXd::Constant(1, 1, node.AsReal());
+  } else {
+    const auto rows = node.Elements();
+    if (!rows.empty() && rows.front().IsScalar()) {
+      const Eigen::VectorXd flat = node.AsVector();
+      entry.value = flat_is_column ? Eigen::MatrixXd(flat) : Eigen::MatrixXd(flat.transpose());
+    } else {
+      entry.value = node.AsMatrix();
+    }
+  }
+  return entry;
+}
+
+PlantSection ReadPlant(const ScenarioNode& node) {
+  node.ExpectKeys({"E", "F", "G", "H", "J", "w0"});
+  PlantSection plant;
+  plant.node = node;
+  plant.E = ReadMatrix(node, "E", false);
+  if (!plant.E.node) node.Fail("missing required key 'E'");
+  if (plant.E.value.rows() != plant.E.value.cols() || plant.E.value.rows() == 0) {
+    plant.E.node->Fail(fmt::format("E must be a square n x n matrix, got {} x {}",
+                                   plant.E.value.rows(), plant.E.value.cols()));
+  }
+  const Eigen::Index n = plant.E.value.rows();
+  plant.F = ReadMatrix(node, "F", true);
+  plant.G = ReadMatrix(node, "G", false);
+  plant.H = ReadMatrix(node, "H", false);
+  plant.J = ReadMatrix(node, "J", true);
+  if (!plant.F.node) node.Fail("missing required key 'F'");
+  if (!plant.G.node) node.Fail("missing required key 'G'");
+  if (auto w0 = node.Optional("w0")) {
+    plant.initial_state = w0->AsVector(static_cast<int>(n));
+  } else {
+    plant.initial_state = Eigen::VectorXd::Zero(n);
+  }
+  return plant;
+}
+
+PdeSection ReadPde(const ScenarioNode& node) {
+  node.ExpectKeys({"plugin", "role", "resolution", "plugin_path", "parameters"});
+  PdeSection pde;
+  pde.node = node;
+  pde.plugin = node.Required("plugin").AsString();
+  pde.role = node.Required("role").AsChoice({"actuator", "sensor"}) == "actuator" ? Role::kActuator
+                                                                                 : Role::kSensor;
+  if (auto resolution = node.Optional("resolution")) {
+    const long long n = resolution->AsInteger();
+    if (n < 2 || n > 10000000) resolution->Fail("expected an integer resolution in [2, 1e7]");
+    pde.resolution = static_cast<int>(n);
+  }
+  if (auto paths = node.Optional("plugin_path")) {
+    const std::filesystem::path base = std::filesystem::path(node.source_name()).parent_path();
+    const auto add = [&](const ScenarioNode& entry) {
+      std::filesystem::path path = entry.AsString();
+      pde.plugin_path.push_back(path.is_absolute() ? path : base / path);
+    };
+    if (paths->IsScalar()) {
+      add(*paths);
+    } else {
+      for (const auto& entry : paths->Elements()) add(entry);
+    }
+  }
+  if (auto parameters = node.Optional("parameters")) {
+    pde.parameters = parameters->AsRawParameters();
+  }
+  return pde;
+}
+
+/// A pole: a number, or [re, im] for a complex pole (its conjugate must be listed too).
+Complex ReadPole(const ScenarioNode& node) {
+  if (node.IsScalar()) return node.AsReal();
+  const Eigen::VectorXd pair = node.AsVector(2);
+  return {pair(0), pair(1)};
+}
+
+GainSection ReadGain(const ScenarioNode& node) {
+  node.ExpectKeys({"poles", "lqr", "gain"});
+  GainSection gain;
+  gain.node = node;
+  int given = 0;
+  if (auto poles = node.Optional("poles")) {
+    ++given;
+    gain.kind = GainSection::Kind::kPoles;
+    const auto elements = poles->Elements();
+    gain.poles.resize(static_cast<Eigen::Index>(elements.size()));
+    for (std::size_t i = 0; i < elements.size(); ++i) {
+      gain.poles(static_cast<Eigen::Index>(i)) = ReadPole(elements[i]);
+      if (gain.poles(static_cast<Eigen::Index>(i)).real() >= 0) {
+        elements[i].Fail("a placed pole must have a negative real part (the closed loop must be "
+                         "exponentially stable)");
+      }
+    }
+  }
+  if (auto lqr = node.Optional("lqr")) {
+    ++given;
+    lqr->ExpectKeys({"Q", "R"});
+    gain.kind = GainSection::Kind::kLqr;
+    gain.q = lqr->Required("Q").AsMatrix();
+    gain.r = lqr->Required("R").AsMatrix();
+  }
+  if (auto explicit_gain = node.Optional("gain")) {
+    ++given;
+    gain.kind = GainSection::Kind::kExplicit;
+    gain.gain = ReadMatrix(node, "gain", false).value;
+  }
+  if (given != 1) node.Fail("give exactly one of 'poles', 'lqr' or 'gain'");
+  return gain;
+}
+
+DesignSection ReadDesign(const ScenarioNode& node) {
+  node.ExpectKeys({"method", "type", "controller", "observer", "margin_tolerance",
+                   "margin_warning"});
+  DesignSection design;
+  design.node = node;
+  design.method = node.Required("method").AsChoice({"sylvester", "backstepping"}) == "sylvester"
+                      ? DesignMethod::kSylvester
+                      : DesignMethod::kBackstepping;
+  const std::string type = node.Required("type").AsChoice({"state", "output", "observer"});
+  design.type = type == "state"    ? DesignType::kState
+                : type == "output" ? DesignType::kOutput
+                                   : DesignType::kObserver;
+  if (auto controller = node.Optional("controller")) design.controller = ReadGain(*controller);
+  if (auto observer = node.Optional("observer")) design.observer = ReadGain(*observer);
+  if (design.type != DesignType::kObserver && design.controller.kind == GainSection::Kind::kNone) {
+    node.Fail(fmt::format("design type '{}' needs a 'controller' section (poles, lqr or gain)", type));
+  }
+  if (design.type != DesignType::kState && design.observer.kind == GainSection::Kind::kNone) {
+    node.Fail(fmt::format("design type '{}' needs an 'observer' section (poles, lqr or gain)", type));
+  }
+  if (design.type == DesignType::kObserver && design.controller.kind != GainSection::Kind::kNone) {
+    design.controller.node->Fail("an observer design has no controller; remove this section");
+  }
+  if (design.type == DesignType::kState && design.observer.kind != GainSection::Kind::kNone) {
+    design.observer.node->Fail("a state-feedback design has no observer; use type: output");
+  }
+  if (auto tolerance = node.Optional("margin_tolerance")) {
+    design.margin_tolerance = tolerance->AsReal();
+    if (design.margin_tolerance <= 0) tolerance->Fail("expected a positive tolerance");
+  }
+  if (auto warning = node.Optional("margin_warning")) {
+    design.margin_warning = warning->AsReal();
+    if (design.margin_warning <= 0) warning->Fail("expected a positive threshold");
+  }
+  return design;
+}
+
+Scenario ReadScenario(const ScenarioNode& root) {
+  if (root.IsNull()) root.Fail("the scenario file is empty");
+  root.ExpectKeys({"name", "description", "plant", "pde", "design", "simulation", "perturb"});
+  Scenario scenario;
+  scenario.source_name = root.source_name();
+  scenario.text = root.source_text();
+  if (auto name = root.Optional("name")) scenario.name = name->AsString();
+  if (auto description = root.Optional("description")) scenario.description = description->AsString();
+  scenario.plant = ReadPlant(root.Required("plant"));
+  scenario.pde = ReadPde(root.Required("pde"));
+  scenario.design = ReadDesign(root.Required("design"));
+  const bool actuator = scenario.pde.role == Role::kActuator;
+  if (actuator && scenario.design.type == DesignType::kObserver) {
+    scenario.design.node->Required("type").Fail(
+        "an actuator cascade takes design type 'state' or 'output'; 'observer' is for pde.role: "
+        "sensor");
+  }
+  if (!actuator && scenario.design.type != DesignType::kObserver) {
+    scenario.design.node->Required("type").Fail(
+        "a sensor cascade takes design type 'observer'");
+  }
+  scenario.simulation = root.Optional("simulation");
+  scenario.perturb = root.Optional("perturb");
+  return scenario;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::filesystem::path& file) {
+  return ReadScenario(ScenarioNode::LoadFile(file));
+}
+
+Scenario LoadScenarioText(const std::string& text, const std::string& source_name) {
+  return ReadScenario(ScenarioNode::LoadString(text, source_name));
+}
+
+}  // namespace pdeode

@@ -1,0 +1,101 @@
+#include "pdeode/storage/design_record.h"
+
+#include <fmt/format.h>
+
+namespace pdeode {
+
+namespace {
+
+std::string FormatComplex(Complex z) {
+  if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z))) return fmt::format("{:.7g}", z.real());
+  return fmt::format("{:.7g}{:+.7g}i", z.real(), z.imag());
+}
+
+std::string FormatMatrix(const Eigen::MatrixXd& m) {
+  if (m.size() == 0) return "[]";
+  std::string text = "[";
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    text += i ? "; " : "";
+    for (Eigen::Index j = 0; j < m.cols(); ++j) text += fmt::format("{}{:.7g}", j ? ", " : "", m(i, j));
+  }
+  return text + "]";
+}
+
+std::string FormatEigenvalues(const Eigen::VectorXcd& values) {
+  std::string text = "{";
+  for (Eigen::Index i = 0; i < values.size(); ++i) text += (i ? ", " : "") + FormatComplex(values(i));
+  return text + "}";
+}
+
+}  // namespace
+
+void WriteDesignGroup(H5File& file, const synthesis::SylvesterDesign& design) {
+  const bool actuator = design.role == Role::kActuator;
+  file.EnsureGroup("/design");
+  file.WriteMatrix("/design/E", design.plant.E);
+  file.WriteMatrix("/design/T", design.split.t);
+  file.WriteMatrix("/design/E1", design.split.e1);
+  file.WriteComplexVector("/design/eig_E1", design.split.eigenvalues1);
+  file.WriteVector("/design/margin", design.margins.margins);
+  if (actuator) {
+    file.WriteMatrix("/design/PiB", design.PiB);
+    file.WriteMatrix("/design/PiB_h", design.PiB_h);
+    file.WriteMatrix("/design/K_w", design.K_w);
+    file.WriteMatrix("/design/K_z", design.K_z);
+  } else {
+    file.WriteMatrix("/design/CPi", design.CPi);
+    file.WriteMatrix("/design/CPi_h", design.PiB_h);
+    file.WriteMatrix("/design/Pi2L", design.Pi2L);
+  }
+  file.WriteMatrix("/design/K", design.K);
+  file.WriteMatrix("/design/L", design.L);
+  file.WriteMatrix("/design/L_w", design.L_w);
+  file.WriteComplexVector("/design/achieved_eigs_K", design.achieved_eigs_K);
+  file.WriteComplexVector("/design/achieved_eigs_L", design.achieved_eigs_L);
+  file.WriteMatrix("/design/Pi_h", design.Pi_h);
+  file.SetAttribute("/design", "method", std::string("sylvester"));
+  file.SetAttribute("/design", "type", std::string(ToString(design.type)));
+  file.SetAttribute("/design", "role", std::string(ToString(design.role)));
+  file.SetAttribute("/design", "projection_error_estimate", design.projection.error_estimate);
+  file.SetAttribute("/design", "pi_relative_residual", design.pi_residual);
+  file.SetAttribute("/design", "resolution", static_cast<std::int64_t>(design.resolution));
+  file.SetAttribute("/design", "design_seconds", design.design_seconds);
+  file.SetAttribute("/design", "gain_method_K", design.gain_method_K);
+  file.SetAttribute("/design", "gain_method_L", design.gain_method_L);
+  std::string warnings;
+  for (const auto& warning : design.warnings) warnings += (warnings.empty() ? "" : "\n") + warning;
+  file.SetAttribute("/design", "warnings", warnings);
+}
+
+std::string FormatDesignSummary(const synthesis::SylvesterDesign& design) {
+  const bool actuator = design.role == Role::kActuator;
+  std::string text;
+  text += fmt::format("design: sylvester, {} ({} cascade)\n", ToString(design.type), ToString(design.role));
+  text += fmt::format("  plant after moving unstable PDE modes: n = {} ({} moved)\n",
+                      design.plant.E.rows(), design.plant.E.rows() - design.plant.original_states);
+  text += fmt::format("  sigma(E1)          {}\n", FormatEigenvalues(design.split.eigenvalues1));
+  text += fmt::format("  PBH margins        {}\n", FormatMatrix(design.margins.margins.transpose()));
+  if (actuator) {
+    text += fmt::format("  PiB1 (exact)       {}   (contour error estimate {:.1e})\n",
+                        FormatMatrix(design.PiB.transpose()), design.projection.error_estimate);
+    text += fmt::format("  Pi_h B_h (N = {})  {}   (Sylvester residual {:.1e})\n", design.state_size,
+                        FormatMatrix(design.PiB_h.transpose()), design.pi_residual);
+    text += fmt::format("  K ({})   {}\n", design.gain_method_K, FormatMatrix(design.K));
+    text += fmt::format("  sigma(E1 + (PiB1 + J1) K)  {}\n", FormatEigenvalues(design.achieved_eigs_K));
+  } else {
+    text += fmt::format("  C1Pi (exact)       {}   (contour error estimate {:.1e})\n",
+                        FormatMatrix(design.CPi), design.projection.error_estimate);
+    text += fmt::format("  C_h Pi_h (N = {})  {}   (Sylvester residual {:.1e})\n", design.state_size,
+                        FormatMatrix(design.PiB_h), design.pi_residual);
+  }
+  if (design.L.size() > 0) {
+    text += fmt::format("  L ({})   {}\n", design.gain_method_L, FormatMatrix(design.L.transpose()));
+    text += fmt::format("  sigma({})  {}\n", actuator ? "E + L G" : "E1 + L (C1Pi + J1)",
+                        FormatEigenvalues(design.achieved_eigs_L));
+  }
+  for (const auto& warning : design.warnings) text += "  warning: " + warning + "\n";
+  text += fmt::format("  design time {:.3f} s\n", design.design_seconds);
+  return text;
+}
+
+}  // namespace pdeode

@@ -1,0 +1,253 @@
+#include "pdeode/storage/h5_file.h"
+
+#include <fmt/format.h>
+#include <hdf5.h>
+
+#include "pdeode/core/error.h"
+
+namespace pdeode {
+
+namespace {
+
+/// Closes an HDF5 identifier with the right function when it goes out of scope.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  ~Handle() {
+    if (id_ >= 0) closer_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  Closer closer_;
+};
+
+/// HDF5's automatic error printing goes to stderr; pdeode reports errors itself.
+struct SilenceHdf5 {
+  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const SilenceHdf5 silence_hdf5;
+
+std::string Parent(const std::string& path) {
+  const auto slash = path.rfind('/');
+  return slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
+}
+
+}  // namespace
+
+H5File::H5File(const std::filesystem::path& path, Mode mode) : path_(path) {
+  switch (mode) {
+    case Mode::kCreateNew: file_ = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT); break;
+    case Mode::kTruncate: file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); break;
+    case Mode::kReadOnly: file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT); break;
+  }
+  if (file_ < 0) {
+    throw IoError(fmt::format("{}: cannot {} the HDF5 file", path.string(),
+                              mode == Mode::kReadOnly ? "open" : "create"));
+  }
+}
+
+H5File::~H5File() {
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+void H5File::Fail(const std::string& object, const std::string& what) const {
+  throw IoError(fmt::format("{}: {}: {}", path_.string(), object, what));
+}
+
+bool H5File::Exists(const std::string& path) const {
+  // Walk the path so that a missing intermediate group is "no", not an error.
+  std::string partial;
+  std::size_t start = 1;
+  while (start <= path.size()) {
+    const auto slash = path.find('/', start);
+    partial = path.substr(0, slash);
+    if (H5Lexists(file_, partial.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  return true;
+}
+
+void H5File::EnsureGroup(const std::string& group) {
+  if (group == "/" || Exists(group)) return;
+  EnsureGroup(Parent(group));
+  Handle created(H5Gcreate2(file_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!created.valid()) Fail(group, "cannot create group");
+}
+
+void H5File::WriteMatrix(const std::string& path, const Eigen::MatrixXd& matrix) {
+  EnsureGroup(Parent(path));
+  const hsize_t dims[2] = {static_cast<hsize_t>(matrix.rows()), static_cast<hsize_t>(matrix.cols())};
+  Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+  Handle dataset(H5Dcreate2(file_, path.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                            H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose);
+  if (!dataset.valid()) Fail(path, "cannot create dataset");
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = matrix;
+  if (matrix.size() > 0 &&
+      H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, row_major.data()) < 0) {
+    Fail(path, "cannot write dataset");
+  }
+}
+
+void H5File::WriteVector(const std::string& path, const Eigen::VectorXd& vector) {
+  EnsureGroup(Parent(path));
+  const hsize_t dims[1] = {static_cast<hsize_t>(vector.size())};
+  Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+  Handle dataset(H5Dcreate2(file_, path.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                            H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose);
+  if (!dataset.valid()) Fail(path, "cannot create dataset");
+  if (vector.size() > 0 &&
+      H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, vector.data()) < 0) {
+    Fail(path, "cannot write dataset");
+  }
+}
+
+void H5File::WriteComplexVector(const std::string& path, const Eigen::VectorXcd& vector) {
+  Eigen::MatrixXd pairs(vector.size(), 2);
+  pairs.col(0) = vector.real();
+  pairs.col(1) = vector.imag();
+  WriteMatrix(path, pairs);
+}
+
+void H5File::WriteScalar(const std::string& path, double value) {
+  EnsureGroup(Parent(path));
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle dataset(H5Dcreate2(file_, path.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                            H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose);
+  if (!dataset.valid() ||
+      H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value) < 0) {
+    Fail(path, "cannot write scalar");
+  }
+}
+
+namespace {
+/// Opens `object` for attributes and removes an existing attribute `name` (so setters overwrite).
+hid_t OpenForAttribute(hid_t file, const std::string& object, const std::string& name) {
+  const hid_t id = H5Oopen(file, object.c_str(), H5P_DEFAULT);
+  if (id >= 0 && H5Aexists(id, name.c_str()) > 0) H5Adelete(id, name.c_str());
+  return id;
+}
+}  // namespace
+
+void H5File::SetAttribute(const std::string& object, const std::string& name, const std::string& value) {
+  Handle target(OpenForAttribute(file_, object, name), H5Oclose);
+  if (!target.valid()) Fail(object, "cannot open object for attribute " + name);
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), value.empty() ? 1 : value.size());
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle attribute(H5Acreate2(target.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT,
+                              H5P_DEFAULT),
+                   H5Aclose);
+  const char empty = '\0';
+  if (!attribute.valid() ||
+      H5Awrite(attribute.get(), type.get(), value.empty() ? &empty : value.data()) < 0) {
+    Fail(object, "cannot write attribute " + name);
+  }
+}
+
+void H5File::SetAttribute(const std::string& object, const std::string& name, double value) {
+  Handle target(OpenForAttribute(file_, object, name), H5Oclose);
+  if (!target.valid()) Fail(object, "cannot open object for attribute " + name);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle attribute(H5Acreate2(target.get(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                              H5P_DEFAULT),
+                   H5Aclose);
+  if (!attribute.valid() || H5Awrite(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0) {
+    Fail(object, "cannot write attribute " + name);
+  }
+}
+
+void H5File::SetAttribute(const std::string& object, const std::string& name, std::int64_t value) {
+  Handle target(OpenForAttribute(file_, object, name), H5Oclose);
+  if (!target.valid()) Fail(object, "cannot open object for attribute " + name);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle attribute(H5Acreate2(target.get(), name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT,
+                              H5P_DEFAULT),
+                   H5Aclose);
+  if (!attribute.valid() || H5Awrite(attribute.get(), H5T_NATIVE_INT64, &value) < 0) {
+    Fail(object, "cannot write attribute " + name);
+  }
+}
+
+std::string H5File::GetStringAttribute(const std::string& object, const std::string& name) const {
+  Handle attribute(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose);
+  if (!attribute.valid()) Fail(object, "no attribute " + name);
+  Handle type(H5Aget_type(attribute.get()), H5Tclose);
+  const std::size_t size = H5Tget_size(type.get());
+  std::string value(size, '\0');
+  Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(memory.get(), size);
+  if (H5Aread(attribute.get(), memory.get(), value.data()) < 0) Fail(object, "cannot read attribute " + name);
+  while (!value.empty() && value.back() == '\0') value.pop_back();
+  return value;
+}
+
+Eigen::MatrixXd H5File::ReadMatrix(const std::string& path) const {
+  Handle dataset(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) Fail(path, "no such dataset");
+  Handle space(H5Dget_space(dataset.get()), H5Sclose);
+  hsize_t dims[2] = {1, 1};
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0 || rank > 2) Fail(path, "expected a 0-, 1- or 2-dimensional dataset");
+  H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+  const Eigen::Index rows = rank >= 1 ? static_cast<Eigen::Index>(dims[0]) : 1;
+  const Eigen::Index cols = rank == 2 ? static_cast<Eigen::Index>(dims[1]) : 1;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> data(rows, cols);
+  if (data.size() > 0 &&
+      H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0) {
+    Fail(path, "cannot read dataset");
+  }
+  return data;
+}
+
+void H5File::Flush() {
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) Fail("/", "cannot flush");
+}
+
+H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int width, int chunk_rows)
+    : file_(file), path_(path), width_(width) {
+  file.EnsureGroup(Parent(path));
+  const hsize_t dims[2] = {0, static_cast<hsize_t>(width)};
+  const hsize_t max_dims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(width)};
+  Handle space(H5Screate_simple(2, dims, max_dims), H5Sclose);
+  Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows), static_cast<hsize_t>(std::max(width, 1))};
+  H5Pset_chunk(properties.get(), 2, chunk);
+  H5Pset_deflate(properties.get(), 4);
+  dataset_ = H5Dcreate2(file.file_, path.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                        properties.get(), H5P_DEFAULT);
+  if (dataset_ < 0) file.Fail(path, "cannot create extendible dataset");
+}
+
+H5File::RowAppender::~RowAppender() {
+  if (dataset_ >= 0) H5Dclose(dataset_);
+}
+
+void H5File::RowAppender::Append(const Eigen::Ref<const Eigen::RowVectorXd>& row) {
+  if (row.size() != width_) file_.Fail(path_, fmt::format("row of width {}, expected {}", row.size(), width_));
+  const hsize_t new_dims[2] = {static_cast<hsize_t>(rows_ + 1), static_cast<hsize_t>(width_)};
+  if (H5Dset_extent(dataset_, new_dims) < 0) file_.Fail(path_, "cannot extend dataset");
+  Handle space(H5Dget_space(dataset_), H5Sclose);
+  const hsize_t start[2] = {static_cast<hsize_t>(rows_), 0};
+  const hsize_t count[2] = {1, static_cast<hsize_t>(width_)};
+  H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  Handle memory(H5Screate_simple(2, count, nullptr), H5Sclose);
+  const Eigen::RowVectorXd copy = row;
+  if (H5Dwrite(dataset_, H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, copy.data()) < 0) {
+    file_.Fail(path_, "cannot append row");
+  }
+  ++rows_;
+}
+
+}  // namespace pdeode

@@ -1,0 +1,218 @@
+#include "pdeode/synthesis/cascade.h"
+
+#include <Eigen/SparseLU>
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "pdeode/core/error.h"
+
+namespace pdeode::synthesis {
+
+namespace {
+
+/// Right and left eigenvectors of the sparse A_h at the eigenvalue nearest to `lambda`, by
+/// inverse iteration with the shift lambda + δ (δ keeps the shifted matrix nonsingular even
+/// when A_h has the eigenvalue exactly, as the Neumann rod's constant mode).
+void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* right,
+                         Eigen::VectorXd* left, double* discrete_lambda) {
+  const Eigen::Index n = a.rows();
+  const double shift = lambda + 1e-6 * std::max(1.0, std::abs(lambda));
+  SparseMatrix shifted = a;
+  for (Eigen::Index i = 0; i < n; ++i) shifted.coeffRef(i, i) -= shift;
+  shifted.makeCompressed();
+  Eigen::SparseLU<SparseMatrix> lu(shifted);
+  PDEODE_DEMAND(lu.info() == Eigen::Success);
+  SparseMatrix shifted_t = SparseMatrix(shifted.transpose());
+  Eigen::SparseLU<SparseMatrix> lu_t(shifted_t);
+  PDEODE_DEMAND(lu_t.info() == Eigen::Success);
+  Eigen::VectorXd r = Eigen::VectorXd::Ones(n), l = Eigen::VectorXd::Ones(n);
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    r = lu.solve(r).normalized();
+    l = lu_t.solve(l).normalized();
+  }
+  const double scale = l.dot(r);
+  PDEODE_DEMAND_MSG(std::abs(scale) > 1e-12, "left and right discrete modes are orthogonal");
+  *right = r;
+  *left = l / scale;
+  *discrete_lambda = l.dot(a * r) / scale;
+}
+
+}  // namespace
+
+DesignPde::DesignPde(const PdeModel& model, Role role, int resolution)
+    : model_(model), info_(model.Info()) {
+  moved_modes_ = model.UnstableModes();
+  filtered_ = role == Role::kActuator && !info_.input_admissible;
+  inputs_ = static_cast<int>(info_.input_names.size());
+  outputs_ = static_cast<int>(info_.output_names.size());
+  stable_abscissa_ = info_.stable_part_abscissa;
+  if (filtered_) stable_abscissa_ = std::max(stable_abscissa_, -1.0);  // filter pole at −1
+  // Transport lines and absorbing strings have an empty spectrum (abscissa −∞), but G grows like
+  // e^{−s ℓ/c} to the left: keep the contour of the Riesz–Dunford integral near σ(E1) anyway.
+  stable_abscissa_ = std::max(stable_abscissa_, -4.0);
+  if (!(stable_abscissa_ < 0)) {
+    throw DesignError(fmt::format(
+        "the PDE ({}) is not exponentially stable once its unstable modes are moved out "
+        "(spectral abscissa of the stable part {:g}); the Sylvester design needs Assumption 3.1 "
+        "(resp. 4.1): stabilise the PDE first (e.g. boundary damping)",
+        info_.description, info_.stable_part_abscissa));
+  }
+  if (filtered_ && !moved_modes_.empty()) {
+    throw DesignError("a PDE with unstable modes and a non-admissible input (Remark 3.5 filter) "
+                      "is not supported");
+  }
+  for (const auto& mode : moved_modes_) {
+    PDEODE_DEMAND(mode.output_coupling.size() == outputs_);
+    PDEODE_DEMAND(mode.input_coupling.size() == inputs_);
+  }
+
+  DiscreteSystem plain = model.Discretize(resolution > 0 ? resolution : info_.default_resolution);
+  if (!filtered_) {
+    discrete_ = std::move(plain);
+  } else {
+    // Remark 3.5: [ż; ẋ_u] = [[A, B], [0, −I]] [z; x_u] + [0; I] v, output C z.
+    const Eigen::Index n = plain.A.rows();
+    const Eigen::Index m = plain.B.cols();
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int k = 0; k < plain.A.outerSize(); ++k) {
+      for (SparseMatrix::InnerIterator it(plain.A, k); it; ++it) entries.emplace_back(it.row(), it.col(), it.value());
+    }
+    for (int k = 0; k < plain.B.outerSize(); ++k) {
+      for (SparseMatrix::InnerIterator it(plain.B, k); it; ++it) entries.emplace_back(it.row(), n + it.col(), it.value());
+    }
+    for (Eigen::Index j = 0; j < m; ++j) entries.emplace_back(n + j, n + j, -1.0);
+    discrete_ = plain;
+    discrete_.A.resize(n + m, n + m);
+    discrete_.A.setFromTriplets(entries.begin(), entries.end());
+    discrete_.B.resize(n + m, m);
+    for (Eigen::Index j = 0; j < m; ++j) discrete_.B.insert(n + j, j) = 1.0;
+    discrete_.C = SparseMatrix(plain.C.rows(), n + m);
+    std::vector<Eigen::Triplet<double>> c_entries;
+    for (int k = 0; k < plain.C.outerSize(); ++k) {
+      for (SparseMatrix::InnerIterator it(plain.C, k); it; ++it) c_entries.emplace_back(it.row(), it.col(), it.value());
+    }
+    discrete_.C.setFromTriplets(c_entries.begin(), c_entries.end());
+    // The output's direct feedthrough D u becomes D x_u.
+    for (int k = 0; k < plain.D.outerSize(); ++k) {
+      for (SparseMatrix::InnerIterator it(plain.D, k); it; ++it) discrete_.C.coeffRef(it.row(), n + it.col()) += it.value();
+    }
+    discrete_.D = SparseMatrix(plain.D.rows(), m);
+    SparseMatrix gram(n + m, n + m);
+    std::vector<Eigen::Triplet<double>> g_entries;
+    for (int k = 0; k < plain.gram.outerSize(); ++k) {
+      for (SparseMatrix::InnerIterator it(plain.gram, k); it; ++it) g_entries.emplace_back(it.row(), it.col(), it.value());
+    }
+    for (Eigen::Index j = 0; j < m; ++j) g_entries.emplace_back(n + j, n + j, 1.0);
+    gram.setFromTriplets(g_entries.begin(), g_entries.end());
+    discrete_.gram = gram;
+    for (auto& profile : discrete_.profiles) profile.map.conservativeResize(profile.map.rows(), n + m);
+  }
+
+  const Eigen::Index n = discrete_.A.rows();
+  const Eigen::Index k = static_cast<Eigen::Index>(moved_modes_.size());
+  mode_right_.resize(n, k);
+  mode_left_.resize(n, k);
+  discrete_mode_eigenvalues_.resize(k);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    Eigen::VectorXd right, left;
+    double lambda_h = 0;
+    DiscreteModeVectors(discrete_.A, moved_modes_[static_cast<std::size_t>(j)].eigenvalue, &right,
+                        &left, &lambda_h);
+    mode_right_.col(j) = right;
+    mode_left_.col(j) = left;
+    discrete_mode_eigenvalues_(j) = lambda_h;
+  }
+}
+
+Eigen::MatrixXcd DesignPde::Transfer(Complex s) const {
+  Eigen::MatrixXcd g = model_.TransferFunction(s);
+  for (const auto& mode : moved_modes_) {
+    // G_s(s) = G(s) − Cφ ⟨B, ψ⟩ / (s − λ): the moved mode's contribution removed.
+    g -= (mode.output_coupling.cast<Complex>() * mode.input_coupling.cast<Complex>()) /
+         (s - mode.eigenvalue);
+  }
+  if (filtered_) g /= (s + 1.0);
+  return g;
+}
+
+AugmentedPlant AugmentPlant(const PlantSection& plant, const DesignPde& pde, Role role) {
+  const ScenarioNode& where = *plant.node;
+  const Eigen::Index n = plant.E.value.rows();
+  const Eigen::Index m = pde.inputs();
+  const Eigen::Index q = pde.outputs();
+  const auto expect = [&](const MatrixEntry& entry, const char* name, Eigen::Index rows,
+                          Eigen::Index cols, const std::string& why) {
+    if (entry.value.rows() != rows || entry.value.cols() != cols) {
+      entry.Fail(where, fmt::format("{} must be {} x {} ({}), got {} x {}", name, rows, cols, why,
+                                    entry.value.rows(), entry.value.cols()));
+    }
+  };
+  const auto or_zero = [](const MatrixEntry& entry, Eigen::Index rows, Eigen::Index cols) {
+    return entry.node ? entry.value : Eigen::MatrixXd(Eigen::MatrixXd::Zero(rows, cols));
+  };
+  AugmentedPlant result;
+  result.original_states = n;
+  const auto& modes = pde.moved_modes();
+  const Eigen::Index k = static_cast<Eigen::Index>(modes.size());
+  Eigen::MatrixXd coupling_out(q, k), coupling_in(k, m);
+  Eigen::VectorXd lambdas(k);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    coupling_out.col(j) = modes[static_cast<std::size_t>(j)].output_coupling;
+    coupling_in.row(j) = modes[static_cast<std::size_t>(j)].input_coupling;
+    lambdas(j) = modes[static_cast<std::size_t>(j)].eigenvalue;
+  }
+
+  if (role == Role::kActuator) {
+    // ẇ = Ew + F C z + J u, y = G w + H C z; the PDE has m inputs and q outputs.
+    expect(plant.F, "F", n, q, fmt::format("n x q: the PDE has {} output(s)", q));
+    const Eigen::MatrixXd j_mat = or_zero(plant.J, n, m);
+    if (plant.J.node) expect(plant.J, "J", n, m, fmt::format("n x m: the PDE has {} input(s)", m));
+    const Eigen::Index p = plant.G.value.rows();
+    expect(plant.G, "G", p, n, "p x n");
+    const Eigen::MatrixXd h = or_zero(plant.H, p, q);
+    if (plant.H.node) expect(plant.H, "H", p, q, "p x q");
+    // Moving mode ζ (ζ̇ = λζ + ⟨B,ψ⟩u, C z = Cφ ζ + C z_s): E ← [[E, F Cφ], [0, Λ]],
+    // F ← [F; 0], J ← [J; ⟨B,ψ⟩], G ← [G, H Cφ].
+    result.E = Eigen::MatrixXd::Zero(n + k, n + k);
+    result.E.topLeftCorner(n, n) = plant.E.value;
+    result.E.topRightCorner(n, k) = plant.F.value * coupling_out;
+    result.E.bottomRightCorner(k, k) = lambdas.asDiagonal();
+    result.F = Eigen::MatrixXd::Zero(n + k, q);
+    result.F.topRows(n) = plant.F.value;
+    result.J = Eigen::MatrixXd::Zero(n + k, m);
+    result.J.topRows(n) = j_mat;
+    result.J.bottomRows(k) = coupling_in;
+    result.G = Eigen::MatrixXd::Zero(p, n + k);
+    result.G.leftCols(n) = plant.G.value;
+    result.G.rightCols(k) = h * coupling_out;
+    result.H = h;
+  } else {
+    // ẇ = Ew + F u, ż = Az + B(Gw + Hu), y = C z + J w; the PDE has q_in = m inputs.
+    const Eigen::Index mu = plant.F.value.cols();
+    expect(plant.F, "F", n, mu, "n x (number of plant inputs)");
+    expect(plant.G, "G", m, n, fmt::format("(PDE inputs) x n: the PDE has {} input(s)", m));
+    const Eigen::MatrixXd h = or_zero(plant.H, m, mu);
+    if (plant.H.node) expect(plant.H, "H", m, mu, "(PDE inputs) x (plant inputs)");
+    const Eigen::MatrixXd j_mat = or_zero(plant.J, q, n);
+    if (plant.J.node) expect(plant.J, "J", q, n, fmt::format("p x n: the PDE has {} output(s)", q));
+    // Moving mode ζ (ζ̇ = λζ + ⟨B,ψ⟩(Gw + Hu), y = Cφ ζ + C z_s): E ← [[E, 0], [⟨B,ψ⟩G, Λ]],
+    // F ← [F; ⟨B,ψ⟩H], G ← [G, 0], J ← [J, Cφ].
+    result.E = Eigen::MatrixXd::Zero(n + k, n + k);
+    result.E.topLeftCorner(n, n) = plant.E.value;
+    result.E.bottomLeftCorner(k, n) = coupling_in * plant.G.value;
+    result.E.bottomRightCorner(k, k) = lambdas.asDiagonal();
+    result.F = Eigen::MatrixXd::Zero(n + k, mu);
+    result.F.topRows(n) = plant.F.value;
+    result.F.bottomRows(k) = coupling_in * h;
+    result.G = Eigen::MatrixXd::Zero(m, n + k);
+    result.G.leftCols(n) = plant.G.value;
+    result.H = h;
+    result.J = Eigen::MatrixXd::Zero(q, n + k);
+    result.J.leftCols(n) = j_mat;
+    result.J.rightCols(k) = coupling_out;
+  }
+  return result;
+}
+
+}  // namespace pdeode::synthesis

@@ -1,0 +1,320 @@
+#include "pdeode/synthesis/sylvester_design.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseLU>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "pdeode/core/error.h"
+#include "pdeode/numerics/pole_placement.h"
+#include "pdeode/numerics/riccati.h"
+
+namespace pdeode::synthesis {
+
+namespace {
+
+using ComplexSparse = Eigen::SparseMatrix<Complex>;
+
+std::string FormatComplex(Complex z) {
+  if (std::abs(z.imag()) < 1e-14 * std::max(1.0, std::abs(z))) return fmt::format("{:.6g}", z.real());
+  return fmt::format("{:.6g}{:+.6g}i", z.real(), z.imag());
+}
+
+std::string FormatList(const Eigen::VectorXcd& values) {
+  std::string text;
+  for (Eigen::Index i = 0; i < values.size(); ++i) text += (i ? ", " : "") + FormatComplex(values(i));
+  return "{" + text + "}";
+}
+
+/// [[t I − A (or its transpose), border_a], [border_bᵀ, 0]] as a complex sparse matrix.
+ComplexSparse Bordered(const SparseMatrix& a, Complex t, bool transpose, const Eigen::MatrixXd& border_col,
+                       const Eigen::MatrixXd& border_row) {
+  const Eigen::Index n = a.rows();
+  const Eigen::Index k = border_col.cols();
+  std::vector<Eigen::Triplet<Complex>> entries;
+  entries.reserve(static_cast<std::size_t>(a.nonZeros() + n + 2 * n * k));
+  for (int col = 0; col < a.outerSize(); ++col) {
+    for (SparseMatrix::InnerIterator it(a, col); it; ++it) {
+      const Eigen::Index r = transpose ? it.col() : it.row();
+      const Eigen::Index c = transpose ? it.row() : it.col();
+      entries.emplace_back(r, c, -it.value());
+    }
+  }
+  for (Eigen::Index i = 0; i < n; ++i) entries.emplace_back(i, i, t);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (border_col(i, j) != 0.0) entries.emplace_back(i, n + j, border_col(i, j));
+      if (border_row(i, j) != 0.0) entries.emplace_back(n + j, i, border_row(i, j));
+    }
+  }
+  ComplexSparse matrix(n + k, n + k);
+  matrix.setFromTriplets(entries.begin(), entries.end());
+  matrix.makeCompressed();
+  return matrix;
+}
+
+Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& m) {
+  if (m.size() == 0) return {};
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(m, false);
+  return solver.eigenvalues();
+}
+
+void DemandHurwitz(const Eigen::VectorXcd& eigenvalues, const std::string& what) {
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+    if (!(eigenvalues(i).real() < 0)) {
+      throw DesignError(fmt::format("{} is not Hurwitz: eigenvalues {} (eigenvalue {} has Re >= 0)",
+                                    what, FormatList(eigenvalues), FormatComplex(eigenvalues(i))));
+    }
+  }
+}
+
+/// K with σ(a + b K) Hurwitz from the gain section; returns achieved eigenvalues.
+Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                           bool observer, std::string* method, double* condition) {
+  // Observer gains L (a + L c) are placed on the dual pair (aᵀ, cᵀ); `b` is c then.
+  const Eigen::Index n = a.rows();
+  const Eigen::Index m = observer ? b.rows() : b.cols();
+  switch (section.kind) {
+    case GainSection::Kind::kPoles: {
+      if (section.poles.size() != n) {
+        section.node->Required("poles").Fail(
+            fmt::format("has {} poles, expected {} (the size of E1)", section.poles.size(), n));
+      }
+      const auto placed = observer ? numerics::PlaceObserverPoles(a, b, section.poles)
+                                   : numerics::PlacePoles(a, b, section.poles);
+      *method = "poles (" + placed.method + ")";
+      *condition = placed.eigenvector_condition;
+      return placed.gain;
+    }
+    case GainSection::Kind::kLqr: {
+      if (section.q.rows() != n || section.q.cols() != n) {
+        section.node->Required("lqr").Required("Q").Fail(fmt::format("Q must be {} x {}", n, n));
+      }
+      if (section.r.rows() != m || section.r.cols() != m) {
+        section.node->Required("lqr").Required("R").Fail(fmt::format("R must be {} x {}", m, m));
+      }
+      *method = "lqr";
+      if (observer) {
+        const auto lqr = numerics::Lqr(a.transpose(), b.transpose(), section.q, section.r);
+        return lqr.k.transpose();
+      }
+      return numerics::Lqr(a, b, section.q, section.r).k;
+    }
+    case GainSection::Kind::kExplicit: {
+      const Eigen::Index rows = observer ? n : m;
+      const Eigen::Index cols = observer ? m : n;
+      if (section.gain.rows() != rows || section.gain.cols() != cols) {
+        section.node->Required("gain").Fail(fmt::format(
+            "{} must be {} x {}{}, got {} x {}", observer ? "L" : "K", rows, cols,
+            observer ? " (n1 x outputs)" : " (inputs x n1)", section.gain.rows(), section.gain.cols()));
+      }
+      *method = "explicit";
+      return section.gain;
+    }
+    case GainSection::Kind::kNone: break;
+  }
+  PDEODE_DEMAND(false);
+}
+
+void CheckMargins(const numerics::PbhMarginResult& margins, const DesignSection& section,
+                  bool observer, std::vector<std::string>* warnings,
+                  const std::shared_ptr<spdlog::logger>& logger) {
+  for (Eigen::Index i = 0; i < margins.margins.size(); ++i) {
+    const double relative = margins.margins(i) / margins.scale;
+    const Complex lambda = margins.eigenvalues(i);
+    const std::string what =
+        observer ? fmt::format("C1Pi + J1 does not see the plant mode at lambda = {} "
+                               "(Proposition 4.3 / Assumption 4.6: G(lambda) G1 v + J1 v = 0)",
+                               FormatComplex(lambda))
+                 : fmt::format("PiB1 + J1 cannot reach the plant mode at lambda = {} "
+                               "(Proposition 3.3 / Assumption 3.7: v^T F1 G(lambda) + v^T J1 = 0)",
+                               FormatComplex(lambda));
+    if (relative < section.margin_tolerance) {
+      throw DesignError(fmt::format("design not solvable: {}; PBH margin {:.3e} (relative) is "
+                                    "below the tolerance {:.1e} (design.margin_tolerance)",
+                                    what, relative, section.margin_tolerance));
+    }
+    if (relative < section.margin_warning) {
+      const std::string warning = fmt::format(
+          "small PBH margin {:.3e} at lambda = {}: the design is nearly unsolvable there, expect "
+          "large gains", relative, FormatComplex(lambda));
+      logger->warn("{}", warning);
+      warnings->push_back(warning);
+    }
+  }
+}
+
+}  // namespace
+
+DeflatedSylvester SolveDeflatedSylvester(Role role, const Eigen::MatrixXd& e1, const SparseMatrix& a_h,
+                                         const Eigen::MatrixXd& coupling, const SparseMatrix& boundary,
+                                         const Eigen::MatrixXd& v, const Eigen::MatrixXd& u) {
+  const Eigen::Index n1 = e1.rows();
+  const Eigen::Index n = a_h.rows();
+  const Eigen::Index k = v.cols();
+  Eigen::ComplexSchur<Eigen::MatrixXcd> schur(e1.cast<Complex>());
+  PDEODE_DEMAND(schur.info() == Eigen::Success);
+  const Eigen::MatrixXcd& t = schur.matrixT();
+  const Eigen::MatrixXcd& q = schur.matrixU();
+  DeflatedSylvester result;
+  Eigen::MatrixXcd solution;
+  if (role == Role::kActuator) {
+    // Y = Q* Π: row i: y_i (t_ii I − A) = r_i − Σ_{j>i} t_ij y_j, y_i V = 0 (bordered, transposed).
+    const Eigen::MatrixXcd r = q.adjoint() * coupling.cast<Complex>() * Eigen::MatrixXd(boundary).cast<Complex>();
+    Eigen::MatrixXcd y = Eigen::MatrixXcd::Zero(n1, n);
+    for (Eigen::Index i = n1 - 1; i >= 0; --i) {
+      Eigen::RowVectorXcd rhs = r.row(i);
+      for (Eigen::Index j = i + 1; j < n1; ++j) rhs -= t(i, j) * y.row(j);
+      Eigen::SparseLU<ComplexSparse> lu(Bordered(a_h, t(i, i), true, u, v));
+      if (lu.info() != Eigen::Success) {
+        throw DesignError(fmt::format("t I - A_h is singular at t = {}: an eigenvalue of E1 is an "
+                                      "eigenvalue of the discretised PDE", FormatComplex(t(i, i))));
+      }
+      ++result.factorizations;
+      Eigen::VectorXcd full = Eigen::VectorXcd::Zero(n + k);
+      full.head(n) = rhs.transpose();
+      y.row(i) = lu.solve(full).head(n).transpose();
+    }
+    solution = q * y;
+    const Eigen::MatrixXd pi = solution.real();
+    Eigen::MatrixXd projected_rhs = coupling * Eigen::MatrixXd(boundary);
+    if (k > 0) projected_rhs -= projected_rhs * v * u.transpose();
+    const Eigen::MatrixXd residual = e1 * pi - pi * a_h - projected_rhs;
+    result.relative_residual = residual.norm() / std::max(projected_rhs.norm(), 1e-300);
+    result.pi = pi;
+  } else {
+    // Z = Π Q: column c: (t_cc I − A) z_c + V μ = rhs_c − Σ_{j<c} t_jc z_j, Uᵀ z_c = 0.
+    const Eigen::MatrixXcd r = Eigen::MatrixXd(boundary).cast<Complex>() * coupling.cast<Complex>() * q;
+    Eigen::MatrixXcd z = Eigen::MatrixXcd::Zero(n, n1);
+    for (Eigen::Index c = 0; c < n1; ++c) {
+      Eigen::VectorXcd rhs = r.col(c);
+      for (Eigen::Index j = 0; j < c; ++j) rhs -= t(j, c) * z.col(j);
+      Eigen::SparseLU<ComplexSparse> lu(Bordered(a_h, t(c, c), false, v, u));
+      if (lu.info() != Eigen::Success) {
+        throw DesignError(fmt::format("t I - A_h is singular at t = {}: an eigenvalue of E1 is an "
+                                      "eigenvalue of the discretised PDE", FormatComplex(t(c, c))));
+      }
+      ++result.factorizations;
+      Eigen::VectorXcd full = Eigen::VectorXcd::Zero(n + k);
+      full.head(n) = rhs;
+      z.col(c) = lu.solve(full).head(n);
+    }
+    solution = z * q.adjoint();
+    const Eigen::MatrixXd pi = solution.real();
+    Eigen::MatrixXd projected_rhs = Eigen::MatrixXd(boundary) * coupling;
+    if (k > 0) projected_rhs -= v * (u.transpose() * projected_rhs);
+    const Eigen::MatrixXd residual = pi * e1 - a_h * pi - projected_rhs;
+    result.relative_residual = residual.norm() / std::max(projected_rhs.norm(), 1e-300);
+    result.pi = pi;
+  }
+  return result;
+}
+
+SylvesterDesign DesignSylvester(const PlantSection& plant_section, const DesignPde& pde,
+                                const DesignSection& section, Role role,
+                                const std::shared_ptr<spdlog::logger>& logger) {
+  const auto start = std::chrono::steady_clock::now();
+  SylvesterDesign design;
+  design.role = role;
+  design.type = section.type;
+  design.plant = AugmentPlant(plant_section, pde, role);
+  const AugmentedPlant& plant = design.plant;
+
+  // 1. Split E: T⁻¹ E T = diag(E1, E2), closed right half-plane part first.
+  design.split = numerics::SplitSpectrum(plant.E);
+  const auto& split = design.split;
+  const Eigen::Index n1 = split.n1;
+  if (n1 == 0) {
+    const std::string note = "E is Hurwitz: there is nothing to stabilise (n1 = 0); K = 0";
+    logger->warn("{}", note);
+    design.warnings.push_back(note);
+  }
+  const Eigen::MatrixXd t1 = split.t_inv.topRows(n1);  // w1 = t1 w
+  const auto& discrete = pde.discrete();
+  design.resolution = pde.discrete().state_size();
+  design.state_size = discrete.state_size();
+  const Eigen::Index n_plant = plant.E.rows();
+  const Eigen::Index k_modes = static_cast<Eigen::Index>(pde.moved_modes().size());
+
+  const auto g_stable = [&pde](Complex s) { return pde.Transfer(s); };
+
+  if (role == Role::kActuator) {
+    design.F1 = (split.t_inv * plant.F).topRows(n1);
+    design.J1 = (split.t_inv * plant.J).topRows(n1);
+    design.G1 = (plant.G * split.t).leftCols(n1);
+    // 2. ΠB1 from G alone (Lemma 3.1, eq. act:Pisum, as a Riesz–Dunford integral).
+    if (n1 > 0) {
+      design.projection = numerics::ProjectedInputFromTransfer(split.e1, design.F1, g_stable,
+                                                              pde.stable_abscissa());
+      design.PiB = design.projection.value;
+    } else {
+      design.PiB = Eigen::MatrixXd::Zero(0, pde.inputs());
+    }
+    const Eigen::MatrixXd b = design.PiB + design.J1;
+    // 3. Solvability (Proposition 3.3 with Remark 3.6).
+    design.margins = numerics::PbhMargins(split.e1, b);
+    CheckMargins(design.margins, section, false, &design.warnings, logger);
+    // 4. K: E1 + (ΠB1 + J1) K Hurwitz.
+    design.K = n1 > 0 ? ChooseGain(section.controller, split.e1, b, false, &design.gain_method_K,
+                                   &design.condition_K)
+                      : Eigen::MatrixXd::Zero(pde.inputs(), 0);
+    design.achieved_eigs_K = Eigenvalues(split.e1 + b * design.K);
+    DemandHurwitz(design.achieved_eigs_K, "E1 + (PiB1 + J1) K");
+    // 5. Output feedback: L1 with E1 + L1 G1 Hurwitz (Theorem 3.4), L = T [L1; 0].
+    if (section.type == DesignType::kOutput) {
+      design.L = ChooseGain(section.observer, split.e1, design.G1, true, &design.gain_method_L,
+                            &design.condition_L);
+      design.L_w = split.t.leftCols(n1) * design.L;
+      design.achieved_eigs_L = Eigenvalues(plant.E + design.L_w * plant.G);
+      DemandHurwitz(design.achieved_eigs_L, "E + L G");
+    }
+    // 6. Π on the discretised state: E1 Π = Π A_h + F1 C_h, moved modes deflated.
+    const auto solved = SolveDeflatedSylvester(role, split.e1, discrete.A, design.F1, discrete.C,
+                                               pde.mode_right(), pde.mode_left());
+    design.Pi_h = solved.pi;
+    design.pi_residual = solved.relative_residual;
+    design.factorizations = solved.factorizations;
+    design.PiB_h = design.Pi_h * Eigen::MatrixXd(discrete.B);
+    // u = K w1 + K Π z_s with w1 = t1 [w; ζ], ζ = Uᵀ z_h the moved modes' coordinates.
+    const Eigen::Index n_original = plant.original_states;
+    design.K_w = design.K * t1.leftCols(n_original);
+    design.K_z = design.K * design.Pi_h;
+    if (k_modes > 0) {
+      design.K_z += design.K * t1.rightCols(k_modes) * pde.mode_left().transpose();
+    }
+  } else {
+    design.G1 = (plant.G * split.t).leftCols(n1);
+    design.J1 = (plant.J * split.t).leftCols(n1);
+    design.F1 = (split.t_inv * plant.F).topRows(n1);
+    // 2. C1Π from G alone (Lemma 4.1, eq. sen:Pisum).
+    design.projection = numerics::ProjectedOutputFromTransfer(split.e1, design.G1, g_stable,
+                                                             pde.stable_abscissa());
+    design.CPi = design.projection.value;
+    const Eigen::MatrixXd c = design.CPi + design.J1;
+    design.margins = numerics::PbhObserverMargins(split.e1, c);
+    CheckMargins(design.margins, section, true, &design.warnings, logger);
+    design.L = ChooseGain(section.observer, split.e1, c, true, &design.gain_method_L,
+                          &design.condition_L);
+    design.achieved_eigs_L = Eigenvalues(split.e1 + design.L * c);
+    DemandHurwitz(design.achieved_eigs_L, "E1 + L (C1Pi + J1)");
+    design.L_w = split.t.leftCols(n1) * design.L;
+    const auto solved = SolveDeflatedSylvester(role, split.e1, discrete.A, design.G1, discrete.B,
+                                               pde.mode_right(), pde.mode_left());
+    design.Pi_h = solved.pi;
+    design.pi_residual = solved.relative_residual;
+    design.factorizations = solved.factorizations;
+    design.PiB_h = Eigen::MatrixXd(discrete.C) * design.Pi_h;
+    design.Pi2L = design.Pi_h * design.L;
+  }
+  (void)n_plant;
+  design.design_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  logger->info("Sylvester design: n1 = {}, PiB/CPi error estimate {:.1e}, discrete Pi residual {:.1e}",
+               n1, design.projection.error_estimate, design.pi_residual);
+  return design;
+}
+
+}  // namespace pdeode::synthesis
