@@ -12,7 +12,7 @@ function(pdeode_add_test)
     PDEODE_TEST_PLUGIN_DIR="${PDEODE_PLUGIN_BUILD_DIR}"
     PDEODE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     PDEODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)
@@ -20,3 +20,5 @@ add_subdirectory(plugin_abi)
 add_subdirectory(scenario)
 add_subdirectory(plugins)
 add_subdirectory(numerics)
+add_subdirectory(synthesis)
+add_subdirectory(conformance)
