@@ -35,7 +35,10 @@ target_compile_definitions(pdeode_framework
           PDEODE_PLUGIN_INSTALL_DIR="${PDEODE_PLUGIN_INSTALL_DIR}")
 target_link_libraries(pdeode_framework
   PUBLIC Boost::headers Eigen3::Eigen spdlog::spdlog ${CMAKE_DL_LIBS}
-  PRIVATE yaml-cpp PkgConfig::MUPARSER hdf5::hdf5 pdeode_warnings)
+  PRIVATE yaml-cpp PkgConfig::MUPARSER hdf5::hdf5 pdeode_warnings
+          SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
+          SUNDIALS::sunlinsolklu_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 
 add_subdirectory(src/numerics)
+add_subdirectory(src/simulation)
 add_subdirectory(src/synthesis)

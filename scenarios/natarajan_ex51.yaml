@@ -36,3 +36,9 @@ design:
     poles: [-0.5, -1, -1.5]
   observer:
     poles: [-0.5, -1, -1.5]
+
+simulation:
+  t_end: 20
+  dt_output: 0.05
+  rtol: 1.0e-8
+  atol: 1.0e-10

@@ -32,3 +32,10 @@ design:
   type: observer
   observer:
     poles: [-1, -2]
+
+simulation:
+  t_end: 15
+  dt_output: 0.02
+  rtol: 1.0e-8
+  atol: 1.0e-10
+  input: ["sin(5*t)"]     # u(t) = sin 5t drives the plant

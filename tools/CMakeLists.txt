@@ -4,6 +4,7 @@ add_executable(pdeode_cli
   pdeode/command_plugins.cpp
   pdeode/command_plugin_check.cpp
   pdeode/command_design.cpp
+  pdeode/command_run.cpp
 )
 set_target_properties(pdeode_cli PROPERTIES OUTPUT_NAME pdeode
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

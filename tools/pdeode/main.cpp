@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   add(cli::AddPluginsCommand(app, context));
   add(cli::AddPluginCheckCommand(app, context));
   add(cli::AddDesignCommand(app, context));
+  add(cli::AddRunCommand(app, context));
 
   try {
     app.parse(argc, argv);

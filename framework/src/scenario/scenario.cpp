@@ -180,6 +180,67 @@ DesignSection ReadDesign(const ScenarioNode& node) {
   return design;
 }
 
+SimulationSection ReadSimulation(const ScenarioNode& node) {
+  node.ExpectKeys({"t_end", "dt_output", "rtol", "atol", "max_step", "integrator", "loop", "input",
+                   "disturbance", "initial_profiles"});
+  SimulationSection simulation;
+  simulation.node = node;
+  const auto positive = [&](const char* key, double* target) {
+    if (auto value = node.Optional(key)) {
+      *target = value->AsReal();
+      if (!(*target > 0)) value->Fail("expected a positive number");
+    }
+  };
+  positive("t_end", &simulation.t_end);
+  positive("dt_output", &simulation.dt_output);
+  positive("rtol", &simulation.rtol);
+  positive("atol", &simulation.atol);
+  if (auto value = node.Optional("max_step")) {
+    simulation.max_step = value->AsReal();
+    if (simulation.max_step < 0) value->Fail("expected a non-negative number (0: no limit)");
+  }
+  if (simulation.dt_output > simulation.t_end) {
+    node.Required("dt_output").Fail("dt_output is larger than t_end");
+  }
+  if (auto value = node.Optional("integrator")) {
+    const std::string name = value->AsChoice({"auto", "bdf", "adams"});
+    simulation.integrator = name == "auto"  ? SimulationSection::Integrator::kAuto
+                            : name == "bdf" ? SimulationSection::Integrator::kBdf
+                                            : SimulationSection::Integrator::kAdams;
+  }
+  if (auto value = node.Optional("loop")) {
+    simulation.loop = value->AsChoice({"closed", "open"}) == "closed" ? SimulationSection::Loop::kClosed
+                                                                      : SimulationSection::Loop::kOpen;
+  }
+  const auto expressions = [&](const char* key, std::vector<std::string>* target) {
+    if (auto value = node.Optional(key)) {
+      if (value->IsScalar()) {
+        target->push_back(value->AsString());
+      } else {
+        for (const auto& entry : value->Elements()) target->push_back(entry.AsString());
+      }
+    }
+  };
+  expressions("input", &simulation.input);
+  expressions("disturbance", &simulation.disturbance);
+  if (auto profiles = node.Optional("initial_profiles")) {
+    for (const auto& [name, value] : profiles->Entries()) simulation.initial_profiles[name] = value.AsString();
+  }
+  return simulation;
+}
+
+PerturbSection ReadPerturb(const ScenarioNode& node) {
+  node.ExpectKeys({"parameters", "generator_scale"});
+  PerturbSection perturb;
+  perturb.node = node;
+  if (auto parameters = node.Optional("parameters")) perturb.parameters = parameters->AsRawParameters();
+  if (auto scale = node.Optional("generator_scale")) {
+    perturb.generator_scale = scale->AsReal();
+    if (perturb.generator_scale <= -1) scale->Fail("expected delta > -1 ((1 + delta) A must stay a generator)");
+  }
+  return perturb;
+}
+
 Scenario ReadScenario(const ScenarioNode& root) {
   if (root.IsNull()) root.Fail("the scenario file is empty");
   root.ExpectKeys({"name", "description", "plant", "pde", "design", "simulation", "perturb"});
@@ -201,19 +262,33 @@ Scenario ReadScenario(const ScenarioNode& root) {
     scenario.design.node->Required("type").Fail(
         "a sensor cascade takes design type 'observer'");
   }
-  scenario.simulation = root.Optional("simulation");
-  scenario.perturb = root.Optional("perturb");
+  if (auto simulation = root.Optional("simulation")) scenario.simulation = ReadSimulation(*simulation);
+  if (auto perturb = root.Optional("perturb")) scenario.perturb = ReadPerturb(*perturb);
   return scenario;
 }
 
 }  // namespace
 
-Scenario LoadScenario(const std::filesystem::path& file) {
-  return ReadScenario(ScenarioNode::LoadFile(file));
+const char* ToString(SimulationSection::Integrator integrator) {
+  switch (integrator) {
+    case SimulationSection::Integrator::kAuto: return "auto";
+    case SimulationSection::Integrator::kBdf: return "bdf";
+    case SimulationSection::Integrator::kAdams: return "adams";
+  }
+  return "?";
 }
 
-Scenario LoadScenarioText(const std::string& text, const std::string& source_name) {
-  return ReadScenario(ScenarioNode::LoadString(text, source_name));
+Scenario LoadScenario(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  ScenarioNode root = ScenarioNode::LoadFile(file);
+  for (const auto& assignment : overrides) root.Override(assignment);
+  return ReadScenario(root);
+}
+
+Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
+                          const std::vector<std::string>& overrides) {
+  ScenarioNode root = ScenarioNode::LoadString(text, source_name);
+  for (const auto& assignment : overrides) root.Override(assignment);
+  return ReadScenario(root);
 }
 
 }  // namespace pdeode

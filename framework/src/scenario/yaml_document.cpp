@@ -261,6 +261,44 @@ Eigen::MatrixXd ScenarioNode::AsMatrix(int rows, int cols) const {
   return matrix;
 }
 
+void ScenarioNode::Override(const std::string& assignment) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw InputError(fmt::format("--set '{}': expected key.path=value", assignment));
+  }
+  const std::string path = assignment.substr(0, equals);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(equals + 1));
+  } catch (const YAML::Exception& error) {
+    throw InputError(fmt::format("--set '{}': the value is not valid YAML: {}", assignment, error.msg));
+  }
+  // yaml-cpp nodes are handles: walking with operator[] on copies edits the shared tree.
+  YAML::Node current = *node_;
+  std::string walked;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) throw InputError(fmt::format("--set '{}': empty key in '{}'", assignment, path));
+    if (current.IsDefined() && !current.IsNull() && !current.IsMap()) {
+      throw InputError(fmt::format("--set '{}': '{}' is not a map", assignment, walked));
+    }
+    walked = walked.empty() ? key : walked + "." + key;
+    if (dot == std::string::npos) {
+      current[key] = value;
+      return;
+    }
+    YAML::Node next = current[key];
+    if (!next.IsDefined() || next.IsNull()) {
+      current[key] = YAML::Node(YAML::NodeType::Map);
+      next = current[key];
+    }
+    current.reset(next);
+    start = dot + 1;
+  }
+}
+
 std::map<std::string, RawParameter> ScenarioNode::AsRawParameters() const {
   std::map<std::string, RawParameter> raw;
   if (IsNull()) return raw;

@@ -40,6 +40,43 @@ void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* 
 
 }  // namespace
 
+DiscreteSystem WithInputFilter(const DiscreteSystem& plain) {
+  // Remark 3.5: [ż; ẋ_u] = [[A, B], [0, −I]] [z; x_u] + [0; I] v, output C z (+ D x_u).
+  const Eigen::Index n = plain.A.rows();
+  const Eigen::Index m = plain.B.cols();
+  const auto copy_into = [](const SparseMatrix& from, Eigen::Index row, Eigen::Index col,
+                            std::vector<Eigen::Triplet<double>>* to) {
+    for (int k = 0; k < from.outerSize(); ++k) {
+      for (SparseMatrix::InnerIterator it(from, k); it; ++it) {
+        to->emplace_back(row + it.row(), col + it.col(), it.value());
+      }
+    }
+  };
+  DiscreteSystem filtered = plain;
+  std::vector<Eigen::Triplet<double>> a, b, c, gram;
+  copy_into(plain.A, 0, 0, &a);
+  copy_into(plain.B, 0, n, &a);
+  copy_into(plain.C, 0, 0, &c);
+  copy_into(plain.D, 0, n, &c);  // the feedthrough D u becomes D x_u
+  copy_into(plain.gram, 0, 0, &gram);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    a.emplace_back(n + j, n + j, -1.0);
+    b.emplace_back(n + j, j, 1.0);
+    gram.emplace_back(n + j, n + j, 1.0);
+  }
+  filtered.A.resize(n + m, n + m);
+  filtered.A.setFromTriplets(a.begin(), a.end());
+  filtered.B.resize(n + m, m);
+  filtered.B.setFromTriplets(b.begin(), b.end());
+  filtered.C.resize(plain.C.rows(), n + m);
+  filtered.C.setFromTriplets(c.begin(), c.end());
+  filtered.D = SparseMatrix(plain.D.rows(), m);
+  filtered.gram.resize(n + m, n + m);
+  filtered.gram.setFromTriplets(gram.begin(), gram.end());
+  for (auto& profile : filtered.profiles) profile.map.conservativeResize(profile.map.rows(), n + m);
+  return filtered;
+}
+
 DesignPde::DesignPde(const PdeModel& model, Role role, int resolution)
     : model_(model), info_(model.Info()) {
   moved_modes_ = model.UnstableModes();
@@ -68,46 +105,7 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution)
   }
 
   DiscreteSystem plain = model.Discretize(resolution > 0 ? resolution : info_.default_resolution);
-  if (!filtered_) {
-    discrete_ = std::move(plain);
-  } else {
-    // Remark 3.5: [ż; ẋ_u] = [[A, B], [0, −I]] [z; x_u] + [0; I] v, output C z.
-    const Eigen::Index n = plain.A.rows();
-    const Eigen::Index m = plain.B.cols();
-    std::vector<Eigen::Triplet<double>> entries;
-    for (int k = 0; k < plain.A.outerSize(); ++k) {
-      for (SparseMatrix::InnerIterator it(plain.A, k); it; ++it) entries.emplace_back(it.row(), it.col(), it.value());
-    }
-    for (int k = 0; k < plain.B.outerSize(); ++k) {
-      for (SparseMatrix::InnerIterator it(plain.B, k); it; ++it) entries.emplace_back(it.row(), n + it.col(), it.value());
-    }
-    for (Eigen::Index j = 0; j < m; ++j) entries.emplace_back(n + j, n + j, -1.0);
-    discrete_ = plain;
-    discrete_.A.resize(n + m, n + m);
-    discrete_.A.setFromTriplets(entries.begin(), entries.end());
-    discrete_.B.resize(n + m, m);
-    for (Eigen::Index j = 0; j < m; ++j) discrete_.B.insert(n + j, j) = 1.0;
-    discrete_.C = SparseMatrix(plain.C.rows(), n + m);
-    std::vector<Eigen::Triplet<double>> c_entries;
-    for (int k = 0; k < plain.C.outerSize(); ++k) {
-      for (SparseMatrix::InnerIterator it(plain.C, k); it; ++it) c_entries.emplace_back(it.row(), it.col(), it.value());
-    }
-    discrete_.C.setFromTriplets(c_entries.begin(), c_entries.end());
-    // The output's direct feedthrough D u becomes D x_u.
-    for (int k = 0; k < plain.D.outerSize(); ++k) {
-      for (SparseMatrix::InnerIterator it(plain.D, k); it; ++it) discrete_.C.coeffRef(it.row(), n + it.col()) += it.value();
-    }
-    discrete_.D = SparseMatrix(plain.D.rows(), m);
-    SparseMatrix gram(n + m, n + m);
-    std::vector<Eigen::Triplet<double>> g_entries;
-    for (int k = 0; k < plain.gram.outerSize(); ++k) {
-      for (SparseMatrix::InnerIterator it(plain.gram, k); it; ++it) g_entries.emplace_back(it.row(), it.col(), it.value());
-    }
-    for (Eigen::Index j = 0; j < m; ++j) g_entries.emplace_back(n + j, n + j, 1.0);
-    gram.setFromTriplets(g_entries.begin(), g_entries.end());
-    discrete_.gram = gram;
-    for (auto& profile : discrete_.profiles) profile.map.conservativeResize(profile.map.rows(), n + m);
-  }
+  discrete_ = filtered_ ? WithInputFilter(plain) : std::move(plain);
 
   const Eigen::Index n = discrete_.A.rows();
   const Eigen::Index k = static_cast<Eigen::Index>(moved_modes_.size());

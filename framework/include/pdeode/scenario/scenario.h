@@ -71,6 +71,31 @@ struct DesignSection {
   std::optional<ScenarioNode> node;
 };
 
+/// `simulation:` — how `pdeode run` integrates the closed loop.
+struct SimulationSection {
+  enum class Integrator { kAuto, kBdf, kAdams };
+  enum class Loop { kClosed, kOpen };
+  double t_end{20.0};
+  double dt_output{0.05};
+  double rtol{1e-8};
+  double atol{1e-10};
+  double max_step{0.0};  ///< 0: no limit
+  Integrator integrator{Integrator::kAuto};
+  Loop loop{Loop::kClosed};
+  std::vector<std::string> input;        ///< sensor: plant input u(t), one expression per column of F
+  std::vector<std::string> disturbance;  ///< actuator: added to the control u(t)
+  std::map<std::string, std::string> initial_profiles;  ///< profile name → expression in x
+  std::optional<ScenarioNode> node;
+};
+const char* ToString(SimulationSection::Integrator integrator);
+
+/// `perturb:` — the simulated PDE differs from the designed-for one (Theorems 3.2 and 3.4).
+struct PerturbSection {
+  std::map<std::string, RawParameter> parameters;  ///< plugin parameters overridden in simulation
+  double generator_scale{0.0};                      ///< δ: A_h ← (1 + δ) A_h
+  std::optional<ScenarioNode> node;
+};
+
 struct Scenario {
   std::string source_name;  ///< file name (or the name given to LoadScenarioText)
   std::string text;         ///< the full YAML text (stored in every HDF5 file)
@@ -79,13 +104,17 @@ struct Scenario {
   PlantSection plant;
   PdeSection pde;
   DesignSection design;
-  std::optional<ScenarioNode> simulation;  ///< read by the simulation layer
-  std::optional<ScenarioNode> perturb;
+  SimulationSection simulation;
+  PerturbSection perturb;
 };
 
 /// Reads and checks a scenario file. @throws InputError with file:line:column and key path.
-Scenario LoadScenario(const std::filesystem::path& file);
-/// The same from text (tests, --set overrides).
-Scenario LoadScenarioText(const std::string& text, const std::string& source_name);
+/// `overrides` are `key.path=value` assignments (from `--set`) applied to the YAML first; each
+/// key path must exist in the file or be a valid key of its section.
+Scenario LoadScenario(const std::filesystem::path& file,
+                      const std::vector<std::string>& overrides = {});
+/// The same from text (tests).
+Scenario LoadScenarioText(const std::string& text, const std::string& source_name,
+                          const std::vector<std::string>& overrides = {});
 
 }  // namespace pdeode

@@ -80,6 +80,11 @@ class ScenarioNode {
   /// A map of scalars, converted later by a ParameterSchema.
   std::map<std::string, RawParameter> AsRawParameters() const;
 
+  /// Applies `key.path=value` (value parsed as YAML, so `[1, 2]` is a list) to this document,
+  /// creating missing map keys. The strict readers then check it like any other value.
+  /// @throws InputError for a malformed assignment or a path through a non-map.
+  void Override(const std::string& assignment);
+
   /// Throws InputError "location: path: message".
   [[noreturn]] void Fail(const std::string& message) const;
 

@@ -62,6 +62,9 @@ class DesignPde {
   Eigen::VectorXd discrete_mode_eigenvalues_;
 };
 
+/// The discrete system with the Remark 3.5 input filter in front: state [z; x_u], input v.
+DiscreteSystem WithInputFilter(const DiscreteSystem& plain);
+
 /// Checks the scenario's plant against the PDE's sizes and moves the unstable modes in.
 /// @throws InputError at the offending key for wrong dimensions; DesignError for unsupported
 ///         combinations (unstable modes with a filtered input).

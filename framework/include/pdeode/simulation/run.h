@@ -1,0 +1,54 @@
+#pragma once
+/// @file
+/// One run: design + closed loop + integration, streamed into one HDF5 file
+/// (docs/hdf5-layout.md). The file says `status = running` until the end, then `complete`, or
+/// `failed: <reason>`; what was written before a failure or a kill stays readable.
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "pdeode/plugin/registry.h"
+#include "pdeode/scenario/scenario.h"
+#include "pdeode/simulation/integrator.h"
+#include "pdeode/simulation/metrics.h"
+#include "pdeode/synthesis/sylvester_design.h"
+
+namespace spdlog {
+class logger;
+}
+
+namespace pdeode::simulation {
+
+struct RunOptions {
+  std::filesystem::path output;  ///< the HDF5 file to write
+  bool force{false};             ///< overwrite an existing file
+  std::vector<std::string> overrides;  ///< recorded in the file (`--set` values)
+  /// Called after each output time with (t, t_end).
+  std::function<void(double, double)> progress;
+};
+
+struct RunResult {
+  std::optional<synthesis::SylvesterDesign> design;  ///< empty for open-loop runs
+  RunMetrics metrics;
+  IntegratorStats stats;
+  Method method{Method::kBdf};
+  Eigen::Index state_size{0};
+  long output_rows{0};
+  double design_seconds{0.0};
+  double simulation_seconds{0.0};
+};
+
+/// The integration method for the scenario: its `simulation.integrator`, or from the plugin's
+/// stiffness class when `auto` (parabolic → BDF + KLU, hyperbolic → Adams).
+Method ChooseMethod(const Scenario& scenario, StiffnessClass stiffness);
+
+/// @throws InputError before writing anything when the output exists without `force` or the
+///         scenario is inconsistent; DesignError for unsolvable designs; IntegrationError (after
+///         marking the file failed) when the solver fails.
+RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const RunOptions& options,
+                      const std::shared_ptr<spdlog::logger>& logger);
+
+}  // namespace pdeode::simulation

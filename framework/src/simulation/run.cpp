@@ -1,0 +1,231 @@
+#include "pdeode/simulation/run.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "pdeode/core/error.h"
+#include "pdeode/core/expression.h"
+#include "pdeode/core/version.h"
+#include "pdeode/simulation/closed_loop.h"
+#include "pdeode/storage/design_record.h"
+#include "pdeode/storage/h5_file.h"
+
+namespace pdeode::simulation {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+/// The exogenous signals d(t) as expressions in t; missing entries are zero.
+struct Signals {
+  std::vector<Expression> expressions;
+  Eigen::Index size{0};
+  void Evaluate(double t, Eigen::VectorXd& d) const {
+    d.setZero(size);
+    for (std::size_t i = 0; i < expressions.size(); ++i) d(static_cast<Eigen::Index>(i)) = expressions[i](t);
+  }
+};
+
+Signals ReadSignals(const std::vector<std::string>& texts, Eigen::Index size, const std::string& key,
+                    const Scenario& scenario) {
+  if (static_cast<Eigen::Index>(texts.size()) > size) {
+    scenario.simulation.node->Required(key.substr(key.rfind('.') + 1))
+        .Fail(fmt::format("has {} expressions, but there are only {} signals here", texts.size(), size));
+  }
+  Signals signals;
+  signals.size = size;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    signals.expressions.emplace_back(texts[i], "t", fmt::format("{}[{}]", key, i));
+  }
+  return signals;
+}
+
+/// The discrete PDE as simulated: the designed-for model, or the perturbed one.
+DiscreteSystem SimulatedSystem(const Scenario& scenario, const PdeModel& designed,
+                               const synthesis::DesignPde& pde, PluginRegistry& registry,
+                               PdeModelPtr* perturbed_model) {
+  const int resolution = scenario.pde.resolution > 0 ? scenario.pde.resolution : pde.info().default_resolution;
+  DiscreteSystem system;
+  if (!scenario.perturb.parameters.empty()) {
+    auto parameters = scenario.pde.parameters;
+    for (const auto& [key, value] : scenario.perturb.parameters) parameters[key] = value;
+    *perturbed_model = registry.CreateModel(scenario.pde.plugin, parameters, "perturb.parameters");
+    system = (*perturbed_model)->Discretize(resolution);
+  } else {
+    system = designed.Discretize(resolution);
+  }
+  if (scenario.perturb.generator_scale != 0.0) {
+    // Theorem 3.2's perturbation A + δA: the PDE generator scaled, B and C kept.
+    system.A *= 1.0 + scenario.perturb.generator_scale;
+  }
+  return pde.filtered() ? synthesis::WithInputFilter(system) : system;
+}
+
+}  // namespace
+
+Method ChooseMethod(const Scenario& scenario, StiffnessClass stiffness) {
+  switch (scenario.simulation.integrator) {
+    case SimulationSection::Integrator::kBdf: return Method::kBdf;
+    case SimulationSection::Integrator::kAdams: return Method::kAdams;
+    case SimulationSection::Integrator::kAuto: break;
+  }
+  return stiffness == StiffnessClass::kParabolic ? Method::kBdf : Method::kAdams;
+}
+
+RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const RunOptions& options,
+                      const std::shared_ptr<spdlog::logger>& logger) {
+  if (std::filesystem::exists(options.output) && !options.force) {
+    throw InputError(fmt::format("{}: output file exists; use --force to overwrite it", options.output.string()));
+  }
+  if (scenario.design.method != DesignMethod::kSylvester) {
+    throw InputError(fmt::format("{}: design.method '{}' is not available yet; use 'sylvester'",
+                                 scenario.source_name, ToString(scenario.design.method)));
+  }
+  for (const auto& path : scenario.pde.plugin_path) {
+    if (std::filesystem::is_directory(path)) registry.ScanFolder(path); else registry.LoadFile(path);
+  }
+  RunResult result;
+  const auto design_start = Clock::now();
+  const auto model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
+  const synthesis::DesignPde pde(*model, scenario.pde.role, scenario.pde.resolution);
+  const bool open = scenario.simulation.loop == SimulationSection::Loop::kOpen;
+  if (!open) {
+    result.design = synthesis::DesignSylvester(scenario.plant, pde, scenario.design, scenario.pde.role, logger);
+  }
+  result.design_seconds = Seconds(design_start);
+
+  PdeModelPtr perturbed_model;
+  const DiscreteSystem simulated = SimulatedSystem(scenario, *model, pde, registry, &perturbed_model);
+  const ClosedLoop loop = AssembleClosedLoop(scenario, pde, result.design ? &*result.design : nullptr, simulated);
+  const Eigen::Index n = loop.plant_states;
+  const bool actuator = scenario.pde.role == Role::kActuator;
+  const Signals signals =
+      actuator ? ReadSignals(scenario.simulation.disturbance, loop.B_ex.cols(), "simulation.disturbance", scenario)
+               : ReadSignals(scenario.simulation.input, loop.B_ex.cols(), "simulation.input", scenario);
+  result.method = ChooseMethod(scenario, pde.info().stiffness);
+  result.state_size = loop.A.rows();
+
+  // Only now touch the file system: every input error above leaves nothing behind.
+  H5File file(options.output, options.force ? H5File::Mode::kTruncate : H5File::Mode::kCreateNew);
+  file.SetAttribute("/", "status", std::string("running"));
+  file.SetAttribute("/", "pdeode_version", std::string(kVersion));
+  file.SetAttribute("/", "scenario_yaml", scenario.text);
+  file.SetAttribute("/", "scenario_file", scenario.source_name);
+  std::string overrides;
+  for (const auto& assignment : options.overrides) overrides += (overrides.empty() ? "" : "\n") + assignment;
+  file.SetAttribute("/", "overrides", overrides);
+  file.SetAttribute("/", "plugin", scenario.pde.plugin);
+  file.SetAttribute("/", "integrator", std::string(ToString(result.method)));
+  if (result.design) WriteDesignGroup(file, *result.design);
+  file.WriteVector("/grid/x", simulated.nodes);
+  file.Flush();
+
+  const auto& z_block = loop.Block("z");
+  H5File::RowAppender t_rows(file, "/trajectory/t", 1);
+  H5File::RowAppender w_rows(file, "/trajectory/w", static_cast<int>(n));
+  H5File::RowAppender u_rows(file, "/trajectory/u", static_cast<int>(loop.U.rows()));
+  H5File::RowAppender y_rows(file, "/trajectory/y", static_cast<int>(loop.Y.rows()));
+  std::vector<std::unique_ptr<H5File::RowAppender>> profile_rows;
+  for (const auto& profile : simulated.profiles) {
+    profile_rows.push_back(std::make_unique<H5File::RowAppender>(
+        file, "/trajectory/z/" + profile.name, static_cast<int>(profile.map.rows())));
+  }
+  std::unique_ptr<H5File::RowAppender> controller_rows, w_hat_rows, error_rows;
+  if (loop.has_observer && actuator) {
+    const auto& cw = loop.Block("controller_w");
+    const auto& cz = loop.Block("controller_z");
+    controller_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/controller",
+                                                            static_cast<int>(cw.size + cz.size));
+  }
+  if (loop.has_observer && !actuator) {
+    w_hat_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/w_hat", static_cast<int>(n));
+    error_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/error", static_cast<int>(n));
+  }
+
+  const double t_end = scenario.simulation.t_end;
+  const double dt = scenario.simulation.dt_output;
+  const long steps = static_cast<long>(std::llround(t_end / dt));
+  MetricsAccumulator metrics(t_end);
+  Eigen::VectorXd d(loop.B_ex.cols());
+  IntegratorOptions integrator_options;
+  integrator_options.method = result.method;
+  integrator_options.rtol = scenario.simulation.rtol;
+  integrator_options.atol = scenario.simulation.atol;
+  integrator_options.max_step = scenario.simulation.max_step;
+  Forcing forcing;
+  if (loop.B_ex.cols() > 0 && !signals.expressions.empty()) {
+    forcing = [&signals](double t, Eigen::VectorXd& out) { signals.Evaluate(t, out); };
+  }
+
+  const auto record = [&](double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+    signals.Evaluate(t, d);
+    t_rows.Append(Eigen::RowVectorXd::Constant(1, t));
+    w_rows.Append(x.head(n).transpose());
+    const Eigen::VectorXd u = loop.U * x + loop.U_ex * d;
+    u_rows.Append(u.transpose());
+    y_rows.Append((loop.Y * x + loop.Y_ex * d).transpose());
+    for (std::size_t i = 0; i < simulated.profiles.size(); ++i) {
+      profile_rows[i]->Append((simulated.profiles[i].map * x.segment(z_block.offset, z_block.size)).transpose());
+    }
+    double tracked = x.head(n).norm();
+    if (controller_rows) {
+      const auto& cw = loop.Block("controller_w");
+      controller_rows->Append(x.segment(cw.offset, controller_rows ? x.size() - cw.offset : 0).transpose());
+    }
+    if (error_rows) {
+      const auto& w_hat = loop.Block("w_hat");
+      w_hat_rows->Append(x.segment(w_hat.offset, n).transpose());
+      const Eigen::VectorXd error = loop.error_map * x;
+      error_rows->Append(error.transpose());
+      tracked = error.norm();
+    }
+    metrics.Add(t, tracked, actuator ? u : Eigen::VectorXd());
+  };
+
+  const auto simulation_start = Clock::now();
+  try {
+    LinearOdeIntegrator integrator(loop.A, loop.B_ex, forcing, loop.x0, 0.0, integrator_options);
+    record(0.0, loop.x0);
+    for (long k = 1; k <= steps; ++k) {
+      const double t = k * dt;
+      integrator.AdvanceTo(t);
+      record(t, integrator.state());
+      if (k % 20 == 0) file.Flush();  // a killed run leaves a readable prefix
+      if (options.progress) options.progress(t, t_end);
+    }
+    result.stats = integrator.Stats();
+  } catch (const std::exception& error) {
+    file.SetAttribute("/", "status", std::string("failed: ") + error.what());
+    file.Flush();
+    throw;
+  }
+  result.simulation_seconds = Seconds(simulation_start);
+  result.output_rows = t_rows.rows();
+  result.metrics = metrics.Result();
+
+  const auto& m = result.metrics;
+  file.WriteScalar("/metrics/decay_rate", m.decay_rate);
+  file.WriteScalar("/metrics/control_energy", m.control_energy);
+  file.WriteScalar("/metrics/peak_control", m.peak_control);
+  file.WriteScalar("/metrics/settling_time", m.settling_time);
+  file.WriteScalar("/metrics/final_norm", m.final_norm);
+  file.WriteScalar("/metrics/initial_norm", m.initial_norm);
+  file.SetAttribute("/metrics", "tracked_signal", std::string(error_rows ? "error = w - w_hat" : "w"));
+  file.SetAttribute("/metrics", "steps", static_cast<std::int64_t>(result.stats.steps));
+  file.SetAttribute("/metrics", "rhs_evaluations", static_cast<std::int64_t>(result.stats.rhs_evaluations));
+  file.SetAttribute("/metrics", "linear_setups", static_cast<std::int64_t>(result.stats.linear_setups));
+  file.SetAttribute("/metrics", "simulation_seconds", result.simulation_seconds);
+  file.SetAttribute("/metrics", "design_seconds", result.design_seconds);
+  file.SetAttribute("/", "status", std::string("complete"));
+  file.Flush();
+  return result;
+}
+
+}  // namespace pdeode::simulation

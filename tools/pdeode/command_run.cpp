@@ -1,0 +1,107 @@
+// `pdeode run SCENARIO [-o FILE.h5] [--set key.path=value ...] [--force]`: design, simulate and
+// store one run. A progress bar on a terminal (plain lines every 10% otherwise), a summary table
+// at the end.
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "pdeode/core/logging.h"
+#include "pdeode/simulation/run.h"
+
+namespace pdeode::cli {
+
+namespace {
+
+/// Draws progress on stderr: a bar on a terminal, a line every 10% otherwise.
+class Progress {
+ public:
+  Progress() : terminal_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+  void operator()(double t, double t_end) {
+    const double fraction = t_end > 0 ? t / t_end : 1.0;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (terminal_) {
+      const int width = 40;
+      const int filled = static_cast<int>(std::lround(fraction * width));
+      std::fprintf(stderr, "\r  [%s%s] %5.1f%%  t = %-8.3g %6.1fs", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), 100 * fraction, t, elapsed);
+      if (fraction >= 1.0) std::fprintf(stderr, "\n");
+    } else {
+      const int decile = static_cast<int>(std::floor(fraction * 10 + 1e-9));
+      if (decile > last_decile_) {
+        last_decile_ = decile;
+        std::fprintf(stderr, "  progress %3d%%  t = %.4g  (%.2f s)\n", decile * 10, t, elapsed);
+      }
+    }
+  }
+
+ private:
+  bool terminal_;
+  std::chrono::steady_clock::time_point start_;
+  int last_decile_{0};
+};
+
+}  // namespace
+
+std::filesystem::path DefaultOutput(const Scenario& scenario) {
+  const std::string stem = scenario.name.empty()
+                               ? std::filesystem::path(scenario.source_name).stem().string()
+                               : scenario.name;
+  return std::filesystem::path("out") / (stem + ".h5");
+}
+
+CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
+  struct Options {
+    std::string scenario;
+    std::string output;
+    std::vector<std::string> overrides;
+    bool force{false};
+  };
+  auto options = std::make_shared<Options>();
+  auto* command = app.add_subcommand("run", "design, simulate and store one scenario run (HDF5)");
+  command->add_option("scenario", options->scenario, "scenario YAML file")->required();
+  command->add_option("-o,--output", options->output, "HDF5 file to write (default out/<name>.h5)");
+  command->add_option("--set", options->overrides,
+                      "override a scenario value, e.g. --set simulation.t_end=5 (repeatable)");
+  command->add_flag("--force", options->force, "overwrite an existing output file");
+  return [&context, options]() {
+    const Scenario scenario = LoadScenario(options->scenario, options->overrides);
+    simulation::RunOptions run;
+    run.output = options->output.empty() ? DefaultOutput(scenario) : std::filesystem::path(options->output);
+    run.force = options->force;
+    run.overrides = options->overrides;
+    if (run.output.has_parent_path() && !std::filesystem::exists(run.output.parent_path()) &&
+        options->output.empty()) {
+      std::filesystem::create_directories(run.output.parent_path());
+    }
+    Progress progress;
+    run.progress = [&progress](double t, double t_end) { progress(t, t_end); };
+    std::fprintf(stderr, "pdeode run %s -> %s\n", options->scenario.c_str(), run.output.c_str());
+    const auto result = simulation::RunScenario(scenario, context.Registry(), run, GetLogger("pdeode.run"));
+    const auto& m = result.metrics;
+    const bool observer = scenario.pde.role == Role::kSensor;
+    std::printf("\n%-28s %s\n", "run", scenario.name.empty() ? scenario.source_name.c_str() : scenario.name.c_str());
+    std::printf("%-28s %s\n", "file", run.output.c_str());
+    std::printf("%-28s %s, %ld states, %ld steps, %ld RHS, %ld factorizations\n", "integrator",
+                ToString(result.method), static_cast<long>(result.state_size), result.stats.steps,
+                result.stats.rhs_evaluations, result.stats.linear_setups);
+    std::printf("%-28s %.3f s design, %.3f s simulation\n", "time", result.design_seconds, result.simulation_seconds);
+    const char* tracked = observer ? "|w - w_hat|" : "|w|";
+    std::printf("%-28s %.6g -> %.6g\n", fmt::format("{} at t = 0 -> t_end", tracked).c_str(), m.initial_norm, m.final_norm);
+    std::printf("%-28s %.6g\n", fmt::format("decay rate of {}", tracked).c_str(), m.decay_rate);
+    std::printf("%-28s %.6g\n", "time to 1%", m.settling_time);
+    if (!observer) {
+      std::printf("%-28s %.6g\n", "integral of |u|^2", m.control_energy);
+      std::printf("%-28s %.6g\n", "peak |u|", m.peak_control);
+    }
+    return 0;
+  };
+}
+
+}  // namespace pdeode::cli
