@@ -17,12 +17,21 @@ function(pdeode_add_plugin)
     endif()
   endif()
   add_library(${ARG_NAME} MODULE ${ARG_SOURCES})
+  # The host checks __cplusplus in the build fingerprint: build plugins as C++17 like the host.
   set_target_properties(${ARG_NAME} PROPERTIES
+    CXX_STANDARD 17
+    CXX_STANDARD_REQUIRED ON
+    CXX_EXTENSIONS OFF
     PREFIX ""
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN YES
     LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
   target_compile_definitions(${ARG_NAME} PRIVATE PDEODE_PLUGIN_NAME="${ARG_NAME}")
+  # Built-in plugins (no explicit folder) are installed where the installed host looks.
+  if(DEFINED PDEODE_PLUGIN_INSTALL_DIR AND NOT ARG_OUTPUT_DIRECTORY STREQUAL "" AND
+     ARG_OUTPUT_DIRECTORY STREQUAL PDEODE_PLUGIN_BUILD_DIR)
+    install(TARGETS ${ARG_NAME} LIBRARY DESTINATION ${PDEODE_PLUGIN_INSTALL_DIR})
+  endif()
   if(TARGET pdeode::framework)
     target_link_libraries(${ARG_NAME} PRIVATE pdeode::framework)
   else()

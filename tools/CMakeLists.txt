@@ -7,6 +7,7 @@ add_executable(pdeode_cli
   pdeode/command_run.cpp
 )
 set_target_properties(pdeode_cli PROPERTIES OUTPUT_NAME pdeode
+                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}"
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(pdeode_cli PRIVATE pdeode_framework CLI11::CLI11 pdeode_warnings)
 install(TARGETS pdeode_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

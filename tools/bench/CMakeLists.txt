@@ -1,1 +1,12 @@
-# Benchmarks: run by hand, each prints its figures (see tools/bench/README.md).
+# Benchmarks: run by hand, each prints its figures (see tools/bench/README.md). Not tests.
+add_executable(bench_discrete_sylvester bench_discrete_sylvester.cpp)
+target_link_libraries(bench_discrete_sylvester PRIVATE pdeode_framework pdeode_warnings)
+target_compile_definitions(bench_discrete_sylvester PRIVATE PDEODE_BENCH_PLUGIN_DIR="${PDEODE_PLUGIN_BUILD_DIR}")
+
+add_executable(bench_closed_loop bench_closed_loop.cpp)
+target_link_libraries(bench_closed_loop PRIVATE pdeode_framework pdeode_warnings)
+target_compile_definitions(bench_closed_loop PRIVATE
+  PDEODE_BENCH_PLUGIN_DIR="${PDEODE_PLUGIN_BUILD_DIR}"
+  PDEODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_discrete_sylvester bench_closed_loop PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

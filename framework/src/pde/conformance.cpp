@@ -130,6 +130,12 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     return best;
   };
 
+  // A discrete eigenvalue that is exact (the Neumann rod's λ = 0) is found only up to the dense
+  // eigensolver's round-off, which grows with ‖A_h‖: below this it counts as exact.
+  const double a_norm = Eigen::MatrixXd(systems.back().A).cwiseAbs().colwise().sum().maxCoeff();
+  const double exact_threshold = std::max(1e-10, 1e3 * std::numeric_limits<double>::epsilon() * a_norm);
+  double leading_error = 0.0;  // discrete error of the known eigenvalue nearest the axis
+  double leading_real = -std::numeric_limits<double>::infinity();
   for (const Complex lambda : model.KnownEigenvalues(options.eigenvalue_count)) {
     EigenvalueCheck check;
     check.exact = lambda;
@@ -138,7 +144,11 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
       check.errors.push_back(nearest(spectrum, lambda, &where));
     }
     const double fine = check.errors.back();
-    const bool decreasing = check.errors.size() < 2 || fine <= check.errors.front() || fine < 1e-10;
+    if (lambda.real() > leading_real) {
+      leading_real = lambda.real();
+      leading_error = fine;
+    }
+    const bool decreasing = check.errors.size() < 2 || fine <= check.errors.front() || fine < exact_threshold;
     check.passed = decreasing && fine <= 1e-2 * std::max(1.0, std::abs(lambda));
     if (!check.passed) {
       report.failures.push_back(fmt::format(
@@ -165,7 +175,10 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     radius = std::max(radius, std::abs(spectrum(i)));
   }
   report.max_real_part = max_real;
-  report.spectrum_passed = max_real <= info.stable_part_abscissa + 1e-8 * std::max(1.0, radius);
+  // A correct scheme's leading eigenvalue may sit O(h^p) right of the exact one: that error,
+  // measured above on the leading known eigenvalue, is allowed on top of round-off.
+  report.spectrum_passed =
+      max_real <= info.stable_part_abscissa + 1e-8 * std::max(1.0, radius) + leading_error;
   if (!report.spectrum_passed) {
     report.failures.push_back(fmt::format(
         "spectrum: max Re sigma(A_h) = {:.6g} at N = {} exceeds the declared abscissa {:.6g} of "

@@ -160,23 +160,27 @@ ClosedLoop AssembleClosedLoop(const Scenario& scenario, const synthesis::DesignP
       u_map.Add(0, n, design->K_z);
     } else if (output_feedback) {
       // Σ_c of Theorem 3.4 with Remark 3.6, in the augmented coordinates of the design:
-      //   w̃' = (E + LG + J K1) w̃ + ((F + LH) C + J K2) z̃ − L y,   u = K1 w̃ + K2 z̃,
-      //   z̃' = P B K1 w̃ + (A + P B K2) z̃   (z̃ lives on the stable part: P = I − V Uᵀ).
+      //   w̃' = (E + LG + J K1) w̃ + ((F + LH) C P + J K2) z̃ − L y,   u = K1 w̃ + K2 z̃,
+      //   z̃' = B K1 w̃ + (A + B K2) z̃.
+      // The paper's z̃ lives on the stable part (P = I − V Uᵀ projects the moved modes out). The
+      // projected dynamics P B K2 would be a dense N × N block; instead z̃ keeps its component
+      // along the moved modes, which nothing reads: C P and K2 = K Π_h (Π_h V = 0) annihilate it,
+      // so P z̃ evolves exactly as the paper's controller and A_cl stays sparse.
       const auto& aug = design->plant;
       const Eigen::MatrixXd k1 = design->K * design->split.t_inv.topRows(design->split.n1);
       const Eigen::MatrixXd k2 = design->K * design->Pi_h;
       const Eigen::MatrixXd& l = design->L_w;
-      Eigen::MatrixXd pb = Eigen::MatrixXd(b_h);
-      if (pde.mode_right().cols() > 0) pb -= pde.mode_right() * (pde.mode_left().transpose() * pb);
+      Eigen::MatrixXd cp = Eigen::MatrixXd(c_h);
+      if (pde.mode_right().cols() > 0) cp -= (cp * pde.mode_right()) * pde.mode_left().transpose();
       const Eigen::Index cw = n + big_n, cz = n + big_n + n_a;
       a.Add(cw, cw, aug.E + l * aug.G + aug.J * k1);
-      a.Add(cw, cz, (aug.F + l * aug.H) * Eigen::MatrixXd(c_h) + aug.J * k2);
+      a.Add(cw, cz, (aug.F + l * aug.H) * cp + aug.J * k2);
       // − L y with y = G w + H C_h z (the plant's measured output, original coordinates).
       a.Add(cw, 0, -l * g);
       a.Add(cw, n, -l * h * Eigen::MatrixXd(c_h));
-      a.Add(cz, cw, pb * k1);
+      a.Add(cz, cw, Eigen::MatrixXd(b_h * k1));
       a.Add(cz, cz, a_h);
-      a.Add(cz, cz, pb * k2);
+      a.Add(cz, cz, Eigen::MatrixXd(b_h * k2));
       u_map.Add(0, cw, k1);
       u_map.Add(0, cz, k2);
     }

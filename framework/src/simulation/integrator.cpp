@@ -120,7 +120,12 @@ LinearOdeIntegrator::LinearOdeIntegrator(const Eigen::SparseMatrix<double>& a,
                                          const IntegratorOptions& options)
     : impl_(std::make_unique<Impl>()), t_(t0) {
   auto& impl = *impl_;
-  impl.a = a;
+  // Store the diagonal explicitly (zeros included): CVODE forms I − γJ in place, and a
+  // Jacobian pattern without a full diagonal would force a reallocation and a new symbolic
+  // factorization at every setup.
+  Eigen::SparseMatrix<double> zero_diagonal(a.rows(), a.cols());
+  zero_diagonal.setIdentity();
+  impl.a = a + 0.0 * zero_diagonal;
   impl.a.makeCompressed();
   impl.b_ex = b_ex;
   impl.forcing = std::move(forcing);
@@ -147,9 +152,14 @@ LinearOdeIntegrator::LinearOdeIntegrator(const Eigen::SparseMatrix<double>& a,
   if (options.max_step > 0) impl.Check(CVodeSetMaxStep(memory, options.max_step), "CVodeSetMaxStep");
 
   if (options.method == Method::kBdf) {
-    impl.jacobian.reset(SUNSparseMatrix(n, n, std::max<sunindextype>(a.nonZeros(), 1), CSC_MAT, context));
+    impl.jacobian.reset(SUNSparseMatrix(n, n, std::max<sunindextype>(impl.a.nonZeros(), 1), CSC_MAT, context));
     impl.linear_solver.reset(SUNLinSol_KLU(impl.y.get(), impl.jacobian.get(), context));
     if (!impl.jacobian || !impl.linear_solver) throw IntegrationError("SUNDIALS KLU setup failed");
+    // AMD on A + Aᵀ: the closed loop's few dense rows (K Π) and columns (F C) are set aside by
+    // AMD's dense-row rule, so the factors stay sparse (COLAMD, KLU's default here, fills them).
+    if (SUNLinSol_KLUSetOrdering(impl.linear_solver.get(), 0) != 0) {
+      throw IntegrationError("SUNLinSol_KLUSetOrdering failed");
+    }
     impl.Check(CVodeSetLinearSolver(memory, impl.linear_solver.get(), impl.jacobian.get()),
                "CVodeSetLinearSolver");
     impl.Check(CVodeSetJacFn(memory, &Impl::Jacobian), "CVodeSetJacFn");

@@ -193,11 +193,17 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   try {
     LinearOdeIntegrator integrator(loop.A, loop.B_ex, forcing, loop.x0, 0.0, integrator_options);
     record(0.0, loop.x0);
+    auto last_flush = Clock::now();
     for (long k = 1; k <= steps; ++k) {
       const double t = k * dt;
       integrator.AdvanceTo(t);
       record(t, integrator.state());
-      if (k % 20 == 0) file.Flush();  // a killed run leaves a readable prefix
+      // Flush twice a second: a killed run leaves a readable prefix, and short runs don't pay
+      // for recompressing partial chunks.
+      if (Seconds(last_flush) > 0.5) {
+        file.Flush();
+        last_flush = Clock::now();
+      }
       if (options.progress) options.progress(t, t_end);
     }
     result.stats = integrator.Stats();

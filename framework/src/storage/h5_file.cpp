@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include <algorithm>
+
 #include "pdeode/core/error.h"
 
 namespace pdeode {
@@ -212,11 +214,14 @@ Eigen::MatrixXd H5File::ReadMatrix(const std::string& path) const {
 }
 
 void H5File::Flush() {
+  for (RowAppender* appender : appenders_) appender->WriteBuffered();
   if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) Fail("/", "cannot flush");
 }
 
 H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int width, int chunk_rows)
-    : file_(file), path_(path), width_(width) {
+    : file_(file), path_(path), width_(width), chunk_rows_(chunk_rows) {
+  buffer_.resize(static_cast<std::size_t>(chunk_rows) * static_cast<std::size_t>(width));
+  file.appenders_.push_back(this);
   file.EnsureGroup(Parent(path));
   const hsize_t dims[2] = {0, static_cast<hsize_t>(width)};
   const hsize_t max_dims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(width)};
@@ -224,30 +229,44 @@ H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int widt
   Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows), static_cast<hsize_t>(std::max(width, 1))};
   H5Pset_chunk(properties.get(), 2, chunk);
-  H5Pset_deflate(properties.get(), 4);
+  H5Pset_deflate(properties.get(), 1);  // fast: runs are written as they integrate
   dataset_ = H5Dcreate2(file.file_, path.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
                         properties.get(), H5P_DEFAULT);
   if (dataset_ < 0) file.Fail(path, "cannot create extendible dataset");
 }
 
 H5File::RowAppender::~RowAppender() {
+  try {
+    WriteBuffered();
+  } catch (const std::exception&) {
+    // A destructor must not throw; the rows already in the file stay readable.
+  }
+  auto& list = file_.appenders_;
+  list.erase(std::remove(list.begin(), list.end(), this), list.end());
   if (dataset_ >= 0) H5Dclose(dataset_);
 }
 
 void H5File::RowAppender::Append(const Eigen::Ref<const Eigen::RowVectorXd>& row) {
   if (row.size() != width_) file_.Fail(path_, fmt::format("row of width {}, expected {}", row.size(), width_));
-  const hsize_t new_dims[2] = {static_cast<hsize_t>(rows_ + 1), static_cast<hsize_t>(width_)};
+  std::copy(row.data(), row.data() + width_, buffer_.begin() + static_cast<std::ptrdiff_t>(buffered_) * width_);
+  if (++buffered_ == chunk_rows_) WriteBuffered();
+}
+
+void H5File::RowAppender::WriteBuffered() {
+  if (buffered_ == 0) return;
+  const hsize_t new_dims[2] = {static_cast<hsize_t>(rows_ + buffered_), static_cast<hsize_t>(width_)};
   if (H5Dset_extent(dataset_, new_dims) < 0) file_.Fail(path_, "cannot extend dataset");
   Handle space(H5Dget_space(dataset_), H5Sclose);
   const hsize_t start[2] = {static_cast<hsize_t>(rows_), 0};
-  const hsize_t count[2] = {1, static_cast<hsize_t>(width_)};
+  const hsize_t count[2] = {static_cast<hsize_t>(buffered_), static_cast<hsize_t>(width_)};
   H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
   Handle memory(H5Screate_simple(2, count, nullptr), H5Sclose);
-  const Eigen::RowVectorXd copy = row;
-  if (H5Dwrite(dataset_, H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, copy.data()) < 0) {
-    file_.Fail(path_, "cannot append row");
+  if (width_ > 0 &&
+      H5Dwrite(dataset_, H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, buffer_.data()) < 0) {
+    file_.Fail(path_, "cannot append rows");
   }
-  ++rows_;
+  rows_ += buffered_;
+  buffered_ = 0;
 }
 
 }  // namespace pdeode

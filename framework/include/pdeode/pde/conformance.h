@@ -11,9 +11,12 @@
 ///     asymptotic regime is entered from above, and the estimate from two levels is noisy).
 ///     Errors below 1e-10 count as exact (the scheme is exact there, or round-off dominates).
 ///  2. eigenvalues: each declared known eigenvalue λ is matched by the nearest eigenvalue of A_h;
-///     the error must decrease with N and be below 1e-2·max(1, |λ|) at the finest N.
+///     the error must decrease with N (or be at round-off level, max(1e-10, 1e3·eps·‖A_h‖₁):
+///     an eigenvalue the scheme has exactly) and be below 1e-2·max(1, |λ|) at the finest N.
 ///  3. spectrum: max Re σ(A_h), after removing the eigenvalues nearest to the declared unstable
-///     modes, must not exceed stable_part_abscissa + 1e-8·max(1, ρ(A_h)).
+///     modes, must not exceed stable_part_abscissa + 1e-8·max(1, ρ(A_h)) + e_lead, where e_lead
+///     is the discrete error of the known eigenvalue nearest the imaginary axis (a correct
+///     scheme's leading eigenvalue may sit O(h^p) to its right).
 
 #include <string>
 #include <vector>

@@ -41,21 +41,28 @@ class H5File {
   void Flush();
 
   /// A dataset of shape (rows × width) that grows by appending rows; chunked and compressed.
+  /// Rows are buffered up to one chunk (so memory is bounded by the chunk, not the horizon) and
+  /// written when the chunk is full or the file is flushed.
   class RowAppender {
    public:
-    RowAppender(H5File& file, const std::string& path, int width, int chunk_rows = 256);
+    RowAppender(H5File& file, const std::string& path, int width, int chunk_rows = 64);
     ~RowAppender();
     RowAppender(const RowAppender&) = delete;
     RowAppender& operator=(const RowAppender&) = delete;
     void Append(const Eigen::Ref<const Eigen::RowVectorXd>& row);
-    std::int64_t rows() const { return rows_; }
+    std::int64_t rows() const { return rows_ + buffered_; }
+    /// Writes the buffered rows (called by H5File::Flush).
+    void WriteBuffered();
 
    private:
     H5File& file_;
     std::string path_;
     std::int64_t dataset_{-1};
     int width_{0};
-    std::int64_t rows_{0};
+    int chunk_rows_{0};
+    std::int64_t rows_{0};      ///< rows in the file
+    int buffered_{0};           ///< rows waiting in buffer_
+    std::vector<double> buffer_;
   };
 
  private:
@@ -63,6 +70,7 @@ class H5File {
   [[noreturn]] void Fail(const std::string& object, const std::string& what) const;
   std::filesystem::path path_;
   std::int64_t file_{-1};
+  std::vector<RowAppender*> appenders_;
 };
 
 }  // namespace pdeode

@@ -1,0 +1,63 @@
+# The reusable plugin conformance suite (conformance_suite.h, header-only) applied to the
+# built-in plugins, and the out-of-tree plugin example (tests/external_plugin) built against this
+# build tree's exported CMake package and checked by the host.
+
+# ---- built-in plugins: one PDEODE_PLUGIN_CONFORMANCE line per configuration -------------------
+pdeode_add_test(NAME builtin_conformance_test SOURCES builtin_conformance_test.cpp)
+add_dependencies(builtin_conformance_test diffusion transport damped_wave)
+
+# ---- the out-of-tree example plugin ------------------------------------------------------------
+set(PDEODE_EXTERNAL_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/external_build)
+set(PDEODE_EXTERNAL_PLUGIN ${PDEODE_EXTERNAL_BUILD_DIR}/example_lag${CMAKE_SHARED_MODULE_SUFFIX})
+
+# 1. Configure and build it like a user would: find_package(pdeode) + pdeode_add_plugin, with
+#    pdeode_DIR = this build dir. Same compiler (the host checks the build fingerprint), same
+#    build type and flags (an ASan host needs an ASan-linked plugin).
+add_test(NAME conformance.external_plugin.build
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/external_plugin
+    -DBINARY_DIR=${PDEODE_EXTERNAL_BUILD_DIR}
+    -DPDEODE_DIR=${PROJECT_BINARY_DIR}
+    -DPLUGIN_FILE=${PDEODE_EXTERNAL_PLUGIN}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    "-DSHARED_LINKER_FLAGS=${CMAKE_SHARED_LINKER_FLAGS}"
+    "-DMODULE_LINKER_FLAGS=${CMAKE_MODULE_LINKER_FLAGS}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build_external_plugin.cmake)
+set_tests_properties(conformance.external_plugin.build PROPERTIES
+  FIXTURES_SETUP pdeode_external_plugin
+  TIMEOUT 240)  # a first build compiles one file; later runs are incremental
+
+# 2. The host loads it (descriptor, fingerprint, factory) and lists its schema.
+add_test(NAME conformance.external_plugin.listed
+  COMMAND $<TARGET_FILE:pdeode_cli> --plugin-path ${PDEODE_EXTERNAL_PLUGIN} plugins --verbose)
+set_tests_properties(conformance.external_plugin.listed PROPERTIES
+  FIXTURES_REQUIRED pdeode_external_plugin
+  PASS_REGULAR_EXPRESSION "example_lag +1\\.0\\.0[^\n]*example_lag\\.so.*diffusivity"
+  FAIL_REGULAR_EXPRESSION "pdeode: error|was built differently|does not match this host")
+
+# 3. `pdeode plugin-check` passes for its defaults and for a non-default configuration.
+add_test(NAME conformance.external_plugin.check
+  COMMAND $<TARGET_FILE:pdeode_cli> --plugin-path ${PDEODE_EXTERNAL_PLUGIN}
+          plugin-check example_lag)
+add_test(NAME conformance.external_plugin.check_mean
+  COMMAND $<TARGET_FILE:pdeode_cli> --plugin-path ${PDEODE_EXTERNAL_PLUGIN}
+          plugin-check example_lag --set output=mean --set length=2 --set diffusivity=0.5)
+set_tests_properties(conformance.external_plugin.check conformance.external_plugin.check_mean
+  PROPERTIES FIXTURES_REQUIRED pdeode_external_plugin)
+
+# 4. The same plugin through the one-line GoogleTest suite, loaded from its file
+#    (PDEODE_PLUGIN_CONFORMANCE_AT). Its tests need the fixture above, so no pdeode_add_test.
+add_executable(external_conformance_test external_conformance_test.cpp)
+target_link_libraries(external_conformance_test PRIVATE pdeode_framework pdeode_warnings
+                      GTest::gtest GTest::gtest_main)
+target_include_directories(external_conformance_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(external_conformance_test PRIVATE
+  PDEODE_TEST_PLUGIN_DIR="${PDEODE_PLUGIN_BUILD_DIR}"
+  PDEODE_EXTERNAL_PLUGIN_FILE="${PDEODE_EXTERNAL_PLUGIN}")
+gtest_discover_tests(external_conformance_test DISCOVERY_TIMEOUT 60
+  TEST_PREFIX "external."
+  PROPERTIES FIXTURES_REQUIRED pdeode_external_plugin)
