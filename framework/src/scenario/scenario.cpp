@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "pdeode/core/error.h"
+#include "pdeode/core/expression.h"
 
 namespace pdeode {
 
@@ -212,19 +213,25 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
     simulation.loop = value->AsChoice({"closed", "open"}) == "closed" ? SimulationSection::Loop::kClosed
                                                                       : SimulationSection::Loop::kOpen;
   }
+  // Expressions are parsed here once, so a malformed one is reported with its file:line.
+  const auto checked = [](const ScenarioNode& entry, const char* variable) {
+    const std::string text = entry.AsString();
+    Expression(text, variable, entry.Location() + ": " + entry.path());
+    return text;
+  };
   const auto expressions = [&](const char* key, std::vector<std::string>* target) {
     if (auto value = node.Optional(key)) {
       if (value->IsScalar()) {
-        target->push_back(value->AsString());
+        target->push_back(checked(*value, "t"));
       } else {
-        for (const auto& entry : value->Elements()) target->push_back(entry.AsString());
+        for (const auto& entry : value->Elements()) target->push_back(checked(entry, "t"));
       }
     }
   };
   expressions("input", &simulation.input);
   expressions("disturbance", &simulation.disturbance);
   if (auto profiles = node.Optional("initial_profiles")) {
-    for (const auto& [name, value] : profiles->Entries()) simulation.initial_profiles[name] = value.AsString();
+    for (const auto& [name, value] : profiles->Entries()) simulation.initial_profiles[name] = checked(value, "x");
   }
   return simulation;
 }

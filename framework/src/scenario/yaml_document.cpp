@@ -38,7 +38,7 @@ bool IsNonFiniteSpelling(const std::string& text) {
 
 }  // namespace
 
-ScenarioNode::ScenarioNode(std::shared_ptr<const Source> source, const YAML::Node& node,
+ScenarioNode::ScenarioNode(std::shared_ptr<Source> source, const YAML::Node& node,
                            std::string path)
     : source_(std::move(source)), node_(std::make_unique<YAML::Node>(node)), path_(std::move(path)) {}
 
@@ -57,7 +57,7 @@ ScenarioNode& ScenarioNode::operator=(const ScenarioNode& other) {
 }
 
 ScenarioNode ScenarioNode::LoadString(const std::string& text, const std::string& source_name) {
-  auto source = std::make_shared<Source>(Source{source_name, text});
+  auto source = std::make_shared<Source>(Source{source_name, text, {}});
   try {
     YAML::Node root = YAML::Load(text);
     return ScenarioNode(std::move(source), root, "");
@@ -81,7 +81,15 @@ ScenarioNode ScenarioNode::Child(const YAML::Node& node, const std::string& path
   return ScenarioNode(source_, node, path);
 }
 
-std::string ScenarioNode::Location() const { return FormatMark(source_->name, node_->Mark()); }
+std::string ScenarioNode::Location() const {
+  for (const auto& overridden : source_->overridden) {
+    const bool inside = path_ == overridden || (path_.size() > overridden.size() &&
+                                                path_.compare(0, overridden.size(), overridden) == 0 &&
+                                                (path_[overridden.size()] == '.' || path_[overridden.size()] == '['));
+    if (inside) return "--set " + overridden;
+  }
+  return FormatMark(source_->name, node_->Mark());
+}
 
 void ScenarioNode::Fail(const std::string& message) const {
   if (path_.empty()) throw InputError(fmt::format("{}: {}", Location(), message));
@@ -267,6 +275,7 @@ void ScenarioNode::Override(const std::string& assignment) {
     throw InputError(fmt::format("--set '{}': expected key.path=value", assignment));
   }
   const std::string path = assignment.substr(0, equals);
+  source_->overridden.push_back(path);
   YAML::Node value;
   try {
     value = YAML::Load(assignment.substr(equals + 1));

@@ -1,4 +1,5 @@
 # Sylvester-equation designs (paper, Sections 3-4); see framework/include/pdeode/synthesis.
 target_sources(pdeode_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/cascade.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/sylvester_design.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/sylvester_design.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/backstepping.cpp)

@@ -92,12 +92,13 @@ class ScenarioNode {
   struct Source {
     std::string name;
     std::string text;
+    std::vector<std::string> overridden;  ///< key paths set by Override (located at "--set")
   };
-  ScenarioNode(std::shared_ptr<const Source> source, const YAML::Node& node, std::string path);
+  ScenarioNode(std::shared_ptr<Source> source, const YAML::Node& node, std::string path);
   ScenarioNode Child(const YAML::Node& node, const std::string& path) const;
   std::string Describe() const;  ///< "a map", "a sequence", "a scalar", "null"
 
-  std::shared_ptr<const Source> source_;
+  std::shared_ptr<Source> source_;
   std::unique_ptr<YAML::Node> node_;
   std::string path_;
 };
