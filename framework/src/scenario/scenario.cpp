@@ -48,7 +48,7 @@ MatrixEntry ReadMatrix(const ScenarioNode& parent, const std::string& key, bool 
   return entry;
 }
 
-PlantSection ReadPlant(const ScenarioNode& node) {
+PlantSection ReadPlant(const ScenarioNode& node, Role role) {
   node.ExpectKeys({"E", "F", "G", "H", "J", "w0"});
   PlantSection plant;
   plant.node = node;
@@ -62,7 +62,8 @@ PlantSection ReadPlant(const ScenarioNode& node) {
   plant.F = ReadMatrix(node, "F", true);
   plant.G = ReadMatrix(node, "G", false);
   plant.H = ReadMatrix(node, "H", false);
-  plant.J = ReadMatrix(node, "J", true);
+  // J is n × m (a column for one input) in the actuator cascade, p × n (a row) in the sensor one.
+  plant.J = ReadMatrix(node, "J", role == Role::kActuator);
   if (!plant.F.node) node.Fail("missing required key 'F'");
   if (!plant.G.node) node.Fail("missing required key 'G'");
   if (auto w0 = node.Optional("w0")) {
@@ -256,8 +257,8 @@ Scenario ReadScenario(const ScenarioNode& root) {
   scenario.text = root.source_text();
   if (auto name = root.Optional("name")) scenario.name = name->AsString();
   if (auto description = root.Optional("description")) scenario.description = description->AsString();
-  scenario.plant = ReadPlant(root.Required("plant"));
   scenario.pde = ReadPde(root.Required("pde"));
+  scenario.plant = ReadPlant(root.Required("plant"), scenario.pde.role);
   scenario.design = ReadDesign(root.Required("design"));
   const bool actuator = scenario.pde.role == Role::kActuator;
   if (actuator && scenario.design.type == DesignType::kObserver) {

@@ -78,14 +78,14 @@ std::string FormatDesignSummary(const synthesis::SylvesterDesign& design) {
   if (actuator) {
     text += fmt::format("  PiB1 (exact)       {}   (contour error estimate {:.1e})\n",
                         FormatMatrix(design.PiB.transpose()), design.projection.error_estimate);
-    text += fmt::format("  Pi_h B_h (N = {})  {}   (Sylvester residual {:.1e})\n", design.state_size,
+    text += fmt::format("  Pi_h B_h (N = {})  {}   (Sylvester residual {:.1e})\n", design.resolution,
                         FormatMatrix(design.PiB_h.transpose()), design.pi_residual);
     text += fmt::format("  K ({})   {}\n", design.gain_method_K, FormatMatrix(design.K));
     text += fmt::format("  sigma(E1 + (PiB1 + J1) K)  {}\n", FormatEigenvalues(design.achieved_eigs_K));
   } else {
     text += fmt::format("  C1Pi (exact)       {}   (contour error estimate {:.1e})\n",
                         FormatMatrix(design.CPi), design.projection.error_estimate);
-    text += fmt::format("  C_h Pi_h (N = {})  {}   (Sylvester residual {:.1e})\n", design.state_size,
+    text += fmt::format("  C_h Pi_h (N = {})  {}   (Sylvester residual {:.1e})\n", design.resolution,
                         FormatMatrix(design.PiB_h), design.pi_residual);
   }
   if (design.L.size() > 0) {

@@ -3,6 +3,7 @@
 #include <Eigen/SparseLU>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "pdeode/core/error.h"
@@ -79,6 +80,13 @@ DiscreteSystem WithInputFilter(const DiscreteSystem& plain) {
 
 DesignPde::DesignPde(const PdeModel& model, Role role, int resolution)
     : model_(model), info_(model.Info()) {
+  if (std::find(info_.roles.begin(), info_.roles.end(), role) == info_.roles.end()) {
+    std::string supported;
+    for (Role r : info_.roles) supported += (supported.empty() ? "" : ", ") + std::string(ToString(r));
+    throw InputError(fmt::format("pde.role: the PDE ({}) does not support the role '{}'; it supports: {}",
+                                 info_.description, ToString(role), supported.empty() ? "none" : supported));
+  }
+  resolution_ = resolution > 0 ? resolution : info_.default_resolution;
   moved_modes_ = model.UnstableModes();
   filtered_ = role == Role::kActuator && !info_.input_admissible;
   inputs_ = static_cast<int>(info_.input_names.size());
@@ -104,7 +112,7 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution)
     PDEODE_DEMAND(mode.input_coupling.size() == inputs_);
   }
 
-  DiscreteSystem plain = model.Discretize(resolution > 0 ? resolution : info_.default_resolution);
+  DiscreteSystem plain = model.Discretize(resolution_);
   discrete_ = filtered_ ? WithInputFilter(plain) : std::move(plain);
 
   const Eigen::Index n = discrete_.A.rows();
@@ -115,8 +123,23 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution)
   for (Eigen::Index j = 0; j < k; ++j) {
     Eigen::VectorXd right, left;
     double lambda_h = 0;
-    DiscreteModeVectors(discrete_.A, moved_modes_[static_cast<std::size_t>(j)].eigenvalue, &right,
-                        &left, &lambda_h);
+    const auto& mode = moved_modes_[static_cast<std::size_t>(j)];
+    DiscreteModeVectors(discrete_.A, mode.eigenvalue, &right, &left, &lambda_h);
+    // Scale the discrete eigenvector like the plugin's φ, so that ζ_h = Uᵀ z_h is the same
+    // coordinate as the ζ of the augmented plant: match C_h r to Cφ (least squares over the
+    // outputs), or, for a mode the output does not see, Uᵀ B_h to ⟨B, ψ⟩.
+    const Eigen::VectorXd c_r = discrete_.C * right;
+    double scale = 1.0;
+    if (mode.output_coupling.norm() > 1e-12 && c_r.norm() > 1e-300) {
+      scale = c_r.dot(mode.output_coupling) / c_r.squaredNorm();
+    } else {
+      const Eigen::RowVectorXd l_b = left.transpose() * discrete_.B;
+      PDEODE_DEMAND_MSG(l_b.norm() > 1e-300, "unstable mode {} is neither seen nor driven", mode.eigenvalue);
+      scale = l_b.dot(mode.input_coupling) / mode.input_coupling.squaredNorm();
+    }
+    PDEODE_DEMAND_MSG(std::isfinite(scale) && scale != 0.0, "cannot scale the discrete mode at {}", mode.eigenvalue);
+    right *= scale;
+    left /= scale;
     mode_right_.col(j) = right;
     mode_left_.col(j) = left;
     discrete_mode_eigenvalues_(j) = lambda_h;

@@ -234,7 +234,7 @@ SylvesterDesign DesignSylvester(const PlantSection& plant_section, const DesignP
   }
   const Eigen::MatrixXd t1 = split.t_inv.topRows(n1);  // w1 = t1 w
   const auto& discrete = pde.discrete();
-  design.resolution = pde.discrete().state_size();
+  design.resolution = pde.resolution();
   design.state_size = discrete.state_size();
   const Eigen::Index n_plant = plant.E.rows();
   const Eigen::Index k_modes = static_cast<Eigen::Index>(pde.moved_modes().size());

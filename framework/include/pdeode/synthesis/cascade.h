@@ -28,6 +28,8 @@ struct AugmentedPlant {
 /// The PDE as the design sees it: stable (after moving modes), possibly filtered.
 class DesignPde {
  public:
+  /// @throws InputError if the plugin does not support `role`; DesignError if the PDE is not
+  ///         exponentially stable once its unstable modes are moved out.
   DesignPde(const PdeModel& model, Role role, int resolution);
 
   /// G_s(s): the stable part's transfer function, divided by (s + 1) when filtered.
@@ -38,6 +40,7 @@ class DesignPde {
   bool filtered() const { return filtered_; }
   int inputs() const { return inputs_; }    ///< m (of the PDE as designed for)
   int outputs() const { return outputs_; }  ///< q
+  int resolution() const { return resolution_; }  ///< N given to Discretize
 
   /// The discrete view used by the design and the simulation: the plugin's, plus the filter
   /// state (last m states) when filtered. Unstable modes stay in it; `mode_right` (N × k) and
@@ -56,6 +59,7 @@ class DesignPde {
   bool filtered_{false};
   int inputs_{0};
   int outputs_{0};
+  int resolution_{0};
   double stable_abscissa_{-1.0};
   DiscreteSystem discrete_;
   Eigen::MatrixXd mode_right_, mode_left_;
