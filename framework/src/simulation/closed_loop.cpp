@@ -121,9 +121,16 @@ ClosedLoop AssembleClosedLoop(const Scenario& scenario, const synthesis::DesignP
   ClosedLoop loop;
   loop.role = role;
   loop.plant_states = n;
+  // The plant's PDE is the simulated one (perhaps perturbed); the controller's and the
+  // observer's own PDE copies are the designed-for model (Theorems 3.2, 3.4: the nominal
+  // controller acting on A + δA).
   const SparseMatrix& a_h = simulated.A;
   const SparseMatrix& b_h = simulated.B;
   const SparseMatrix& c_h = simulated.C;
+  const DiscreteSystem& nominal = pde.discrete();
+  const SparseMatrix& a_n = nominal.A;
+  const SparseMatrix& b_n = nominal.B;
+  const SparseMatrix& c_n = nominal.C;
   const Eigen::MatrixXd e = plant.E.value;
   const Eigen::VectorXd z0 =
       InitialPdeState(simulated, scenario.simulation.initial_profiles, "simulation.initial_profiles");
@@ -170,7 +177,7 @@ ClosedLoop AssembleClosedLoop(const Scenario& scenario, const synthesis::DesignP
       const Eigen::MatrixXd k1 = design->K * design->split.t_inv.topRows(design->split.n1);
       const Eigen::MatrixXd k2 = design->K * design->Pi_h;
       const Eigen::MatrixXd& l = design->L_w;
-      Eigen::MatrixXd cp = Eigen::MatrixXd(c_h);
+      Eigen::MatrixXd cp = Eigen::MatrixXd(c_n);
       if (pde.mode_right().cols() > 0) cp -= (cp * pde.mode_right()) * pde.mode_left().transpose();
       const Eigen::Index cw = n + big_n, cz = n + big_n + n_a;
       a.Add(cw, cw, aug.E + l * aug.G + aug.J * k1);
@@ -178,9 +185,9 @@ ClosedLoop AssembleClosedLoop(const Scenario& scenario, const synthesis::DesignP
       // − L y with y = G w + H C_h z (the plant's measured output, original coordinates).
       a.Add(cw, 0, -l * g);
       a.Add(cw, n, -l * h * Eigen::MatrixXd(c_h));
-      a.Add(cz, cw, Eigen::MatrixXd(b_h * k1));
-      a.Add(cz, cz, a_h);
-      a.Add(cz, cz, Eigen::MatrixXd(b_h * k2));
+      a.Add(cz, cw, Eigen::MatrixXd(b_n * k1));
+      a.Add(cz, cz, a_n);
+      a.Add(cz, cz, Eigen::MatrixXd(b_n * k2));
       u_map.Add(0, cw, k1);
       u_map.Add(0, cz, k2);
     }
@@ -236,16 +243,16 @@ ClosedLoop AssembleClosedLoop(const Scenario& scenario, const synthesis::DesignP
     const Eigen::MatrixXd& pil = design->Pi2L; // Π2 L
     const Eigen::Index ow = n + big_n, oz = 2 * n + big_n;
     a.Add(ow, ow, e + lt * j);
-    a.Add(ow, oz, Eigen::MatrixXd(lt * Eigen::MatrixXd(c_h)));
+    a.Add(ow, oz, Eigen::MatrixXd(lt * Eigen::MatrixXd(c_n)));
     a.Add(ow, n, Eigen::MatrixXd(-lt * Eigen::MatrixXd(c_h)));
     a.Add(ow, 0, -lt * j);
-    a.Add(oz, ow, Eigen::MatrixXd(b_h * g) + pil * j);
-    a.Add(oz, oz, a_h);
-    a.Add(oz, oz, Eigen::MatrixXd(pil * Eigen::MatrixXd(c_h)));
+    a.Add(oz, ow, Eigen::MatrixXd(b_n * g) + pil * j);
+    a.Add(oz, oz, a_n);
+    a.Add(oz, oz, Eigen::MatrixXd(pil * Eigen::MatrixXd(c_n)));
     a.Add(oz, n, Eigen::MatrixXd(-pil * Eigen::MatrixXd(c_h)));
     a.Add(oz, 0, -pil * j);
     b_ex.Add(ow, 0, f);
-    b_ex.Add(oz, 0, Eigen::MatrixXd(b_h * h));
+    b_ex.Add(oz, 0, Eigen::MatrixXd(b_n * h));
     error.Add(0, 0, Eigen::MatrixXd(Eigen::MatrixXd::Identity(n, n)));
     error.Add(0, ow, Eigen::MatrixXd(-Eigen::MatrixXd::Identity(n, n)));
     loop.error_map = error.Build();

@@ -190,6 +190,7 @@ std::string H5File::GetStringAttribute(const std::string& object, const std::str
   std::string value(size, '\0');
   Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(memory.get(), size);
+  H5Tset_cset(memory.get(), H5Tget_cset(type.get()));  // HDF5 does not convert UTF-8 to ASCII
   if (H5Aread(attribute.get(), memory.get(), value.data()) < 0) Fail(object, "cannot read attribute " + name);
   while (!value.empty() && value.back() == '\0') value.pop_back();
   return value;

@@ -320,6 +320,29 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
   if (pz->map.rows() != x.size() || pz->map.cols() != big_n) {
     throw InputError("backstepping: the profile map does not match the nodes and states");
   }
+  // The transfer function alone does not fix the boundary conditions (e.g. a rod with z(0) = 0,
+  // flux input z_x(ℓ) = u and flux output z_x(0) also has G = 1/cosh(√s ℓ)); check the structure
+  // of the discrete view: a Dirichlet (value) input at x = ℓ is not a state, and the output is
+  // the value at x = 0 (or, for §4, the Dirichlet end x = 0 is not a state either).
+  if (!RowIsZero(pz->map, last)) {
+    throw DesignError(fmt::format(
+        "backstepping ({}): the input node x = l is a state of the discrete view, so the input is "
+        "not a Dirichlet (value) input as the laws of bs.md assume (G(s) matches, the boundary "
+        "conditions do not); refused",
+        ToString(id.law)));
+  }
+  if (id.law == BacksteppingLaw::kHeatNeumannInterconnection) {
+    if (!RowIsZero(pz->map, 0)) {
+      throw DesignError("backstepping (§4): the node x = 0 is a state; §4 needs u(0) = 0");
+    }
+  } else {
+    const MatrixXd c_h = MatrixXd(discrete.C), first = MatrixXd(pz->map).row(0);
+    if (c_h.rows() != 1 || (c_h - first).norm() > 1e-12 * std::max(1.0, first.norm())) {
+      throw DesignError(fmt::format(
+          "backstepping ({}): the output is not the value u(0) at the ODE end; refused",
+          ToString(id.law)));
+    }
+  }
 
   switch (id.law) {
     case BacksteppingLaw::kTransport:
@@ -389,8 +412,12 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
     }
     if (wave) {
       if (RowIsZero(pv->map, last)) {
+        // σ(0) U̇ at the input node: U̇ is not in the state; u_t(x_{N−1}) = U̇ + O(h), so moving
+        // the term to the neighbour keeps an O(h²) quadrature error (dropping it would be O(h)).
         out.notes.push_back(fmt::format(
-            "string: the endpoint term sigma(0) dU/dt (weight {:.3g}) is dropped, O(h)", qv(last)));
+            "string: the endpoint term sigma(0) dU/dt (weight {:.3g}) uses u_t(x_(N-1)) for dU/dt",
+            qv(last)));
+        qv(last - 1) += qv(last);
         qv(last) = 0.0;
       }
     }

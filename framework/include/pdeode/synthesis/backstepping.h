@@ -48,7 +48,11 @@
 /// ("z", or "displacement" / "velocity"). The input node x = ℓ is not a state; its trapezoid term
 /// multiplies U itself (bs.md §7): transport and string solve the algebraic loop,
 ///     U = (...)/(1 − (h/2s) kernel(0)),
-/// heat has kernel Sh(0) = 0 there (no loop). The string's σ(0) U̇ endpoint term is dropped (O(h)).
+/// heat has kernel Sh(0) = 0 there (no loop). The string's σ(0) U̇ endpoint term (U̇ is not in the
+/// state) uses u_t(x_{N−1}) = U̇ + O(h), which keeps the law second order; dropping it (bs.md §7)
+/// gave O(h) eigenvalue errors of 0.2 at N = 200. Before the law is assembled, the discrete view
+/// is checked to have a Dirichlet input node that is not a state and y = u(0) (or u(0) = 0 for
+/// §4): a transfer function alone does not fix the boundary conditions.
 /// The plain discrete view must be given (not the Remark 3.5 filtered one of DesignPde).
 
 #include <Eigen/Dense>

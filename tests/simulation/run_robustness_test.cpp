@@ -1,0 +1,217 @@
+// What `pdeode run` leaves behind when things go wrong, and that it is reproducible:
+//  - a run killed with SIGKILL leaves a readable prefix whose status is not `complete`;
+//  - two runs of one scenario write bitwise identical trajectories (BDF+KLU and Adams);
+//  - bad scenario sections / outputs give exit code 2, one `pdeode: error:` line naming the
+//    place, and no file that claims completeness (an existing file is left byte-identical).
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include "sim_test_util.h"
+
+namespace pdeode::simulation::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(KilledRun, LeavesAReadablePrefixNotMarkedComplete) {
+  const ScratchDir scratch;
+  const auto file = scratch / "killed.h5";
+  // Example 5.2 on a horizon it cannot finish in the test (~2000 / 0.02 = 1e5 output rows).
+  const pid_t pid = SpawnCli({"run", Ex52(), "-o", file.string(), "--set", "simulation.t_end=2000"},
+                             scratch / "stdout", scratch / "stderr");
+  ASSERT_GT(pid, 0);
+  // The file is created only after the design; then give the integration ~1.5 s (the run
+  // flushes every 20 output rows, so that is many flushes even on a loaded machine).
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!fs::exists(file) && std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) FAIL() << "the run ended early:\n" << ReadText(scratch / "stderr");
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(fs::exists(file)) << "no output file after 60 s";
+  std::this_thread::sleep_for(1500ms);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the run ended before it was killed";
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+
+  // HDF5 (1.10) must still open what a killed writer left behind.
+  RunFile run;
+  ASSERT_NO_THROW(run = ReadRun(file)) << "the killed run's file cannot be read back";
+  std::printf("killed run: status '%s', %ld rows, t from %g to %g, file %ju bytes\n", run.status.c_str(),
+              static_cast<long>(run.t.size()), run.t.size() ? run.t(0) : -1.0,
+              run.t.size() ? run.t(run.t.size() - 1) : -1.0, static_cast<std::uintmax_t>(fs::file_size(file)));
+  EXPECT_NE(run.status, "complete");
+  EXPECT_EQ(run.status, "running");
+  ASSERT_GT(run.t.size(), 0) << "nothing of the trajectory survived the kill";
+  EXPECT_EQ(run.t(0), 0.0);
+  for (Eigen::Index i = 1; i < run.t.size(); ++i) {
+    ASSERT_GT(run.t(i), run.t(i - 1)) << "row " << i;
+    // The output grid is k · dt_output (0.02), written as k * dt.
+    ASSERT_NEAR(run.t(i), 0.02 * static_cast<double>(i), 1e-9) << "row " << i;
+  }
+  // The rows that are there are whole rows: w has as many, and they are finite.
+  EXPECT_GE(run.w.rows(), 1);
+  EXPECT_TRUE(run.w.allFinite());
+  EXPECT_LE(std::abs(run.w.rows() - run.t.size()), 64);  // at most one buffered chunk (64 rows) apart
+  // The prefix is the run it claims to be: w(0) is the scenario's w0.
+  EXPECT_EQ(run.w(0, 0), -1.0);
+  EXPECT_EQ(run.w(0, 1), 2.0);
+  // No metrics were written: they exist only for finished runs.
+  const H5File h5(file, H5File::Mode::kReadOnly);
+  EXPECT_FALSE(h5.Exists("/metrics/final_norm"));
+}
+
+void ExpectIdenticalRuns(const std::string& scenario, const std::vector<std::string>& sets) {
+  const ScratchDir scratch;
+  RunOk(scenario, scratch / "a.h5", sets);
+  RunOk(scenario, scratch / "b.h5", sets);
+  const RunFile a = ReadRun(scratch / "a.h5"), b = ReadRun(scratch / "b.h5");
+  ASSERT_EQ(a.status, "complete");
+  ASSERT_EQ(b.status, "complete");
+  ASSERT_EQ(a.w.rows(), b.w.rows());
+  ASSERT_EQ(a.w.cols(), b.w.cols());
+  ASSERT_EQ(a.u.rows(), b.u.rows());
+  ASSERT_EQ(a.u.cols(), b.u.cols());
+  // Bitwise: same bytes, not merely close (NaN-safe through memcmp).
+  EXPECT_EQ(std::memcmp(a.t.data(), b.t.data(), sizeof(double) * a.t.size()), 0);
+  EXPECT_EQ(std::memcmp(a.w.data(), b.w.data(), sizeof(double) * a.w.size()), 0);
+  EXPECT_EQ(std::memcmp(a.u.data(), b.u.data(), sizeof(double) * a.u.size()), 0);
+  EXPECT_GT(a.w.cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Reproducibility, TwoRunsOfExample51AreBitwiseEqual) {
+  // Output feedback, BDF + KLU.
+  ExpectIdenticalRuns(Ex51(), {"pde.resolution=50", "simulation.t_end=5"});
+}
+
+TEST(Reproducibility, TwoRunsOfExample52AreBitwiseEqual) {
+  // Observer, Adams, with the input sin 5t.
+  ExpectIdenticalRuns(Ex52(), {"pde.resolution=50", "simulation.t_end=2"});
+}
+
+/// Runs the CLI on a case that must fail with a clear error.
+CliResult ExpectCleanFailure(const std::vector<std::string>& args, const std::vector<std::string>& names) {
+  const CliResult result = RunCli(args);
+  EXPECT_EQ(result.exit_code, 2) << "stderr:\n" << result.err;
+  const auto errors = LinesStartingWith(result.err, "pdeode: error:");
+  EXPECT_EQ(errors.size(), 1u) << "stderr:\n" << result.err;
+  for (const auto& name : names) {
+    EXPECT_NE(result.err.find(name), std::string::npos) << "the error does not name '" << name << "':\n" << result.err;
+  }
+  // Nothing else on stderr but the announcement `pdeode run X -> FILE` (printed before the run
+  // starts): no stack traces, no HDF5 error stacks, no unexpected-failure lines.
+  std::istringstream lines(result.err);
+  for (std::string line; std::getline(lines, line);) {
+    const bool error = line.rfind("pdeode: error:", 0) == 0;
+    const bool banner = line.rfind("pdeode run ", 0) == 0;
+    EXPECT_TRUE(error || banner) << "unexpected stderr line: '" << line << "'";
+  }
+  std::printf("  exit %d: %s\n", result.exit_code, errors.empty() ? "(no error line)" : errors[0].c_str());
+  return result;
+}
+
+/// No file, or none that says it is complete.
+void ExpectNothingComplete(const fs::path& file) {
+  if (!fs::exists(file)) return;
+  ADD_FAILURE() << file << " was created by a run that failed";
+  try {
+    EXPECT_NE(ReadStringAttribute(file, "/", "status"), "complete");
+  } catch (const std::exception&) {
+    // Unreadable is not a claim of completeness.
+  }
+}
+
+TEST(BadScenario, InputExpressionThatDoesNotParse) {
+  const ScratchDir scratch;
+  const auto file = scratch / "out.h5";
+  ExpectCleanFailure({"run", Fixture("bad_input_expression.yaml"), "-o", file.string()}, {"simulation.input[0]"});
+  ExpectNothingComplete(file);
+  // The same through --set.
+  ExpectCleanFailure({"run", Ex52(), "-o", file.string(), "--set", "simulation.input=[\"sin(5*\"]"},
+                     {"simulation.input[0]"});
+  ExpectNothingComplete(file);
+}
+
+TEST(BadScenario, InitialProfileThatDoesNotParse) {
+  const ScratchDir scratch;
+  const auto file = scratch / "out.h5";
+  ExpectCleanFailure({"run", Fixture("bad_initial_profile.yaml"), "-o", file.string()},
+                     {"simulation.initial_profiles.z"});
+  ExpectNothingComplete(file);
+}
+
+TEST(BadScenario, UnknownSimulationKey) {
+  const ScratchDir scratch;
+  const auto file = scratch / "out.h5";
+  ExpectCleanFailure({"run", Fixture("unknown_simulation_key.yaml"), "-o", file.string()},
+                     {"unknown_simulation_key.yaml:", "t_ned"});
+  ExpectNothingComplete(file);
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "simulation.horizon=5"}, {"horizon"});
+  ExpectNothingComplete(file);
+}
+
+TEST(BadScenario, NegativeEndTime) {
+  const ScratchDir scratch;
+  const auto file = scratch / "out.h5";
+  ExpectCleanFailure({"run", Fixture("negative_t_end.yaml"), "-o", file.string()},
+                     {"negative_t_end.yaml:", "simulation.t_end"});
+  ExpectNothingComplete(file);
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "simulation.t_end=-5"}, {"simulation.t_end"});
+  ExpectNothingComplete(file);
+}
+
+TEST(BadOutput, PathThatCannotBeWritten) {
+  const fs::path file = "/nonexistent-dir/x.h5";
+  ASSERT_FALSE(fs::exists(file.parent_path()));
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "pde.resolution=20", "--set",
+                      "simulation.t_end=0.1"},
+                     {"/nonexistent-dir/x.h5"});
+  EXPECT_FALSE(fs::exists(file.parent_path()));
+}
+
+TEST(BadOutput, ExistingFileWithoutForceIsLeftUntouched) {
+  const ScratchDir scratch;
+  const auto file = scratch / "existing.h5";
+  // A finished run (cheap: open loop, coarse, short) ...
+  RunOk(Ex51(), file, {"simulation.loop=open", "pde.resolution=20", "simulation.t_end=0.1"});
+  const std::string before = ReadText(file);
+  const auto time_before = fs::last_write_time(file);
+  ASSERT_FALSE(before.empty());
+  // ... is not overwritten by a second run without --force.
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "pde.resolution=20", "--set",
+                      "simulation.t_end=0.1"},
+                     {file.string(), "--force"});
+  EXPECT_EQ(ReadText(file), before) << "the existing file changed";
+  EXPECT_EQ(fs::last_write_time(file), time_before);
+  EXPECT_EQ(ReadRun(file).status, "complete");
+}
+
+}  // namespace
+}  // namespace pdeode::simulation::testing
+
+namespace pdeode::simulation::testing {
+namespace {
+
+TEST(RunFileApi, StatusReadsBackThroughH5File) {
+  // The documented way to read a run's status in C++ (storage/h5_file.h). Fails while
+  // H5File::GetStringAttribute reads the UTF-8 attribute into an ASCII memory type (HDF5 does
+  // not convert between character sets); the other tests read it with ReadStringAttribute.
+  const ScratchDir scratch;
+  const auto file = scratch / "open.h5";
+  RunOk(Ex51(), file, {"simulation.loop=open", "pde.resolution=20", "simulation.t_end=0.1"});
+  ASSERT_EQ(ReadStringAttribute(file, "/", "status"), "complete");
+  const H5File h5(file, H5File::Mode::kReadOnly);
+  std::string status;
+  EXPECT_NO_THROW(status = h5.GetStringAttribute("/", "status"));
+  EXPECT_EQ(status, "complete");
+}
+
+}  // namespace
+}  // namespace pdeode::simulation::testing
