@@ -93,6 +93,24 @@ TEST(DiscreteSylvester, ConjugatePairSharesOneFactorization) {
   EXPECT_LE(sol.relative_residual, 1e-12);
 }
 
+// Regression: distinct eigenvalues of E1 (0 and ±i) must get their own factorizations however
+// large ‖A_h‖ is (a fine grid has ‖A_h‖_F ~ √N·4/h²; at N = 1e5 an ‖A_h‖-relative "same shift"
+// tolerance once merged them). Checked against the dense Kronecker solve at N = 40, with A_h
+// scaled to ‖A_h‖ ~ 1e14. Tolerance: the scaled solve's backward error, ~eps·cond ≈ 1e-9.
+TEST(DiscreteSylvester, DistinctShiftsStayDistinctForLargeOperators) {
+  Eigen::MatrixXd e1(3, 3);
+  e1 << 0, 1, 0, -1, 0, 1, 0, 0, 0;
+  const int n = 40;
+  const Eigen::SparseMatrix<double> a = Laplacian(n) * 1e10;
+  const Eigen::MatrixXd f1 = Eigen::Vector3d(0, 1, 0);
+  const auto c = Unit(1, n, 0, 0, 1.0);
+  const DiscreteSylvesterSolution sol = SolveDiscreteSylvesterActuator(e1, a, f1, c);
+  EXPECT_EQ(sol.factorizations, 2);  // 0, and the pair ±i sharing one
+  const Eigen::MatrixXd reference =
+      testing::KroneckerActuator(e1, Eigen::MatrixXd(a), f1 * Eigen::MatrixXd(c));
+  EXPECT_LE((sol.pi - reference).norm(), 1e-9 * reference.norm());
+}
+
 // Consistency of the two routes: Π_h B_h from the discrete Sylvester solve equals the contour
 // integral with the discrete transfer function G_h(s) = C_h (sI − A_h)⁻¹ B_h (both ~1e-12).
 TEST(DiscreteSylvester, AgreesWithContourProjectionOfDiscreteTransfer) {

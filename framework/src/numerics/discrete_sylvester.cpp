@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/SparseLU>
+#include <algorithm>
 #include <complex>
 #include <limits>
 #include <memory>
@@ -19,7 +20,8 @@ namespace {
 
 // Caches one sparse LU of (λ I − M) per distinct λ. Since M is real, (λ̄ I − M)⁻¹ r =
 // conj((λ I − M)⁻¹ conj r): a conjugate shift reuses the factors. Shifts closer than
-// 1e3·eps·scale count as equal: such a difference is below the backward error of the solve.
+// 1e3·eps·scale, with scale = max(1, ‖E1‖) (the shifts are eigenvalues of E1), count as equal.
+// (Not ‖A_h‖: that grows like N²·‖A‖ and would merge distinct eigenvalues of E1 at large N.)
 class ShiftedSolver {
  public:
   ShiftedSolver(const Eigen::SparseMatrix<double>& m, double scale) : m_(m.cast<Complex>()),
@@ -105,7 +107,7 @@ DiscreteSylvesterSolution SolveDiscreteSylvesterActuator(
   const Eigen::MatrixXcd r = u.adjoint() * f1c_h.cast<Complex>();
   // Row i of Y: y_i (t_ii I − A_h) = rhs_i  ⇔  (t_ii I − A_hᵀ) y_iᵀ = rhs_iᵀ.
   const Eigen::SparseMatrix<double> a_t = a_h.transpose();
-  ShiftedSolver solver(a_t, a_h.norm() + e1.norm());
+  ShiftedSolver solver(a_t, std::max(1.0, e1.norm()));
   Eigen::MatrixXcd y(n1, n);
   for (Eigen::Index i = n1 - 1; i >= 0; --i) {
     Eigen::VectorXcd rhs = r.row(i).transpose();
@@ -149,7 +151,7 @@ DiscreteSylvesterSolution SolveDiscreteSylvesterSensor(const Eigen::Ref<const Ei
   const Eigen::MatrixXcd& t = schur.matrixT();
   const Eigen::MatrixXcd& u = schur.matrixU();
   const Eigen::MatrixXcd r = bg.cast<Complex>() * u;
-  ShiftedSolver solver(a_h, a_h.norm() + e1.norm());
+  ShiftedSolver solver(a_h, std::max(1.0, e1.norm()));
   Eigen::MatrixXcd z(n, n1);
   for (Eigen::Index k = 0; k < n1; ++k) {
     Eigen::VectorXcd rhs = r.col(k);
