@@ -25,8 +25,8 @@ TEST(KilledRun, LeavesAReadablePrefixNotMarkedComplete) {
   const pid_t pid = SpawnCli({"run", Ex52(), "-o", file.string(), "--set", "simulation.t_end=2000"},
                              scratch / "stdout", scratch / "stderr");
   ASSERT_GT(pid, 0);
-  // The file is created only after the design; then give the integration ~1.5 s (the run
-  // flushes every 20 output rows, so that is many flushes even on a loaded machine).
+  // The file is created only after the design; then give the integration ~2.5 s (the run
+  // flushes twice a second, so that is several flushes even on a loaded or sanitized build).
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   while (!fs::exists(file) && std::chrono::steady_clock::now() < deadline) {
     int status = 0;
@@ -34,7 +34,7 @@ TEST(KilledRun, LeavesAReadablePrefixNotMarkedComplete) {
     std::this_thread::sleep_for(20ms);
   }
   ASSERT_TRUE(fs::exists(file)) << "no output file after 60 s";
-  std::this_thread::sleep_for(1500ms);
+  std::this_thread::sleep_for(2500ms);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the run ended before it was killed";
   ASSERT_EQ(kill(pid, SIGKILL), 0);
