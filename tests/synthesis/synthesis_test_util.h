@@ -17,6 +17,7 @@
 #include "pdeode/plugin/registry.h"
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/synthesis/sylvester_design.h"
+#include "tests/numerics/test_util.h"
 
 namespace pdeode::synthesis::testing {
 
@@ -59,36 +60,16 @@ inline SylvesterDesign RunDesign(const std::string& yaml, int resolution = 0) {
   return Design(Prepare(yaml, resolution));
 }
 
-inline Eigen::MatrixXd Kron(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  Eigen::MatrixXd out(a.rows() * b.rows(), a.cols() * b.cols());
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      out.block(i * b.rows(), j * b.cols(), b.rows(), b.cols()) = a(i, j) * b;
-    }
-  }
-  return out;
-}
-
-/// Π (n × N) with E Π = Π A + Q, dense: (I_N ⊗ E − Aᵀ ⊗ I_n) vec Π = vec Q (column-major).
+// The dense Kronecker-form Sylvester references are shared with the numerics tests:
+//   E Π = Π A + Q (Π: n × N) and Π E = A Π + Q (Π: N × n).
+using numerics::testing::Kron;
 inline Eigen::MatrixXd DenseActuatorSylvester(const Eigen::MatrixXd& e, const Eigen::MatrixXd& a,
                                               const Eigen::MatrixXd& q) {
-  const Eigen::Index n = e.rows(), big_n = a.rows();
-  const Eigen::MatrixXd m = Kron(Eigen::MatrixXd::Identity(big_n, big_n), e) -
-                            Kron(a.transpose(), Eigen::MatrixXd::Identity(n, n));
-  const Eigen::VectorXd vq = Eigen::Map<const Eigen::VectorXd>(q.data(), q.size());
-  const Eigen::VectorXd v = m.fullPivLu().solve(vq);
-  return Eigen::Map<const Eigen::MatrixXd>(v.data(), n, big_n);
+  return numerics::testing::KroneckerActuator(e, a, q);
 }
-
-/// Π (N × n) with Π E = A Π + Q, dense: (Eᵀ ⊗ I_N − I_n ⊗ A) vec Π = vec Q.
 inline Eigen::MatrixXd DenseSensorSylvester(const Eigen::MatrixXd& e, const Eigen::MatrixXd& a,
                                             const Eigen::MatrixXd& q) {
-  const Eigen::Index n = e.rows(), big_n = a.rows();
-  const Eigen::MatrixXd m = Kron(e.transpose(), Eigen::MatrixXd::Identity(big_n, big_n)) -
-                            Kron(Eigen::MatrixXd::Identity(n, n), a);
-  const Eigen::VectorXd vq = Eigen::Map<const Eigen::VectorXd>(q.data(), q.size());
-  const Eigen::VectorXd v = m.fullPivLu().solve(vq);
-  return Eigen::Map<const Eigen::MatrixXd>(v.data(), big_n, n);
+  return numerics::testing::KroneckerSensor(e, a, q);
 }
 
 inline Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& m) {
