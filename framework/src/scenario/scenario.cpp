@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "pdeode/core/error.h"
 #include "pdeode/core/expression.h"
 
@@ -147,7 +149,7 @@ GainSection ReadGain(const ScenarioNode& node) {
 
 DesignSection ReadDesign(const ScenarioNode& node) {
   node.ExpectKeys({"method", "type", "controller", "observer", "margin_tolerance",
-                   "margin_warning"});
+                   "margin_warning", "backstepping"});
   DesignSection design;
   design.node = node;
   design.method = node.Required("method").AsChoice({"sylvester", "backstepping"}) == "sylvester"
@@ -178,6 +180,17 @@ DesignSection ReadDesign(const ScenarioNode& node) {
   if (auto warning = node.Optional("margin_warning")) {
     design.margin_warning = warning->AsReal();
     if (design.margin_warning <= 0) warning->Fail("expected a positive threshold");
+  }
+  if (auto backstepping = node.Optional("backstepping")) {
+    backstepping->ExpectKeys({"law", "string_damping"});
+    design.backstepping.node = *backstepping;
+    if (auto law = backstepping->Optional("law")) {
+      design.backstepping.law = law->AsChoice({"auto", "transport", "heat", "heat_neumann", "string"});
+    }
+    if (auto damping = backstepping->Optional("string_damping")) {
+      design.backstepping.string_damping = damping->AsReal();
+      if (!(design.backstepping.string_damping > 0)) damping->Fail("expected c > 0");
+    }
   }
   return design;
 }
@@ -249,9 +262,45 @@ PerturbSection ReadPerturb(const ScenarioNode& node) {
   return perturb;
 }
 
+CompareSection ReadCompare(const ScenarioNode& node) {
+  node.ExpectKeys({"designs", "margin"});
+  CompareSection compare;
+  compare.node = node;
+  if (auto designs = node.Optional("designs")) {
+    compare.designs.clear();
+    for (const auto& element : designs->Elements()) {
+      const auto method = element.AsChoice({"sylvester", "backstepping"}) == "sylvester"
+                              ? DesignMethod::kSylvester
+                              : DesignMethod::kBackstepping;
+      if (std::find(compare.designs.begin(), compare.designs.end(), method) != compare.designs.end()) {
+        element.Fail("this design is listed twice");
+      }
+      compare.designs.push_back(method);
+    }
+    if (compare.designs.empty()) designs->Fail("expected a list of designs (sylvester, backstepping)");
+  }
+  if (auto margin = node.Optional("margin")) {
+    margin->ExpectKeys({"parameter", "max", "tolerance", "enabled"});
+    if (auto parameter = margin->Optional("parameter")) compare.margin_parameter = parameter->AsString();
+    if (auto max = margin->Optional("max")) {
+      compare.margin_max = max->AsReal();
+      if (!(compare.margin_max > 0)) max->Fail("expected a positive bound");
+    }
+    if (auto tolerance = margin->Optional("tolerance")) {
+      compare.margin_tolerance = tolerance->AsReal();
+      if (!(compare.margin_tolerance > 0)) tolerance->Fail("expected a positive width");
+    }
+    if (auto enabled = margin->Optional("enabled")) {
+      compare.margin = enabled->AsBoolean();
+    }
+  }
+  return compare;
+}
+
 Scenario ReadScenario(const ScenarioNode& root) {
   if (root.IsNull()) root.Fail("the scenario file is empty");
-  root.ExpectKeys({"name", "description", "plant", "pde", "design", "simulation", "perturb"});
+  root.ExpectKeys({"name", "description", "plant", "pde", "design", "simulation", "perturb",
+                   "compare", "sweep"});
   Scenario scenario;
   scenario.source_name = root.source_name();
   scenario.text = root.source_text();
@@ -272,6 +321,8 @@ Scenario ReadScenario(const ScenarioNode& root) {
   }
   if (auto simulation = root.Optional("simulation")) scenario.simulation = ReadSimulation(*simulation);
   if (auto perturb = root.Optional("perturb")) scenario.perturb = ReadPerturb(*perturb);
+  if (auto compare = root.Optional("compare")) scenario.compare = ReadCompare(*compare);
+  scenario.sweep = root.Optional("sweep");
   return scenario;
 }
 

@@ -60,6 +60,13 @@ enum class DesignType { kState, kOutput, kObserver };
 const char* ToString(DesignMethod method);
 const char* ToString(DesignType type);
 
+/// `design.backstepping:` — options of the backstepping laws (framework/.../backstepping.h).
+struct BacksteppingSection {
+  std::string law{"auto"};     ///< auto | transport | heat | heat_neumann | string
+  double string_damping{1.0};  ///< c > 0 of bs.md §3a (target w_x(0) = c w_t(0))
+  std::optional<ScenarioNode> node;
+};
+
 /// `design:`
 struct DesignSection {
   DesignMethod method{DesignMethod::kSylvester};
@@ -68,6 +75,7 @@ struct DesignSection {
   GainSection observer;    ///< L: E + L G (actuator, output feedback) or E1 + L(C1Π + J1) (sensor)
   double margin_tolerance{1e-8};  ///< a PBH margin below this (relative) refuses the design
   double margin_warning{1e-3};    ///< below this it warns
+  BacksteppingSection backstepping;
   std::optional<ScenarioNode> node;
 };
 
@@ -96,6 +104,18 @@ struct PerturbSection {
   std::optional<ScenarioNode> node;
 };
 
+/// `compare:` — what `pdeode compare` runs and how it measures robustness.
+struct CompareSection {
+  std::vector<DesignMethod> designs{DesignMethod::kSylvester, DesignMethod::kBackstepping};
+  /// The perturbation family of the robustness margin: `generator_scale` (A_h ← (1 + δ) A_h) or
+  /// the name of a numeric plugin parameter p (p ← p₀ (1 + δ)).
+  std::string margin_parameter{"generator_scale"};
+  double margin_max{10.0};        ///< search δ ∈ (−min(1, max), max)
+  double margin_tolerance{1e-3};  ///< bisection stops at this width (absolute, in δ)
+  bool margin{true};              ///< false: skip the search
+  std::optional<ScenarioNode> node;
+};
+
 struct Scenario {
   std::string source_name;  ///< file name (or the name given to LoadScenarioText)
   std::string text;         ///< the full YAML text (stored in every HDF5 file)
@@ -106,6 +126,9 @@ struct Scenario {
   DesignSection design;
   SimulationSection simulation;
   PerturbSection perturb;
+  CompareSection compare;
+  /// `sweep:` as written; interpreted by the batch runner (pdeode/batch), ignored by one run.
+  std::optional<ScenarioNode> sweep;
 };
 
 /// Reads and checks a scenario file. @throws InputError with file:line:column and key path.
