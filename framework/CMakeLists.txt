@@ -39,6 +39,7 @@ target_link_libraries(pdeode_framework
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 
+add_subdirectory(src/analysis)
 add_subdirectory(src/numerics)
 add_subdirectory(src/simulation)
 add_subdirectory(src/synthesis)

@@ -1,5 +1,6 @@
-// `pdeode design SCENARIO [-o FILE.h5] [--force]`: the design only. Prints σ(E1), the PBH
-// margins, ΠB1 or C1Π, K, L and the achieved eigenvalues; with -o writes the /design group.
+// `pdeode design SCENARIO [-o FILE.h5] [--set key.path=value ...] [--force]`: the design only. Prints σ(E1), the PBH
+// margins, ΠB1 or C1Π, K, L and the achieved eigenvalues (for design.method: backstepping, the
+// law of bs.md and its gains); with -o writes the /design group.
 
 #include <fmt/format.h>
 
@@ -12,7 +13,7 @@
 #include "pdeode/core/version.h"
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/storage/design_record.h"
-#include "pdeode/synthesis/sylvester_design.h"
+#include "pdeode/simulation/run.h"
 
 namespace pdeode::cli {
 
@@ -21,29 +22,25 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
     std::string scenario;
     std::string output;
     bool force{false};
+    std::vector<std::string> overrides;
   };
   auto options = std::make_shared<Options>();
   auto* command = app.add_subcommand("design", "run the design of a scenario and print its summary");
   command->add_option("scenario", options->scenario, "scenario YAML file")->required();
   command->add_option("-o,--output", options->output, "write the /design group to this HDF5 file");
   command->add_flag("--force", options->force, "overwrite an existing output file");
+  command->add_option("--set", options->overrides,
+                      "override a scenario value, e.g. --set design.method=backstepping (repeatable)");
   return [&context, options]() {
-    const Scenario scenario = LoadScenario(options->scenario);
+    const Scenario scenario = LoadScenario(options->scenario, options->overrides);
     if (!options->output.empty() && std::filesystem::exists(options->output) && !options->force) {
       throw InputError(fmt::format("{}: output file exists; use --force to overwrite it", options->output));
     }
-    if (scenario.design.method != DesignMethod::kSylvester) {
-      throw InputError(fmt::format("{}: design.method '{}' is not available yet; use 'sylvester'",
-                                   scenario.source_name, ToString(scenario.design.method)));
+    const auto prepared = simulation::PrepareDesign(scenario, context.Registry(), GetLogger("pdeode.design"));
+    if (!prepared.design) {
+      throw InputError(fmt::format("{}: simulation.loop is 'open': there is no design to make", scenario.source_name));
     }
-    auto& registry = context.Registry();
-    for (const auto& path : scenario.pde.plugin_path) {
-      if (std::filesystem::is_directory(path)) registry.ScanFolder(path); else registry.LoadFile(path);
-    }
-    const auto model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
-    const synthesis::DesignPde pde(*model, scenario.pde.role, scenario.pde.resolution);
-    const auto design = synthesis::DesignSylvester(scenario.plant, pde, scenario.design,
-                                                   scenario.pde.role, GetLogger("pdeode.design"));
+    const auto& design = *prepared.design;
     std::fputs(FormatDesignSummary(design).c_str(), stdout);
     if (!options->output.empty()) {
       H5File file(options->output, H5File::Mode::kTruncate);

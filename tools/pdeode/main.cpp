@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   add(cli::AddPluginCheckCommand(app, context));
   add(cli::AddDesignCommand(app, context));
   add(cli::AddRunCommand(app, context));
+  add(cli::AddCompareCommand(app, context));
 
   try {
     app.parse(argc, argv);

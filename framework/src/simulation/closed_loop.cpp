@@ -173,9 +173,13 @@ ClosedLoop AssembleClosedLoop(const Scenario& scenario, const synthesis::DesignP
       // projected dynamics P B K2 would be a dense N × N block; instead z̃ keeps its component
       // along the moved modes, which nothing reads: C P and K2 = K Π_h (Π_h V = 0) annihilate it,
       // so P z̃ evolves exactly as the paper's controller and A_cl stays sparse.
+      // A backstepping law is K_w w + K_z z on the same states (no moved modes): the same Σ_c
+      // with (K1, K2) = (K_w, K_z) is its observer-based output feedback (separation principle).
       const auto& aug = design->plant;
-      const Eigen::MatrixXd k1 = design->K * design->split.t_inv.topRows(design->split.n1);
-      const Eigen::MatrixXd k2 = design->K * design->Pi_h;
+      const bool backstepping = design->method == DesignMethod::kBackstepping;
+      const Eigen::MatrixXd k1 =
+          backstepping ? design->K_w : Eigen::MatrixXd(design->K * design->split.t_inv.topRows(design->split.n1));
+      const Eigen::MatrixXd k2 = backstepping ? design->K_z : Eigen::MatrixXd(design->K * design->Pi_h);
       const Eigen::MatrixXd& l = design->L_w;
       Eigen::MatrixXd cp = Eigen::MatrixXd(c_n);
       if (pde.mode_right().cols() > 0) cp -= (cp * pde.mode_right()) * pde.mode_left().transpose();

@@ -12,6 +12,7 @@
 #include "pdeode/simulation/closed_loop.h"
 #include "pdeode/storage/design_record.h"
 #include "pdeode/storage/h5_file.h"
+#include "pdeode/synthesis/design.h"
 
 namespace pdeode::simulation {
 
@@ -79,31 +80,49 @@ Method ChooseMethod(const Scenario& scenario, StiffnessClass stiffness) {
   return stiffness == StiffnessClass::kParabolic ? Method::kBdf : Method::kAdams;
 }
 
+PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
+                             const std::shared_ptr<spdlog::logger>& logger) {
+  for (const auto& path : scenario.pde.plugin_path) {
+    if (std::filesystem::is_directory(path)) registry.ScanFolder(path); else registry.LoadFile(path);
+  }
+  PreparedDesign prepared;
+  const auto design_start = Clock::now();
+  prepared.model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
+  prepared.pde = std::make_unique<synthesis::DesignPde>(*prepared.model, scenario.pde.role,
+                                                        scenario.pde.resolution, scenario.design.method);
+  if (scenario.simulation.loop != SimulationSection::Loop::kOpen) {
+    prepared.design = synthesis::Design(scenario.plant, *prepared.pde, scenario.design, scenario.pde.role, logger);
+  }
+  // Design time = model, discretisation and synthesis: what a method costs before the first step.
+  prepared.design_seconds = Seconds(design_start);
+  if (prepared.design) prepared.design->design_seconds = prepared.design_seconds;
+  return prepared;
+}
+
+ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& prepared,
+                                PluginRegistry& registry, DiscreteSystem* simulated) {
+  PdeModelPtr perturbed_model;
+  DiscreteSystem system = SimulatedSystem(scenario, *prepared.model, *prepared.pde, registry, &perturbed_model);
+  ClosedLoop loop = AssembleClosedLoop(scenario, *prepared.pde, prepared.design ? &*prepared.design : nullptr, system);
+  if (simulated != nullptr) *simulated = std::move(system);
+  return loop;
+}
+
 RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const RunOptions& options,
                       const std::shared_ptr<spdlog::logger>& logger) {
   if (std::filesystem::exists(options.output) && !options.force) {
     throw InputError(fmt::format("{}: output file exists; use --force to overwrite it", options.output.string()));
   }
-  if (scenario.design.method != DesignMethod::kSylvester) {
-    throw InputError(fmt::format("{}: design.method '{}' is not available yet; use 'sylvester'",
-                                 scenario.source_name, ToString(scenario.design.method)));
-  }
-  for (const auto& path : scenario.pde.plugin_path) {
-    if (std::filesystem::is_directory(path)) registry.ScanFolder(path); else registry.LoadFile(path);
-  }
+  std::optional<PreparedDesign> own;
+  if (options.prepared == nullptr) own = PrepareDesign(scenario, registry, logger);
+  const PreparedDesign& prepared = options.prepared != nullptr ? *options.prepared : *own;
+  const synthesis::DesignPde& pde = *prepared.pde;
   RunResult result;
-  const auto design_start = Clock::now();
-  const auto model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
-  const synthesis::DesignPde pde(*model, scenario.pde.role, scenario.pde.resolution);
-  const bool open = scenario.simulation.loop == SimulationSection::Loop::kOpen;
-  if (!open) {
-    result.design = synthesis::DesignSylvester(scenario.plant, pde, scenario.design, scenario.pde.role, logger);
-  }
-  result.design_seconds = Seconds(design_start);
+  result.design = prepared.design;
+  result.design_seconds = prepared.design_seconds;
 
-  PdeModelPtr perturbed_model;
-  const DiscreteSystem simulated = SimulatedSystem(scenario, *model, pde, registry, &perturbed_model);
-  const ClosedLoop loop = AssembleClosedLoop(scenario, pde, result.design ? &*result.design : nullptr, simulated);
+  DiscreteSystem simulated;
+  const ClosedLoop loop = AssembleScenarioLoop(scenario, prepared, registry, &simulated);
   const Eigen::Index n = loop.plant_states;
   const bool actuator = scenario.pde.role == Role::kActuator;
   const Signals signals =
@@ -137,6 +156,15 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     profile_rows.push_back(std::make_unique<H5File::RowAppender>(
         file, "/trajectory/z/" + profile.name, static_cast<int>(profile.map.rows())));
   }
+  // With the Remark 3.5 filter the PDE's boundary input is the filter state x_u (the last m
+  // PDE states); the law's output v is its input. /trajectory/u and the metrics report the
+  // signal the PDE receives, so filtered and unfiltered designs are compared on the same signal.
+  const bool filtered = pde.filtered();
+  const Eigen::Index inputs = loop.U.rows();
+  std::unique_ptr<H5File::RowAppender> filter_rows;
+  if (filtered && actuator) {
+    filter_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/filter_input", static_cast<int>(inputs));
+  }
   std::unique_ptr<H5File::RowAppender> controller_rows, w_hat_rows, error_rows;
   if (loop.has_observer && actuator) {
     const auto& cw = loop.Block("controller_w");
@@ -168,8 +196,11 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     signals.Evaluate(t, d);
     t_rows.Append(Eigen::RowVectorXd::Constant(1, t));
     w_rows.Append(x.head(n).transpose());
-    const Eigen::VectorXd u = loop.U * x + loop.U_ex * d;
+    const Eigen::VectorXd law = loop.U * x + loop.U_ex * d;
+    const Eigen::VectorXd u =
+        filter_rows ? Eigen::VectorXd(x.segment(z_block.offset + z_block.size - inputs, inputs)) : law;
     u_rows.Append(u.transpose());
+    if (filter_rows) filter_rows->Append(law.transpose());
     y_rows.Append((loop.Y * x + loop.Y_ex * d).transpose());
     for (std::size_t i = 0; i < simulated.profiles.size(); ++i) {
       profile_rows[i]->Append((simulated.profiles[i].map * x.segment(z_block.offset, z_block.size)).transpose());

@@ -53,7 +53,8 @@ void WriteDesignGroup(H5File& file, const synthesis::SylvesterDesign& design) {
   file.WriteComplexVector("/design/achieved_eigs_K", design.achieved_eigs_K);
   file.WriteComplexVector("/design/achieved_eigs_L", design.achieved_eigs_L);
   file.WriteMatrix("/design/Pi_h", design.Pi_h);
-  file.SetAttribute("/design", "method", std::string("sylvester"));
+  file.SetAttribute("/design", "method", std::string(ToString(design.method)));
+  file.SetAttribute("/design", "law", design.law);
   file.SetAttribute("/design", "type", std::string(ToString(design.type)));
   file.SetAttribute("/design", "role", std::string(ToString(design.role)));
   file.SetAttribute("/design", "projection_error_estimate", design.projection.error_estimate);
@@ -70,7 +71,31 @@ void WriteDesignGroup(H5File& file, const synthesis::SylvesterDesign& design) {
 std::string FormatDesignSummary(const synthesis::SylvesterDesign& design) {
   const bool actuator = design.role == Role::kActuator;
   std::string text;
-  text += fmt::format("design: sylvester, {} ({} cascade)\n", ToString(design.type), ToString(design.role));
+  text += fmt::format("design: {}, {} ({} cascade)\n", ToString(design.method), ToString(design.type),
+                      ToString(design.role));
+  if (design.method == DesignMethod::kBackstepping) {
+    text += fmt::format("  law                {}\n", design.law);
+    text += fmt::format("  sigma(E1)          {}\n", FormatEigenvalues(design.split.eigenvalues1));
+    if (actuator) {
+      text += fmt::format("  K on w1 ({})   {}\n", design.gain_method_K, FormatMatrix(design.K));
+      text += fmt::format("  sigma(E + F K)     {}\n", FormatEigenvalues(design.achieved_eigs_K));
+      text += fmt::format("  law: u = K_w w + K_z z, K_w = {}, |K_z| = {:.6g} (N = {})\n",
+                          FormatMatrix(design.K_w), design.K_z.norm(), design.K_z.cols());
+    }
+    if (design.role == Role::kSensor) {
+      text += fmt::format("  L on w1 ({})   {}\n", design.gain_method_L, FormatMatrix(design.L.transpose()));
+      text += fmt::format("  sigma(E - L_bs G)  {}   (L_bs = -T [L; 0], bs.md sign)\n",
+                          FormatEigenvalues(design.achieved_eigs_L));
+      text += fmt::format("  injection: ODE {} , |PDE| = {:.6g}\n", FormatMatrix(design.L_w.transpose()),
+                          design.Pi2L.norm());
+    } else if (design.L_w.size() > 0) {
+      text += fmt::format("  L ({})   {}\n", design.gain_method_L, FormatMatrix(design.L_w.transpose()));
+      text += fmt::format("  sigma(E + L G)  {}\n", FormatEigenvalues(design.achieved_eigs_L));
+    }
+    for (const auto& warning : design.warnings) text += "  note: " + warning + "\n";
+    text += fmt::format("  design time {:.3f} s\n", design.design_seconds);
+    return text;
+  }
   text += fmt::format("  plant after moving unstable PDE modes: n = {} ({} moved)\n",
                       design.plant.E.rows(), design.plant.E.rows() - design.plant.original_states);
   text += fmt::format("  sigma(E1)          {}\n", FormatEigenvalues(design.split.eigenvalues1));

@@ -47,10 +47,11 @@ H5File::H5File(const std::filesystem::path& path, Mode mode) : path_(path) {
     case Mode::kCreateNew: file_ = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT); break;
     case Mode::kTruncate: file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); break;
     case Mode::kReadOnly: file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT); break;
+    case Mode::kReadWrite: file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT); break;
   }
   if (file_ < 0) {
     throw IoError(fmt::format("{}: cannot {} the HDF5 file", path.string(),
-                              mode == Mode::kReadOnly ? "open" : "create"));
+                              mode == Mode::kReadOnly || mode == Mode::kReadWrite ? "open" : "create"));
   }
 }
 
@@ -193,6 +194,15 @@ std::string H5File::GetStringAttribute(const std::string& object, const std::str
   H5Tset_cset(memory.get(), H5Tget_cset(type.get()));  // HDF5 does not convert UTF-8 to ASCII
   if (H5Aread(attribute.get(), memory.get(), value.data()) < 0) Fail(object, "cannot read attribute " + name);
   while (!value.empty() && value.back() == '\0') value.pop_back();
+  return value;
+}
+
+double H5File::GetRealAttribute(const std::string& object, const std::string& name) const {
+  Handle attribute(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose);
+  if (!attribute.valid()) Fail(object, "no attribute " + name);
+  double value = 0.0;
+  if (H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0) Fail(object, "cannot read attribute " + name + " as a number");
   return value;
 }
 

@@ -272,17 +272,26 @@ IdentifiedConfiguration IdentifyConfiguration(const PdeModel& model, Backsteppin
 
 // --- the design ---------------------------------------------------------------------------------
 
+void RefuseUnstableModes(const PdeModel& model) {
+  const auto modes = model.UnstableModes();
+  if (modes.empty()) return;
+  std::string values;
+  for (const auto& mode : modes) values += fmt::format("{}{:g}", values.empty() ? "" : ", ", mode.eigenvalue);
+  throw DesignError(fmt::format(
+      "backstepping: the PDE has eigenvalues with Re >= 0 ({}); the laws of bs.md act on a stable "
+      "PDE with a Dirichlet input (e.g. the paper's Example 5.1, a Neumann input on a rod with the "
+      "eigenvalue 0, is not the setting of §2a). Use design.method: sylvester, which moves such "
+      "modes into the ODE",
+      values));
+}
+
 BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSystem& discrete,
                                       const MatrixXd& E, const MatrixXd& F, const MatrixXd& g_or_c,
                                       Role role, const MatrixXd& gain,
                                       const BacksteppingOptions& options) {
   const Eigen::Index n = E.rows();
   if (E.cols() != n || n == 0) throw InputError("backstepping: E must be square and non-empty");
-  if (!model.UnstableModes().empty()) {
-    throw DesignError(
-        "backstepping: the PDE has eigenvalues with Re >= 0 (e.g. the zero eigenvalue of a "
-        "Neumann-Neumann rod, paper Example 5.1); none of the laws of bs.md covers that setting");
-  }
+  RefuseUnstableModes(model);
   const IdentifiedConfiguration id =
       IdentifyConfiguration(model, options.law, options.identification_tolerance);
   BacksteppingDesign out;
@@ -476,6 +485,8 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
 
 void FillSylvesterDesign(const BacksteppingDesign& bs, SylvesterDesign* design) {
   PDEODE_DEMAND(design != nullptr);
+  design->method = DesignMethod::kBackstepping;
+  design->law = bs.law_name;
   design->role = bs.role;
   design->type = bs.role == Role::kActuator ? DesignType::kState : DesignType::kObserver;
   design->K.resize(0, 0);
@@ -499,7 +510,7 @@ void FillSylvesterDesign(const BacksteppingDesign& bs, SylvesterDesign* design) 
   }
   design->resolution = design->state_size;
   design->warnings.push_back("design computed by backstepping (" + bs.law_name +
-                             "), not by the Sylvester equations; Pi_h, K, L are empty");
+                             "), not by the Sylvester equations; Pi_h and the projections PiB1 / C1Pi are empty");
   for (const auto& note : bs.notes) design->warnings.push_back(note);
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "pdeode/plugin/registry.h"
+#include "pdeode/simulation/closed_loop.h"
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/simulation/integrator.h"
 #include "pdeode/simulation/metrics.h"
@@ -22,12 +23,34 @@ class logger;
 
 namespace pdeode::simulation {
 
+/// The design half of a run: the plugin's model, the PDE as the design sees it, the design.
+struct PreparedDesign {
+  PdeModelPtr model;
+  std::unique_ptr<synthesis::DesignPde> pde;          ///< refers to *model (declared after it)
+  std::optional<synthesis::SylvesterDesign> design;  ///< empty for open-loop runs
+  double design_seconds{0.0};
+};
+
+/// Loads the scenario's plugin paths, creates the model and runs `design.method`'s design.
+/// @throws InputError / PluginError for bad input, DesignError for an unsolvable design or a
+///         configuration the method does not cover.
+PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
+                             const std::shared_ptr<spdlog::logger>& logger);
+
+/// The discretised closed loop of the scenario around `prepared`: the plant's PDE is the one of
+/// `perturb` (parameters, generator scale), the controller's / observer's copy the nominal one.
+/// `simulated` (optional) receives the simulated discrete PDE.
+ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& prepared,
+                                PluginRegistry& registry, DiscreteSystem* simulated = nullptr);
+
 struct RunOptions {
   std::filesystem::path output;  ///< the HDF5 file to write
   bool force{false};             ///< overwrite an existing file
   std::vector<std::string> overrides;  ///< recorded in the file (`--set` values)
   /// Called after each output time with (t, t_end).
   std::function<void(double, double)> progress;
+  /// A design already made for this scenario (pdeode compare); null: design here.
+  const PreparedDesign* prepared{nullptr};
 };
 
 struct RunResult {

@@ -17,7 +17,7 @@ namespace pdeode {
 
 class H5File {
  public:
-  enum class Mode { kCreateNew, kTruncate, kReadOnly };
+  enum class Mode { kCreateNew, kTruncate, kReadOnly, kReadWrite };  ///< kReadWrite: add to a file
   H5File(const std::filesystem::path& path, Mode mode);
   ~H5File();
   H5File(const H5File&) = delete;
@@ -36,6 +36,8 @@ class H5File {
   void SetAttribute(const std::string& object, const std::string& name, double value);
   void SetAttribute(const std::string& object, const std::string& name, std::int64_t value);
   std::string GetStringAttribute(const std::string& object, const std::string& name) const;
+  /// A numeric (float or integer) scalar attribute, converted to double.
+  double GetRealAttribute(const std::string& object, const std::string& name) const;
   Eigen::MatrixXd ReadMatrix(const std::string& path) const;
   bool Exists(const std::string& path) const;
   void Flush();

@@ -116,6 +116,10 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
                                       const Eigen::MatrixXd& gain,
                                       const BacksteppingOptions& options = {});
 
+/// @throws DesignError naming the eigenvalues when the PDE has modes with Re >= 0 (no law of
+///         bs.md covers them).
+void RefuseUnstableModes(const PdeModel& model);
+
 /// Copies K_w, K_z (actuator) or L_w, Pi2L (sensor) into `design`, sets role, type = kState,
 /// resolution / state_size, the achieved eigenvalues and gain_method_*, and clears the
 /// Sylvester-only fields (Pi_h, K, L, split) so the host cannot mistake them for a Sylvester

@@ -28,9 +28,14 @@ struct AugmentedPlant {
 /// The PDE as the design sees it: stable (after moving modes), possibly filtered.
 class DesignPde {
  public:
-  /// @throws InputError if the plugin does not support `role`; DesignError if the PDE is not
-  ///         exponentially stable once its unstable modes are moved out.
-  DesignPde(const PdeModel& model, Role role, int resolution);
+  /// `method` decides what the design needs: the Sylvester designs need an exponentially stable
+  /// stable part (Assumptions 3.1 / 4.1) and the Remark 3.5 filter for a non-admissible input;
+  /// the backstepping laws act on the plain PDE (bs.md: Dirichlet inputs are their setting) and
+  /// bring their own target damping (the undamped string of §3a), so neither applies to them.
+  /// @throws InputError if the plugin does not support `role`; DesignError if a Sylvester design
+  ///         is asked of a PDE that is not exponentially stable once its unstable modes are moved.
+  DesignPde(const PdeModel& model, Role role, int resolution,
+            DesignMethod method = DesignMethod::kSylvester);
 
   /// G_s(s): the stable part's transfer function, divided by (s + 1) when filtered.
   Eigen::MatrixXcd Transfer(Complex s) const;

@@ -28,7 +28,12 @@ class logger;
 
 namespace pdeode::synthesis {
 
+/// The record of a design. The Sylvester designs fill all of it; a backstepping design
+/// (synthesis/design.h) fills the gains, K (on w1), L, the plant and split, and leaves the
+/// Sylvester-only fields (Π_h, ΠB1, C1Π, projection, margins) empty.
 struct SylvesterDesign {
+  DesignMethod method{DesignMethod::kSylvester};
+  std::string law;                 ///< backstepping: the law of bs.md used; empty for Sylvester
   Role role{Role::kActuator};
   DesignType type{DesignType::kState};
   AugmentedPlant plant;            ///< after moving the unstable PDE modes in

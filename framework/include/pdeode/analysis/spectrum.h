@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// The spectrum of a discretised closed loop ẋ = A x: what "exponentially stable" and "decay
+/// rate" mean for the loop a run simulates (the spectral abscissa max Re λ).
+
+#include <Eigen/Dense>
+
+#include "pdeode/pde/operator.h"
+
+namespace pdeode::analysis {
+
+/// All eigenvalues of the sparse A, by a dense real Schur decomposition (LAPACK-free Eigen).
+/// O(S³): about 0.1 s at S = 400 and 5 s at S = 1500 on one core; refused above `max_size`
+/// because a partial (Arnoldi) spectrum cannot certify the rightmost eigenvalue of these
+/// non-normal, stiff matrices.
+/// @throws InputError when A is larger than `max_size` (lower pde.resolution).
+Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_size = 3000);
+
+/// max Re λ (−∞ for an empty spectrum).
+double SpectralAbscissa(const Eigen::VectorXcd& eigenvalues);
+
+}  // namespace pdeode::analysis

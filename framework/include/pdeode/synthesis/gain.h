@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// The finite-dimensional gain of a design, chosen as its `design.controller` /
+/// `design.observer` section asks (placed poles, LQR weights, or given), shared by the
+/// Sylvester designs (on (E1, ΠB1 + J1)) and the backstepping designs (on (E1, F1)).
+
+#include <Eigen/Dense>
+
+#include <string>
+
+#include "pdeode/pde/operator.h"
+#include "pdeode/scenario/scenario.h"
+
+namespace pdeode::synthesis {
+
+/// K with σ(a + b K) as `section` asks, or (observer = true, b = c) L with σ(a + L c).
+/// `method` receives a description ("poles (KNV)", "lqr", "explicit"), `condition` the
+/// eigenvector condition number of a placement (0 otherwise).
+/// @throws InputError at the section's key for a wrong pole count or weight / gain size.
+Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
+                           const Eigen::MatrixXd& b, bool observer, std::string* method,
+                           double* condition);
+
+/// The eigenvalues of a dense matrix (empty for an empty one).
+Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& m);
+
+/// @throws DesignError naming `what` and the offending eigenvalue unless all have Re < 0.
+void DemandHurwitz(const Eigen::VectorXcd& eigenvalues, const std::string& what);
+
+/// "1.5" or "-0.2+0.96i" (6 significant digits).
+std::string FormatComplex(Complex z);
+/// "{a, b, c}".
+std::string FormatList(const Eigen::VectorXcd& values);
+
+}  // namespace pdeode::synthesis

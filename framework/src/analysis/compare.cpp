@@ -1,0 +1,306 @@
+#include "pdeode/analysis/compare.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "pdeode/analysis/spectrum.h"
+#include "pdeode/core/error.h"
+#include "pdeode/pde/parameters.h"
+#include "pdeode/simulation/run.h"
+#include "pdeode/storage/h5_file.h"
+
+namespace pdeode::analysis {
+
+namespace {
+
+constexpr const char* kGeneratorScale = "generator_scale";
+
+std::string ScenarioName(const Scenario& scenario, const std::filesystem::path& file) {
+  return scenario.name.empty() ? file.stem().string() : scenario.name;
+}
+
+/// p₀ of the margin family's plugin parameter, from the scenario or the schema's default.
+double NominalParameter(const Scenario& scenario, PluginRegistry& registry, const std::string& name) {
+  const auto fail = [&](const std::string& message) {
+    if (scenario.compare.node && scenario.compare.node->Has("margin") &&
+        scenario.compare.node->Required("margin").Has("parameter")) {
+      scenario.compare.node->Required("margin").Required("parameter").Fail(message);
+    }
+    throw InputError("compare.margin.parameter: " + message);
+  };
+  const ParameterSchema& schema = registry.Get(scenario.pde.plugin).Schema();
+  const ParameterSpec* spec = schema.Find(name);
+  if (spec == nullptr || spec->type != ParameterType::kReal) {
+    std::string reals;
+    for (const auto& candidate : schema.specs()) {
+      if (candidate.type == ParameterType::kReal) reals += ", " + candidate.name;
+    }
+    fail(fmt::format("'{}' is not a real parameter of the plugin '{}'; expected {}{}", name,
+                     scenario.pde.plugin, kGeneratorScale, reals));
+  }
+  const ParameterSet values = ValidateParameters(schema, scenario.pde.parameters, scenario.pde.plugin, "pde.parameters");
+  const double nominal = values.GetReal(name);
+  if (nominal == 0.0) fail(fmt::format("'{}' is 0; a relative perturbation p0 (1 + delta) needs p0 != 0", name));
+  return nominal;
+}
+
+/// The scenario with the simulated PDE moved to δ along the margin family.
+Scenario AlongFamily(const Scenario& base, const std::string& parameter, double nominal, double delta) {
+  Scenario perturbed = base;
+  if (parameter == kGeneratorScale) {
+    perturbed.perturb.generator_scale = delta;
+  } else {
+    perturbed.perturb.parameters[parameter] = RawParameter{fmt::format("{:.17g}", nominal * (1.0 + delta)),
+                                                           "compare.margin.parameter"};
+  }
+  return perturbed;
+}
+
+void WriteAnalysis(const DesignResult& result, const Eigen::VectorXcd& eigenvalues, const Comparison& comparison) {
+  H5File file(result.file, H5File::Mode::kReadWrite);
+  file.WriteComplexVector("/analysis/eigenvalues", eigenvalues);
+  file.SetAttribute("/analysis", "spectral_abscissa", result.spectral_abscissa);
+  file.SetAttribute("/analysis", "margin_parameter", comparison.margin_parameter);
+  if (result.margin) {
+    file.SetAttribute("/analysis", "margin", result.margin->margin());
+    file.SetAttribute("/analysis", "margin_plus", result.margin->plus);
+    file.SetAttribute("/analysis", "margin_minus", result.margin->minus);
+    file.SetAttribute("/analysis", "margin_plus_capped", static_cast<std::int64_t>(result.margin->plus_capped));
+    file.SetAttribute("/analysis", "margin_minus_capped", static_cast<std::int64_t>(result.margin->minus_capped));
+    file.SetAttribute("/analysis", "margin_threshold", comparison.margin_options.threshold);
+    file.SetAttribute("/analysis", "margin_evaluations", static_cast<std::int64_t>(result.margin->evaluations));
+  }
+  file.Flush();
+}
+
+/// The spectrum that decides the loop's decay: the whole closed loop (actuator), or the observer
+/// block (sensor). With an uncontrolled plant the sensor loop contains σ(E) itself; the error
+/// e = x − x̂ obeys ė = O e with O the observer's own block when the observer's PDE copy is
+/// the simulated PDE, so σ(O) is the observer's spectrum.
+Eigen::VectorXcd DecisiveEigenvalues(const simulation::ClosedLoop& loop) {
+  if (loop.role == Role::kActuator || !loop.has_observer) return ClosedLoopEigenvalues(loop.A);
+  const Eigen::Index offset = loop.Block("w_hat").offset;
+  const Eigen::Index size = loop.A.rows() - offset;
+  const SparseMatrix observer = loop.A.block(offset, offset, size, size);
+  return ClosedLoopEigenvalues(observer);
+}
+
+std::string LawOf(const simulation::PreparedDesign& prepared, const Scenario& scenario) {
+  if (!prepared.design) return "open loop";
+  if (!prepared.design->law.empty()) return prepared.design->law;
+  const bool actuator = scenario.pde.role == Role::kActuator;
+  std::string law = !actuator ? "Theorem 4.2 observer"
+                    : scenario.design.type == DesignType::kOutput ? "Theorem 3.4 output feedback"
+                                                                  : "Theorem 3.2 state feedback";
+  if (prepared.pde->filtered()) law += " with the Remark 3.5 input filter";
+  if (!prepared.pde->moved_modes().empty()) law += fmt::format(" ({} PDE mode(s) moved into the ODE)", prepared.pde->moved_modes().size());
+  return law;
+}
+
+}  // namespace
+
+std::filesystem::path RunFileFor(const std::filesystem::path& dir, const std::string& name, DesignMethod method) {
+  return dir / fmt::format("{}_{}.h5", name, ToString(method));
+}
+
+Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegistry& registry,
+                          const CompareOptions& options, const std::shared_ptr<spdlog::logger>& logger) {
+  const auto say = [&](const std::string& line) {
+    if (options.progress) options.progress(line);
+  };
+  const Scenario base = LoadScenario(scenario_file, options.overrides);
+  Comparison comparison;
+  comparison.scenario_name = ScenarioName(base, scenario_file);
+  comparison.scenario_file = scenario_file.string();
+  comparison.role = base.pde.role;
+  comparison.margin_parameter = base.compare.margin_parameter;
+  comparison.margin_options.max = base.compare.margin_max;
+  comparison.margin_options.tolerance = base.compare.margin_tolerance;
+  const bool with_margin = options.margin.value_or(base.compare.margin);
+  const std::vector<DesignMethod> methods = options.designs.value_or(base.compare.designs);
+  comparison.markdown = options.output_dir / "comparison.md";
+  comparison.csv = options.output_dir / "comparison.csv";
+
+  // Check every output before anything runs: a refused command leaves nothing behind.
+  std::vector<std::filesystem::path> outputs{comparison.markdown, comparison.csv};
+  for (DesignMethod method : methods) outputs.push_back(RunFileFor(options.output_dir, comparison.scenario_name, method));
+  if (!options.force) {
+    for (const auto& path : outputs) {
+      if (std::filesystem::exists(path)) {
+        throw InputError(fmt::format("{}: output exists; use --force to overwrite it", path.string()));
+      }
+    }
+  }
+  for (const auto& path : base.pde.plugin_path) {
+    if (std::filesystem::is_directory(path)) registry.ScanFolder(path); else registry.LoadFile(path);
+  }
+  const double nominal = comparison.margin_parameter == kGeneratorScale
+                             ? 1.0
+                             : NominalParameter(base, registry, comparison.margin_parameter);
+  std::filesystem::create_directories(options.output_dir);
+
+  for (DesignMethod method : methods) {
+    std::vector<std::string> overrides = options.overrides;
+    overrides.push_back(fmt::format("design.method={}", ToString(method)));
+    const Scenario scenario = LoadScenario(scenario_file, overrides);
+    DesignResult result;
+    result.method = method;
+    say(fmt::format("{}: design", ToString(method)));
+    std::optional<simulation::PreparedDesign> prepared;
+    try {
+      prepared = simulation::PrepareDesign(scenario, registry, logger);
+    } catch (const DesignError& error) {
+      result.status = std::string("refused: ") + error.what();
+      logger->warn("{} design refused: {}", ToString(method), error.what());
+      comparison.designs.push_back(std::move(result));
+      continue;
+    }
+    result.law = LawOf(*prepared, scenario);
+    result.design_seconds = prepared->design_seconds;
+    result.file = RunFileFor(options.output_dir, comparison.scenario_name, method);
+    say(fmt::format("{}: simulate -> {}", ToString(method), result.file.string()));
+    simulation::RunOptions run;
+    run.output = result.file;
+    run.force = options.force;
+    run.overrides = overrides;
+    run.prepared = &*prepared;
+    try {
+      const auto ran = simulation::RunScenario(scenario, registry, run, logger);
+      result.metrics = ran.metrics;
+      result.states = ran.state_size;
+      result.simulation_seconds = ran.simulation_seconds;
+    } catch (const simulation::IntegrationError& error) {
+      result.status = std::string("failed: ") + error.what();
+      comparison.designs.push_back(std::move(result));
+      continue;
+    }
+    comparison.tracked_signal = scenario.pde.role == Role::kActuator ? "w" : "error = w - w_hat";
+
+    say(fmt::format("{}: closed-loop spectrum ({} states)", ToString(method), result.states));
+    const Eigen::VectorXcd eigenvalues = DecisiveEigenvalues(simulation::AssembleScenarioLoop(scenario, *prepared, registry));
+    result.spectral_abscissa = SpectralAbscissa(eigenvalues);
+    if (with_margin && scenario.pde.role == Role::kSensor) {
+      logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
+    } else if (with_margin) {
+      say(fmt::format("{}: robustness margin along {}", ToString(method), comparison.margin_parameter));
+      const auto abscissa = [&](double delta) {
+        const Scenario moved = AlongFamily(scenario, comparison.margin_parameter, nominal, delta);
+        return SpectralAbscissa(DecisiveEigenvalues(simulation::AssembleScenarioLoop(moved, *prepared, registry)));
+      };
+      result.margin = SearchMargin(abscissa, comparison.margin_options);
+    }
+    result.status = "complete";
+    WriteAnalysis(result, eigenvalues, comparison);
+    comparison.designs.push_back(std::move(result));
+  }
+
+  std::ofstream(comparison.markdown) << FormatComparisonMarkdown(comparison);
+  std::ofstream(comparison.csv) << FormatComparisonCsv(comparison);
+  return comparison;
+}
+
+namespace {
+
+std::string Number(double value, int digits = 4) {
+  if (std::isnan(value)) return "n/a";
+  return fmt::format("{:.{}g}", value, digits);
+}
+
+std::string MarginText(const DesignResult& result, bool observer) {
+  if (!result.margin) return observer ? "n/a (observer)" : "not computed";
+  const auto& m = *result.margin;
+  if (!m.nominal_stable) return "0 (nominal loop not stable)";
+  const auto side = [](double value, bool capped) { return (capped ? ">= " : "") + Number(value, 3); };
+  const bool capped = m.plus <= m.minus ? m.plus_capped : m.minus_capped;
+  return fmt::format("{} (+{} / -{})", side(m.margin(), capped), side(m.plus, m.plus_capped),
+                     side(m.minus, m.minus_capped));
+}
+
+}  // namespace
+
+std::string FormatComparisonMarkdown(const Comparison& comparison) {
+  std::string text = fmt::format("# Design comparison: {}\n\nScenario `{}`.\n\n", comparison.scenario_name,
+                                 comparison.scenario_file);
+  std::string header = "| |", rule = "|---|";
+  for (const auto& design : comparison.designs) {
+    header += fmt::format(" {} |", ToString(design.method));
+    rule += "---|";
+  }
+  text += header + "\n" + rule + "\n";
+  const auto row = [&](const std::string& name, const std::function<std::string(const DesignResult&)>& cell) {
+    std::string line = "| " + name + " |";
+    for (const auto& design : comparison.designs) line += " " + (design.complete() ? cell(design) : "—") + " |";
+    text += line + "\n";
+  };
+  std::string status = "| status |";
+  for (const auto& design : comparison.designs) {
+    status += " " + (design.complete() ? std::string("complete") : design.status.substr(0, design.status.find(':'))) + " |";
+  }
+  text += status + "\n";
+  row("decay rate, trajectory", [](const DesignResult& d) { return Number(d.metrics.decay_rate); });
+  row("decay rate, spectrum", [](const DesignResult& d) { return Number(-d.spectral_abscissa); });
+  row("∫\\|u\\|² dt", [](const DesignResult& d) { return Number(d.metrics.control_energy); });
+  row("peak \\|u\\|", [](const DesignResult& d) { return Number(d.metrics.peak_control); });
+  row("time to 1 %", [](const DesignResult& d) { return Number(d.metrics.settling_time); });
+  const bool observer = comparison.role == Role::kSensor;
+  row(fmt::format("robustness margin ({})", comparison.margin_parameter),
+      [observer](const DesignResult& d) { return MarginText(d, observer); });
+  row("design time [s]", [](const DesignResult& d) { return Number(d.design_seconds, 3); });
+  row("simulation time [s]", [](const DesignResult& d) { return Number(d.simulation_seconds, 3); });
+  row("closed-loop states", [](const DesignResult& d) { return std::to_string(d.states); });
+  text += "\n";
+  for (const auto& design : comparison.designs) {
+    if (design.complete()) {
+      text += fmt::format("- **{}**: {}; file `{}`.\n", ToString(design.method), design.law, design.file.string());
+    } else {
+      text += fmt::format("- **{}**: {}\n", ToString(design.method), design.status);
+    }
+  }
+  text += fmt::format(
+      "\nDefinitions. Decay rate, trajectory: least-squares slope of −log‖{0}‖ over the second half of "
+      "the horizon; spectrum: −max Re λ of the discretised closed loop. ∫|u|² and peak |u| of the "
+      "PDE's boundary input. Time to 1 %: last output time with ‖{0}‖ ≥ 1 % of its initial value. "
+      "Robustness margin: the largest |δ| such that the loop with the nominal controller stays "
+      "exponentially stable (spectral abscissa < −{1:g}) for all tried perturbations in [−δ, δ] "
+      "along `{2}` ({3}); bracketed by doubling from 0.1 up to {4:g}, bisected to {5:g}; "
+      "\">=\" means the bound was reached.\n",
+      comparison.tracked_signal.empty() ? "w" : comparison.tracked_signal, comparison.margin_options.threshold,
+      comparison.margin_parameter,
+      comparison.margin_parameter == kGeneratorScale ? "A_h -> (1 + δ) A_h" : "p -> p0 (1 + δ)",
+      comparison.margin_options.max, comparison.margin_options.tolerance);
+  return text;
+}
+
+std::string FormatComparisonCsv(const Comparison& comparison) {
+  std::string text =
+      "design,status,decay_rate_trajectory,decay_rate_spectrum,control_energy,peak_control,"
+      "time_to_1pct,margin,margin_plus,margin_minus,margin_plus_capped,margin_minus_capped,"
+      "design_seconds,simulation_seconds,states,file\n";
+  const auto quoted = [](std::string value) {
+    std::string out = "\"";
+    for (char c : value) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+  };
+  for (const auto& d : comparison.designs) {
+    const auto g = [](double value) { return std::isnan(value) ? std::string("nan") : fmt::format("{:.12g}", value); };
+    if (!d.complete()) {
+      text += fmt::format("{},{},,,,,,,,,,,,,,\n", ToString(d.method), quoted(d.status));
+      continue;
+    }
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    text += fmt::format("{},complete,{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", ToString(d.method),
+                        g(d.metrics.decay_rate), g(-d.spectral_abscissa), g(d.metrics.control_energy),
+                        g(d.metrics.peak_control), g(d.metrics.settling_time),
+                        g(d.margin ? d.margin->margin() : nan), g(d.margin ? d.margin->plus : nan),
+                        g(d.margin ? d.margin->minus : nan), d.margin && d.margin->plus_capped ? 1 : 0,
+                        d.margin && d.margin->minus_capped ? 1 : 0, g(d.design_seconds),
+                        g(d.simulation_seconds), d.states, quoted(d.file.string()));
+  }
+  return text;
+}
+
+}  // namespace pdeode::analysis

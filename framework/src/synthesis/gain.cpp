@@ -1,0 +1,87 @@
+#include "pdeode/synthesis/gain.h"
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "pdeode/core/error.h"
+#include "pdeode/numerics/pole_placement.h"
+#include "pdeode/numerics/riccati.h"
+
+namespace pdeode::synthesis {
+
+std::string FormatComplex(Complex z) {
+  if (std::abs(z.imag()) < 1e-14 * std::max(1.0, std::abs(z))) return fmt::format("{:.6g}", z.real());
+  return fmt::format("{:.6g}{:+.6g}i", z.real(), z.imag());
+}
+
+std::string FormatList(const Eigen::VectorXcd& values) {
+  std::string text;
+  for (Eigen::Index i = 0; i < values.size(); ++i) text += (i ? ", " : "") + FormatComplex(values(i));
+  return "{" + text + "}";
+}
+
+Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& m) {
+  if (m.size() == 0) return {};
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(m, false);
+  return solver.eigenvalues();
+}
+
+void DemandHurwitz(const Eigen::VectorXcd& eigenvalues, const std::string& what) {
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+    if (!(eigenvalues(i).real() < 0)) {
+      throw DesignError(fmt::format("{} is not Hurwitz: eigenvalues {} (eigenvalue {} has Re >= 0)",
+                                    what, FormatList(eigenvalues), FormatComplex(eigenvalues(i))));
+    }
+  }
+}
+
+Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                           bool observer, std::string* method, double* condition) {
+  // Observer gains L (a + L c) are placed on the dual pair (aᵀ, cᵀ); `b` is c then.
+  const Eigen::Index n = a.rows();
+  const Eigen::Index m = observer ? b.rows() : b.cols();
+  switch (section.kind) {
+    case GainSection::Kind::kPoles: {
+      if (section.poles.size() != n) {
+        section.node->Required("poles").Fail(
+            fmt::format("has {} poles, expected {} (the size of E1)", section.poles.size(), n));
+      }
+      const auto placed = observer ? numerics::PlaceObserverPoles(a, b, section.poles)
+                                   : numerics::PlacePoles(a, b, section.poles);
+      *method = "poles (" + placed.method + ")";
+      *condition = placed.eigenvector_condition;
+      return placed.gain;
+    }
+    case GainSection::Kind::kLqr: {
+      if (section.q.rows() != n || section.q.cols() != n) {
+        section.node->Required("lqr").Required("Q").Fail(fmt::format("Q must be {} x {}", n, n));
+      }
+      if (section.r.rows() != m || section.r.cols() != m) {
+        section.node->Required("lqr").Required("R").Fail(fmt::format("R must be {} x {}", m, m));
+      }
+      *method = "lqr";
+      if (observer) {
+        const auto lqr = numerics::Lqr(a.transpose(), b.transpose(), section.q, section.r);
+        return lqr.k.transpose();
+      }
+      return numerics::Lqr(a, b, section.q, section.r).k;
+    }
+    case GainSection::Kind::kExplicit: {
+      const Eigen::Index rows = observer ? n : m;
+      const Eigen::Index cols = observer ? m : n;
+      if (section.gain.rows() != rows || section.gain.cols() != cols) {
+        section.node->Required("gain").Fail(fmt::format(
+            "{} must be {} x {}{}, got {} x {}", observer ? "L" : "K", rows, cols,
+            observer ? " (n1 x outputs)" : " (inputs x n1)", section.gain.rows(), section.gain.cols()));
+      }
+      *method = "explicit";
+      return section.gain;
+    }
+    case GainSection::Kind::kNone: break;
+  }
+  PDEODE_DEMAND(false);
+}
+
+}  // namespace pdeode::synthesis

@@ -1,0 +1,91 @@
+// `pdeode compare SCENARIO [-o DIR] [--designs sylvester,backstepping] [--set k=v ...]
+// [--no-margin] [--no-plot] [--force]`: the scenario once per design, side by side
+// (framework/include/pdeode/analysis/compare.h): run files, DIR/comparison.{md,csv}, overlay PNGs.
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "plot_script.h"
+#include "pdeode/analysis/compare.h"
+#include "pdeode/core/error.h"
+#include "pdeode/core/logging.h"
+
+namespace pdeode::cli {
+
+CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
+  struct Options {
+    std::string scenario;
+    std::string output;
+    std::vector<std::string> designs;
+    std::vector<std::string> overrides;
+    bool no_margin{false};
+    bool no_plot{false};
+    bool force{false};
+  };
+  auto options = std::make_shared<Options>();
+  auto* command = app.add_subcommand(
+      "compare",
+      "run a scenario once per design (default: the scenario's compare.designs, i.e. sylvester and "
+      "backstepping) with the same plant, PDE, initial data and perturbation; print and write a "
+      "comparison table (Markdown and CSV) with decay rates, control effort, time to 1%, "
+      "robustness margin and design time; draw overlay plots of |w| and u");
+  command->add_option("scenario", options->scenario, "scenario YAML file")->required();
+  command->add_option("-o,--output", options->output, "output folder (default out/<scenario name>-compare)");
+  command->add_option("--designs", options->designs, "designs to run, e.g. --designs sylvester,backstepping")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"sylvester", "backstepping"}));
+  command->add_option("--set", options->overrides,
+                      "override a scenario value for every design, e.g. --set pde.resolution=50 (repeatable)");
+  command->add_flag("--no-margin", options->no_margin, "skip the robustness-margin search");
+  command->add_flag("--no-plot", options->no_plot, "do not draw the PNGs");
+  command->add_flag("--force", options->force, "overwrite existing outputs");
+  return [&context, options]() {
+    analysis::CompareOptions compare;
+    compare.overrides = options->overrides;
+    compare.force = options->force;
+    if (options->no_margin) compare.margin = false;
+    if (!options->designs.empty()) {
+      std::vector<DesignMethod> methods;
+      for (const auto& name : options->designs) {
+        const DesignMethod method = name == "sylvester" ? DesignMethod::kSylvester : DesignMethod::kBackstepping;
+        if (std::find(methods.begin(), methods.end(), method) != methods.end()) {
+          throw InputError(fmt::format("--designs: '{}' is listed twice", name));
+        }
+        methods.push_back(method);
+      }
+      compare.designs = methods;
+    }
+    if (options->output.empty()) {
+      const Scenario scenario = LoadScenario(options->scenario, options->overrides);
+      const std::string stem = scenario.name.empty()
+                                   ? std::filesystem::path(options->scenario).stem().string()
+                                   : scenario.name;
+      compare.output_dir = std::filesystem::path("out") / (stem + "-compare");
+    } else {
+      compare.output_dir = options->output;
+    }
+    compare.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
+    const auto comparison =
+        analysis::CompareDesigns(options->scenario, context.Registry(), compare, GetLogger("pdeode.compare"));
+    std::fputs(analysis::FormatComparisonMarkdown(comparison).c_str(), stdout);
+    std::printf("\nwrote %s and %s\n", comparison.markdown.c_str(), comparison.csv.c_str());
+    std::vector<std::string> files;
+    for (const auto& design : comparison.designs) {
+      if (!design.file.empty()) files.push_back(design.file.string());
+    }
+    if (!options->no_plot && !files.empty()) {
+      files.push_back("-o");
+      files.push_back((compare.output_dir / comparison.scenario_name).string());
+      RunPlotScript(PlotScriptPath("PDEODE_PLOT_COMPARE_SCRIPT", PDEODE_PLOT_COMPARE_SCRIPT), files);
+    }
+    int complete = 0;
+    for (const auto& design : comparison.designs) complete += design.complete() ? 1 : 0;
+    // Refused designs are results (the table says why); no design at all is a failure.
+    return complete > 0 ? 0 : 1;
+  };
+}
+
+}  // namespace pdeode::cli

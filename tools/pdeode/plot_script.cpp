@@ -1,0 +1,67 @@
+#include "plot_script.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace pdeode::cli {
+
+namespace {
+
+std::string Python() {
+  if (const char* python = std::getenv("PDEODE_PYTHON")) return python;
+  return "/usr/bin/python3";
+}
+
+/// Runs `argv` and returns its exit status (127 when it cannot be started).
+int Spawn(const std::vector<std::string>& argv_text) {
+  std::vector<std::string> copy = argv_text;
+  std::vector<char*> argv;
+  for (auto& arg : copy) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return 127;
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+}  // namespace
+
+std::string PlotScriptPath(const char* environment_variable, const char* built_in) {
+  if (const char* script = std::getenv(environment_variable)) return script;
+  return built_in;
+}
+
+std::string ShellCommand(const std::vector<std::string>& argv) {
+  std::string text;
+  for (const auto& arg : argv) {
+    const bool plain = arg.find_first_not_of(
+                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-/=+,") ==
+                       std::string::npos;
+    text += (text.empty() ? "" : " ") + (plain ? arg : "'" + arg + "'");
+  }
+  return text;
+}
+
+bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments) {
+  std::vector<std::string> argv{Python(), script};
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  const int status = Spawn(argv);
+  if (status == 0) return true;
+  std::fprintf(stderr,
+               "pdeode: warning: the plot was not drawn (exit status %d; needs python3-h5py and "
+               "python3-matplotlib). Run by hand:\n  %s\n",
+               status, ShellCommand(argv).c_str());
+  return false;
+}
+
+}  // namespace pdeode::cli

@@ -1,0 +1,21 @@
+#pragma once
+// Drawing is left to Python (h5py + matplotlib, Debian's python3-h5py / python3-matplotlib):
+// the host runs a script of tools/ and, when it cannot, says how to run it by hand — a missing
+// plot never fails a command whose data were written.
+
+#include <string>
+#include <vector>
+
+namespace pdeode::cli {
+
+/// The script: $`environment_variable` if set, else `built_in` (its path in the source tree).
+std::string PlotScriptPath(const char* environment_variable, const char* built_in);
+
+/// Runs `$PDEODE_PYTHON` (default /usr/bin/python3, not whatever is first on PATH) on `script`
+/// with `arguments`. Returns true on success; otherwise prints a warning with the command line.
+bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments);
+
+/// `argv` as one shell-quoted line (for messages).
+std::string ShellCommand(const std::vector<std::string>& argv);
+
+}  // namespace pdeode::cli
