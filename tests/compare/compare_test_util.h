@@ -19,6 +19,7 @@
 
 #include "pdeode/plugin/registry.h"
 #include "pdeode/storage/h5_file.h"
+#include "tests/common/scratch_dir.h"
 
 namespace pdeode::analysis::testing {
 
@@ -38,24 +39,7 @@ inline std::string ScenarioFile(const std::string& name) {
   return std::string(PDEODE_SOURCE_DIR) + "/scenarios/" + name;
 }
 
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string pattern = (fs::temp_directory_path() / "pdeode-compare-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using pdeode::testing::ScratchDir;
 
 /// comparison.csv as maps column → text, one per data row.
 inline std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& file) {

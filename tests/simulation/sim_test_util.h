@@ -23,6 +23,7 @@
 #include <hdf5.h>
 
 #include "pdeode/storage/h5_file.h"
+#include "tests/common/scratch_dir.h"
 
 namespace pdeode::simulation::testing {
 
@@ -34,26 +35,7 @@ inline std::string Fixture(const std::string& name) {
   return std::string(PDEODE_SIM_FIXTURE_DIR) + "/" + name;
 }
 
-/// A fresh folder under the system temp dir, removed with everything in it at the end.
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string pattern = (fs::temp_directory_path() / "pdeode-sim-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using pdeode::testing::ScratchDir;
 
 inline std::string ReadText(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

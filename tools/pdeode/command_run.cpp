@@ -88,6 +88,11 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     const bool observer = scenario.pde.role == Role::kSensor;
     std::printf("\n%-28s %s\n", "run", scenario.name.empty() ? scenario.source_name.c_str() : scenario.name.c_str());
     std::printf("%-28s %s\n", "file", run.output.c_str());
+    if (result.design) {
+      const auto& design = *result.design;
+      std::printf("%-28s %s%s%s\n", "design", ToString(design.method), design.law.empty() ? "" : ": ",
+                  design.law.c_str());
+    }
     std::printf("%-28s %s, %ld states, %ld steps, %ld RHS, %ld factorizations\n", "integrator",
                 ToString(result.method), static_cast<long>(result.state_size), result.stats.steps,
                 result.stats.rhs_evaluations, result.stats.linear_setups);
