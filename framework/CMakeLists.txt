@@ -40,6 +40,7 @@ target_link_libraries(pdeode_framework
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 
 add_subdirectory(src/analysis)
+add_subdirectory(src/batch)
 add_subdirectory(src/numerics)
 add_subdirectory(src/simulation)
 add_subdirectory(src/synthesis)

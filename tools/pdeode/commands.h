@@ -32,6 +32,8 @@ CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context);
 CommandAction AddDesignCommand(CLI::App& app, HostContext& context);
 CommandAction AddRunCommand(CLI::App& app, HostContext& context);
 CommandAction AddCompareCommand(CLI::App& app, HostContext& context);
+CommandAction AddBatchCommand(CLI::App& app, HostContext& context);
+CommandAction AddReportCommand(CLI::App& app, HostContext& context);
 
 /// Parses `key=value` strings (from --set) into raw parameters for a schema.
 std::map<std::string, RawParameter> ParseAssignments(const std::vector<std::string>& assignments);

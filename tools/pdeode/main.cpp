@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
   add(cli::AddDesignCommand(app, context));
   add(cli::AddRunCommand(app, context));
   add(cli::AddCompareCommand(app, context));
+  add(cli::AddBatchCommand(app, context));
+  add(cli::AddReportCommand(app, context));
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// The summary of a batch, one row per run of its sweep: the run id, the swept values, the
+/// status and failure message, and the `/metrics` scalars of the run file. Collected from the
+/// run files themselves (so a rerun's summary covers the runs of earlier invocations too) and
+/// written as DIR/summary.csv and DIR/index.h5 (docs/batch.md, docs/hdf5-layout.md). Both are
+/// written to a temporary file and renamed: a reader never sees half a summary.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pdeode::batch {
+
+struct BatchPlan;
+
+struct SummaryTable {
+  std::vector<std::string> key_paths;     ///< the swept keys, in the sweep's order
+  std::vector<std::string> metric_names;  ///< every metric found in any run file, sorted
+  struct Row {
+    std::string id;
+    std::vector<std::string> values;             ///< per key path, canonical YAML text
+    std::string status;                          ///< complete, failed, running, missing, unreadable
+    std::string message;                         ///< the failure reason
+    std::vector<std::optional<double>> metrics;  ///< per metric name; empty when absent
+  };
+  std::vector<Row> rows;
+
+  std::size_t CountWithStatus(const std::string& status) const;
+};
+
+/// Reads the record of every run file of the plan.
+SummaryTable CollectSummary(const BatchPlan& plan);
+
+/// The CSV (RFC 4180 quoting): `run_id, <key paths...>, status, message, <metrics...>`; numbers
+/// in the shortest form that reads back exactly, absent metrics empty.
+/// @throws IoError when the file cannot be written.
+void WriteSummaryCsv(const SummaryTable& table, const std::filesystem::path& file);
+
+/// Reads a summary CSV back (`pdeode report`). @throws InputError "file:line: ..." when it is not
+/// one.
+SummaryTable ReadSummaryCsv(const std::filesystem::path& file);
+
+/// The same table as HDF5 (docs/hdf5-layout.md, "Batch index").
+/// @throws IoError when the file cannot be written.
+void WriteSummaryIndex(const SummaryTable& table, const std::string& scenario_file,
+                       const std::filesystem::path& file);
+
+}  // namespace pdeode::batch

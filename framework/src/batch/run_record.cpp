@@ -1,0 +1,161 @@
+#include "pdeode/batch/run_record.h"
+
+#include <fmt/format.h>
+#include <hdf5.h>
+
+#include <sstream>
+
+#include "pdeode/core/error.h"
+#include "pdeode/core/version.h"
+#include "pdeode/storage/h5_file.h"
+
+namespace pdeode::batch {
+
+namespace {
+
+/// Closes an HDF5 identifier when it goes out of scope. H5File has no read-write mode and no
+/// group listing, so the few C calls a batch needs beyond it live here.
+class Id {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Id(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  ~Id() {
+    if (id_ >= 0) closer_(id_);
+  }
+  Id(const Id&) = delete;
+  Id& operator=(const Id&) = delete;
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  Closer closer_;
+};
+
+/// A string attribute of the root group, or `fallback` when it is absent or not a string.
+std::string RootString(hid_t file, const char* name, const std::string& fallback = "") {
+  if (H5Aexists(file, name) <= 0) return fallback;
+  Id attribute(H5Aopen(file, name, H5P_DEFAULT), H5Aclose);
+  if (!attribute.valid()) return fallback;
+  Id type(H5Aget_type(attribute.get()), H5Tclose);
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0) return fallback;
+  std::string value(H5Tget_size(type.get()), '\0');
+  Id memory(H5Tcopy(type.get()), H5Tclose);  // same size and character set as in the file
+  if (H5Aread(attribute.get(), memory.get(), value.data()) < 0) return fallback;
+  while (!value.empty() && value.back() == '\0') value.pop_back();
+  return value;
+}
+
+herr_t CollectScalar(hid_t group, const char* name, const H5L_info_t*, void* data) {
+  auto& metrics = *static_cast<std::vector<std::pair<std::string, double>>*>(data);
+  Id dataset(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) return 0;  // a subgroup or something else: not a metric
+  Id space(H5Dget_space(dataset.get()), H5Sclose);
+  if (H5Sget_simple_extent_npoints(space.get()) != 1) return 0;
+  double value = 0.0;
+  if (H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value) < 0) return 0;
+  metrics.emplace_back(name, value);
+  return 0;
+}
+
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) lines.push_back(line);
+  }
+  return lines;
+}
+
+struct QuietHdf5 {
+  QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }  // pdeode reports errors itself
+};
+
+}  // namespace
+
+const char* ToString(RunRecord::State state) {
+  switch (state) {
+    case RunRecord::State::kMissing:
+      return "missing";
+    case RunRecord::State::kUnreadable:
+      return "unreadable";
+    case RunRecord::State::kRunning:
+      return "running";
+    case RunRecord::State::kComplete:
+      return "complete";
+    case RunRecord::State::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+RunRecord ReadRunRecord(const std::filesystem::path& file) {
+  static const QuietHdf5 quiet;
+  RunRecord record;
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) return record;
+  Id h5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!h5.valid()) {
+    record.state = RunRecord::State::kUnreadable;
+    record.message = "not a readable HDF5 file";
+    return record;
+  }
+  const std::string status = RootString(h5.get(), "status");
+  record.scenario_yaml = RootString(h5.get(), "scenario_yaml");
+  record.scenario_file = RootString(h5.get(), "scenario_file");
+  record.overrides = SplitLines(RootString(h5.get(), "overrides"));
+  const std::string failed = "failed: ";
+  if (status == "complete") {
+    record.state = RunRecord::State::kComplete;
+  } else if (status == "running") {
+    record.state = RunRecord::State::kRunning;
+  } else if (status.rfind(failed, 0) == 0) {
+    record.state = RunRecord::State::kFailed;
+    record.message = status.substr(failed.size());
+  } else {
+    record.state = RunRecord::State::kUnreadable;
+    record.message = status.empty() ? "no status attribute (not a pdeode run file)"
+                                    : fmt::format("unknown status '{}'", status);
+    return record;
+  }
+  if (H5Lexists(h5.get(), "/metrics", H5P_DEFAULT) > 0) {
+    Id metrics(H5Gopen2(h5.get(), "/metrics", H5P_DEFAULT), H5Gclose);
+    if (metrics.valid()) {
+      hsize_t index = 0;
+      H5Literate(metrics.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectScalar, &record.metrics);
+    }
+  }
+  return record;
+}
+
+void WriteFailureRecord(const std::filesystem::path& file, const std::string& scenario_yaml,
+                        const std::string& scenario_file, const std::vector<std::string>& overrides,
+                        const std::string& message) {
+  std::string joined;
+  for (const auto& assignment : overrides) joined += (joined.empty() ? "" : "\n") + assignment;
+  H5File h5(file, H5File::Mode::kTruncate);
+  h5.SetAttribute("/", "status", "failed: " + message);
+  h5.SetAttribute("/", "pdeode_version", std::string(kVersion));
+  h5.SetAttribute("/", "scenario_yaml", scenario_yaml);
+  h5.SetAttribute("/", "scenario_file", scenario_file);
+  h5.SetAttribute("/", "overrides", joined);
+  h5.Flush();
+}
+
+void MarkFailed(const std::filesystem::path& file, const std::string& message) {
+  static const QuietHdf5 quiet;
+  Id h5(H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+  if (!h5.valid()) throw IoError(fmt::format("{}: cannot open the HDF5 file for writing", file.string()));
+  const std::string status = "failed: " + message;
+  if (H5Aexists(h5.get(), "status") > 0) H5Adelete(h5.get(), "status");
+  Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), status.size());
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);  // as H5File writes its strings
+  Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  Id attribute(H5Acreate2(h5.get(), "status", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), status.data()) < 0) {
+    throw IoError(fmt::format("{}: /: cannot write attribute status", file.string()));
+  }
+}
+
+}  // namespace pdeode::batch

@@ -1,0 +1,96 @@
+// Run files as a batch sees them: status, metrics and origin read back; failure records for runs
+// that failed before writing anything; a file left at `running` (a killed worker) marked failed
+// without losing what it holds; files that are not run files.
+#include "pdeode/batch/run_record.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "pdeode/batch/run_executor.h"
+#include "pdeode/storage/h5_file.h"
+
+namespace pdeode::batch {
+namespace {
+
+namespace fs = std::filesystem;
+
+class RunRecordTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = fs::temp_directory_path() / ("pdeode-run-record-" + std::to_string(::getpid()));
+    fs::create_directories(folder_);
+    scenario_ = folder_ / "s.yaml";
+    std::ofstream(scenario_) << "name: s\n";
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+  RunTask Task() const {
+    return RunTask{"r", scenario_, {"a.b=1", "c=[1, 2]"}, folder_ / "r.h5", folder_ / "r.log"};
+  }
+
+  fs::path folder_, scenario_;
+};
+
+TEST_F(RunRecordTest, MissingFileGetsAFailureRecord) {
+  EXPECT_EQ(ReadRunRecord(Task().output).state, RunRecord::State::kMissing);
+  EXPECT_EQ(FinishFailedRun(Task(), "design: no"), "design: no");
+  const RunRecord record = ReadRunRecord(Task().output);
+  EXPECT_EQ(record.state, RunRecord::State::kFailed);
+  EXPECT_EQ(record.message, "design: no");
+  EXPECT_EQ(record.scenario_yaml, "name: s\n");
+  EXPECT_EQ(record.scenario_file, scenario_.string());
+  EXPECT_EQ(record.overrides, (std::vector<std::string>{"a.b=1", "c=[1, 2]"}));
+  EXPECT_TRUE(record.metrics.empty());
+}
+
+TEST_F(RunRecordTest, RunningFileIsMarkedFailedAndKeepsItsData) {
+  {
+    H5File file(Task().output, H5File::Mode::kCreateNew);
+    file.SetAttribute("/", "status", std::string("running"));
+    file.WriteVector("/trajectory/t", Eigen::VectorXd::LinSpaced(3, 0, 1));
+  }
+  EXPECT_EQ(ReadRunRecord(Task().output).state, RunRecord::State::kRunning);
+  EXPECT_EQ(FinishFailedRun(Task(), "killed by signal 9"), "killed by signal 9");
+  EXPECT_EQ(ReadRunRecord(Task().output).state, RunRecord::State::kFailed);
+  EXPECT_EQ(ReadRunRecord(Task().output).message, "killed by signal 9");
+  const H5File file(Task().output, H5File::Mode::kReadOnly);
+  EXPECT_EQ(file.ReadMatrix("/trajectory/t").size(), 3);
+}
+
+TEST_F(RunRecordTest, FailedAndCompleteFilesAreLeftAlone) {
+  {
+    H5File file(Task().output, H5File::Mode::kCreateNew);
+    file.SetAttribute("/", "status", std::string("failed: CVODE gave up at t = 3"));
+  }
+  EXPECT_EQ(FinishFailedRun(Task(), "worker exited"), "CVODE gave up at t = 3");
+  {
+    H5File file(Task().output, H5File::Mode::kTruncate);
+    file.SetAttribute("/", "status", std::string("complete"));
+    file.WriteScalar("/metrics/peak_control", 2.5);
+    file.WriteScalar("/metrics/decay_rate", 0.25);
+  }
+  EXPECT_EQ(FinishFailedRun(Task(), "worker exited"), "");
+  const RunRecord record = ReadRunRecord(Task().output);
+  EXPECT_EQ(record.state, RunRecord::State::kComplete);
+  ASSERT_EQ(record.metrics.size(), 2u);  // in name order
+  EXPECT_EQ(record.metrics[0], (std::pair<std::string, double>{"decay_rate", 0.25}));
+  EXPECT_EQ(record.metrics[1], (std::pair<std::string, double>{"peak_control", 2.5}));
+}
+
+TEST_F(RunRecordTest, FilesThatAreNotRunFilesAreUnreadableAndReplacedOnFailure) {
+  std::ofstream(Task().output) << "not HDF5";
+  EXPECT_EQ(ReadRunRecord(Task().output).state, RunRecord::State::kUnreadable);
+  {
+    H5File file(folder_ / "other.h5", H5File::Mode::kCreateNew);
+    file.SetAttribute("/", "title", std::string("someone else's"));
+  }
+  EXPECT_EQ(ReadRunRecord(folder_ / "other.h5").state, RunRecord::State::kUnreadable);
+  EXPECT_EQ(ReadRunRecord(folder_ / "other.h5").message, "no status attribute (not a pdeode run file)");
+  FinishFailedRun(Task(), "design: no");
+  EXPECT_EQ(ReadRunRecord(Task().output).state, RunRecord::State::kFailed);
+}
+
+}  // namespace
+}  // namespace pdeode::batch

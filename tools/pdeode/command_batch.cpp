@@ -1,0 +1,159 @@
+// `pdeode batch SCENARIO [-j N] [-o DIR] [--set key.path=value ...] [--force]`: every run of the
+// scenario's sweep, N at a time on this machine or spread over the ranks of `mpirun -n P`; each
+// run writes DIR/<run id>.h5; failures are recorded and the batch goes on; a second invocation
+// keeps the complete runs and redoes the rest; DIR/summary.csv and DIR/index.h5 at the end.
+// docs/batch.md describes it all.
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "batch_local.h"
+#include "batch_mpi.h"
+#include "batch_progress.h"
+#include "commands.h"
+#include "pdeode/batch/batch_plan.h"
+#include "pdeode/batch/summary.h"
+#include "pdeode/core/error.h"
+
+namespace pdeode::cli {
+
+namespace {
+
+struct BatchCommandOptions {
+  std::string scenario;
+  std::string directory;
+  int jobs{1};
+  std::vector<std::string> overrides;
+  bool force{false};
+};
+
+std::filesystem::path DefaultDirectory(const std::string& scenario) {
+  return std::filesystem::path("out") / std::filesystem::path(scenario).stem();
+}
+
+batch::BatchPlan Plan(const BatchCommandOptions& options, HostContext& context) {
+  batch::BatchOptions batch_options;
+  batch_options.scenario_file = options.scenario;
+  batch_options.overrides = options.overrides;
+  batch_options.directory = options.directory.empty() ? DefaultDirectory(options.scenario)
+                                                      : std::filesystem::path(options.directory);
+  batch_options.force = options.force;
+  batch::BatchPlan plan = batch::PlanBatch(batch_options, context.Registry());
+  std::error_code error;
+  std::filesystem::create_directories(plan.directory / "logs", error);
+  if (error)
+    throw IoError(
+        fmt::format("{}: cannot create the output folder ({})", plan.directory.string(), error.message()));
+  return plan;
+}
+
+/// What this invocation is going to do, before it starts.
+void PrintPlan(const batch::BatchPlan& plan, const std::string& where) {
+  std::map<std::string, int> reasons;
+  for (const auto& run : plan.runs) ++reasons[run.reason];
+  std::string counts;
+  for (const auto& [reason, count] : reasons)
+    counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", count, reason);
+  std::fprintf(stderr, "pdeode batch %s -> %s: %zu runs (%s, %s); %zu to run %s\n",
+               plan.scenario_file.c_str(), plan.directory.c_str(), plan.runs.size(),
+               plan.sweep.mode == batch::SweepMode::kGrid ? "grid" : "zip", counts.c_str(), plan.CountToRun(),
+               where.c_str());
+}
+
+/// Writes the summary from the run files and prints the result; the exit code of the batch.
+int Finish(const batch::BatchPlan& plan, const BatchProgress& progress) {
+  const batch::SummaryTable table = batch::CollectSummary(plan);
+  const auto csv = plan.directory / "summary.csv";
+  const auto index = plan.directory / "index.h5";
+  batch::WriteSummaryCsv(table, csv);
+  batch::WriteSummaryIndex(table, plan.scenario_file.string(), index);
+  const std::size_t complete = table.CountWithStatus("complete");
+  const std::size_t kept = plan.runs.size() - plan.CountToRun();
+  std::printf("batch      %s\n", plan.scenario_file.c_str());
+  std::printf("runs       %zu: %zu complete, %zu failed, %zu other\n", table.rows.size(), complete,
+              table.CountWithStatus("failed"),
+              table.rows.size() - complete - table.CountWithStatus("failed"));
+  std::printf("this time  %zu run (%zu failed), %zu skipped (complete before), %s\n", progress.done(),
+              progress.failed(), kept, FormatDuration(progress.elapsed()).c_str());
+  if (progress.done() > 0 && progress.elapsed() > 0) {
+    std::printf("throughput %.3g runs/s\n", progress.done() / progress.elapsed());
+  }
+  std::printf("summary    %s\nindex      %s\n", csv.c_str(), index.c_str());
+  for (const auto& row : table.rows) {
+    if (row.status != "complete")
+      std::printf("  %-8s %s: %s\n", row.status.c_str(), row.id.c_str(), row.message.c_str());
+  }
+  return complete == table.rows.size() ? 0 : 1;
+}
+
+int RunUnderMpi(const BatchCommandOptions& options, HostContext& context) {
+  if (options.jobs != 1) {
+    throw InputError(
+        "-j cannot be combined with mpirun: each rank does one run at a time; use "
+        "'mpirun -n P' with more ranks instead");
+  }
+  MpiWorld world;
+  if (world.rank() != 0) {
+    PluginRegistry* registry = nullptr;
+    std::string problem;
+    try {
+      registry = &context.Registry();
+    } catch (const Error& error) {
+      problem = error.what();
+    }
+    world.ServeRuns(registry, problem);
+    return 0;
+  }
+  batch::BatchPlan plan;
+  try {
+    plan = Plan(options, context);
+  } catch (...) {
+    world.StopWorkers();  // they are waiting for work that will not come
+    throw;
+  }
+  PrintPlan(plan, fmt::format("on {} MPI ranks", world.size()));
+  BatchProgress progress(plan.CountToRun());
+  try {
+    world.DistributeRuns(plan, context.Registry(), progress);
+  } catch (const std::exception& error) {
+    // Other ranks are mid-run or waiting for rank 0: end them all rather than hang.
+    std::fprintf(stderr, "pdeode: error: %s (aborting the MPI job)\n", error.what());
+    world.Abort();
+  }
+  return Finish(plan, progress);
+}
+
+}  // namespace
+
+CommandAction AddBatchCommand(CLI::App& app, HostContext& context) {
+  auto options = std::make_shared<BatchCommandOptions>();
+  auto* command = app.add_subcommand(
+      "batch",
+      "run every run of a scenario's sweep section (docs/batch.md): N at a time here, or spread "
+      "over the ranks of 'mpirun -n P pdeode batch ...'; each run writes DIR/<run id>.h5, a "
+      "failed run is recorded and the others go on, and running the same command again keeps the "
+      "complete runs and redoes the rest; DIR/summary.csv and DIR/index.h5 list every run with "
+      "its swept values, status and metrics (see 'pdeode report')");
+  command->add_option("scenario", options->scenario, "scenario YAML file with a sweep section")->required();
+  command->add_option("-o,--output", options->directory, "output folder (default out/<scenario file stem>)");
+  command->add_option("-j,--jobs", options->jobs, "runs at a time on this machine (worker processes)")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  command->add_option("--set", options->overrides,
+                      "override a value in every run, e.g. --set simulation.t_end=5 (repeatable; "
+                      "not a swept key)");
+  command->add_flag("--force", options->force, "redo every run, also the complete ones");
+  return [&context, options]() {
+    if (MpiWorld::Launched()) return RunUnderMpi(*options, context);
+    const batch::BatchPlan plan = Plan(*options, context);
+    PrintPlan(plan, fmt::format("with {} worker process{}", options->jobs, options->jobs == 1 ? "" : "es"));
+    BatchProgress progress(plan.CountToRun());
+    RunLocally(plan, options->jobs, context.Registry(), progress);
+    return Finish(plan, progress);
+  };
+}
+
+}  // namespace pdeode::cli
