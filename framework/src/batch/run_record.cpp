@@ -8,29 +8,14 @@
 #include "pdeode/core/error.h"
 #include "pdeode/core/version.h"
 #include "pdeode/storage/h5_file.h"
+#include "pdeode/storage/h5_handle.h"
 
 namespace pdeode::batch {
 
 namespace {
 
-/// Closes an HDF5 identifier when it goes out of scope. H5File has no read-write mode and no
-/// group listing, so the few C calls a batch needs beyond it live here.
-class Id {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Id(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  ~Id() {
-    if (id_ >= 0) closer_(id_);
-  }
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-  Closer closer_;
-};
+// H5File has no group listing, so the few C calls a batch needs beyond it live here.
+using Id = H5Handle;
 
 /// A string attribute of the root group, or `fallback` when it is absent or not a string.
 std::string RootString(hid_t file, const char* name, const std::string& fallback = "") {

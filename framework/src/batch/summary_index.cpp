@@ -11,27 +11,13 @@
 #include "pdeode/batch/summary.h"
 #include "pdeode/core/error.h"
 #include "pdeode/core/version.h"
+#include "pdeode/storage/h5_handle.h"
 
 namespace pdeode::batch {
 
 namespace {
 
-class Id {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Id(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  ~Id() {
-    if (id_ >= 0) closer_(id_);
-  }
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-  Closer closer_;
-};
+using Id = H5Handle;
 
 class IndexWriter {
  public:

@@ -6,28 +6,13 @@
 #include <algorithm>
 
 #include "pdeode/core/error.h"
+#include "pdeode/storage/h5_handle.h"
 
 namespace pdeode {
 
 namespace {
 
-/// Closes an HDF5 identifier with the right function when it goes out of scope.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
-  ~Handle() {
-    if (id_ >= 0) closer_(id_);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  hid_t get() const { return id_; }
-  bool valid() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-  Closer closer_;
-};
+using Handle = H5Handle;
 
 /// HDF5's automatic error printing goes to stderr; pdeode reports errors itself.
 struct SilenceHdf5 {
