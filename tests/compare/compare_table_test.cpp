@@ -19,6 +19,17 @@ void ExpectRelative(double expected, double actual, double tolerance, const std:
       << what << ": table " << actual << ", recomputed " << expected;
 }
 
+/// CompareDesigns on scenarios/`file` into `dir`, with `overrides` and without the margin search.
+Comparison CompareWithoutMargin(const ScratchDir& dir, const std::string& file,
+                                const std::vector<std::string>& overrides) {
+  auto registry = BuiltPlugins();
+  CompareOptions options;
+  options.output_dir = dir.path();
+  options.overrides = overrides;
+  options.margin = false;
+  return CompareDesigns(ScenarioFile(file), *registry, options, QuietLogger());
+}
+
 TEST(CompareTable, NumbersAreRecomputableFromTheRunFiles) {
   ScratchDir dir;
   auto registry = BuiltPlugins();
@@ -64,17 +75,11 @@ TEST(CompareTable, HeatDirichletLoopsHaveTheirTargetSpectra) {
   // {-1.5, -2} ∪ the target rod (-π²/4 ≈ -2.47), the ODE part up to the O(h²) discretisation
   // (observed 2.7e-3 at N = 40; tests/backstepping checks the order).
   ScratchDir dir;
-  auto registry = BuiltPlugins();
-  CompareOptions options;
-  options.output_dir = dir.path();
-  options.overrides = {"pde.resolution=40", "simulation.t_end=8"};
-  options.margin = false;
-  const Comparison comparison =
-      CompareDesigns(ScenarioFile("compare_heat_dirichlet.yaml"), *registry, options, QuietLogger());
+  const Comparison comparison = CompareWithoutMargin(dir, "compare_heat_dirichlet.yaml", {"pde.resolution=40", "simulation.t_end=8"});
   ASSERT_TRUE(comparison.designs[0].complete());
   ASSERT_TRUE(comparison.designs[1].complete());
   EXPECT_NEAR(-comparison.designs[0].spectral_abscissa, 1.0, 1e-9);
-  EXPECT_NEAR(-comparison.designs[1].spectral_abscissa, 1.5, 1e-2);
+  EXPECT_NEAR(-comparison.designs[1].spectral_abscissa, 1.5, 5e-3);
   // The Sylvester loop carries the filter state: one more discrete state.
   EXPECT_EQ(comparison.designs[0].states, comparison.designs[1].states + 1);
   EXPECT_FALSE(comparison.designs[0].margin.has_value());
@@ -90,13 +95,7 @@ TEST(CompareTable, TransportDesignsCoincideAsBsSection6Says) {
   // One input: the poles fix K, and K_N = K e^{ED} makes the two laws the same (bs.md §6). The
   // runs then agree up to the discretisation of the predictor's integral (trapezoid, O(h²)).
   ScratchDir dir;
-  auto registry = BuiltPlugins();
-  CompareOptions options;
-  options.output_dir = dir.path();
-  options.overrides = {"pde.resolution=100", "simulation.t_end=10"};
-  options.margin = false;
-  const Comparison comparison =
-      CompareDesigns(ScenarioFile("compare_transport_delay.yaml"), *registry, options, QuietLogger());
+  const Comparison comparison = CompareWithoutMargin(dir, "compare_transport_delay.yaml", {"pde.resolution=100", "simulation.t_end=10"});
   ASSERT_TRUE(comparison.designs[0].complete());
   ASSERT_TRUE(comparison.designs[1].complete());
   const auto& s = comparison.designs[0].metrics;
@@ -113,13 +112,7 @@ TEST(CompareTable, TransportDesignsCoincideAsBsSection6Says) {
 
 TEST(CompareTable, StringRefusesSylvesterAndRunsBackstepping) {
   ScratchDir dir;
-  auto registry = BuiltPlugins();
-  CompareOptions options;
-  options.output_dir = dir.path();
-  options.overrides = {"pde.resolution=80", "simulation.t_end=4"};
-  options.margin = false;
-  const Comparison comparison =
-      CompareDesigns(ScenarioFile("compare_string.yaml"), *registry, options, QuietLogger());
+  const Comparison comparison = CompareWithoutMargin(dir, "compare_string.yaml", {"pde.resolution=80", "simulation.t_end=4"});
   ASSERT_EQ(comparison.designs.size(), 2u);
   const auto& sylvester = comparison.designs[0];
   EXPECT_EQ(sylvester.status.rfind("refused: ", 0), 0u) << sylvester.status;
