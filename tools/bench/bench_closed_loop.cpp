@@ -19,7 +19,6 @@
 #include "pdeode/core/logging.h"
 #include "pdeode/plugin/registry.h"
 #include "pdeode/scenario/scenario.h"
-#include "pdeode/simulation/closed_loop.h"
 #include "pdeode/simulation/integrator.h"
 #include "pdeode/simulation/run.h"
 
@@ -40,11 +39,8 @@ int main(int argc, char** argv) {
   registry.ScanFolder(PDEODE_BENCH_PLUGIN_DIR);
 
   // Integration alone: assemble once, integrate to t_end without output.
-  const auto model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
-  const synthesis::DesignPde pde(*model, scenario.pde.role, scenario.pde.resolution);
-  const auto design = synthesis::DesignSylvester(scenario.plant, pde, scenario.design, scenario.pde.role,
-                                                 GetLogger("pdeode.bench"));
-  const auto loop = simulation::AssembleClosedLoop(scenario, pde, &design, pde.discrete());
+  const auto prepared = simulation::PrepareDesign(scenario, registry, GetLogger("pdeode.bench"));
+  const auto loop = simulation::AssembleScenarioLoop(scenario, prepared, registry);
   simulation::IntegratorOptions options;
   options.rtol = scenario.simulation.rtol;
   options.atol = scenario.simulation.atol;

@@ -1,6 +1,7 @@
-// `pdeode design SCENARIO [-o FILE.h5] [--set key.path=value ...] [--force]`: the design only. Prints σ(E1), the PBH
+// `pdeode design SCENARIO [-o FILE.h5] [--set key.path=value ...] [--force] [--strict]`: the design only. Prints σ(E1), the PBH
 // margins, ΠB1 or C1Π, K, L and the achieved eigenvalues (for design.method: backstepping, the
-// law of bs.md and its gains); with -o writes the /design group.
+// law and its gains) and the verification of the nominal closed loop; with -o writes the /design
+// and /verification groups.
 
 #include <fmt/format.h>
 
@@ -22,6 +23,7 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
     std::string scenario;
     std::string output;
     bool force{false};
+    bool strict{false};
     std::vector<std::string> overrides;
   };
   auto options = std::make_shared<Options>();
@@ -29,6 +31,8 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
   command->add_option("scenario", options->scenario, "scenario YAML file")->required();
   command->add_option("-o,--output", options->output, "write the /design group to this HDF5 file");
   command->add_flag("--force", options->force, "overwrite an existing output file");
+  command->add_flag("--strict", options->strict,
+                    "refuse (exit 2) a design whose closed loop misses the eigenvalues it promised");
   command->add_option("--set", options->overrides,
                       "override a scenario value, e.g. --set design.method=backstepping (repeatable)");
   return [&context, options]() {
@@ -42,13 +46,24 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
     }
     const auto& design = *prepared.design;
     std::fputs(FormatDesignSummary(design).c_str(), stdout);
+    if (prepared.verification) {
+      std::printf("  verification: %s\n", prepared.verification->Summary().c_str());
+      for (const auto& finding : prepared.verification->findings) std::printf("    %s\n", finding.c_str());
+    }
+    std::fflush(stdout);
+    simulation::ReportVerification(prepared, options->strict, GetLogger("pdeode.design"));
     if (!options->output.empty()) {
       H5File file(options->output, H5File::Mode::kTruncate);
       file.SetAttribute("/", "status", std::string("running"));
       file.SetAttribute("/", "pdeode_version", std::string(kVersion));
       file.SetAttribute("/", "scenario_yaml", scenario.text);
       file.SetAttribute("/", "scenario_file", scenario.source_name);
+      std::string overrides;
+      for (const auto& assignment : options->overrides) overrides += (overrides.empty() ? "" : "\n") + assignment;
+      file.SetAttribute("/", "overrides", overrides);
+      file.SetAttribute("/", "plugin", scenario.pde.plugin);
       WriteDesignGroup(file, design);
+      if (prepared.verification) WriteVerificationGroup(file, *prepared.verification);
       file.SetAttribute("/", "status", std::string("complete"));
       file.Flush();
       std::printf("wrote %s\n", options->output.c_str());

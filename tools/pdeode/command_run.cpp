@@ -1,4 +1,4 @@
-// `pdeode run SCENARIO [-o FILE.h5] [--set key.path=value ...] [--force]`: design, simulate and
+// `pdeode run SCENARIO [-o FILE.h5] [--set key.path=value ...] [--force] [--strict]`: design, simulate and
 // store one run. A progress bar on a terminal (plain lines every 10% otherwise), a summary table
 // at the end.
 
@@ -62,6 +62,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     std::string output;
     std::vector<std::string> overrides;
     bool force{false};
+    bool strict{false};
   };
   auto options = std::make_shared<Options>();
   auto* command = app.add_subcommand("run", "design, simulate and store one scenario run (HDF5)");
@@ -70,9 +71,12 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
   command->add_option("--set", options->overrides,
                       "override a scenario value, e.g. --set simulation.t_end=5 (repeatable)");
   command->add_flag("--force", options->force, "overwrite an existing output file");
+  command->add_flag("--strict", options->strict,
+                    "refuse (exit 2, nothing written) a design whose closed loop misses the eigenvalues it promised");
   return [&context, options]() {
     const Scenario scenario = LoadScenario(options->scenario, options->overrides);
     simulation::RunOptions run;
+    run.strict = options->strict;
     run.output = options->output.empty() ? DefaultOutput(scenario) : std::filesystem::path(options->output);
     run.force = options->force;
     run.overrides = options->overrides;
@@ -92,6 +96,10 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
       const auto& design = *result.design;
       std::printf("%-28s %s%s%s\n", "design", ToString(design.method), design.law.empty() ? "" : ": ",
                   design.law.c_str());
+    }
+    if (result.verification) {
+      std::printf("%-28s %s\n", "verification", result.verification->Summary().c_str());
+      for (const auto& finding : result.verification->findings) std::printf("%-28s %s\n", "", finding.c_str());
     }
     std::printf("%-28s %s, %ld states, %ld steps, %ld RHS, %ld factorizations\n", "integrator",
                 ToString(result.method), static_cast<long>(result.state_size), result.stats.steps,

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "pdeode/analysis/spectrum.h"
+#include "pdeode/analysis/verification.h"
 #include "pdeode/core/error.h"
 #include "pdeode/pde/parameters.h"
 #include "pdeode/simulation/run.h"
@@ -77,28 +78,19 @@ void WriteAnalysis(const DesignResult& result, const Eigen::VectorXcd& eigenvalu
   file.Flush();
 }
 
-/// The spectrum that decides the loop's decay: the whole closed loop (actuator), or the observer
-/// block (sensor). With an uncontrolled plant the sensor loop contains σ(E) itself; the error
-/// e = x − x̂ obeys ė = O e with O the observer's own block when the observer's PDE copy is
-/// the simulated PDE, so σ(O) is the observer's spectrum.
-Eigen::VectorXcd DecisiveEigenvalues(const simulation::ClosedLoop& loop) {
-  if (loop.role == Role::kActuator || !loop.has_observer) return ClosedLoopEigenvalues(loop.A);
-  const Eigen::Index offset = loop.Block("w_hat").offset;
-  const Eigen::Index size = loop.A.rows() - offset;
-  const SparseMatrix observer = loop.A.block(offset, offset, size, size);
-  return ClosedLoopEigenvalues(observer);
+/// The spectral abscissa of a (perturbed) loop, computed like the verification's: the same
+/// decisive matrix (analysis/verification.h), the same eigenvalue routine and shift, so the
+/// nominal abscissa and the margin search can never disagree.
+double LoopAbscissa(const simulation::ClosedLoop& loop, const Verification& nominal, std::size_t targets) {
+  const VerificationOptions options;
+  const double promised = std::isfinite(nominal.promised_abscissa) ? nominal.promised_abscissa : 0.0;
+  const double shift = promised + std::max(1.0, 0.5 * std::abs(promised));
+  return SpectralAbscissa(DecisiveEigenvalues(DecisiveMatrix(loop), static_cast<Eigen::Index>(targets) + 12,
+                                              shift, options.dense_limit));
 }
 
-std::string LawOf(const simulation::PreparedDesign& prepared, const Scenario& scenario) {
-  if (!prepared.design) return "open loop";
-  if (!prepared.design->law.empty()) return prepared.design->law;
-  const bool actuator = scenario.pde.role == Role::kActuator;
-  std::string law = !actuator ? "Theorem 4.2 observer"
-                    : scenario.design.type == DesignType::kOutput ? "Theorem 3.4 output feedback"
-                                                                  : "Theorem 3.2 state feedback";
-  if (prepared.pde->filtered()) law += " with the Remark 3.5 input filter";
-  if (!prepared.pde->moved_modes().empty()) law += fmt::format(" ({} PDE mode(s) moved into the ODE)", prepared.pde->moved_modes().size());
-  return law;
+std::string LawOf(const simulation::PreparedDesign& prepared) {
+  return prepared.realization ? prepared.realization->law : "open loop";
 }
 
 }  // namespace
@@ -159,7 +151,8 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
       comparison.designs.push_back(std::move(result));
       continue;
     }
-    result.law = LawOf(*prepared, scenario);
+    result.law = LawOf(*prepared);
+    simulation::ReportVerification(*prepared, options.strict, logger);
     result.design_seconds = prepared->design_seconds;
     result.file = RunFileFor(options.output_dir, comparison.scenario_name, method);
     say(fmt::format("{}: simulate -> {}", ToString(method), result.file.string()));
@@ -180,16 +173,24 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
     }
     comparison.tracked_signal = scenario.pde.role == Role::kActuator ? "w" : "error = w - w_hat";
 
-    say(fmt::format("{}: closed-loop spectrum ({} states)", ToString(method), result.states));
-    const Eigen::VectorXcd eigenvalues = DecisiveEigenvalues(simulation::AssembleScenarioLoop(scenario, *prepared, registry));
-    result.spectral_abscissa = SpectralAbscissa(eigenvalues);
+    const Verification& verification = *prepared->verification;
+    const Eigen::VectorXcd& eigenvalues = verification.eigenvalues;
+    result.verdict = verification.verdict;
+    result.spectral_abscissa = verification.spectral_abscissa;
+    if (!scenario.perturb.parameters.empty() || scenario.perturb.generator_scale != 0.0) {
+      // The table's spectrum is that of the simulated (perturbed) loop, like its trajectory.
+      result.spectral_abscissa =
+          LoopAbscissa(simulation::AssembleScenarioLoop(scenario, *prepared, registry), verification,
+                       prepared->promise.targets.size());
+    }
     if (with_margin && scenario.pde.role == Role::kSensor) {
       logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
     } else if (with_margin) {
       say(fmt::format("{}: robustness margin along {}", ToString(method), comparison.margin_parameter));
       const auto abscissa = [&](double delta) {
         const Scenario moved = AlongFamily(scenario, comparison.margin_parameter, nominal, delta);
-        return SpectralAbscissa(DecisiveEigenvalues(simulation::AssembleScenarioLoop(moved, *prepared, registry)));
+        return LoopAbscissa(simulation::AssembleScenarioLoop(moved, *prepared, registry), verification,
+                            prepared->promise.targets.size());
       };
       result.margin = SearchMargin(abscissa, comparison.margin_options);
     }
@@ -243,6 +244,7 @@ std::string FormatComparisonMarkdown(const Comparison& comparison) {
   text += status + "\n";
   row("decay rate, trajectory", [](const DesignResult& d) { return Number(d.metrics.decay_rate); });
   row("decay rate, spectrum", [](const DesignResult& d) { return Number(-d.spectral_abscissa); });
+  row("verification", [](const DesignResult& d) { return d.verdict; });
   row("∫\\|u\\|² dt", [](const DesignResult& d) { return Number(d.metrics.control_energy); });
   row("peak \\|u\\|", [](const DesignResult& d) { return Number(d.metrics.peak_control); });
   row("time to 1 %", [](const DesignResult& d) { return Number(d.metrics.settling_time); });

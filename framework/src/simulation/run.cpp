@@ -90,20 +90,62 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
   prepared.model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
   prepared.pde = std::make_unique<synthesis::DesignPde>(*prepared.model, scenario.pde.role,
                                                         scenario.pde.resolution, scenario.design.method);
+  prepared.plant = synthesis::BindPlant(scenario.plant, prepared.pde->inputs(), prepared.pde->outputs(),
+                                        scenario.pde.role);
   if (scenario.simulation.loop != SimulationSection::Loop::kOpen) {
-    prepared.design = synthesis::Design(scenario.plant, *prepared.pde, scenario.design, scenario.pde.role, logger);
+    auto designed = synthesis::Design(scenario.plant, *prepared.pde, scenario.design, scenario.pde.role, logger);
+    prepared.design = std::move(designed.record);
+    prepared.realization = std::move(designed.realization);
+    prepared.promise = std::move(designed.promise);
   }
   // Design time = model, discretisation and synthesis: what a method costs before the first step.
   prepared.design_seconds = Seconds(design_start);
   if (prepared.design) prepared.design->design_seconds = prepared.design_seconds;
+  if (prepared.realization) {
+    // The design checked on the loop it drives: the nominal cascade closed by its realization.
+    const auto cascade = synthesis::BuildDiscreteCascade(prepared.plant, prepared.pde->discrete(), scenario.pde.role);
+    const ClosedLoop nominal = AssembleClosedLoop(cascade, &*prepared.realization, Eigen::VectorXd::Zero(cascade.states()));
+    prepared.verification = analysis::VerifyLoop(nominal, prepared.promise, *prepared.pde);
+  }
   return prepared;
+}
+
+void ReportVerification(const PreparedDesign& prepared, bool strict, const std::shared_ptr<spdlog::logger>& logger) {
+  if (!prepared.verification) return;
+  const auto& verification = *prepared.verification;
+  if (verification.ok()) {
+    logger->info("verification {}", verification.Summary());
+    return;
+  }
+  std::string findings;
+  for (const auto& finding : verification.findings) {
+    logger->warn("verification: {}", finding);
+    findings += (findings.empty() ? "" : "; ") + finding;
+  }
+  if (strict) {
+    throw DesignError(fmt::format("verification (--strict): the closed loop misses what the design "
+                                  "promised: {}", findings));
+  }
 }
 
 ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& prepared,
                                 PluginRegistry& registry, DiscreteSystem* simulated) {
   PdeModelPtr perturbed_model;
   DiscreteSystem system = SimulatedSystem(scenario, *prepared.model, *prepared.pde, registry, &perturbed_model);
-  ClosedLoop loop = AssembleClosedLoop(scenario, *prepared.pde, prepared.design ? &*prepared.design : nullptr, system);
+  if (prepared.realization && system.A.rows() != prepared.pde->discrete().A.rows()) {
+    throw InputError(fmt::format(
+        "perturb: the simulated PDE has {} discrete states, the designed-for one {}; a "
+        "perturbation must keep the grid (change coefficients, not the resolution)",
+        system.A.rows(), prepared.pde->discrete().A.rows()));
+  }
+  const synthesis::DiscreteCascade cascade =
+      synthesis::BuildDiscreteCascade(prepared.plant, system, scenario.pde.role);
+  Eigen::VectorXd x0(cascade.states());
+  x0.head(cascade.plant_states) = prepared.plant.initial_state;
+  x0.tail(cascade.pde_states) =
+      InitialPdeState(system, scenario.simulation.initial_profiles, "simulation.initial_profiles");
+  const bool open = scenario.simulation.loop == SimulationSection::Loop::kOpen || !prepared.realization;
+  ClosedLoop loop = AssembleClosedLoop(cascade, open ? nullptr : &*prepared.realization, x0);
   if (simulated != nullptr) *simulated = std::move(system);
   return loop;
 }
@@ -114,11 +156,15 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     throw InputError(fmt::format("{}: output file exists; use --force to overwrite it", options.output.string()));
   }
   std::optional<PreparedDesign> own;
-  if (options.prepared == nullptr) own = PrepareDesign(scenario, registry, logger);
+  if (options.prepared == nullptr) {
+    own = PrepareDesign(scenario, registry, logger);
+    ReportVerification(*own, options.strict, logger);
+  }
   const PreparedDesign& prepared = options.prepared != nullptr ? *options.prepared : *own;
   const synthesis::DesignPde& pde = *prepared.pde;
   RunResult result;
   result.design = prepared.design;
+  result.verification = prepared.verification;
   result.design_seconds = prepared.design_seconds;
 
   DiscreteSystem simulated;
@@ -143,6 +189,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   file.SetAttribute("/", "plugin", scenario.pde.plugin);
   file.SetAttribute("/", "integrator", std::string(ToString(result.method)));
   if (result.design) WriteDesignGroup(file, *result.design);
+  if (prepared.verification) WriteVerificationGroup(file, *prepared.verification);
   file.WriteVector("/grid/x", simulated.nodes);
   file.Flush();
 
@@ -167,10 +214,8 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   }
   std::unique_ptr<H5File::RowAppender> controller_rows, w_hat_rows, error_rows;
   if (loop.has_observer && actuator) {
-    const auto& cw = loop.Block("controller_w");
-    const auto& cz = loop.Block("controller_z");
     controller_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/controller",
-                                                            static_cast<int>(cw.size + cz.size));
+                                                            static_cast<int>(loop.controller.size));
   }
   if (loop.has_observer && !actuator) {
     w_hat_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/w_hat", static_cast<int>(n));
@@ -206,10 +251,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
       profile_rows[i]->Append((simulated.profiles[i].map * x.segment(z_block.offset, z_block.size)).transpose());
     }
     double tracked = x.head(n).norm();
-    if (controller_rows) {
-      const auto& cw = loop.Block("controller_w");
-      controller_rows->Append(x.segment(cw.offset, controller_rows ? x.size() - cw.offset : 0).transpose());
-    }
+    if (controller_rows) controller_rows->Append(x.segment(loop.controller.offset, loop.controller.size).transpose());
     if (error_rows) {
       const auto& w_hat = loop.Block("w_hat");
       w_hat_rows->Append(x.segment(w_hat.offset, n).transpose());

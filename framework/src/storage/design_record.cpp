@@ -29,6 +29,38 @@ std::string FormatEigenvalues(const Eigen::VectorXcd& values) {
 
 }  // namespace
 
+void WriteVerificationGroup(H5File& file, const analysis::Verification& verification) {
+  const std::string group = "/verification";
+  file.WriteComplexVector(group + "/eigenvalues", verification.eigenvalues);
+  const Eigen::Index k = static_cast<Eigen::Index>(verification.targets.size());
+  Eigen::VectorXcd targets(k), nearest(k);
+  Eigen::VectorXd distance(k), met(k);
+  std::string what;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const auto& check = verification.targets[static_cast<std::size_t>(i)];
+    targets(i) = check.target;
+    nearest(i) = check.nearest;
+    distance(i) = check.distance;
+    met(i) = check.met ? 1.0 : 0.0;
+    what += (what.empty() ? "" : "\n") + check.what;
+  }
+  file.WriteComplexVector(group + "/targets", targets);
+  file.WriteComplexVector(group + "/nearest", nearest);
+  file.WriteVector(group + "/distance", distance);
+  file.WriteVector(group + "/met", met);
+  file.SetAttribute(group, "verdict", verification.verdict);
+  file.SetAttribute(group, "target_sources", what);
+  file.SetAttribute(group, "spectral_abscissa", verification.spectral_abscissa);
+  file.SetAttribute(group, "promised_abscissa", verification.promised_abscissa);
+  file.SetAttribute(group, "pde_abscissa", verification.pde_abscissa);
+  file.SetAttribute(group, "pde_part", verification.pde_what);
+  file.SetAttribute(group, "tolerance", verification.tolerance);
+  file.SetAttribute(group, "spectrum_method", verification.spectrum_method);
+  std::string findings;
+  for (const auto& finding : verification.findings) findings += (findings.empty() ? "" : "\n") + finding;
+  file.SetAttribute(group, "findings", findings);
+}
+
 void WriteDesignGroup(H5File& file, const synthesis::SylvesterDesign& design) {
   const bool actuator = design.role == Role::kActuator;
   file.EnsureGroup("/design");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "pdeode/core/error.h"
 
@@ -12,31 +13,82 @@ namespace pdeode::synthesis {
 
 namespace {
 
-/// Right and left eigenvectors of the sparse A_h at the eigenvalue nearest to `lambda`, by
-/// inverse iteration with the shift lambda + δ (δ keeps the shifted matrix nonsingular even
-/// when A_h has the eigenvalue exactly, as the Neumann rod's constant mode).
+/// [[A − σI, border_col], [border_rowᵀ, 0]]: nonsingular at a simple eigenvalue σ of A as long
+/// as the borders are not orthogonal to its left and right eigenvectors, so it stays well
+/// conditioned where A − σI itself is singular (the Neumann rod's constant mode, or any grid
+/// fine enough that a small shift drowns in ‖A_h‖).
+SparseMatrix BorderedShift(const SparseMatrix& a, double sigma, const Eigen::VectorXd& border_col,
+                           const Eigen::VectorXd& border_row) {
+  const Eigen::Index n = a.rows();
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<std::size_t>(a.nonZeros() + 3 * n));
+  for (int col = 0; col < a.outerSize(); ++col) {
+    for (SparseMatrix::InnerIterator it(a, col); it; ++it) entries.emplace_back(it.row(), it.col(), it.value());
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    entries.emplace_back(i, i, -sigma);
+    entries.emplace_back(i, n, border_col(i));
+    entries.emplace_back(n, i, border_row(i));
+  }
+  SparseMatrix bordered(n + 1, n + 1);
+  bordered.setFromTriplets(entries.begin(), entries.end());
+  bordered.makeCompressed();
+  return bordered;
+}
+
+/// Right and left eigenvectors of the sparse A_h at the eigenvalue nearest to `lambda`: inverse
+/// iteration through the bordered matrix (x solves (A − σI) x ∥ l, rᵀ x = 1) with the two-sided
+/// Rayleigh quotient as the next shift. Converges in a few steps from the plugin's exact
+/// eigenvalue, whose discrete counterpart differs by the discretization error.
+/// @throws NumericalError when the bordered matrix is singular or the iteration stalls.
 void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* right,
                          Eigen::VectorXd* left, double* discrete_lambda) {
   const Eigen::Index n = a.rows();
-  const double shift = lambda + 1e-6 * std::max(1.0, std::abs(lambda));
-  SparseMatrix shifted = a;
-  for (Eigen::Index i = 0; i < n; ++i) shifted.coeffRef(i, i) -= shift;
-  shifted.makeCompressed();
-  Eigen::SparseLU<SparseMatrix> lu(shifted);
-  PDEODE_DEMAND(lu.info() == Eigen::Success);
-  SparseMatrix shifted_t = SparseMatrix(shifted.transpose());
-  Eigen::SparseLU<SparseMatrix> lu_t(shifted_t);
-  PDEODE_DEMAND(lu_t.info() == Eigen::Success);
-  Eigen::VectorXd r = Eigen::VectorXd::Ones(n), l = Eigen::VectorXd::Ones(n);
-  for (int iteration = 0; iteration < 8; ++iteration) {
-    r = lu.solve(r).normalized();
-    l = lu_t.solve(l).normalized();
+  const SparseMatrix a_t = SparseMatrix(a.transpose());
+  double a_norm = 0;  // ‖A‖_1, the scale of the residual test
+  for (int col = 0; col < a.outerSize(); ++col) {
+    double sum = 0;
+    for (SparseMatrix::InnerIterator it(a, col); it; ++it) sum += std::abs(it.value());
+    a_norm = std::max(a_norm, sum);
+  }
+  Eigen::VectorXd r = Eigen::VectorXd::Ones(n) / std::sqrt(static_cast<double>(n));
+  Eigen::VectorXd l = r;
+  double sigma = lambda;
+  double residual = std::numeric_limits<double>::infinity();
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    Eigen::SparseLU<SparseMatrix> lu(BorderedShift(a, sigma, l, r));
+    Eigen::SparseLU<SparseMatrix> lu_t(BorderedShift(a_t, sigma, r, l));
+    if (lu.info() != Eigen::Success || lu_t.info() != Eigen::Success) {
+      throw NumericalError(fmt::format(
+          "moving the unstable PDE mode at {:g} into the ODE: the bordered eigenvector system of "
+          "the discretised PDE ({} states) is singular near {:g}; the discrete spectrum has a "
+          "multiple or clustered eigenvalue there (try another pde.resolution)",
+          lambda, n, sigma));
+    }
+    Eigen::VectorXd unit = Eigen::VectorXd::Zero(n + 1);
+    unit(n) = 1.0;
+    const Eigen::VectorXd x = lu.solve(unit).head(n);
+    const Eigen::VectorXd y = lu_t.solve(unit).head(n);
+    if (!x.allFinite() || !y.allFinite() || x.norm() == 0.0 || y.norm() == 0.0) break;
+    r = x.normalized();
+    l = y.normalized();
+    const double overlap = l.dot(r);
+    if (std::abs(overlap) < 1e-12) break;
+    sigma = l.dot(a * r) / overlap;
+    residual = (a * r - sigma * r).norm();
+    if (residual <= 1e-13 * std::max(1.0, a_norm)) break;
   }
   const double scale = l.dot(r);
-  PDEODE_DEMAND_MSG(std::abs(scale) > 1e-12, "left and right discrete modes are orthogonal");
+  if (!(residual <= 1e-8 * std::max(1.0, a_norm)) || std::abs(scale) < 1e-12) {
+    throw NumericalError(fmt::format(
+        "moving the unstable PDE mode at {:g} into the ODE: no discrete eigenvector of the "
+        "discretised PDE ({} states) was found near it (residual {:.1e} relative to ||A_h|| = "
+        "{:.1e}); check the plugin's UnstableModes() against its Discretize(), or try another "
+        "pde.resolution", lambda, n, residual, a_norm));
+  }
   *right = r;
   *left = l / scale;
-  *discrete_lambda = l.dot(a * r) / scale;
+  *discrete_lambda = sigma;
 }
 
 }  // namespace
@@ -109,8 +161,15 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, DesignMet
                       "is not supported");
   }
   for (const auto& mode : moved_modes_) {
-    PDEODE_DEMAND(mode.output_coupling.size() == outputs_);
-    PDEODE_DEMAND(mode.input_coupling.size() == inputs_);
+    if (mode.output_coupling.size() != outputs_ || mode.input_coupling.size() != inputs_ ||
+        !std::isfinite(mode.eigenvalue) || !mode.output_coupling.allFinite() ||
+        !mode.input_coupling.allFinite()) {
+      throw PluginError(fmt::format(
+          "plugin contract: UnstableModes() of the PDE ({}) returned the mode at {:g} with an output "
+          "coupling of {} entries and an input coupling of {} (expected {} and {}, all finite)",
+          info_.description, mode.eigenvalue, mode.output_coupling.size(), mode.input_coupling.size(),
+          outputs_, inputs_));
+    }
   }
 
   DiscreteSystem plain = model.Discretize(resolution_);
@@ -135,10 +194,19 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, DesignMet
       scale = c_r.dot(mode.output_coupling) / c_r.squaredNorm();
     } else {
       const Eigen::RowVectorXd l_b = left.transpose() * discrete_.B;
-      PDEODE_DEMAND_MSG(l_b.norm() > 1e-300, "unstable mode {} is neither seen nor driven", mode.eigenvalue);
+      if (!(l_b.norm() > 1e-300) || !(mode.input_coupling.squaredNorm() > 0.0)) {
+        throw DesignError(fmt::format(
+            "the unstable PDE mode at {:g} is neither seen by the PDE's output nor driven by its "
+            "input (discrete view at {} states): no design can stabilise it", mode.eigenvalue, n));
+      }
       scale = l_b.dot(mode.input_coupling) / mode.input_coupling.squaredNorm();
     }
-    PDEODE_DEMAND_MSG(std::isfinite(scale) && scale != 0.0, "cannot scale the discrete mode at {}", mode.eigenvalue);
+    if (!std::isfinite(scale) || scale == 0.0) {
+      throw NumericalError(fmt::format(
+          "moving the unstable PDE mode at {:g} into the ODE: its discrete eigenvector cannot be "
+          "scaled like the plugin's eigenfunction at {} states (scale {:g}); try another "
+          "pde.resolution", mode.eigenvalue, n, scale));
+    }
     right *= scale;
     left /= scale;
     mode_right_.col(j) = right;
@@ -158,21 +226,10 @@ Eigen::MatrixXcd DesignPde::Transfer(Complex s) const {
   return g;
 }
 
-AugmentedPlant AugmentPlant(const PlantSection& plant, const DesignPde& pde, Role role) {
-  const ScenarioNode& where = *plant.node;
-  const Eigen::Index n = plant.E.value.rows();
+AugmentedPlant AugmentPlant(const PlantMatrices& plant, const DesignPde& pde, Role role) {
+  const Eigen::Index n = plant.E.rows();
   const Eigen::Index m = pde.inputs();
   const Eigen::Index q = pde.outputs();
-  const auto expect = [&](const MatrixEntry& entry, const char* name, Eigen::Index rows,
-                          Eigen::Index cols, const std::string& why) {
-    if (entry.value.rows() != rows || entry.value.cols() != cols) {
-      entry.Fail(where, fmt::format("{} must be {} x {} ({}), got {} x {}", name, rows, cols, why,
-                                    entry.value.rows(), entry.value.cols()));
-    }
-  };
-  const auto or_zero = [](const MatrixEntry& entry, Eigen::Index rows, Eigen::Index cols) {
-    return entry.node ? entry.value : Eigen::MatrixXd(Eigen::MatrixXd::Zero(rows, cols));
-  };
   AugmentedPlant result;
   result.original_states = n;
   const auto& modes = pde.moved_modes();
@@ -184,51 +241,44 @@ AugmentedPlant AugmentPlant(const PlantSection& plant, const DesignPde& pde, Rol
     coupling_in.row(j) = modes[static_cast<std::size_t>(j)].input_coupling;
     lambdas(j) = modes[static_cast<std::size_t>(j)].eigenvalue;
   }
+  const Eigen::MatrixXd& e = plant.E;
+  const Eigen::MatrixXd& f = plant.F;
+  const Eigen::MatrixXd& g = plant.G;
+  const Eigen::MatrixXd& h = plant.H;
+  const Eigen::MatrixXd& j_mat = plant.J;
 
   if (role == Role::kActuator) {
     // ẇ = Ew + F C z + J u, y = G w + H C z; the PDE has m inputs and q outputs.
-    expect(plant.F, "F", n, q, fmt::format("n x q: the PDE has {} output(s)", q));
-    const Eigen::MatrixXd j_mat = or_zero(plant.J, n, m);
-    if (plant.J.node) expect(plant.J, "J", n, m, fmt::format("n x m: the PDE has {} input(s)", m));
-    const Eigen::Index p = plant.G.value.rows();
-    expect(plant.G, "G", p, n, "p x n");
-    const Eigen::MatrixXd h = or_zero(plant.H, p, q);
-    if (plant.H.node) expect(plant.H, "H", p, q, "p x q");
+    const Eigen::Index p = g.rows();
     // Moving mode ζ (ζ̇ = λζ + ⟨B,ψ⟩u, C z = Cφ ζ + C z_s): E ← [[E, F Cφ], [0, Λ]],
     // F ← [F; 0], J ← [J; ⟨B,ψ⟩], G ← [G, H Cφ].
     result.E = Eigen::MatrixXd::Zero(n + k, n + k);
-    result.E.topLeftCorner(n, n) = plant.E.value;
-    result.E.topRightCorner(n, k) = plant.F.value * coupling_out;
+    result.E.topLeftCorner(n, n) = e;
+    result.E.topRightCorner(n, k) = f * coupling_out;
     result.E.bottomRightCorner(k, k) = lambdas.asDiagonal();
     result.F = Eigen::MatrixXd::Zero(n + k, q);
-    result.F.topRows(n) = plant.F.value;
+    result.F.topRows(n) = f;
     result.J = Eigen::MatrixXd::Zero(n + k, m);
     result.J.topRows(n) = j_mat;
     result.J.bottomRows(k) = coupling_in;
     result.G = Eigen::MatrixXd::Zero(p, n + k);
-    result.G.leftCols(n) = plant.G.value;
+    result.G.leftCols(n) = g;
     result.G.rightCols(k) = h * coupling_out;
     result.H = h;
   } else {
     // ẇ = Ew + F u, ż = Az + B(Gw + Hu), y = C z + J w; the PDE has q_in = m inputs.
-    const Eigen::Index mu = plant.F.value.cols();
-    expect(plant.F, "F", n, mu, "n x (number of plant inputs)");
-    expect(plant.G, "G", m, n, fmt::format("(PDE inputs) x n: the PDE has {} input(s)", m));
-    const Eigen::MatrixXd h = or_zero(plant.H, m, mu);
-    if (plant.H.node) expect(plant.H, "H", m, mu, "(PDE inputs) x (plant inputs)");
-    const Eigen::MatrixXd j_mat = or_zero(plant.J, q, n);
-    if (plant.J.node) expect(plant.J, "J", q, n, fmt::format("p x n: the PDE has {} output(s)", q));
+    const Eigen::Index mu = f.cols();
     // Moving mode ζ (ζ̇ = λζ + ⟨B,ψ⟩(Gw + Hu), y = Cφ ζ + C z_s): E ← [[E, 0], [⟨B,ψ⟩G, Λ]],
     // F ← [F; ⟨B,ψ⟩H], G ← [G, 0], J ← [J, Cφ].
     result.E = Eigen::MatrixXd::Zero(n + k, n + k);
-    result.E.topLeftCorner(n, n) = plant.E.value;
-    result.E.bottomLeftCorner(k, n) = coupling_in * plant.G.value;
+    result.E.topLeftCorner(n, n) = e;
+    result.E.bottomLeftCorner(k, n) = coupling_in * g;
     result.E.bottomRightCorner(k, k) = lambdas.asDiagonal();
     result.F = Eigen::MatrixXd::Zero(n + k, mu);
-    result.F.topRows(n) = plant.F.value;
+    result.F.topRows(n) = f;
     result.F.bottomRows(k) = coupling_in * h;
     result.G = Eigen::MatrixXd::Zero(m, n + k);
-    result.G.leftCols(n) = plant.G.value;
+    result.G.leftCols(n) = g;
     result.H = h;
     result.J = Eigen::MatrixXd::Zero(q, n + k);
     result.J.leftCols(n) = j_mat;

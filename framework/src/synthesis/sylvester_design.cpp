@@ -82,11 +82,18 @@ DeflatedSylvester SolveDeflatedSylvester(Role role, const Eigen::MatrixXd& e1, c
   const Eigen::Index n1 = e1.rows();
   const Eigen::Index n = a_h.rows();
   const Eigen::Index k = v.cols();
+  DeflatedSylvester result;
+  if (n1 == 0) {  // E is Hurwitz: nothing to solve
+    result.pi = role == Role::kActuator ? Eigen::MatrixXd::Zero(0, n) : Eigen::MatrixXd::Zero(n, 0);
+    return result;
+  }
   Eigen::ComplexSchur<Eigen::MatrixXcd> schur(e1.cast<Complex>());
-  PDEODE_DEMAND(schur.info() == Eigen::Success);
+  if (schur.info() != Eigen::Success) {
+    throw NumericalError(fmt::format("the discrete Sylvester equation: the Schur form of E1 ({} x {}) "
+                                     "did not converge", n1, n1));
+  }
   const Eigen::MatrixXcd& t = schur.matrixT();
   const Eigen::MatrixXcd& q = schur.matrixU();
-  DeflatedSylvester result;
   Eigen::MatrixXcd solution;
   if (role == Role::kActuator) {
     // Y = Q* Π: row i: y_i (t_ii I − A) = r_i − Σ_{j>i} t_ij y_j, y_i V = 0 (bordered, transposed).
@@ -147,7 +154,7 @@ SylvesterDesign DesignSylvester(const PlantSection& plant_section, const DesignP
   SylvesterDesign design;
   design.role = role;
   design.type = section.type;
-  design.plant = AugmentPlant(plant_section, pde, role);
+  design.plant = AugmentPlant(BindPlant(plant_section, pde.inputs(), pde.outputs(), role), pde, role);
   const AugmentedPlant& plant = design.plant;
 
   // 1. Split E: T⁻¹ E T = diag(E1, E2), closed right half-plane part first.

@@ -39,6 +39,7 @@ struct CompareOptions {
   std::optional<std::vector<DesignMethod>> designs;  ///< replaces compare.designs
   std::optional<bool> margin;                ///< replaces compare.margin.enabled
   bool force{false};                         ///< overwrite existing run files and tables
+  bool strict{false};                        ///< a design that misses its verification is an error
   std::function<void(const std::string&)> progress;  ///< one line per step
 };
 
@@ -51,6 +52,7 @@ struct DesignResult {
   simulation::RunMetrics metrics;
   Eigen::Index states{0};
   double spectral_abscissa{0.0};
+  std::string verdict;  ///< the design's verification on its nominal loop ("ok" / "missed")
   std::optional<MarginResult> margin;
   double design_seconds{0.0};
   double simulation_seconds{0.0};

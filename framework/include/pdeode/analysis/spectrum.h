@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include <string>
+
 #include "pdeode/pde/operator.h"
 
 namespace pdeode::analysis {
@@ -15,6 +17,14 @@ namespace pdeode::analysis {
 /// non-normal, stiff matrices.
 /// @throws InputError when A is larger than `max_size` (lower pde.resolution).
 Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_size = 3000);
+
+/// The eigenvalues of the sparse A that decide its decay. Up to `dense_limit` states: all of
+/// them (ClosedLoopEigenvalues). Above: the `count` eigenvalues nearest to the real `shift`, by
+/// shift-invert Arnoldi (Spectra, sparse LU of A − shift·I); with `shift` right of every
+/// eigenvalue that matters, these are the rightmost ones. `how` receives a one-line account.
+/// @throws NumericalError when the factorization or the Arnoldi iteration fails (named).
+Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
+                                     Eigen::Index dense_limit, std::string* how = nullptr);
 
 /// max Re λ (−∞ for an empty spectrum).
 double SpectralAbscissa(const Eigen::VectorXcd& eigenvalues);

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// The error policy of pdeode, in three levels:
-///  - `pdeode::Error` and its subclasses: user-facing errors (bad input, bad plugin, unsolvable
-///    design). Thrown, caught by the command line host, printed as one line, exit code non-zero.
+///  - `pdeode::Error` and its subclasses: user-facing errors, one class per kind: user input
+///    (InputError), plugin contract (PluginError), design (DesignError), numerical failure on
+///    valid input (NumericalError), files (IoError). Thrown, caught by the command line host, printed as one line, exit code non-zero.
 ///  - `PDEODE_THROW_UNLESS(cond, fmt, args...)`: always on; throws `pdeode::InputError` with a
 ///    message written for the user (what, where, what was expected).
 ///  - `PDEODE_DEMAND(cond)`: always on; an internal invariant. Prints the expression, file and
@@ -35,6 +36,13 @@ class __attribute__((visibility("default"))) PluginError : public Error {
 
 /// A design that cannot be carried out (unsolvable Sylvester problem, uncontrollable mode).
 class __attribute__((visibility("default"))) DesignError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A numerical step that failed on valid input (a singular factorization, an iteration that did
+/// not converge). The message names the step, the size it worked at and what to try.
+class __attribute__((visibility("default"))) NumericalError : public Error {
  public:
   using Error::Error;
 };

@@ -1,14 +1,14 @@
 #pragma once
 /// @file
-/// The closed loop as one sparse linear system  ẋ = A_cl x + B_ex d(t),  assembled from the
-/// plant, the simulated PDE's discrete view and the design:
-///  - actuator, state feedback (Theorem 3.2): x = [w, z_h], u = K_w w + K_z z_h + d(t);
-///  - actuator, output feedback (Theorem 3.4, Remark 3.6): x = [w, z_h, w̃, z̃], with the
-///    controller Σ_c (its own copy of the PDE's stable part) driven by y = G w + H C_h z_h;
-///  - sensor, observer (Theorem 4.2, Remark 4.5): x = [w, z_h, ŵ, ẑ], plant input d(t);
-///  - open loop: x = [w, z_h], u = d(t).
-/// The simulated PDE may differ from the designed-for one (perturb section); it must have the
-/// same discrete state size, since the gains act on its nodes.
+/// The closed loop as one sparse linear system  ẋ = A_cl x + B_ex d(t): the discrete cascade
+/// x_p = [w; z_h] (synthesis/discrete_cascade.h) interconnected with one controller or observer
+/// realization x_c (synthesis/realization.h), x = [x_p; x_c]:
+///  - a controller's output is the cascade's input: u = K_x x_p + D_y y + C_c x_c + d(t);
+///  - an observer's plant input is d(t) itself, and it reads y and d; e = w − ŵ;
+///  - open loop: x = x_p, u = d(t).
+/// No branch per design method: every design arrives as a realization. Assembly is sparse
+/// products only, O(nnz) in time and memory. The simulated cascade may differ from the one the
+/// realization was built on (perturb section); it must have the same discrete state size.
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
@@ -18,15 +18,12 @@
 
 #include "pdeode/pde/operator.h"
 #include "pdeode/scenario/scenario.h"
-#include "pdeode/synthesis/sylvester_design.h"
+#include "pdeode/synthesis/discrete_cascade.h"
+#include "pdeode/synthesis/realization.h"
 
 namespace pdeode::simulation {
 
-struct StateBlock {
-  std::string name;  ///< "w", "z", "controller", "w_hat", "z_hat"
-  Eigen::Index offset{0};
-  Eigen::Index size{0};
-};
+using synthesis::StateBlock;
 
 struct ClosedLoop {
   SparseMatrix A;           ///< n_x × n_x
@@ -40,17 +37,17 @@ struct ClosedLoop {
   Role role{Role::kActuator};
   bool has_observer{false};     ///< w_hat / error are meaningful (sensor) or controller (output)
   Eigen::Index plant_states{0};
+  StateBlock controller{"controller", 0, 0};  ///< the realization's states x_c (may be empty)
   /// For observers: e = w − ŵ = E_map x.
   SparseMatrix error_map;
   const StateBlock& Block(const std::string& name) const;
 };
 
-/// @param simulated the discrete view of the PDE as simulated (designed-for or perturbed; for a
-///        filtered design it includes the filter state, as DesignPde::discrete()).
-/// @throws InputError for initial profiles that do not fit, DesignError for unsupported loops.
-ClosedLoop AssembleClosedLoop(const Scenario& scenario, const synthesis::DesignPde& pde,
-                              const synthesis::SylvesterDesign* design,
-                              const DiscreteSystem& simulated);
+/// The loop of `cascade` closed by `realization` (null: open loop), starting at [x_p0; 0].
+/// @throws DesignError when the realization was built for a cascade of another size.
+ClosedLoop AssembleClosedLoop(const synthesis::DiscreteCascade& cascade,
+                              const synthesis::ControllerRealization* realization,
+                              const Eigen::VectorXd& cascade_initial_state);
 
 /// The discrete state whose profiles best match the given expressions in x (least squares on
 /// the nodes); profiles not named are zero.

@@ -10,11 +10,13 @@
 #include <optional>
 #include <string>
 
+#include "pdeode/analysis/verification.h"
 #include "pdeode/plugin/registry.h"
 #include "pdeode/simulation/closed_loop.h"
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/simulation/integrator.h"
 #include "pdeode/simulation/metrics.h"
+#include "pdeode/synthesis/design.h"
 #include "pdeode/synthesis/sylvester_design.h"
 
 namespace spdlog {
@@ -23,11 +25,17 @@ class logger;
 
 namespace pdeode::simulation {
 
-/// The design half of a run: the plugin's model, the PDE as the design sees it, the design.
+/// The design half of a run: the plugin's model, the PDE as the design sees it, the bound
+/// plant, the design's record, its realization and its promise.
 struct PreparedDesign {
   PdeModelPtr model;
   std::unique_ptr<synthesis::DesignPde> pde;          ///< refers to *model (declared after it)
+  synthesis::PlantMatrices plant;                    ///< the scenario's plant, sizes checked
   std::optional<synthesis::SylvesterDesign> design;  ///< empty for open-loop runs
+  std::optional<synthesis::ControllerRealization> realization;  ///< empty for open-loop runs
+  synthesis::DesignPromise promise;
+  /// The nominal closed loop checked against the promise (analysis/verification.h).
+  std::optional<analysis::Verification> verification;
   double design_seconds{0.0};
 };
 
@@ -36,6 +44,10 @@ struct PreparedDesign {
 ///         configuration the method does not cover.
 PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
                              const std::shared_ptr<spdlog::logger>& logger);
+
+/// Logs the verification's verdict and findings (warnings when missed); with `strict` a missed
+/// verdict is a DesignError naming the findings.
+void ReportVerification(const PreparedDesign& prepared, bool strict, const std::shared_ptr<spdlog::logger>& logger);
 
 /// The discretised closed loop of the scenario around `prepared`: the plant's PDE is the one of
 /// `perturb` (parameters, generator scale), the controller's / observer's copy the nominal one.
@@ -46,6 +58,7 @@ ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& 
 struct RunOptions {
   std::filesystem::path output;  ///< the HDF5 file to write
   bool force{false};             ///< overwrite an existing file
+  bool strict{false};            ///< a design that misses its verification is an error
   std::vector<std::string> overrides;  ///< recorded in the file (`--set` values)
   /// Called after each output time with (t, t_end).
   std::function<void(double, double)> progress;
@@ -55,6 +68,7 @@ struct RunOptions {
 
 struct RunResult {
   std::optional<synthesis::SylvesterDesign> design;  ///< empty for open-loop runs
+  std::optional<analysis::Verification> verification;  ///< empty for open-loop runs
   RunMetrics metrics;
   IntegratorStats stats;
   Method method{Method::kBdf};

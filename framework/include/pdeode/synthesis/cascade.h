@@ -15,6 +15,7 @@
 
 #include "pdeode/pde/operator.h"
 #include "pdeode/scenario/scenario.h"
+#include "pdeode/synthesis/problem.h"
 
 namespace pdeode::synthesis {
 
@@ -74,9 +75,7 @@ class DesignPde {
 /// The discrete system with the Remark 3.5 input filter in front: state [z; x_u], input v.
 DiscreteSystem WithInputFilter(const DiscreteSystem& plain);
 
-/// Checks the scenario's plant against the PDE's sizes and moves the unstable modes in.
-/// @throws InputError at the offending key for wrong dimensions; DesignError for unsupported
-///         combinations (unstable modes with a filtered input).
-AugmentedPlant AugmentPlant(const PlantSection& plant, const DesignPde& pde, Role role);
+/// The bound plant with the PDE's unstable modes moved in (sizes were checked by BindPlant).
+AugmentedPlant AugmentPlant(const PlantMatrices& plant, const DesignPde& pde, Role role);
 
 }  // namespace pdeode::synthesis

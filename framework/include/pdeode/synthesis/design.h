@@ -15,10 +15,15 @@
 ///    of the PDE driven by u, and the backstepping law on the estimates.
 /// The same poles therefore give both methods the same ODE target spectrum.
 
+#include <complex>
+#include <limits>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/synthesis/cascade.h"
+#include "pdeode/synthesis/realization.h"
 #include "pdeode/synthesis/sylvester_design.h"
 
 namespace spdlog {
@@ -27,12 +32,33 @@ class logger;
 
 namespace pdeode::synthesis {
 
+/// What a design promises the loop it drives (checked by analysis/verification.h): the finitely
+/// many eigenvalues it places or keeps, and where the PDE part of the spectrum lies.
+struct DesignPromise {
+  struct Target {
+    Complex value;
+    std::string what;  ///< e.g. "sigma(E1 + (PiB1 + J1) K) (requested poles)"
+  };
+  std::vector<Target> targets;
+  /// The PDE part's spectral abscissa where the design fixes it (backstepping: its target
+  /// system); NaN: that of the discretised PDE's stable part (Sylvester: σ(A_s) is kept).
+  double pde_abscissa{std::numeric_limits<double>::quiet_NaN()};
+  std::string pde_what;
+};
+
+/// One design: the method's record, the realization the closed loop is built from, the promise.
+struct DesignResult {
+  SylvesterDesign record;
+  ControllerRealization realization;
+  DesignPromise promise;
+};
+
 /// The design of `section.method` for the cascade (plant, pde). `pde` must have been built for
 /// that method (DesignPde(model, role, resolution, section.method)).
 /// @throws DesignError for an unsolvable design or a configuration the method does not cover
 ///         (named); InputError for gain sections of the wrong size.
-SylvesterDesign Design(const PlantSection& plant, const DesignPde& pde, const DesignSection& section,
-                       Role role, const std::shared_ptr<spdlog::logger>& logger);
+DesignResult Design(const PlantSection& plant, const DesignPde& pde, const DesignSection& section,
+                    Role role, const std::shared_ptr<spdlog::logger>& logger);
 
 /// The backstepping design (bs.md) with the gains chosen as described in the file comment.
 /// @throws DesignError for PDE configurations no law covers, a plant with J ≠ 0, or unstable

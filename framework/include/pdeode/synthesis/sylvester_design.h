@@ -68,6 +68,8 @@ struct SylvesterDesign {
 
   double design_seconds{0.0};
   std::vector<std::string> warnings;
+  /// Backstepping only: max Re of the target PDE's eigenvalues (NaN when unknown).
+  double backstepping_pde_abscissa{0.0};
 };
 
 /// Carries out the Sylvester design of `section` for the cascade (plant, pde).

@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// The check after every design: does the discretised closed loop have the eigenvalues the
+/// design promised (synthesis::DesignPromise)? The decisive spectrum is that of the whole loop
+/// (controllers) or of the observer's error dynamics (observers: the realization's own matrix,
+/// which is the error system when the observer's copy is the simulated PDE).
+///
+/// Verdict "ok" when (1) every promised eigenvalue t has a computed one within
+/// tolerance · max(1, |t|), and (2) no computed eigenvalue lies right of the promised abscissa
+/// α = max(Re t, PDE part) by more than tolerance · max(1, |α|) unless it is such a match. The
+/// PDE part is the backstepping target system's abscissa, or that of the discretised PDE's
+/// stable part (computed here, moved modes excluded). Otherwise "missed", with one finding per
+/// miss naming the eigenvalue and, where the data show it, the likely cause (an unstable-mode
+/// coupling of the plugin that disagrees with the discrete eigenvector projection).
+
+#include <Eigen/Dense>
+
+#include <string>
+#include <vector>
+
+#include "pdeode/simulation/closed_loop.h"
+#include "pdeode/synthesis/cascade.h"
+#include "pdeode/synthesis/design.h"
+
+namespace pdeode::analysis {
+
+struct VerificationOptions {
+  /// Relative distance allowed between a promised and a computed eigenvalue. The discrete loop
+  /// differs from the exact design by the discretization error (O(h²) for the Sylvester designs,
+  /// O(h) for the backstepping quadratures): 2e-2 holds for every shipped scenario at its
+  /// resolution, and a wrong design misses by far more.
+  double tolerance{2e-2};
+  /// Dense spectra up to this many states; shift-invert Arnoldi above (analysis/spectrum.h).
+  Eigen::Index dense_limit{1500};
+};
+
+struct TargetCheck {
+  Complex target;
+  std::string what;
+  Complex nearest;
+  double distance{0.0};
+  bool met{false};
+};
+
+struct Verification {
+  std::string verdict;            ///< "ok" or "missed"
+  std::string spectrum_method;    ///< how the eigenvalues were computed
+  Eigen::VectorXcd eigenvalues;   ///< the computed decisive eigenvalues
+  double spectral_abscissa{0.0};  ///< max Re of them
+  double promised_abscissa{0.0};
+  double pde_abscissa{0.0};       ///< the PDE part used for the promise
+  std::string pde_what;
+  double tolerance{0.0};
+  std::vector<TargetCheck> targets;
+  std::vector<std::string> findings;  ///< one line per miss
+  bool ok() const { return verdict == "ok"; }
+  /// One line for the summary: verdict, abscissa, worst target distance.
+  std::string Summary() const;
+};
+
+/// The decisive matrix of a loop: the loop (controllers) or the observer block (observers).
+SparseMatrix DecisiveMatrix(const simulation::ClosedLoop& loop);
+
+/// @throws NumericalError when the spectrum cannot be computed.
+Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::DesignPromise& promise,
+                        const synthesis::DesignPde& pde, const VerificationOptions& options = {});
+
+}  // namespace pdeode::analysis

@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// The bind step between the scenario and synthesis: the scenario's plant checked once against
+/// the PDE's sizes and handed on as plain matrices. Nothing below this step sees a scenario node;
+/// every dimension error found here names the file, line and key (`plant.F`, ...).
+///
+/// Sizes (n plant states, m PDE inputs, q PDE outputs, p measurements, m_u plant inputs):
+///   actuator  ẇ = E w + F C_Λ z + J u,  ż = A z + B u,          y = G w + H C_Λ z
+///             E n×n, F n×q, J n×m, G p×n, H p×q
+///   sensor    ẇ = E w + F u,            ż = A z + B (G w + H u), y = C_Λ z + J w
+///             E n×n, F n×m_u, G m×n, H m×m_u, J q×n
+
+#include <Eigen/Dense>
+
+#include "pdeode/pde/operator.h"
+#include "pdeode/scenario/scenario.h"
+
+namespace pdeode::synthesis {
+
+/// The scenario's plant with every size checked; absent H and J are zero matrices.
+struct PlantMatrices {
+  Eigen::MatrixXd E, F, G, H, J;
+  Eigen::VectorXd initial_state;  ///< w0 (n entries)
+  bool has_J{false};              ///< J was given and is not zero
+  Eigen::Index states() const { return E.rows(); }
+  /// The number of measured outputs p (actuator: rows of G; sensor: the PDE's q).
+  Eigen::Index measurements(Role role) const { return role == Role::kActuator ? G.rows() : J.rows(); }
+};
+
+/// @throws InputError at the offending key (file:line, key path, expected and found sizes).
+PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eigen::Index pde_outputs,
+                        Role role);
+
+}  // namespace pdeode::synthesis

@@ -1,0 +1,159 @@
+#include "pdeode/analysis/verification.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pdeode/analysis/spectrum.h"
+#include "pdeode/core/error.h"
+#include "pdeode/synthesis/gain.h"
+
+namespace pdeode::analysis {
+
+namespace {
+
+using synthesis::FormatComplex;
+
+double Scale(double value) { return std::max(1.0, std::abs(value)); }
+
+Complex Nearest(const Eigen::VectorXcd& values, Complex target, double* distance) {
+  Complex best(std::numeric_limits<double>::quiet_NaN(), 0.0);
+  *distance = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    const double d = std::abs(values(i) - target);
+    if (d < *distance) {
+      *distance = d;
+      best = values(i);
+    }
+  }
+  return best;
+}
+
+/// Max Re of the discretised PDE's stable part: A_h's rightmost eigenvalues with the moved
+/// modes (nearest to their discrete eigenvalues) taken out.
+double DiscretePdeAbscissa(const synthesis::DesignPde& pde, const VerificationOptions& options) {
+  const SparseMatrix& a = pde.discrete().A;
+  const Eigen::VectorXd& moved = pde.discrete_mode_eigenvalues();
+  double shift = 1.0;
+  for (Eigen::Index j = 0; j < moved.size(); ++j) shift = std::max(shift, moved(j) + 1.0);
+  Eigen::VectorXcd values = DecisiveEigenvalues(a, moved.size() + 6, shift, options.dense_limit);
+  std::vector<bool> removed(static_cast<std::size_t>(values.size()), false);
+  for (Eigen::Index j = 0; j < moved.size(); ++j) {
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Index at = -1;
+    for (Eigen::Index i = 0; i < values.size(); ++i) {
+      const double d = std::abs(values(i) - Complex(moved(j), 0.0));
+      if (!removed[static_cast<std::size_t>(i)] && d < best) best = d, at = i;
+    }
+    if (at >= 0) removed[static_cast<std::size_t>(at)] = true;
+  }
+  double abscissa = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    if (!removed[static_cast<std::size_t>(i)]) abscissa = std::max(abscissa, values(i).real());
+  }
+  return abscissa;
+}
+
+/// What the data say about a miss: the moved modes' exact couplings against the discrete ones.
+std::vector<std::string> LikelyCauses(const synthesis::DesignPde& pde, double tolerance) {
+  std::vector<std::string> causes;
+  const auto& modes = pde.moved_modes();
+  const auto& discrete = pde.discrete();
+  for (std::size_t j = 0; j < modes.size(); ++j) {
+    const auto& mode = modes[j];
+    const Eigen::Index col = static_cast<Eigen::Index>(j);
+    const Eigen::RowVectorXd projected = pde.mode_left().col(col).transpose() * discrete.B;
+    const double scale = std::max(mode.input_coupling.norm(), projected.norm());
+    const double mismatch = (projected - mode.input_coupling).norm() / std::max(scale, 1e-300);
+    if (mismatch > tolerance) {
+      causes.push_back(fmt::format(
+          "the plugin's unstable-mode input coupling <B, psi> = {} of the mode at {:g} disagrees with "
+          "the discrete eigenvector projection U^T B_h = {} (relative difference {:.2g}): check "
+          "UnstableModes() (psi must be normalised by <phi, psi> = 1 in the plugin's inner product)",
+          fmt::format("{:.6g}", fmt::join(mode.input_coupling.data(), mode.input_coupling.data() + mode.input_coupling.size(), ", ")),
+          mode.eigenvalue,
+          fmt::format("{:.6g}", fmt::join(projected.data(), projected.data() + projected.size(), ", ")), mismatch));
+    }
+    const double lambda_h = pde.discrete_mode_eigenvalues()(col);
+    if (std::abs(lambda_h - mode.eigenvalue) > tolerance * Scale(mode.eigenvalue)) {
+      causes.push_back(fmt::format("the plugin's unstable eigenvalue {:g} differs from the discrete one "
+                                   "{:g}: check UnstableModes() against Discretize()",
+                                   mode.eigenvalue, lambda_h));
+    }
+  }
+  return causes;
+}
+
+}  // namespace
+
+std::string Verification::Summary() const {
+  double worst = 0.0;
+  for (const auto& target : targets) worst = std::max(worst, target.distance / Scale(std::abs(target.target)));
+  return fmt::format("{}: spectral abscissa {:.6g} (promised {:.6g}); {} promised eigenvalue(s), worst "
+                     "relative distance {:.1e} (tolerance {:.0e}); {}",
+                     verdict, spectral_abscissa, promised_abscissa, targets.size(), worst, tolerance,
+                     spectrum_method);
+}
+
+SparseMatrix DecisiveMatrix(const simulation::ClosedLoop& loop) {
+  if (loop.role == Role::kActuator || !loop.has_observer) return loop.A;
+  const auto& c = loop.controller;
+  return SparseMatrix(loop.A.block(c.offset, c.offset, c.size, c.size));
+}
+
+Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::DesignPromise& promise,
+                        const synthesis::DesignPde& pde, const VerificationOptions& options) {
+  Verification result;
+  result.tolerance = options.tolerance;
+  result.pde_what = promise.pde_what;
+  result.pde_abscissa = std::isnan(promise.pde_abscissa) ? DiscretePdeAbscissa(pde, options) : promise.pde_abscissa;
+  double promised = result.pde_abscissa;
+  for (const auto& target : promise.targets) promised = std::max(promised, target.value.real());
+  result.promised_abscissa = promised;
+  const double slack = options.tolerance * Scale(promised);
+
+  const SparseMatrix decisive = DecisiveMatrix(loop);
+  const Eigen::Index count = static_cast<Eigen::Index>(promise.targets.size()) + 12;
+  const double shift = (std::isfinite(promised) ? promised : 0.0) + std::max(1.0, 0.5 * std::abs(promised));
+  result.eigenvalues = DecisiveEigenvalues(decisive, count, shift, options.dense_limit, &result.spectrum_method);
+  result.spectral_abscissa = SpectralAbscissa(result.eigenvalues);
+
+  bool ok = true;
+  for (const auto& target : promise.targets) {
+    TargetCheck check{target.value, target.what, {}, 0.0, false};
+    check.nearest = Nearest(result.eigenvalues, target.value, &check.distance);
+    check.met = check.distance <= options.tolerance * Scale(std::abs(target.value));
+    if (!check.met) {
+      ok = false;
+      result.findings.push_back(fmt::format(
+          "no closed-loop eigenvalue near the promised {} of {}: the nearest is {} (distance {:.3g})",
+          FormatComplex(target.value), target.what, FormatComplex(check.nearest), check.distance));
+    }
+    result.targets.push_back(check);
+  }
+  for (Eigen::Index i = 0; i < result.eigenvalues.size(); ++i) {
+    const Complex lambda = result.eigenvalues(i);
+    if (lambda.real() <= promised + slack) continue;
+    bool matched = false;
+    for (const auto& target : promise.targets) {
+      matched = matched || std::abs(lambda - target.value) <= options.tolerance * Scale(std::abs(target.value));
+    }
+    if (!matched) {
+      ok = false;
+      result.findings.push_back(fmt::format(
+          "the closed-loop eigenvalue {} lies right of the promised spectral abscissa {:.6g} (the "
+          "design's eigenvalues and {} at {:.6g})",
+          FormatComplex(lambda), promised, promise.pde_what.empty() ? "the PDE part" : promise.pde_what,
+          result.pde_abscissa));
+    }
+  }
+  result.verdict = ok ? "ok" : "missed";
+  if (!ok) {
+    for (const auto& cause : LikelyCauses(pde, options.tolerance)) result.findings.push_back("likely cause: " + cause);
+  }
+  return result;
+}
+
+}  // namespace pdeode::analysis

@@ -1,0 +1,12 @@
+# Verification of the designs against independent references: the test plugin lumped_mass_rod
+# (heat rod with a lumped thermal mass at x = 0, one zero mode with input coupling 1/(l + m), and a
+# deliberately wrong coupling 1/l behind wrong_coupling=true), built into its own folder so
+# `pdeode plugins` never sees it by default. lumped_mass_rod_reference.py is the standalone
+# numpy/scipy reference for its eigenvalues, residue and the Example 5.1 closed loop.
+#
+# Tests in this folder use VERIFICATION_PLUGIN_DIR: pass it to a test with
+#   target_compile_definitions(<test> PRIVATE VERIFICATION_PLUGIN_DIR="${VERIFICATION_PLUGIN_DIR}")
+#   add_dependencies(<test> lumped_mass_rod)
+set(VERIFICATION_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+pdeode_add_plugin(NAME lumped_mass_rod SOURCES lumped_mass_rod.cpp
+  OUTPUT_DIRECTORY ${VERIFICATION_PLUGIN_DIR})
