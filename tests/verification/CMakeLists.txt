@@ -10,3 +10,10 @@
 set(VERIFICATION_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 pdeode_add_plugin(NAME lumped_mass_rod SOURCES lumped_mass_rod.cpp
   OUTPUT_DIRECTORY ${VERIFICATION_PLUGIN_DIR})
+
+pdeode_add_test(NAME verification_test SOURCES verification_test.cpp LIBS hdf5::hdf5)
+target_compile_definitions(verification_test PRIVATE
+  VERIFICATION_PLUGIN_DIR="${VERIFICATION_PLUGIN_DIR}"
+  PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"
+  PDEODE_SIM_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/simulation/fixtures")
+add_dependencies(verification_test lumped_mass_rod diffusion pdeode_cli)

@@ -18,19 +18,6 @@ using synthesis::FormatComplex;
 
 double Scale(double value) { return std::max(1.0, std::abs(value)); }
 
-Complex Nearest(const Eigen::VectorXcd& values, Complex target, double* distance) {
-  Complex best(std::numeric_limits<double>::quiet_NaN(), 0.0);
-  *distance = std::numeric_limits<double>::infinity();
-  for (Eigen::Index i = 0; i < values.size(); ++i) {
-    const double d = std::abs(values(i) - target);
-    if (d < *distance) {
-      *distance = d;
-      best = values(i);
-    }
-  }
-  return best;
-}
-
 /// Max Re of the discretised PDE's stable part: A_h's rightmost eigenvalues with the moved
 /// modes (nearest to their discrete eigenvalues) taken out.
 double DiscretePdeAbscissa(const synthesis::DesignPde& pde, const VerificationOptions& options) {
@@ -120,27 +107,34 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
   result.eigenvalues = DecisiveEigenvalues(decisive, count, shift, options.dense_limit, &result.spectrum_method);
   result.spectral_abscissa = SpectralAbscissa(result.eigenvalues);
 
+  // One computed eigenvalue per promised one (a double pole needs two), nearest first.
   bool ok = true;
+  std::vector<bool> used(static_cast<std::size_t>(result.eigenvalues.size()), false);
   for (const auto& target : promise.targets) {
-    TargetCheck check{target.value, target.what, {}, 0.0, false};
-    check.nearest = Nearest(result.eigenvalues, target.value, &check.distance);
+    TargetCheck check{target.value, target.what, Complex(std::numeric_limits<double>::quiet_NaN(), 0.0),
+                      std::numeric_limits<double>::infinity(), false};
+    Eigen::Index at = -1;
+    for (Eigen::Index i = 0; i < result.eigenvalues.size(); ++i) {
+      const double d = std::abs(result.eigenvalues(i) - target.value);
+      if (!used[static_cast<std::size_t>(i)] && d < check.distance) check.distance = d, at = i;
+    }
     check.met = check.distance <= options.tolerance * Scale(std::abs(target.value));
+    if (at >= 0) {
+      check.nearest = result.eigenvalues(at);
+      if (check.met) used[static_cast<std::size_t>(at)] = true;
+    }
     if (!check.met) {
       ok = false;
       result.findings.push_back(fmt::format(
-          "no closed-loop eigenvalue near the promised {} of {}: the nearest is {} (distance {:.3g})",
+          "no closed-loop eigenvalue near the promised {} of {}: the nearest free one is {} (distance {:.3g})",
           FormatComplex(target.value), target.what, FormatComplex(check.nearest), check.distance));
     }
     result.targets.push_back(check);
   }
   for (Eigen::Index i = 0; i < result.eigenvalues.size(); ++i) {
     const Complex lambda = result.eigenvalues(i);
-    if (lambda.real() <= promised + slack) continue;
-    bool matched = false;
-    for (const auto& target : promise.targets) {
-      matched = matched || std::abs(lambda - target.value) <= options.tolerance * Scale(std::abs(target.value));
-    }
-    if (!matched) {
+    if (lambda.real() <= promised + slack || used[static_cast<std::size_t>(i)]) continue;
+    {
       ok = false;
       result.findings.push_back(fmt::format(
           "the closed-loop eigenvalue {} lies right of the promised spectral abscissa {:.6g} (the "

@@ -5,8 +5,8 @@
 /// (controllers) or of the observer's error dynamics (observers: the realization's own matrix,
 /// which is the error system when the observer's copy is the simulated PDE).
 ///
-/// Verdict "ok" when (1) every promised eigenvalue t has a computed one within
-/// tolerance · max(1, |t|), and (2) no computed eigenvalue lies right of the promised abscissa
+/// Verdict "ok" when (1) every promised eigenvalue t has its own computed one (a double pole two)
+/// within tolerance · max(1, |t|), and (2) no computed eigenvalue lies right of the promised abscissa
 /// α = max(Re t, PDE part) by more than tolerance · max(1, |α|) unless it is such a match. The
 /// PDE part is the backstepping target system's abscissa, or that of the discretised PDE's
 /// stable part (computed here, moved modes excluded). Otherwise "missed", with one finding per

@@ -1,0 +1,180 @@
+// The check after every design (analysis/verification.h) on the loops it must judge:
+//  - Example 5.1 (Theorem 3.4 with the rod's eigenvalue 0 moved into the ODE): verdict ok, the
+//    spectral abscissa −0.5, and along generator_scale the abscissae of an independent scipy
+//    computation of the paper's controller with its PDE copy restricted to range(I − V Uᵀ)
+//    (tests/simulation/example51_spectrum_reference.py);
+//  - every controller state of Example 5.1 decays (the copy's component along the moved mode
+//    used to integrate u and settle at a constant);
+//  - the test plugin lumped_mass_rod with the correct input coupling ⟨B, ψ⟩ = 1/(ℓ + m) passes
+//    silently; with the deliberately wrong 1/ℓ, `design` and `run` warn and name the coupling,
+//    and --strict refuses (exit 2, no run file). Reference decay rates 0.5 and 0.2673914228
+//    (tests/verification/lumped_mass_rod_reference.py, a dense scipy design).
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "pdeode/analysis/spectrum.h"
+#include "pdeode/analysis/verification.h"
+#include "pdeode/core/logging.h"
+#include "pdeode/plugin/registry.h"
+#include "pdeode/simulation/run.h"
+#include "pdeode/storage/h5_file.h"
+#include "tests/simulation/sim_test_util.h"
+
+namespace pdeode::testing {
+namespace {
+
+using simulation::testing::CliResult;
+using simulation::testing::RunCli;
+
+PluginRegistry& Registry() {
+  static PluginRegistry* registry = [] {
+    auto* r = new PluginRegistry(nullptr);
+    r->ScanFolder(PDEODE_TEST_PLUGIN_DIR);
+    r->ScanFolder(VERIFICATION_PLUGIN_DIR);
+    return r;
+  }();
+  return *registry;
+}
+
+std::string Ex51() { return std::string(PDEODE_SOURCE_DIR) + "/scenarios/natarajan_ex51.yaml"; }
+std::string Rod() { return std::string(PDEODE_TEST_DATA_DIR) + "/data/lumped_mass_rod.yaml"; }
+
+simulation::PreparedDesign Prepare(const Scenario& scenario) {
+  return simulation::PrepareDesign(scenario, Registry(), GetLogger("pdeode.verification_test"));
+}
+
+double Abscissa(const Scenario& scenario, const simulation::PreparedDesign& prepared) {
+  const auto loop = simulation::AssembleScenarioLoop(scenario, prepared, Registry());
+  return analysis::SpectralAbscissa(analysis::ClosedLoopEigenvalues(analysis::DecisiveMatrix(loop)));
+}
+
+TEST(Verification, Example51IsOkWithAbscissaMinusOneHalf) {
+  const Scenario scenario = LoadScenario(Ex51());
+  const auto prepared = Prepare(scenario);
+  ASSERT_TRUE(prepared.verification);
+  const auto& verification = *prepared.verification;
+  EXPECT_EQ(verification.verdict, "ok") << verification.Summary();
+  EXPECT_TRUE(verification.findings.empty());
+  // σ(E1 + (ΠB1 + J1) K) = σ(E + L G) = {−0.5, −1, −1.5}: six targets; the discrete loop differs
+  // from the exact design by O(h²) ≈ 1e-4 at N = 200.
+  EXPECT_EQ(verification.targets.size(), 6u);
+  EXPECT_NEAR(verification.spectral_abscissa, -0.5, 1e-3);
+  // No eigenvalue at 0: the loop has 2 + 201 + 2 + 201 states, none of them undriven.
+  EXPECT_EQ(verification.eigenvalues.size(), 406);
+  for (Eigen::Index i = 0; i < verification.eigenvalues.size(); ++i) {
+    EXPECT_GT(std::abs(verification.eigenvalues(i)), 0.4) << "eigenvalue " << verification.eigenvalues(i);
+  }
+}
+
+TEST(Verification, Example51AlongGeneratorScaleMatchesTheProjectedPaperController) {
+  // scipy: the paper's Σ_c with z̃ ∈ range(P) in an orthonormal basis, its gains from the discrete
+  // Π_h B_h (pdeode's from the exact ΠB1: K differs in the 6th digit, so 1e-5 on the abscissa).
+  const std::vector<std::pair<double, double>> reference = {
+      {-0.9, -0.0688155}, {-0.942, -0.00113872}, {-0.95, 0.0145019}, {-0.99, -0.00190838},
+      {0.5, -0.276341},   {10.0, -0.224945}};
+  const Scenario scenario = LoadScenario(Ex51());
+  const auto prepared = Prepare(scenario);
+  for (const auto& [delta, expected] : reference) {
+    Scenario moved = scenario;
+    moved.perturb.generator_scale = delta;
+    EXPECT_NEAR(Abscissa(moved, prepared), expected, 1e-5) << "delta = " << delta;
+  }
+}
+
+TEST(Verification, Example51ControllerStatesDecay) {
+  // The rod starts at z = 1 (and w = 0): the controller's copy must follow the rod down, not keep
+  // a constant component along the moved mode.
+  const ScratchDir scratch;
+  const auto file = scratch / "ex51.h5";
+  simulation::testing::RunOk(Ex51(), file, {"plant.w0=[0, 0]", "simulation.initial_profiles.z=1"});
+  const H5File h5(file, H5File::Mode::kReadOnly);
+  const Eigen::MatrixXd controller = h5.ReadMatrix("/trajectory/controller");
+  const Eigen::VectorXd t = h5.ReadMatrix("/trajectory/t").col(0);
+  ASSERT_EQ(controller.cols(), 2 + 201);
+  double peak = 0.0;
+  for (Eigen::Index row = 0; row < controller.rows(); ++row) peak = std::max(peak, controller.row(row).norm());
+  const Eigen::Index last = controller.rows() - 1, middle = last / 2;
+  const double final_norm = controller.row(last).norm(), middle_norm = controller.row(middle).norm();
+  std::printf("[verification] controller state: peak %.3e, |x_c(%g)| = %.3e, |x_c(%g)| = %.3e\n", peak,
+              t(middle), middle_norm, t(last), final_norm);
+  ASSERT_GT(peak, 1e-2);
+  // The closed-loop rate is 0.5 with double poles (t e^{−t/2} decays at about 0.39 over [10, 20]):
+  // the observed slope over the second half lies between 0.3 and 0.6. A copy that kept its
+  // moved-mode component would level off (rate → 0).
+  const double rate = std::log(middle_norm / final_norm) / (t(last) - t(middle));
+  EXPECT_GT(rate, 0.3);
+  EXPECT_LT(rate, 0.6);
+  EXPECT_LT(final_norm, 2e-2 * peak);
+  // The copy's mean (its component along the constant mode) returns to zero with the rest.
+  const Eigen::VectorXd copy = controller.row(last).tail(201).transpose();
+  EXPECT_LT(std::abs(copy.mean()), 2e-2 * peak) << "mean of the controller's rod copy at t = 20";
+}
+
+TEST(Verification, CorrectUnstableModeCouplingPassesSilently) {
+  const Scenario scenario = LoadScenario(Rod());
+  const auto prepared = Prepare(scenario);
+  ASSERT_TRUE(prepared.verification);
+  EXPECT_EQ(prepared.verification->verdict, "ok") << prepared.verification->Summary();
+  EXPECT_NEAR(prepared.verification->spectral_abscissa, -0.5, 1e-3);
+}
+
+TEST(Verification, WrongUnstableModeCouplingIsNamed) {
+  const Scenario scenario = LoadScenario(Rod(), {"pde.parameters.wrong_coupling=true"});
+  const auto prepared = Prepare(scenario);
+  ASSERT_TRUE(prepared.verification);
+  const auto& verification = *prepared.verification;
+  EXPECT_EQ(verification.verdict, "missed");
+  // scipy's dense design with c = 1: decay rate 0.2673914228 (pdeode's K uses the exact ΠB1, the
+  // reference the discrete Π_h B_h: they differ by O(h²)).
+  EXPECT_NEAR(verification.spectral_abscissa, -0.2673914228, 2e-4);
+  std::string findings;
+  for (const auto& finding : verification.findings) findings += finding + "\n";
+  EXPECT_NE(findings.find("lies right of the promised spectral abscissa -0.5"), std::string::npos) << findings;
+  EXPECT_NE(findings.find("input coupling <B, psi> = 1 of the mode at 0"), std::string::npos) << findings;
+  EXPECT_NE(findings.find("U^T B_h = 0.666667"), std::string::npos) << findings;
+}
+
+std::vector<std::string> RodArgs(const std::string& command, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"--plugin-path", VERIFICATION_PLUGIN_DIR, command, Rod()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+TEST(VerificationCli, DesignAndRunWarnAndStrictRefuses) {
+  const ScratchDir scratch;
+  const std::string wrong = "pde.parameters.wrong_coupling=true";
+  const CliResult good = RunCli(RodArgs("design", {"--strict"}));
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_NE(good.out.find("verification: ok"), std::string::npos) << good.out;
+  EXPECT_EQ(good.err.find("warning"), std::string::npos) << good.err;
+
+  const CliResult design = RunCli(RodArgs("design", {"--set", wrong}));
+  EXPECT_EQ(design.exit_code, 0) << design.err;
+  EXPECT_NE(design.err.find("warning: verification: likely cause: the plugin's unstable-mode input coupling"),
+            std::string::npos) << design.err;
+
+  const CliResult strict = RunCli(RodArgs("design", {"--set", wrong, "--strict"}));
+  EXPECT_EQ(strict.exit_code, 2);
+  EXPECT_NE(strict.err.find("verification (--strict)"), std::string::npos) << strict.err;
+
+  const auto run_file = scratch / "run.h5";
+  const CliResult run = RunCli(RodArgs("run", {"--set", wrong, "--set", "simulation.t_end=2", "-o", run_file.string()}));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("warning: verification"), std::string::npos) << run.err;
+  EXPECT_NE(run.out.find("verification"), std::string::npos) << run.out;
+  EXPECT_EQ(simulation::testing::ReadStringAttribute(run_file, "/verification", "verdict"), "missed");
+
+  const auto strict_file = scratch / "strict.h5";
+  const CliResult strict_run = RunCli(RodArgs("run", {"--set", wrong, "--strict", "-o", strict_file.string()}));
+  EXPECT_EQ(strict_run.exit_code, 2) << strict_run.err;
+  EXPECT_FALSE(std::filesystem::exists(strict_file)) << "a refused run leaves nothing behind";
+}
+
+}  // namespace
+}  // namespace pdeode::testing
