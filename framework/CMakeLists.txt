@@ -39,6 +39,12 @@ target_link_libraries(pdeode_framework
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 
+# KLU (SuiteSparse) directly: the shift-invert spectra of the closed loop (src/analysis/spectrum.cpp).
+find_path(PDEODE_KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(PDEODE_KLU_LIBRARY klu REQUIRED)
+target_include_directories(pdeode_framework PRIVATE ${PDEODE_KLU_INCLUDE_DIR})
+target_link_libraries(pdeode_framework PRIVATE ${PDEODE_KLU_LIBRARY})
+
 add_subdirectory(src/analysis)
 add_subdirectory(src/batch)
 add_subdirectory(src/numerics)

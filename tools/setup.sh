@@ -14,6 +14,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev            # linear algebra
   libsundials-dev          # CVODE / ARKODE with KLU (pulls in MPI and PETSc)
+  libsuitesparse-dev       # KLU itself (shift-invert spectra of large closed loops)
   libboost-dev             # Boost.DLL (header-only)
   libspdlog-dev libfmt-dev # logging
   libhdf5-dev              # HDF5 C and C++ API

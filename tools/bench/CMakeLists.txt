@@ -8,5 +8,10 @@ target_link_libraries(bench_closed_loop PRIVATE pdeode_framework pdeode_warnings
 target_compile_definitions(bench_closed_loop PRIVATE
   PDEODE_BENCH_PLUGIN_DIR="${PDEODE_PLUGIN_BUILD_DIR}"
   PDEODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_target_properties(bench_discrete_sylvester bench_closed_loop PROPERTIES
+add_executable(bench_assembly bench_assembly.cpp)
+target_link_libraries(bench_assembly PRIVATE pdeode_framework pdeode_warnings)
+target_compile_definitions(bench_assembly PRIVATE
+  PDEODE_BENCH_PLUGIN_DIR="${PDEODE_PLUGIN_BUILD_DIR}"
+  PDEODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_discrete_sylvester bench_closed_loop bench_assembly PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -94,8 +94,8 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     std::printf("%-28s %s\n", "file", run.output.c_str());
     if (result.design) {
       const auto& design = *result.design;
-      std::printf("%-28s %s%s%s\n", "design", ToString(design.method), design.law.empty() ? "" : ": ",
-                  design.law.c_str());
+      std::printf("%-28s %s%s%s\n", "design", ToString(design.method), result.law.empty() ? "" : ": ",
+                  result.law.c_str());
     }
     if (result.verification) {
       std::printf("%-28s %s\n", "verification", result.verification->Summary().c_str());

@@ -2,7 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Spectra/GenEigsRealShiftSolver.h>
-#include <Spectra/MatOp/SparseGenRealShiftSolve.h>
+#include <klu.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -28,6 +28,57 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
   return solver.eigenvalues();
 }
 
+namespace {
+
+/// y = (A − σI)⁻¹ x for Spectra, by KLU (block triangular form, then AMD on each block): the
+/// loop's few dense rows and columns (a gain times the boundary input, an observer gain times the
+/// output) are ordered last and the factors keep O(nnz) entries. Eigen's SparseLU (Spectra's
+/// own operator) fills in on them: 3 GB at 4·10⁴ states.
+class ShiftInvert {
+ public:
+  using Scalar = double;
+  explicit ShiftInvert(const SparseMatrix& a) : a_(a) { klu_defaults(&common_); }
+  ShiftInvert(const ShiftInvert&) = delete;
+  ShiftInvert& operator=(const ShiftInvert&) = delete;
+  ~ShiftInvert() { Release(); }
+  Eigen::Index rows() const { return a_.rows(); }
+  Eigen::Index cols() const { return a_.cols(); }
+  void set_shift(double sigma) {
+    Release();
+    shifted_ = a_;
+    for (Eigen::Index i = 0; i < shifted_.rows(); ++i) shifted_.coeffRef(i, i) -= sigma;
+    shifted_.makeCompressed();
+    const int n = static_cast<int>(shifted_.rows());
+    symbolic_ = klu_analyze(n, shifted_.outerIndexPtr(), shifted_.innerIndexPtr(), &common_);
+    if (symbolic_ != nullptr) {
+      numeric_ = klu_factor(shifted_.outerIndexPtr(), shifted_.innerIndexPtr(), shifted_.valuePtr(), symbolic_,
+                            &common_);
+    }
+    if (symbolic_ == nullptr || numeric_ == nullptr || common_.status != KLU_OK) {
+      throw std::invalid_argument(fmt::format("the sparse LU of A - {:g} I failed (KLU status {})", sigma,
+                                              common_.status));
+    }
+  }
+  void perform_op(const double* x_in, double* y_out) const {
+    const Eigen::Index n = a_.rows();
+    std::copy(x_in, x_in + n, y_out);
+    klu_solve(symbolic_, numeric_, static_cast<int>(n), 1, y_out, &common_);
+  }
+
+ private:
+  void Release() {
+    if (numeric_ != nullptr) klu_free_numeric(&numeric_, &common_);
+    if (symbolic_ != nullptr) klu_free_symbolic(&symbolic_, &common_);
+  }
+  const SparseMatrix& a_;
+  SparseMatrix shifted_;
+  mutable klu_common common_{};
+  klu_symbolic* symbolic_{nullptr};
+  klu_numeric* numeric_{nullptr};
+};
+
+}  // namespace
+
 Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
                                      Eigen::Index dense_limit, std::string* how) {
   const Eigen::Index n = a.rows();
@@ -38,8 +89,8 @@ Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, 
   const Eigen::Index nev = std::max<Eigen::Index>(1, std::min(count, n - 2));
   const Eigen::Index ncv = std::min(n, std::max<Eigen::Index>(2 * nev + 1, 30));
   try {
-    Spectra::SparseGenRealShiftSolve<double> op(a);
-    Spectra::GenEigsRealShiftSolver<Spectra::SparseGenRealShiftSolve<double>> solver(op, nev, ncv, shift);
+    ShiftInvert op(a);
+    Spectra::GenEigsRealShiftSolver<ShiftInvert> solver(op, nev, ncv, shift);
     solver.init();
     solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10);
     if (solver.info() != Spectra::CompInfo::Successful) {

@@ -165,6 +165,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   RunResult result;
   result.design = prepared.design;
   result.verification = prepared.verification;
+  if (prepared.realization) result.law = prepared.realization->law;
   result.design_seconds = prepared.design_seconds;
 
   DiscreteSystem simulated;

@@ -1,5 +1,6 @@
 #include "pdeode/synthesis/cascade.h"
 
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseLU>
 #include <fmt/format.h>
 
@@ -56,8 +57,8 @@ void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* 
   double sigma = lambda;
   double residual = std::numeric_limits<double>::infinity();
   for (int iteration = 0; iteration < 30; ++iteration) {
-    Eigen::SparseLU<SparseMatrix> lu(BorderedShift(a, sigma, l, r));
-    Eigen::SparseLU<SparseMatrix> lu_t(BorderedShift(a_t, sigma, r, l));
+    Eigen::SparseLU<SparseMatrix, Eigen::AMDOrdering<int>> lu(BorderedShift(a, sigma, l, r));
+    Eigen::SparseLU<SparseMatrix, Eigen::AMDOrdering<int>> lu_t(BorderedShift(a_t, sigma, r, l));
     if (lu.info() != Eigen::Success || lu_t.info() != Eigen::Success) {
       throw NumericalError(fmt::format(
           "moving the unstable PDE mode at {:g} into the ODE: the bordered eigenvector system of "

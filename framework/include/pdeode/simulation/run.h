@@ -69,6 +69,7 @@ struct RunOptions {
 struct RunResult {
   std::optional<synthesis::SylvesterDesign> design;  ///< empty for open-loop runs
   std::optional<analysis::Verification> verification;  ///< empty for open-loop runs
+  std::string law;  ///< what the realization realizes (empty for open-loop runs)
   RunMetrics metrics;
   IntegratorStats stats;
   Method method{Method::kBdf};
