@@ -12,7 +12,7 @@
 #include <map>
 
 #include "batch_test_util.h"
-#include "pdeode/batch/run_record.h"
+#include "pdeode/storage/run_file.h"
 #include "pdeode/batch/summary.h"
 
 using ::testing::HasSubstr;

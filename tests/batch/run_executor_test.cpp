@@ -10,7 +10,7 @@
 #include <fstream>
 
 #include "pdeode/batch/run_executor.h"
-#include "pdeode/batch/run_record.h"
+#include "pdeode/storage/run_file.h"
 #include "pdeode/core/logging.h"
 #include "pdeode/plugin/registry.h"
 

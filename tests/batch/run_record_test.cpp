@@ -1,7 +1,7 @@
 // Run files as a batch sees them: status, metrics and origin read back; failure records for runs
 // that failed before writing anything; a file left at `running` (a killed worker) marked failed
 // without losing what it holds; files that are not run files.
-#include "pdeode/batch/run_record.h"
+#include "pdeode/storage/run_file.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

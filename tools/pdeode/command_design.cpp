@@ -11,9 +11,9 @@
 #include "commands.h"
 #include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
-#include "pdeode/core/version.h"
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/storage/design_record.h"
+#include "pdeode/storage/run_file.h"
 #include "pdeode/simulation/run.h"
 
 namespace pdeode::cli {
@@ -53,19 +53,11 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
     std::fflush(stdout);
     simulation::ReportVerification(prepared, options->strict, GetLogger("pdeode.design"));
     if (!options->output.empty()) {
-      H5File file(options->output, H5File::Mode::kTruncate);
-      file.SetAttribute("/", "status", std::string("running"));
-      file.SetAttribute("/", "pdeode_version", std::string(kVersion));
-      file.SetAttribute("/", "scenario_yaml", scenario.text);
-      file.SetAttribute("/", "scenario_file", scenario.source_name);
-      std::string overrides;
-      for (const auto& assignment : options->overrides) overrides += (overrides.empty() ? "" : "\n") + assignment;
-      file.SetAttribute("/", "overrides", overrides);
-      file.SetAttribute("/", "plugin", scenario.pde.plugin);
-      WriteDesignGroup(file, design);
-      if (prepared.verification) WriteVerificationGroup(file, *prepared.verification);
-      file.SetAttribute("/", "status", std::string("complete"));
-      file.Flush();
+      RunFileWriter file(options->output, /*overwrite=*/true,
+                         RunHeader{scenario.text, scenario.source_name, options->overrides, scenario.pde.plugin, ""});
+      file.WriteDesign(design);
+      if (prepared.verification) file.WriteVerification(*prepared.verification);
+      file.MarkComplete();
       std::printf("wrote %s\n", options->output.c_str());
     }
     return 0;

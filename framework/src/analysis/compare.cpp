@@ -12,7 +12,7 @@
 #include "pdeode/core/error.h"
 #include "pdeode/pde/parameters.h"
 #include "pdeode/simulation/run.h"
-#include "pdeode/storage/h5_file.h"
+#include "pdeode/storage/run_file.h"
 
 namespace pdeode::analysis {
 
@@ -61,21 +61,22 @@ Scenario AlongFamily(const Scenario& base, const std::string& parameter, double 
   return perturbed;
 }
 
-void WriteAnalysis(const DesignResult& result, const Eigen::VectorXcd& eigenvalues, const Comparison& comparison) {
-  H5File file(result.file, H5File::Mode::kReadWrite);
-  file.WriteComplexVector("/analysis/eigenvalues", eigenvalues);
-  file.SetAttribute("/analysis", "spectral_abscissa", result.spectral_abscissa);
-  file.SetAttribute("/analysis", "margin_parameter", comparison.margin_parameter);
+void WriteAnalysisOf(const DesignResult& result, const Eigen::VectorXcd& eigenvalues, const Comparison& comparison) {
+  AnalysisRecord record;
+  record.eigenvalues = eigenvalues;
+  record.spectral_abscissa = result.spectral_abscissa;
+  record.margin_parameter = comparison.margin_parameter;
   if (result.margin) {
-    file.SetAttribute("/analysis", "margin", result.margin->margin());
-    file.SetAttribute("/analysis", "margin_plus", result.margin->plus);
-    file.SetAttribute("/analysis", "margin_minus", result.margin->minus);
-    file.SetAttribute("/analysis", "margin_plus_capped", static_cast<std::int64_t>(result.margin->plus_capped));
-    file.SetAttribute("/analysis", "margin_minus_capped", static_cast<std::int64_t>(result.margin->minus_capped));
-    file.SetAttribute("/analysis", "margin_threshold", comparison.margin_options.threshold);
-    file.SetAttribute("/analysis", "margin_evaluations", static_cast<std::int64_t>(result.margin->evaluations));
+    record.has_margin = true;
+    record.margin = result.margin->margin();
+    record.margin_plus = result.margin->plus;
+    record.margin_minus = result.margin->minus;
+    record.margin_plus_capped = result.margin->plus_capped;
+    record.margin_minus_capped = result.margin->minus_capped;
+    record.margin_threshold = comparison.margin_options.threshold;
+    record.margin_evaluations = result.margin->evaluations;
   }
-  file.Flush();
+  WriteAnalysis(result.file, record);
 }
 
 /// The spectral abscissa of a (perturbed) loop, computed like the verification's: the same
@@ -195,7 +196,7 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
       result.margin = SearchMargin(abscissa, comparison.margin_options);
     }
     result.status = "complete";
-    WriteAnalysis(result, eigenvalues, comparison);
+    WriteAnalysisOf(result, eigenvalues, comparison);
     comparison.designs.push_back(std::move(result));
   }
 

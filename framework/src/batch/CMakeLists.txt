@@ -5,7 +5,6 @@ target_sources(pdeode_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/canonical_yaml.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/run_executor.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/run_id.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/run_record.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/summary.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/summary_csv.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/summary_index.cpp

@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "pdeode/batch/canonical_yaml.h"
-#include "pdeode/batch/run_record.h"
+#include "pdeode/storage/run_file.h"
 #include "pdeode/core/error.h"
 #include "pdeode/plugin/registry.h"
 #include "pdeode/scenario/scenario.h"

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "pdeode/batch/run_record.h"
+#include "pdeode/storage/run_file.h"
 #include "pdeode/core/error.h"
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/simulation/run.h"

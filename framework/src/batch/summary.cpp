@@ -5,7 +5,7 @@
 #include <set>
 
 #include "pdeode/batch/batch_plan.h"
-#include "pdeode/batch/run_record.h"
+#include "pdeode/storage/run_file.h"
 
 namespace pdeode::batch {
 

@@ -8,10 +8,9 @@
 
 #include "pdeode/core/error.h"
 #include "pdeode/core/expression.h"
-#include "pdeode/core/version.h"
 #include "pdeode/simulation/closed_loop.h"
-#include "pdeode/storage/design_record.h"
 #include "pdeode/storage/h5_file.h"
+#include "pdeode/storage/run_file.h"
 #include "pdeode/synthesis/design.h"
 
 namespace pdeode::simulation {
@@ -150,161 +149,179 @@ ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& 
   return loop;
 }
 
+namespace {
+
+/// The row streams of one run file and what each output time writes into them.
+class TrajectoryRecorder {
+ public:
+  TrajectoryRecorder(RunFileWriter& file, const ClosedLoop& loop, const DiscreteSystem& simulated,
+                     const Signals& signals, bool filtered, double t_end)
+      : loop_(loop), simulated_(simulated), signals_(signals), metrics_(t_end), d_(loop.B_ex.cols()) {
+    const bool actuator = loop.role == Role::kActuator;
+    const Eigen::Index n = loop.plant_states;
+    t_ = file.Trajectory("t", 1);
+    w_ = file.Trajectory("w", static_cast<int>(n));
+    u_ = file.Trajectory("u", static_cast<int>(loop.U.rows()));
+    y_ = file.Trajectory("y", static_cast<int>(loop.Y.rows()));
+    for (const auto& profile : simulated.profiles) {
+      profiles_.push_back(file.Trajectory("z/" + profile.name, static_cast<int>(profile.map.rows())));
+    }
+    // With the Remark 3.5 filter the PDE's boundary input is the filter state x_u (the last m
+    // PDE states); the law's output v is its input. /trajectory/u and the metrics report the
+    // signal the PDE receives, so filtered and unfiltered designs are compared on the same signal.
+    if (filtered && actuator) filter_ = file.Trajectory("filter_input", static_cast<int>(loop.U.rows()));
+    if (loop.has_observer && actuator) controller_ = file.Trajectory("controller", static_cast<int>(loop.controller.size));
+    if (loop.has_observer && !actuator) {
+      w_hat_ = file.Trajectory("w_hat", static_cast<int>(n));
+      error_ = file.Trajectory("error", static_cast<int>(n));
+    }
+  }
+
+  void Record(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+    const Eigen::Index n = loop_.plant_states;
+    const auto& z = loop_.Block("z");
+    const Eigen::Index inputs = loop_.U.rows();
+    signals_.Evaluate(t, d_);
+    t_->Append(Eigen::RowVectorXd::Constant(1, t));
+    w_->Append(x.head(n).transpose());
+    const Eigen::VectorXd law = loop_.U * x + loop_.U_ex * d_;
+    const Eigen::VectorXd u = filter_ ? Eigen::VectorXd(x.segment(z.offset + z.size - inputs, inputs)) : law;
+    u_->Append(u.transpose());
+    if (filter_) filter_->Append(law.transpose());
+    y_->Append((loop_.Y * x + loop_.Y_ex * d_).transpose());
+    for (std::size_t i = 0; i < simulated_.profiles.size(); ++i) {
+      profiles_[i]->Append((simulated_.profiles[i].map * x.segment(z.offset, z.size)).transpose());
+    }
+    double tracked = x.head(n).norm();
+    if (controller_) controller_->Append(x.segment(loop_.controller.offset, loop_.controller.size).transpose());
+    if (error_) {
+      w_hat_->Append(x.segment(loop_.Block("w_hat").offset, n).transpose());
+      const Eigen::VectorXd error = loop_.error_map * x;
+      error_->Append(error.transpose());
+      tracked = error.norm();
+    }
+    metrics_.Add(t, tracked, loop_.role == Role::kActuator ? u : Eigen::VectorXd());
+  }
+
+  long rows() const { return t_->rows(); }
+  bool tracks_error() const { return static_cast<bool>(error_); }
+  RunMetrics Metrics() const { return metrics_.Result(); }
+
+ private:
+  const ClosedLoop& loop_;
+  const DiscreteSystem& simulated_;
+  const Signals& signals_;
+  MetricsAccumulator metrics_;
+  Eigen::VectorXd d_;
+  std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, controller_, w_hat_, error_;
+  std::vector<std::unique_ptr<H5File::RowAppender>> profiles_;
+};
+
+IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method) {
+  IntegratorOptions options;
+  options.method = method;
+  options.rtol = scenario.simulation.rtol;
+  options.atol = scenario.simulation.atol;
+  options.max_step = scenario.simulation.max_step;
+  return options;
+}
+
+/// Integrates to t_end, recording every output time; flushes twice a second so a killed run
+/// leaves a readable prefix (and short runs don't pay for recompressing partial chunks).
+IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, const Signals& signals, Method method,
+                          TrajectoryRecorder& recorder, RunFileWriter& file, const RunOptions& options) {
+  const double t_end = scenario.simulation.t_end;
+  const double dt = scenario.simulation.dt_output;
+  const long steps = static_cast<long>(std::llround(t_end / dt));
+  Forcing forcing;
+  if (loop.B_ex.cols() > 0 && !signals.expressions.empty()) {
+    forcing = [&signals](double t, Eigen::VectorXd& out) { signals.Evaluate(t, out); };
+  }
+  LinearOdeIntegrator integrator(loop.A, loop.B_ex, forcing, loop.x0, 0.0, IntegratorOptionsOf(scenario, method));
+  recorder.Record(0.0, loop.x0);
+  auto last_flush = Clock::now();
+  for (long k = 1; k <= steps; ++k) {
+    const double t = k * dt;
+    integrator.AdvanceTo(t);
+    recorder.Record(t, integrator.state());
+    if (Seconds(last_flush) > 0.5) {
+      file.Flush();
+      last_flush = Clock::now();
+    }
+    if (options.progress) options.progress(t, t_end);
+  }
+  return integrator.Stats();
+}
+
+RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error) {
+  const auto& m = result.metrics;
+  RunMetricsRecord record;
+  record.scalars = {{"decay_rate", m.decay_rate},       {"control_energy", m.control_energy},
+                    {"peak_control", m.peak_control},   {"settling_time", m.settling_time},
+                    {"final_norm", m.final_norm},       {"initial_norm", m.initial_norm}};
+  record.tracked_signal = tracks_error ? "error = w - w_hat" : "w";
+  record.counts = {{"steps", static_cast<std::int64_t>(result.stats.steps)},
+                   {"rhs_evaluations", static_cast<std::int64_t>(result.stats.rhs_evaluations)},
+                   {"linear_setups", static_cast<std::int64_t>(result.stats.linear_setups)}};
+  record.seconds = {{"simulation_seconds", result.simulation_seconds}, {"design_seconds", result.design_seconds}};
+  return record;
+}
+
+RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, Method method) {
+  return RunHeader{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin, ToString(method)};
+}
+
+}  // namespace
+
 RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const RunOptions& options,
                       const std::shared_ptr<spdlog::logger>& logger) {
+  // 1. Nothing is written until every input was checked: a refused run leaves nothing behind.
   if (std::filesystem::exists(options.output) && !options.force) {
     throw InputError(fmt::format("{}: output file exists; use --force to overwrite it", options.output.string()));
   }
+  // 2. Design (or reuse the caller's) and its verification.
   std::optional<PreparedDesign> own;
   if (options.prepared == nullptr) {
     own = PrepareDesign(scenario, registry, logger);
     ReportVerification(*own, options.strict, logger);
   }
   const PreparedDesign& prepared = options.prepared != nullptr ? *options.prepared : *own;
-  const synthesis::DesignPde& pde = *prepared.pde;
   RunResult result;
   result.design = prepared.design;
   result.verification = prepared.verification;
   if (prepared.realization) result.law = prepared.realization->law;
   result.design_seconds = prepared.design_seconds;
 
+  // 3. The simulated closed loop and the exogenous signals.
   DiscreteSystem simulated;
   const ClosedLoop loop = AssembleScenarioLoop(scenario, prepared, registry, &simulated);
-  const Eigen::Index n = loop.plant_states;
   const bool actuator = scenario.pde.role == Role::kActuator;
   const Signals signals =
       actuator ? ReadSignals(scenario.simulation.disturbance, loop.B_ex.cols(), "simulation.disturbance", scenario)
                : ReadSignals(scenario.simulation.input, loop.B_ex.cols(), "simulation.input", scenario);
-  result.method = ChooseMethod(scenario, pde.info().stiffness);
+  result.method = ChooseMethod(scenario, prepared.pde->info().stiffness);
   result.state_size = loop.A.rows();
 
-  // Only now touch the file system: every input error above leaves nothing behind.
-  H5File file(options.output, options.force ? H5File::Mode::kTruncate : H5File::Mode::kCreateNew);
-  file.SetAttribute("/", "status", std::string("running"));
-  file.SetAttribute("/", "pdeode_version", std::string(kVersion));
-  file.SetAttribute("/", "scenario_yaml", scenario.text);
-  file.SetAttribute("/", "scenario_file", scenario.source_name);
-  std::string overrides;
-  for (const auto& assignment : options.overrides) overrides += (overrides.empty() ? "" : "\n") + assignment;
-  file.SetAttribute("/", "overrides", overrides);
-  file.SetAttribute("/", "plugin", scenario.pde.plugin);
-  file.SetAttribute("/", "integrator", std::string(ToString(result.method)));
-  if (result.design) WriteDesignGroup(file, *result.design);
-  if (prepared.verification) WriteVerificationGroup(file, *prepared.verification);
-  file.WriteVector("/grid/x", simulated.nodes);
-  file.Flush();
-
-  const auto& z_block = loop.Block("z");
-  H5File::RowAppender t_rows(file, "/trajectory/t", 1);
-  H5File::RowAppender w_rows(file, "/trajectory/w", static_cast<int>(n));
-  H5File::RowAppender u_rows(file, "/trajectory/u", static_cast<int>(loop.U.rows()));
-  H5File::RowAppender y_rows(file, "/trajectory/y", static_cast<int>(loop.Y.rows()));
-  std::vector<std::unique_ptr<H5File::RowAppender>> profile_rows;
-  for (const auto& profile : simulated.profiles) {
-    profile_rows.push_back(std::make_unique<H5File::RowAppender>(
-        file, "/trajectory/z/" + profile.name, static_cast<int>(profile.map.rows())));
-  }
-  // With the Remark 3.5 filter the PDE's boundary input is the filter state x_u (the last m
-  // PDE states); the law's output v is its input. /trajectory/u and the metrics report the
-  // signal the PDE receives, so filtered and unfiltered designs are compared on the same signal.
-  const bool filtered = pde.filtered();
-  const Eigen::Index inputs = loop.U.rows();
-  std::unique_ptr<H5File::RowAppender> filter_rows;
-  if (filtered && actuator) {
-    filter_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/filter_input", static_cast<int>(inputs));
-  }
-  std::unique_ptr<H5File::RowAppender> controller_rows, w_hat_rows, error_rows;
-  if (loop.has_observer && actuator) {
-    controller_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/controller",
-                                                            static_cast<int>(loop.controller.size));
-  }
-  if (loop.has_observer && !actuator) {
-    w_hat_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/w_hat", static_cast<int>(n));
-    error_rows = std::make_unique<H5File::RowAppender>(file, "/trajectory/error", static_cast<int>(n));
-  }
-
-  const double t_end = scenario.simulation.t_end;
-  const double dt = scenario.simulation.dt_output;
-  const long steps = static_cast<long>(std::llround(t_end / dt));
-  MetricsAccumulator metrics(t_end);
-  Eigen::VectorXd d(loop.B_ex.cols());
-  IntegratorOptions integrator_options;
-  integrator_options.method = result.method;
-  integrator_options.rtol = scenario.simulation.rtol;
-  integrator_options.atol = scenario.simulation.atol;
-  integrator_options.max_step = scenario.simulation.max_step;
-  Forcing forcing;
-  if (loop.B_ex.cols() > 0 && !signals.expressions.empty()) {
-    forcing = [&signals](double t, Eigen::VectorXd& out) { signals.Evaluate(t, out); };
-  }
-
-  const auto record = [&](double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
-    signals.Evaluate(t, d);
-    t_rows.Append(Eigen::RowVectorXd::Constant(1, t));
-    w_rows.Append(x.head(n).transpose());
-    const Eigen::VectorXd law = loop.U * x + loop.U_ex * d;
-    const Eigen::VectorXd u =
-        filter_rows ? Eigen::VectorXd(x.segment(z_block.offset + z_block.size - inputs, inputs)) : law;
-    u_rows.Append(u.transpose());
-    if (filter_rows) filter_rows->Append(law.transpose());
-    y_rows.Append((loop.Y * x + loop.Y_ex * d).transpose());
-    for (std::size_t i = 0; i < simulated.profiles.size(); ++i) {
-      profile_rows[i]->Append((simulated.profiles[i].map * x.segment(z_block.offset, z_block.size)).transpose());
-    }
-    double tracked = x.head(n).norm();
-    if (controller_rows) controller_rows->Append(x.segment(loop.controller.offset, loop.controller.size).transpose());
-    if (error_rows) {
-      const auto& w_hat = loop.Block("w_hat");
-      w_hat_rows->Append(x.segment(w_hat.offset, n).transpose());
-      const Eigen::VectorXd error = loop.error_map * x;
-      error_rows->Append(error.transpose());
-      tracked = error.norm();
-    }
-    metrics.Add(t, tracked, actuator ? u : Eigen::VectorXd());
-  };
-
-  const auto simulation_start = Clock::now();
+  // 4. The run file: header, design, verification, grid; then the trajectory and the metrics.
+  //    Anything that fails from here on marks the file failed before it is reported.
+  RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, result.method));
   try {
-    LinearOdeIntegrator integrator(loop.A, loop.B_ex, forcing, loop.x0, 0.0, integrator_options);
-    record(0.0, loop.x0);
-    auto last_flush = Clock::now();
-    for (long k = 1; k <= steps; ++k) {
-      const double t = k * dt;
-      integrator.AdvanceTo(t);
-      record(t, integrator.state());
-      // Flush twice a second: a killed run leaves a readable prefix, and short runs don't pay
-      // for recompressing partial chunks.
-      if (Seconds(last_flush) > 0.5) {
-        file.Flush();
-        last_flush = Clock::now();
-      }
-      if (options.progress) options.progress(t, t_end);
-    }
-    result.stats = integrator.Stats();
-  } catch (const std::exception& error) {
-    file.SetAttribute("/", "status", std::string("failed: ") + error.what());
+    if (result.design) file.WriteDesign(*result.design);
+    if (prepared.verification) file.WriteVerification(*prepared.verification);
+    file.WriteGrid(simulated.nodes);
     file.Flush();
+    TrajectoryRecorder recorder(file, loop, simulated, signals, prepared.pde->filtered(), scenario.simulation.t_end);
+    const auto simulation_start = Clock::now();
+    result.stats = Integrate(scenario, loop, signals, result.method, recorder, file, options);
+    result.simulation_seconds = Seconds(simulation_start);
+    result.output_rows = recorder.rows();
+    result.metrics = recorder.Metrics();
+    file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error()));
+    file.MarkComplete();
+  } catch (const std::exception& error) {
+    file.MarkFailed(error.what());
     throw;
   }
-  result.simulation_seconds = Seconds(simulation_start);
-  result.output_rows = t_rows.rows();
-  result.metrics = metrics.Result();
-
-  const auto& m = result.metrics;
-  file.WriteScalar("/metrics/decay_rate", m.decay_rate);
-  file.WriteScalar("/metrics/control_energy", m.control_energy);
-  file.WriteScalar("/metrics/peak_control", m.peak_control);
-  file.WriteScalar("/metrics/settling_time", m.settling_time);
-  file.WriteScalar("/metrics/final_norm", m.final_norm);
-  file.WriteScalar("/metrics/initial_norm", m.initial_norm);
-  file.SetAttribute("/metrics", "tracked_signal", std::string(error_rows ? "error = w - w_hat" : "w"));
-  file.SetAttribute("/metrics", "steps", static_cast<std::int64_t>(result.stats.steps));
-  file.SetAttribute("/metrics", "rhs_evaluations", static_cast<std::int64_t>(result.stats.rhs_evaluations));
-  file.SetAttribute("/metrics", "linear_setups", static_cast<std::int64_t>(result.stats.linear_setups));
-  file.SetAttribute("/metrics", "simulation_seconds", result.simulation_seconds);
-  file.SetAttribute("/metrics", "design_seconds", result.design_seconds);
-  file.SetAttribute("/", "status", std::string("complete"));
-  file.Flush();
   return result;
 }
 

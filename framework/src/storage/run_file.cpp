@@ -1,4 +1,4 @@
-#include "pdeode/batch/run_record.h"
+#include "pdeode/storage/run_file.h"
 
 #include <fmt/format.h>
 #include <hdf5.h>
@@ -8,9 +8,10 @@
 #include "pdeode/core/error.h"
 #include "pdeode/core/version.h"
 #include "pdeode/storage/h5_file.h"
+#include "pdeode/storage/design_record.h"
 #include "pdeode/storage/h5_handle.h"
 
-namespace pdeode::batch {
+namespace pdeode {
 
 namespace {
 
@@ -58,6 +59,75 @@ struct QuietHdf5 {
 
 }  // namespace
 
+std::string run_layout::Trajectory(const std::string& name) { return std::string(kTrajectory) + "/" + name; }
+std::string run_layout::Metric(const std::string& name) { return std::string(kMetrics) + "/" + name; }
+
+RunFileWriter::RunFileWriter(const std::filesystem::path& file, bool overwrite, const RunHeader& header)
+    : file_(file, overwrite ? H5File::Mode::kTruncate : H5File::Mode::kCreateNew) {
+  std::string overrides;
+  for (const auto& assignment : header.overrides) overrides += (overrides.empty() ? "" : "\n") + assignment;
+  file_.SetAttribute(run_layout::kRoot, run_layout::kStatus, std::string("running"));
+  file_.SetAttribute(run_layout::kRoot, "pdeode_version", std::string(kVersion));
+  file_.SetAttribute(run_layout::kRoot, "scenario_yaml", header.scenario_yaml);
+  file_.SetAttribute(run_layout::kRoot, "scenario_file", header.scenario_file);
+  file_.SetAttribute(run_layout::kRoot, "overrides", overrides);
+  file_.SetAttribute(run_layout::kRoot, "plugin", header.plugin);
+  if (!header.integrator.empty()) file_.SetAttribute(run_layout::kRoot, "integrator", header.integrator);
+}
+
+void RunFileWriter::WriteDesign(const synthesis::SylvesterDesign& design) { WriteDesignGroup(file_, design); }
+
+void RunFileWriter::WriteVerification(const analysis::Verification& verification) {
+  WriteVerificationGroup(file_, verification);
+}
+
+void RunFileWriter::WriteGrid(const Eigen::VectorXd& nodes) { file_.WriteVector(run_layout::kGridX, nodes); }
+
+std::unique_ptr<H5File::RowAppender> RunFileWriter::Trajectory(const std::string& name, int columns) {
+  return std::make_unique<H5File::RowAppender>(file_, run_layout::Trajectory(name), columns);
+}
+
+void RunFileWriter::WriteMetrics(const RunMetricsRecord& metrics) {
+  for (const auto& [name, value] : metrics.scalars) file_.WriteScalar(run_layout::Metric(name), value);
+  file_.SetAttribute(run_layout::kMetrics, "tracked_signal", metrics.tracked_signal);
+  for (const auto& [name, value] : metrics.counts) file_.SetAttribute(run_layout::kMetrics, name, value);
+  for (const auto& [name, value] : metrics.seconds) file_.SetAttribute(run_layout::kMetrics, name, value);
+}
+
+void RunFileWriter::MarkComplete() {
+  file_.SetAttribute(run_layout::kRoot, run_layout::kStatus, std::string("complete"));
+  file_.Flush();
+}
+
+void RunFileWriter::MarkFailed(const std::string& reason) noexcept {
+  try {
+    file_.SetAttribute(run_layout::kRoot, run_layout::kStatus, std::string("failed: ") + reason);
+    file_.Flush();
+  } catch (const std::exception&) {
+    // The file cannot take the status (disk full, closed): the caller reports the failure.
+  }
+}
+
+void RunFileWriter::Flush() { file_.Flush(); }
+
+void WriteAnalysis(const std::filesystem::path& path, const AnalysisRecord& analysis) {
+  H5File file(path, H5File::Mode::kReadWrite);
+  const char* group = run_layout::kAnalysis;
+  file.WriteComplexVector(std::string(group) + "/eigenvalues", analysis.eigenvalues);
+  file.SetAttribute(group, "spectral_abscissa", analysis.spectral_abscissa);
+  file.SetAttribute(group, "margin_parameter", analysis.margin_parameter);
+  if (analysis.has_margin) {
+    file.SetAttribute(group, "margin", analysis.margin);
+    file.SetAttribute(group, "margin_plus", analysis.margin_plus);
+    file.SetAttribute(group, "margin_minus", analysis.margin_minus);
+    file.SetAttribute(group, "margin_plus_capped", static_cast<std::int64_t>(analysis.margin_plus_capped));
+    file.SetAttribute(group, "margin_minus_capped", static_cast<std::int64_t>(analysis.margin_minus_capped));
+    file.SetAttribute(group, "margin_threshold", analysis.margin_threshold);
+    file.SetAttribute(group, "margin_evaluations", analysis.margin_evaluations);
+  }
+  file.Flush();
+}
+
 const char* ToString(RunRecord::State state) {
   switch (state) {
     case RunRecord::State::kMissing:
@@ -103,8 +173,8 @@ RunRecord ReadRunRecord(const std::filesystem::path& file) {
                                     : fmt::format("unknown status '{}'", status);
     return record;
   }
-  if (H5Lexists(h5.get(), "/metrics", H5P_DEFAULT) > 0) {
-    Id metrics(H5Gopen2(h5.get(), "/metrics", H5P_DEFAULT), H5Gclose);
+  if (H5Lexists(h5.get(), run_layout::kMetrics, H5P_DEFAULT) > 0) {
+    Id metrics(H5Gopen2(h5.get(), run_layout::kMetrics, H5P_DEFAULT), H5Gclose);
     if (metrics.valid()) {
       hsize_t index = 0;
       H5Literate(metrics.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectScalar, &record.metrics);
@@ -143,4 +213,4 @@ void MarkFailed(const std::filesystem::path& file, const std::string& message) {
   }
 }
 
-}  // namespace pdeode::batch
+}  // namespace pdeode

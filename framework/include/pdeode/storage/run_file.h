@@ -1,0 +1,135 @@
+#pragma once
+/// @file
+/// The run file (docs/hdf5-layout.md), written and read in one place:
+///  - `RunFileWriter`: what `pdeode run` and `pdeode design -o` write — the root attributes, the
+///    /design, /verification, /grid, /trajectory, /metrics and /analysis groups — with the
+///    status `running` until MarkComplete() or MarkFailed();
+///  - what a batch and `pdeode compare` read back: status, `/metrics` scalars and what the
+///    file was made from (`ReadRunRecord`);
+///  - the two ways a batch finishes a run file that `RunScenario` could not: a failure record
+///    when the run failed before writing anything (a design or input error), and marking
+///    `failed` a file that was left at `running`.
+/// Every HDF5 path of the layout is spelled in `run_layout` below and nowhere else.
+
+#include <Eigen/Dense>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pdeode/storage/h5_file.h"
+
+namespace pdeode {
+
+namespace analysis {
+struct Verification;
+}
+namespace synthesis {
+struct SylvesterDesign;
+}
+
+/// The paths of the run-file layout.
+namespace run_layout {
+inline constexpr const char* kRoot = "/";
+inline constexpr const char* kStatus = "status";
+inline constexpr const char* kGridX = "/grid/x";
+inline constexpr const char* kTrajectory = "/trajectory";
+inline constexpr const char* kMetrics = "/metrics";
+inline constexpr const char* kAnalysis = "/analysis";
+/// `/trajectory/<name>`.
+std::string Trajectory(const std::string& name);
+/// `/metrics/<name>`.
+std::string Metric(const std::string& name);
+}  // namespace run_layout
+
+/// What the root of every run file says it was made from.
+struct RunHeader {
+  std::string scenario_yaml;
+  std::string scenario_file;
+  std::vector<std::string> overrides;  ///< `--set` assignments
+  std::string plugin;
+  std::string integrator;  ///< empty for a design-only file
+};
+
+/// The scalars of `/metrics` and their attributes.
+struct RunMetricsRecord {
+  std::vector<std::pair<std::string, double>> scalars;  ///< decay_rate, control_energy, ...
+  std::string tracked_signal;
+  std::vector<std::pair<std::string, std::int64_t>> counts;  ///< steps, rhs_evaluations, ...
+  std::vector<std::pair<std::string, double>> seconds;      ///< simulation_seconds, design_seconds
+};
+
+/// The robustness analysis `pdeode compare` adds to a run file.
+struct AnalysisRecord {
+  Eigen::VectorXcd eigenvalues;
+  double spectral_abscissa{0.0};
+  std::string margin_parameter;
+  bool has_margin{false};
+  double margin{0.0}, margin_plus{0.0}, margin_minus{0.0};
+  bool margin_plus_capped{false}, margin_minus_capped{false};
+  double margin_threshold{0.0};
+  std::int64_t margin_evaluations{0};
+};
+
+class RunFileWriter {
+ public:
+  /// Creates the file (refusing an existing one unless `overwrite`) with `status = running` and
+  /// the header. @throws IoError when it cannot be created.
+  RunFileWriter(const std::filesystem::path& file, bool overwrite, const RunHeader& header);
+  void WriteDesign(const synthesis::SylvesterDesign& design);
+  void WriteVerification(const analysis::Verification& verification);
+  void WriteGrid(const Eigen::VectorXd& nodes);
+  /// A row stream `/trajectory/<name>` of `columns` values per output time.
+  std::unique_ptr<H5File::RowAppender> Trajectory(const std::string& name, int columns);
+  void WriteMetrics(const RunMetricsRecord& metrics);
+  void MarkComplete();
+  /// Records the failure and flushes what was written; never throws (it runs while unwinding).
+  void MarkFailed(const std::string& reason) noexcept;
+  void Flush();
+
+ private:
+  H5File file_;
+};
+
+/// Adds (or replaces) the `/analysis` group of an existing run file.
+/// @throws IoError when the file cannot be opened for writing.
+void WriteAnalysis(const std::filesystem::path& file, const AnalysisRecord& analysis);
+
+struct RunRecord {
+  enum class State {
+    kMissing,     ///< no file
+    kUnreadable,  ///< not an HDF5 run file (message says why)
+    kRunning,     ///< `status = running`: a run that is going on or was killed
+    kComplete,
+    kFailed,  ///< `status = failed: <message>`
+  };
+  State state{State::kMissing};
+  std::string message;  ///< the failure reason (kFailed, kUnreadable)
+  /// The `/metrics` scalars in name order (complete runs).
+  std::vector<std::pair<std::string, double>> metrics;
+  std::string scenario_yaml;  ///< root attributes, for telling what the file was made from
+  std::string scenario_file;
+  std::vector<std::string> overrides;
+};
+
+/// "missing", "unreadable", "running", "complete" or "failed".
+const char* ToString(RunRecord::State state);
+
+/// Reads the record of `file`; never throws for a missing or broken file (see `state`).
+RunRecord ReadRunRecord(const std::filesystem::path& file);
+
+/// Writes (replacing any file there) a run file with only the root attributes: `status =
+/// failed: <message>`, `pdeode_version`, `scenario_yaml`, `scenario_file` and `overrides`.
+/// @throws IoError when the file cannot be written.
+void WriteFailureRecord(const std::filesystem::path& file, const std::string& scenario_yaml,
+                        const std::string& scenario_file, const std::vector<std::string>& overrides,
+                        const std::string& message);
+
+/// Sets `status = failed: <message>` in an existing run file, keeping what it holds.
+/// @throws IoError when the file cannot be opened for writing.
+void MarkFailed(const std::filesystem::path& file, const std::string& message);
+
+}  // namespace pdeode
