@@ -15,6 +15,7 @@ add_library(pdeode_framework SHARED
   src/storage/design_record.cpp
   src/storage/h5_file.cpp
   src/storage/run_file.cpp
+  src/storage/batch_index.cpp
   src/scenario/yaml_document.cpp
 )
 add_library(pdeode::framework ALIAS pdeode_framework)

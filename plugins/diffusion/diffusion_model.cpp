@@ -153,6 +153,8 @@ const ParameterSchema& DiffusionSchema() {
 
 DiffusionConfig DiffusionConfig::FromParameters(const ParameterSet& parameters) {
   DiffusionConfig config;
+  config.key_path = parameters.Key("");
+  config.key_path.pop_back();  // Key("") ends in '.'
   config.length = parameters.GetReal("length");
   config.a = parameters.GetString("a");
   config.r = parameters.GetString("r");
@@ -174,18 +176,16 @@ DiffusionConfig DiffusionConfig::FromParameters(const ParameterSet& parameters) 
 
   PDEODE_THROW_UNLESS(
       !parameters.IsSet("robin_coefficient") || config.free_end_bc == BoundaryType::kRobin,
-      "diffusion: pde.parameters.robin_coefficient is set but free_end_bc is '{}'; it is used "
-      "only with free_end_bc: robin",
-      bc);
+      "diffusion: {} is set but free_end_bc is '{}'; it is used only with free_end_bc: robin",
+      parameters.Key("robin_coefficient"), bc);
   PDEODE_THROW_UNLESS(
       !parameters.IsSet("output_point") || config.output_location == OutputLocation::kPoint,
-      "diffusion: pde.parameters.output_point is set but output_location is '{}'; it is used "
-      "only with output_location: point",
-      location);
+      "diffusion: {} is set but output_location is '{}'; it is used only with output_location: point",
+      parameters.Key("output_point"), location);
   PDEODE_THROW_UNLESS(
       parameters.IsSet("output_point") || config.output_location != OutputLocation::kPoint,
-      "diffusion: pde.parameters.output_location is 'point' but output_point is not given; "
-      "expected a coordinate in [0, length]");
+      "diffusion: {} is 'point' but output_point is not given; expected a coordinate in [0, length]",
+      parameters.Key("output_location"));
   return config;
 }
 
@@ -196,14 +196,14 @@ DiffusionConfig DiffusionConfig::FromParameters(const ParameterSet& parameters) 
 DiffusionModel::DiffusionModel(DiffusionConfig config, std::shared_ptr<spdlog::logger> logger)
     : config_(std::move(config)),
       logger_(std::move(logger)),
-      a_expr_(config_.a, "x", "pde.parameters.a (plugin 'diffusion')"),
-      r_expr_(config_.r, "x", "pde.parameters.r (plugin 'diffusion')") {
+      a_expr_(config_.a, "x", config_.key_path + ".a (plugin 'diffusion')"),
+      r_expr_(config_.r, "x", config_.key_path + ".r (plugin 'diffusion')") {
   const double length = config_.length;
   PDEODE_THROW_UNLESS(std::isfinite(length) && length > 0.0,
-                      "diffusion: pde.parameters.length = {:g}; expected a finite length > 0 (m)",
+                      "diffusion: {}.length = {:g}; expected a finite length > 0 (m)", config_.key_path,
                       length);
   PDEODE_THROW_UNLESS(std::isfinite(config_.robin_coefficient),
-                      "diffusion: pde.parameters.robin_coefficient must be finite");
+                      "diffusion: {}.robin_coefficient must be finite", config_.key_path);
 
   // a > 0 and r finite on a check grid (nodes and midpoints of 1024 cells); the discretization
   // and the shooting grid check their own points again.
@@ -212,9 +212,9 @@ DiffusionModel::DiffusionModel(DiffusionConfig config, std::shared_ptr<spdlog::l
     const double x = length * i / (2.0 * kCheckCells);
     const double a = A(x);
     PDEODE_THROW_UNLESS(a > 0.0,
-                        "diffusion: pde.parameters.a = '{}' is {:g} at x = {:g}; the diffusivity "
+                        "diffusion: {}.a = '{}' is {:g} at x = {:g}; the diffusivity "
                         "must be > 0 on [0, {:g}]",
-                        config_.a, a, x, length);
+                        config_.key_path, config_.a, a, x, length);
     R(x);  // throws InputError if not finite
     if (a_expr_.IsConstant() && r_expr_.IsConstant()) break;
   }
@@ -231,9 +231,9 @@ DiffusionModel::DiffusionModel(DiffusionConfig config, std::shared_ptr<spdlog::l
     case OutputLocation::kInputEnd: x_out = x_input; break;
     case OutputLocation::kPoint:
       PDEODE_THROW_UNLESS(config_.output_point >= 0.0 && config_.output_point <= length,
-                          "diffusion: pde.parameters.output_point = {:g} is outside the rod; "
+                          "diffusion: {}.output_point = {:g} is outside the rod; "
                           "expected a value in [0, {:g}]",
-                          config_.output_point, length);
+                          config_.key_path, config_.output_point, length);
       x_out = config_.output_point;
       break;
   }
@@ -327,9 +327,9 @@ void DiffusionModel::BuildShootingGrid() {
         const double a = constant_coefficients_ ? a0_ : A(x);
         const double r = constant_coefficients_ ? r0_ : R(x);
         PDEODE_THROW_UNLESS(a > 0.0,
-                            "diffusion: pde.parameters.a = '{}' is {:g} at x = {:g}; the "
+                            "diffusion: {}.a = '{}' is {:g} at x = {:g}; the "
                             "diffusivity must be > 0 on [0, {:g}]",
-                            config_.a, a, x, length);
+                            config_.key_path, config_.a, a, x, length);
         shoot_a_[level].push_back(a);
         shoot_r_[level].push_back(r);
         a_min_ = std::min(a_min_, a);
@@ -855,9 +855,9 @@ DiscreteSystem DiffusionModel::Discretize(int resolution) const {
     const double x = (j + 0.5) * h;
     a_half[j] = constant_coefficients_ ? a0_ : A(x);
     PDEODE_THROW_UNLESS(a_half[j] > 0.0,
-                        "diffusion: pde.parameters.a = '{}' is {:g} at x = {:g}; the diffusivity "
+                        "diffusion: {}.a = '{}' is {:g} at x = {:g}; the diffusivity "
                         "must be > 0 on [0, {:g}]",
-                        config_.a, a_half[j], x, length);
+                        config_.key_path, config_.a, a_half[j], x, length);
   }
   for (int j = 0; j <= n_cells; ++j) r_node[j] = constant_coefficients_ ? r0_ : R(j * h);
   const double a_left = constant_coefficients_ ? a0_ : A(0.0);

@@ -56,6 +56,7 @@ enum class OutputLocation { kFreeEnd, kInputEnd, kPoint };
 
 /// The configuration of one diffusion model; the defaults are the rod of the paper's Example 5.1.
 struct DiffusionConfig {
+  std::string key_path{"pde.parameters"};   ///< where the values were given (for messages)
   double length{1.0};                       ///< ℓ [m]
   std::string a{"1"};                       ///< diffusivity a(x) [m²/s]
   std::string r{"0"};                       ///< reaction coefficient r(x) [1/s]

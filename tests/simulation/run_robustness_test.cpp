@@ -167,6 +167,18 @@ TEST(BadScenario, NegativeEndTime) {
   ExpectNothingComplete(file);
 }
 
+TEST(BadScenario, PluginMessagesNameTheKeyTheyWereGiven) {
+  // The plugin's own checks (beyond the schema) name perturb.parameters for the simulated PDE.
+  const ScratchDir scratch;
+  const auto file = scratch / "out.h5";
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "perturb.parameters.a=-1"},
+                     {"perturb.parameters.a = '-1'", "diffusivity must be > 0"});
+  ExpectNothingComplete(file);
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "pde.parameters.a=-1"},
+                     {"pde.parameters.a = '-1'"});
+  ExpectNothingComplete(file);
+}
+
 TEST(BadOutput, PathThatCannotBeWritten) {
   const fs::path file = "/nonexistent-dir/x.h5";
   ASSERT_FALSE(fs::exists(file.parent_path()));

@@ -255,6 +255,7 @@ ParameterSet ValidateParameters(const ParameterSchema& schema,
     }
   }
   ParameterSet result;
+  result.SetKeyPath(key_path);
   for (const auto& spec : schema.specs()) {
     const auto it = raw.find(spec.name);
     if (it == raw.end()) {

@@ -42,7 +42,8 @@ void WriteSummaryCsv(const SummaryTable& table, const std::filesystem::path& fil
 /// one.
 SummaryTable ReadSummaryCsv(const std::filesystem::path& file);
 
-/// The same table as HDF5 (docs/hdf5-layout.md, "Batch index").
+/// The same table as HDF5 (docs/hdf5-layout.md, "Batch index"); written by
+/// framework/src/storage/batch_index.cpp, with the rest of pdeode's HDF5.
 /// @throws IoError when the file cannot be written.
 void WriteSummaryIndex(const SummaryTable& table, const std::string& scenario_file,
                        const std::filesystem::path& file);

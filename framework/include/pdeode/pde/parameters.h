@@ -90,7 +90,13 @@ class ParameterSet {
   const std::map<std::string, ParameterValue>& values() const { return values_; }
   void Set(const std::string& name, ParameterValue value, bool user_given);
 
+  /// Where the values were given, for a plugin's own messages: `Key("a")` is "pde.parameters.a"
+  /// for the designed-for PDE, "perturb.parameters.a" for a perturbed one.
+  std::string Key(const std::string& name) const { return key_path_ + "." + name; }
+  void SetKeyPath(std::string key_path) { key_path_ = std::move(key_path); }
+
  private:
+  std::string key_path_{"pde.parameters"};
   std::map<std::string, ParameterValue> values_;
   std::map<std::string, bool> user_given_;
 };

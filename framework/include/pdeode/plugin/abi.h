@@ -26,7 +26,7 @@ struct PdeodePluginDescriptor {
 namespace pdeode {
 
 /// Bumped whenever PdePlugin, PdeModel or any type they exchange changes layout or meaning.
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+inline constexpr std::uint32_t kPluginAbiVersion = 2;  ///< 2: ParameterSet::Key
 
 using PluginFactory = PdePlugin*();
 
