@@ -140,6 +140,28 @@ TEST(Verification, WrongUnstableModeCouplingIsNamed) {
   EXPECT_NE(findings.find("U^T B_h = 0.666667"), std::string::npos) << findings;
 }
 
+TEST(Verification, SensorRodWithAnUnstableModeIsObservedAndSimulated) {
+  // The error dynamics of Theorem 4.2 with the rod's eigenvalue 0 moved into the ODE:
+  // σ(E1 + L (C1Π + J1)) = {−0.5, −1, −1.5} ∪ σ(A_s), A_s the rod's stable part (first
+  // eigenvalue −π², O(h²) off at N = 100); the simulated error decays at the slowest, 0.5.
+  const Scenario scenario = LoadScenario(std::string(PDEODE_TEST_DATA_DIR) + "/data/sensor_rod.yaml");
+  const auto prepared = Prepare(scenario);
+  ASSERT_TRUE(prepared.verification);
+  EXPECT_EQ(prepared.verification->verdict, "ok") << prepared.verification->Summary();
+  EXPECT_NEAR(prepared.verification->spectral_abscissa, -0.5, 1e-3);
+  EXPECT_NEAR(prepared.verification->pde_abscissa, -M_PI * M_PI, 1e-2);
+  const ScratchDir scratch;
+  const auto file = scratch / "sensor.h5";
+  simulation::testing::RunOk(std::string(PDEODE_TEST_DATA_DIR) + "/data/sensor_rod.yaml", file, {});
+  const H5File h5(file, H5File::Mode::kReadOnly);
+  const Eigen::MatrixXd error = h5.ReadMatrix("/trajectory/error");
+  const Eigen::VectorXd t = h5.ReadMatrix("/trajectory/t").col(0);
+  const Eigen::Index last = error.rows() - 1, middle = last / 2;
+  const double rate = std::log(error.row(middle).norm() / error.row(last).norm()) / (t(last) - t(middle));
+  std::printf("[verification] sensor rod: error decay rate over [%g, %g]: %.6f\n", t(middle), t(last), rate);
+  EXPECT_NEAR(rate, 0.5, 0.05);
+}
+
 std::vector<std::string> RodArgs(const std::string& command, const std::vector<std::string>& extra) {
   std::vector<std::string> args = {"--plugin-path", VERIFICATION_PLUGIN_DIR, command, Rod()};
   args.insert(args.end(), extra.begin(), extra.end());
