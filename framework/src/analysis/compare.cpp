@@ -151,6 +151,11 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
       logger->warn("{} design refused: {}", ToString(method), error.what());
       comparison.designs.push_back(std::move(result));
       continue;
+    } catch (const NumericalError& error) {
+      result.status = std::string("failed: ") + error.what();
+      logger->warn("{} design failed: {}", ToString(method), error.what());
+      comparison.designs.push_back(std::move(result));
+      continue;
     }
     result.law = LawOf(*prepared);
     simulation::ReportVerification(*prepared, options.strict, logger);

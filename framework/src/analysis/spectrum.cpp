@@ -24,7 +24,10 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
   if (a.rows() == 0) return {};
   const Eigen::MatrixXd dense(a);
   Eigen::EigenSolver<Eigen::MatrixXd> solver(dense, false);
-  PDEODE_DEMAND_MSG(solver.info() == Eigen::Success, "the closed-loop eigenvalue iteration did not converge");
+  if (solver.info() != Eigen::Success) {
+    throw NumericalError(fmt::format("the closed-loop spectrum ({} states): the dense eigenvalue "
+                                     "iteration did not converge", a.rows()));
+  }
   return solver.eigenvalues();
 }
 

@@ -16,7 +16,9 @@ namespace {
 
 using synthesis::FormatComplex;
 
-double Scale(double value) { return std::max(1.0, std::abs(value)); }
+/// The scale a relative tolerance applies to: |x|, floored at 1e-3 (a promise of decay slower
+/// than that is held to an absolute 1e-3 · tolerance).
+double Scale(double value) { return std::max(1e-3, std::abs(value)); }
 
 /// Max Re of the discretised PDE's stable part: A_h's rightmost eigenvalues with the moved
 /// modes (nearest to their discrete eigenvalues) taken out.
@@ -108,40 +110,68 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
   result.spectral_abscissa = SpectralAbscissa(result.eigenvalues);
 
   // One computed eigenvalue per promised one (a double pole needs two), nearest first.
-  bool ok = true;
-  std::vector<bool> used(static_cast<std::size_t>(result.eigenvalues.size()), false);
-  for (const auto& target : promise.targets) {
-    TargetCheck check{target.value, target.what, Complex(std::numeric_limits<double>::quiet_NaN(), 0.0),
-                      std::numeric_limits<double>::infinity(), false};
-    Eigen::Index at = -1;
-    for (Eigen::Index i = 0; i < result.eigenvalues.size(); ++i) {
-      const double d = std::abs(result.eigenvalues(i) - target.value);
-      if (!used[static_cast<std::size_t>(i)] && d < check.distance) check.distance = d, at = i;
+  const auto match = [&](std::vector<TargetCheck>* checks) {
+    checks->clear();
+    std::vector<bool> used(static_cast<std::size_t>(result.eigenvalues.size()), false);
+    for (const auto& target : promise.targets) {
+      TargetCheck check{target.value, target.what, Complex(std::numeric_limits<double>::quiet_NaN(), 0.0),
+                        std::numeric_limits<double>::infinity(), false};
+      Eigen::Index at = -1;
+      for (Eigen::Index i = 0; i < result.eigenvalues.size(); ++i) {
+        const double d = std::abs(result.eigenvalues(i) - target.value);
+        if (!used[static_cast<std::size_t>(i)] && d < check.distance) check.distance = d, at = i;
+      }
+      check.met = check.distance <= options.tolerance * Scale(std::abs(target.value));
+      if (at >= 0) {
+        check.nearest = result.eigenvalues(at);
+        if (check.met) used[static_cast<std::size_t>(at)] = true;
+      }
+      checks->push_back(check);
     }
-    check.met = check.distance <= options.tolerance * Scale(std::abs(target.value));
-    if (at >= 0) {
-      check.nearest = result.eigenvalues(at);
-      if (check.met) used[static_cast<std::size_t>(at)] = true;
+  };
+  match(&result.targets);
+  // A partial (Arnoldi) spectrum holds the eigenvalues nearest the shift; a promised eigenvalue
+  // far from it is looked for with a shift of its own before it counts as missed.
+  if (result.eigenvalues.size() < decisive.rows()) {
+    std::vector<Complex> extra;
+    for (const auto& check : result.targets) {
+      if (check.met) continue;
+      const double own = check.target.real() + 1e-3 * Scale(std::abs(check.target));
+      const Eigen::VectorXcd near = DecisiveEigenvalues(decisive, 6, own, options.dense_limit);
+      for (Eigen::Index i = 0; i < near.size(); ++i) extra.push_back(near(i));
     }
-    if (!check.met) {
-      ok = false;
-      result.findings.push_back(fmt::format(
-          "no closed-loop eigenvalue near the promised {} of {}: the nearest free one is {} (distance {:.3g})",
-          FormatComplex(target.value), target.what, FormatComplex(check.nearest), check.distance));
+    if (!extra.empty()) {
+      std::vector<Complex> merged(result.eigenvalues.data(), result.eigenvalues.data() + result.eigenvalues.size());
+      for (const Complex value : extra) {
+        bool known = false;
+        for (const Complex seen : merged) known = known || std::abs(seen - value) <= 1e-9 * Scale(std::abs(value));
+        if (!known) merged.push_back(value);
+      }
+      result.eigenvalues = Eigen::Map<const Eigen::VectorXcd>(merged.data(), static_cast<Eigen::Index>(merged.size()));
+      result.spectral_abscissa = SpectralAbscissa(result.eigenvalues);
+      result.spectrum_method += fmt::format(", and near {} promised eigenvalue(s) not found there", extra.size() / 6);
+      match(&result.targets);
     }
-    result.targets.push_back(check);
   }
+  bool ok = true;
+  for (const auto& check : result.targets) {
+    if (check.met) continue;
+    ok = false;
+    result.findings.push_back(fmt::format(
+        "no closed-loop eigenvalue near the promised {} of {}: the nearest free one is {} (distance {:.3g})",
+        FormatComplex(check.target), check.what, FormatComplex(check.nearest), check.distance));
+  }
+  // Nothing may lie right of the promise, matched or not: a match allows |λ − t| ≤ tol |t|, which
+  // for a target far up the imaginary axis would otherwise admit an unstable λ.
   for (Eigen::Index i = 0; i < result.eigenvalues.size(); ++i) {
     const Complex lambda = result.eigenvalues(i);
-    if (lambda.real() <= promised + slack || used[static_cast<std::size_t>(i)]) continue;
-    {
-      ok = false;
-      result.findings.push_back(fmt::format(
-          "the closed-loop eigenvalue {} lies right of the promised spectral abscissa {:.6g} (the "
-          "design's eigenvalues and {} at {:.6g})",
-          FormatComplex(lambda), promised, promise.pde_what.empty() ? "the PDE part" : promise.pde_what,
-          result.pde_abscissa));
-    }
+    if (lambda.real() <= promised + slack) continue;
+    ok = false;
+    result.findings.push_back(fmt::format(
+        "the closed-loop eigenvalue {} lies right of the promised spectral abscissa {:.6g} (the "
+        "design's eigenvalues and {} at {:.6g})",
+        FormatComplex(lambda), promised, promise.pde_what.empty() ? "the PDE part" : promise.pde_what,
+        result.pde_abscissa));
   }
   result.verdict = ok ? "ok" : "missed";
   if (!ok) {

@@ -38,9 +38,11 @@ SparseMatrix BorderedShift(const SparseMatrix& a, double sigma, const Eigen::Vec
 }
 
 /// Right and left eigenvectors of the sparse A_h at the eigenvalue nearest to `lambda`: inverse
-/// iteration through the bordered matrix (x solves (A − σI) x ∥ l, rᵀ x = 1) with the two-sided
-/// Rayleigh quotient as the next shift. Converges in a few steps from the plugin's exact
-/// eigenvalue, whose discrete counterpart differs by the discretization error.
+/// iteration through the bordered matrix (x solves (A − σI) x ∥ l, rᵀ x = 1), first at the fixed
+/// shift σ = λ (so it settles on the discrete eigenvalue nearest the plugin's, not on a larger
+/// one the start vector happens to favour), then with the two-sided Rayleigh quotient as the
+/// shift. The start vector is a fixed non-symmetric profile, so no mode is orthogonal to it by
+/// symmetry.
 /// @throws NumericalError when the bordered matrix is singular or the iteration stalls.
 void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* right,
                          Eigen::VectorXd* left, double* discrete_lambda) {
@@ -52,11 +54,15 @@ void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* 
     for (SparseMatrix::InnerIterator it(a, col); it; ++it) sum += std::abs(it.value());
     a_norm = std::max(a_norm, sum);
   }
-  Eigen::VectorXd r = Eigen::VectorXd::Ones(n) / std::sqrt(static_cast<double>(n));
+  Eigen::VectorXd r(n);
+  for (Eigen::Index i = 0; i < n; ++i) r(i) = 1.0 + 0.5 * std::sin(0.7 * static_cast<double>(i) + 0.3);
+  r.normalize();
   Eigen::VectorXd l = r;
+  constexpr int kFixedShiftIterations = 6;
   double sigma = lambda;
+  double estimate = lambda;
   double residual = std::numeric_limits<double>::infinity();
-  for (int iteration = 0; iteration < 30; ++iteration) {
+  for (int iteration = 0; iteration < 40; ++iteration) {
     Eigen::SparseLU<SparseMatrix, Eigen::AMDOrdering<int>> lu(BorderedShift(a, sigma, l, r));
     Eigen::SparseLU<SparseMatrix, Eigen::AMDOrdering<int>> lu_t(BorderedShift(a_t, sigma, r, l));
     if (lu.info() != Eigen::Success || lu_t.info() != Eigen::Success) {
@@ -75,9 +81,10 @@ void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* 
     l = y.normalized();
     const double overlap = l.dot(r);
     if (std::abs(overlap) < 1e-12) break;
-    sigma = l.dot(a * r) / overlap;
-    residual = (a * r - sigma * r).norm();
+    estimate = l.dot(a * r) / overlap;
+    residual = (a * r - estimate * r).norm();
     if (residual <= 1e-13 * std::max(1.0, a_norm)) break;
+    if (iteration + 1 >= kFixedShiftIterations) sigma = estimate;
   }
   const double scale = l.dot(r);
   if (!(residual <= 1e-8 * std::max(1.0, a_norm)) || std::abs(scale) < 1e-12) {
@@ -89,7 +96,7 @@ void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* 
   }
   *right = r;
   *left = l / scale;
-  *discrete_lambda = sigma;
+  *discrete_lambda = estimate;
 }
 
 }  // namespace
@@ -186,6 +193,17 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, DesignMet
     double lambda_h = 0;
     const auto& mode = moved_modes_[static_cast<std::size_t>(j)];
     DiscreteModeVectors(discrete_.A, mode.eigenvalue, &right, &left, &lambda_h);
+    for (Eigen::Index i = 0; i < j; ++i) {
+      const double cosine = std::abs(mode_right_.col(i).normalized().dot(right.normalized()));
+      if (cosine > 1.0 - 1e-6) {
+        throw NumericalError(fmt::format(
+            "moving the unstable PDE modes into the ODE: the plugin's modes at {:g} and {:g} both "
+            "lead to the discrete eigenvalue {:g} ({} states); the discrete spectrum has no "
+            "eigenvalue near {:g} (check UnstableModes() against Discretize(), or pde.resolution)",
+            moved_modes_[static_cast<std::size_t>(i)].eigenvalue, mode.eigenvalue, lambda_h, n,
+            mode.eigenvalue));
+      }
+    }
     // Scale the discrete eigenvector like the plugin's φ, so that ζ_h = Uᵀ z_h is the same
     // coordinate as the ζ of the augmented plant: match C_h r to Cφ (least squares over the
     // outputs), or, for a mode the output does not see, Uᵀ B_h to ⟨B, ψ⟩.

@@ -125,6 +125,14 @@ SylvesterDesign DesignBacksteppingFor(const PlantSection& plant_section, const D
                                : "backstepping measures the PDE output only; plant.J (y = C z + J w) "
                                  "must be zero");
   }
+  if (actuator && section.type == DesignType::kOutput && !(pde.info().stable_part_abscissa < 0)) {
+    // The separation principle: the PDE copy's error evolves by the PDE itself.
+    throw DesignError(fmt::format(
+        "backstepping output feedback needs an exponentially stable PDE: the controller's copy of "
+        "it runs open loop (its error obeys the PDE), and the PDE ({}) has spectral abscissa {:g}; "
+        "use state feedback (design.type: state) or a damped PDE",
+        pde.info().description, pde.info().stable_part_abscissa));
+  }
   BacksteppingOptions options;
   options.law = LawFromName(section.backstepping.law);
   options.string_damping = section.backstepping.string_damping;

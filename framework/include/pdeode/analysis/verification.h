@@ -6,8 +6,10 @@
 /// which is the error system when the observer's copy is the simulated PDE).
 ///
 /// Verdict "ok" when (1) every promised eigenvalue t has its own computed one (a double pole two)
-/// within tolerance · max(1, |t|), and (2) no computed eigenvalue lies right of the promised abscissa
-/// α = max(Re t, PDE part) by more than tolerance · max(1, |α|) unless it is such a match. The
+/// within tolerance · |t|, and (2) no computed eigenvalue lies right of the promised abscissa
+/// α = max(Re t, PDE part) by more than tolerance · |α| (both scales floored at 1e-3). With a
+/// partial spectrum (above `dense_limit` states), a promised eigenvalue not among those nearest
+/// the shift is looked for with a shift of its own before it counts as missed. The
 /// PDE part is the backstepping target system's abscissa, or that of the discretised PDE's
 /// stable part (computed here, moved modes excluded). Otherwise "missed", with one finding per
 /// miss naming the eigenvalue and, where the data show it, the likely cause (an unstable-mode
