@@ -1,5 +1,5 @@
 // Test 4: configurations no law covers are refused with a DesignError that says why; plus the
-// identification of D and the SylvesterDesign adapter.
+// identification of D and the gains' shapes.
 #include <gmock/gmock.h>
 
 #include "bs_test_util.h"
@@ -126,23 +126,17 @@ TEST(Identification, LengthsFromTheTransferFunction) {
   EXPECT_NEAR(str.D, 4.0, 1e-9);
 }
 
-TEST(Adapter, FillsTheHostFields) {
+TEST(Laws, HandTheHostGainsOnItsDiscreteState) {
   const Plant p = TestPlant();
   const auto model = Transport();
   const DiscreteSystem d = model.Discretize(60);
   const auto act = DesignBackstepping(model, d, p.A, p.B, MatrixXd(), Role::kActuator, p.K);
-  SylvesterDesign sd;
-  FillSylvesterDesign(act, &sd);
-  EXPECT_EQ(sd.type, DesignType::kState);
-  EXPECT_EQ(sd.K_z.cols(), d.state_size());
-  EXPECT_EQ((sd.K_w - act.K_w).norm(), 0.0);
-  EXPECT_TRUE(sd.Pi_h.size() == 0);
+  EXPECT_EQ(act.K_w.rows(), 1);
+  EXPECT_EQ(act.K_w.cols(), p.A.rows());
+  EXPECT_EQ(act.K_z.cols(), d.state_size());
   const auto obs = DesignBackstepping(model, d, p.A, p.B, p.C, Role::kSensor, p.L);
-  SylvesterDesign so;
-  FillSylvesterDesign(obs, &so);
-  EXPECT_EQ(so.type, DesignType::kObserver);
-  EXPECT_EQ(so.Pi2L.rows(), d.state_size());
-  EXPECT_EQ(so.L_w.rows(), 3);
+  EXPECT_EQ(obs.Pi2L.rows(), d.state_size());
+  EXPECT_EQ(obs.L_w.rows(), 3);
 }
 
 }  // namespace

@@ -30,11 +30,12 @@ TEST(SummaryCsv, RoundTripsQuotedValuesAndExactNumbers) {
   table.key_paths = {"design.controller.poles", "pde.parameters.a"};
   table.metric_names = {"decay_rate", "final_norm"};
   table.rows.push_back(
-      {"poles=-1,-2_a=1__0123456789ab", {"[-1, -2]", "1"}, "complete", "", {0.1 + 0.2, 1e-300}});
+      {"poles=-1,-2_a=1__0123456789ab", {"[-1, -2]", "1"}, "complete", "", "ok", {0.1 + 0.2, 1e-300}});
   table.rows.push_back({"poles=-1_a=2__ba9876543210",
                         {"[-1]", "2"},
                         "failed",
                         "design: \"poles\" has 1 entry, expected 3,\nsee the file",
+                        "",
                         {std::nullopt, std::nullopt}});
   const fs::path file = TemporaryFile("summary.csv");
   WriteSummaryCsv(table, file);
@@ -47,6 +48,8 @@ TEST(SummaryCsv, RoundTripsQuotedValuesAndExactNumbers) {
   EXPECT_EQ(back.rows[0].metrics[0], 0.1 + 0.2);  // exactly: shortest round-trip formatting
   EXPECT_EQ(back.rows[0].metrics[1], 1e-300);
   EXPECT_EQ(back.rows[1].message, table.rows[1].message);
+  EXPECT_EQ(back.rows[0].verification, "ok");
+  EXPECT_EQ(back.rows[1].verification, "");
   EXPECT_FALSE(back.rows[1].metrics[0].has_value());
   EXPECT_EQ(back.CountWithStatus("failed"), 1u);
 }
@@ -69,6 +72,14 @@ TEST(SummaryCsv, RefusesWhatIsNotASummaryWithFileAndLine) {
               HasSubstr(file.string() + ":2: m: expected a number, got 'fast'"));
   fs::remove(file);
   EXPECT_THAT(error_of(""), HasSubstr(":1: empty file"));
+  fs::remove(file);
+  // A summary with the verification column (and, above, one from before it existed) reads.
+  std::ofstream(file) << "run_id,k,status,message,verification,m\nx,1,complete,,missed,0.5\n";
+  const SummaryTable verified = ReadSummaryCsv(file);
+  ASSERT_EQ(verified.rows.size(), 1u);
+  EXPECT_EQ(verified.metric_names, std::vector<std::string>{"m"});
+  EXPECT_EQ(verified.rows[0].verification, "missed");
+  EXPECT_EQ(verified.rows[0].metrics[0], 0.5);
   fs::remove(file);
 }
 

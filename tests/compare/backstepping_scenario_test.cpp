@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include "compare_test_util.h"
 #include "pdeode/analysis/spectrum.h"
 #include "pdeode/core/error.h"
@@ -74,7 +76,7 @@ TEST(BacksteppingScenario, OutputFeedbackSeparatesIntoLawAndObserverSpectra) {
   simulation::PreparedDesign prepared;
   const Eigen::VectorXcd eigenvalues = LoopEigenvalues(scenario, *registry, &prepared);
   ASSERT_TRUE(prepared.design);
-  EXPECT_EQ(prepared.design->method, DesignMethod::kBackstepping);
+  EXPECT_EQ(prepared.design->method, "backstepping");
   EXPECT_FALSE(prepared.pde->filtered());  // backstepping acts on the Dirichlet input itself
   for (double pole : {-1.0, -1.5}) EXPECT_LT(Nearest(eigenvalues, pole), 2e-3) << pole;
   // Exact up to the eigenvalue conditioning of the 120-state loop (observed 5e-8).
@@ -115,7 +117,7 @@ TEST(BacksteppingScenario, SylvesterOnTheSameRodUsesTheFilter) {
       LoadScenarioText(kHeatOutputFeedback, "heat_output_feedback.yaml", {"design.method=sylvester"});
   const auto prepared = simulation::PrepareDesign(scenario, *registry, QuietLogger());
   EXPECT_TRUE(prepared.pde->filtered());
-  EXPECT_EQ(prepared.design->method, DesignMethod::kSylvester);
+  EXPECT_EQ(prepared.design->method, "sylvester");
 }
 
 void ExpectDesignError(const Scenario& scenario, PluginRegistry& registry, const std::string& fragment) {
@@ -150,6 +152,23 @@ TEST(BacksteppingScenario, ScenarioOptionsAreChecked) {
   EXPECT_THROW(LoadScenarioText(kHeatOutputFeedback, "d.yaml", {"design.backstepping.law=wave"}), InputError);
   EXPECT_THROW(LoadScenarioText(kHeatOutputFeedback, "e.yaml", {"design.backstepping.string_damping=0"}), InputError);
   EXPECT_THROW(LoadScenarioText(kHeatOutputFeedback, "f.yaml", {"compare.designs=[sylvester, sylvester]"}), InputError);
+}
+
+TEST(BacksteppingScenario, AnUnknownMethodIsRefusedAtItsKeyNamingTheRegisteredOnes) {
+  auto registry = BuiltPlugins();
+  const std::string text = std::string(kHeatOutputFeedback);
+  const std::string misspelt = std::regex_replace(text, std::regex("method: backstepping"), "method: backsteping");
+  ASSERT_NE(misspelt, text);
+  const Scenario scenario = LoadScenarioText(misspelt, "g.yaml");
+  try {
+    simulation::PrepareDesign(scenario, *registry, QuietLogger());
+    ADD_FAILURE() << "a misspelt method was accepted";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("g.yaml:"), std::string::npos) << message;
+    EXPECT_NE(message.find("design.method: unknown design method 'backsteping'; expected one of: sylvester, "
+                           "backstepping"), std::string::npos) << message;
+  }
 }
 
 }  // namespace

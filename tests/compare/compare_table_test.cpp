@@ -118,7 +118,7 @@ TEST(CompareTable, StringRefusesSylvesterAndRunsBackstepping) {
   EXPECT_EQ(sylvester.status.rfind("refused: ", 0), 0u) << sylvester.status;
   EXPECT_NE(sylvester.status.find("not exponentially stable"), std::string::npos) << sylvester.status;
   EXPECT_TRUE(sylvester.file.empty());
-  EXPECT_FALSE(fs::exists(RunFileFor(dir.path(), "compare_string", DesignMethod::kSylvester)));
+  EXPECT_FALSE(fs::exists(RunFileFor(dir.path(), "compare_string", "sylvester")));
   const auto& backstepping = comparison.designs[1];
   ASSERT_TRUE(backstepping.complete()) << backstepping.status;
   // The target string with w_x(0) = c w_t(0), c = 0.5: Re λ = ln|(1 − c)/(1 + c)|/2 = −ln(3)/2.
@@ -134,7 +134,7 @@ TEST(CompareTable, ExampleFiveOneRefusesBacksteppingClearly) {
   auto registry = BuiltPlugins();
   CompareOptions options;
   options.output_dir = dir.path();
-  options.designs = std::vector<DesignMethod>{DesignMethod::kBackstepping};
+  options.designs = std::vector<MethodName>{{"backstepping", {}}};
   const Comparison comparison =
       CompareDesigns(ScenarioFile("natarajan_ex51.yaml"), *registry, options, QuietLogger());
   ASSERT_EQ(comparison.designs.size(), 1u);
@@ -150,7 +150,7 @@ TEST(CompareTable, ExistingOutputsAreRefusedBeforeAnythingRuns) {
   options.overrides = {"pde.resolution=30", "simulation.t_end=2"};
   options.margin = false;
   CompareDesigns(ScenarioFile("compare_heat_dirichlet.yaml"), *registry, options, QuietLogger());
-  const auto run_file = RunFileFor(dir.path(), "compare_heat_dirichlet", DesignMethod::kSylvester);
+  const auto run_file = RunFileFor(dir.path(), "compare_heat_dirichlet", "sylvester");
   const auto before = fs::last_write_time(run_file);
   try {
     CompareDesigns(ScenarioFile("compare_heat_dirichlet.yaml"), *registry, options, QuietLogger());

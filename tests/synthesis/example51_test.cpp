@@ -49,8 +49,9 @@ TEST(Example51, TheRealScenarioFileLoadsAndDesigns) {
   const Scenario file = LoadScenario(std::string(PDEODE_SOURCE_DIR) + "/scenarios/natarajan_ex51.yaml");
   const auto model = Registry().CreateModel(file.pde.plugin, file.pde.parameters, "pde.parameters");
   const DesignPde pde(*model, file.pde.role, file.pde.resolution);
-  const auto design = DesignSylvester(file.plant, pde, file.design, file.pde.role,
-                                      GetLogger("pdeode.synthesis_test"));
+  const auto design =
+      DesignSylvester(BindProblem(file.plant, file.design, pde.inputs(), pde.outputs(), file.pde.role), pde,
+                      GetLogger("pdeode.synthesis_test"));
   // 1e-6: the seed values are given to 8 decimals (rounding 5e-9); the contour quadrature's own
   // error estimate is ~1e-16, so anything above 1e-8 would be a real discrepancy.
   ASSERT_EQ(design.PiB.rows(), 3);

@@ -52,8 +52,9 @@ TEST(Example52, TheRealScenarioFileLoadsAndDesigns) {
   const Scenario file = LoadScenario(std::string(PDEODE_SOURCE_DIR) + "/scenarios/natarajan_ex52.yaml");
   const auto model = Registry().CreateModel(file.pde.plugin, file.pde.parameters, "pde.parameters");
   const DesignPde pde(*model, file.pde.role, file.pde.resolution);
-  const auto design = DesignSylvester(file.plant, pde, file.design, file.pde.role,
-                                      GetLogger("pdeode.synthesis_test"));
+  const auto design =
+      DesignSylvester(BindProblem(file.plant, file.design, pde.inputs(), pde.outputs(), file.pde.role), pde,
+                      GetLogger("pdeode.synthesis_test"));
   // Closed form C1Π = Ḡ e^{−E}; 1e-6 as for 5.1 (quadrature error estimate ~1e-15).
   EXPECT_NEAR(design.CPi(0, 0), std::cos(1.0), 1e-6);
   EXPECT_NEAR(design.CPi(0, 1), -std::sin(1.0), 1e-6);

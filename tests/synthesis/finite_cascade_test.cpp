@@ -39,7 +39,7 @@ Dense DenseOf(const Cascade& setup) {
 Eigen::MatrixXd ActuatorLoop(const PlantSection& plant, const Dense& pde, const SylvesterDesign& design) {
   const Eigen::MatrixXd& e = plant.E.value;
   const Eigen::MatrixXd& f = plant.F.value;
-  const Eigen::MatrixXd j = plant.J.node ? plant.J.value : Eigen::MatrixXd::Zero(e.rows(), pde.b.cols());
+  const Eigen::MatrixXd j = plant.J.given() ? plant.J.value : Eigen::MatrixXd::Zero(e.rows(), pde.b.cols());
   const Eigen::Index n = e.rows(), big_n = pde.a.rows();
   Eigen::MatrixXd loop(n + big_n, n + big_n);
   loop << e + j * design.K_w, f * pde.c + j * design.K_z, pde.b * design.K_w, pde.a + pde.b * design.K_z;

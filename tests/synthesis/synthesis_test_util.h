@@ -52,8 +52,9 @@ inline Cascade Prepare(const std::string& yaml, int resolution = 0) {
 }
 
 inline SylvesterDesign Design(const Cascade& setup) {
-  return DesignSylvester(setup.scenario.plant, *setup.pde, setup.scenario.design,
-                         setup.scenario.pde.role, GetLogger("pdeode.synthesis_test"));
+  const CascadeProblem problem = BindProblem(setup.scenario.plant, setup.scenario.design, setup.pde->inputs(),
+                                             setup.pde->outputs(), setup.scenario.pde.role);
+  return DesignSylvester(problem, *setup.pde, GetLogger("pdeode.synthesis_test"));
 }
 
 inline SylvesterDesign RunDesign(const std::string& yaml, int resolution = 0) {

@@ -15,11 +15,15 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "pdeode/analysis/spectrum.h"
 #include "pdeode/analysis/verification.h"
+#include "pdeode/batch/summary.h"
 #include "pdeode/core/logging.h"
 #include "pdeode/plugin/registry.h"
 #include "pdeode/simulation/run.h"
@@ -196,6 +200,45 @@ TEST(VerificationCli, DesignAndRunWarnAndStrictRefuses) {
   const CliResult strict_run = RunCli(RodArgs("run", {"--set", wrong, "--strict", "-o", strict_file.string()}));
   EXPECT_EQ(strict_run.exit_code, 2) << strict_run.err;
   EXPECT_FALSE(std::filesystem::exists(strict_file)) << "a refused run leaves nothing behind";
+}
+
+TEST(VerificationCli, BatchSummaryCarriesTheVerdictAndStrictFailsTheMiss) {
+  // The rod scenario swept over the correct and the wrong coupling: without --strict both runs
+  // complete and the summary's verification column tells them apart; with --strict the kept run
+  // that missed is redone and fails, naming the verification.
+  const ScratchDir scratch;
+  const auto scenario = scratch / "rod_sweep.yaml";
+  {
+    std::ifstream in(Rod());
+    std::stringstream text;
+    text << in.rdbuf();
+    std::ofstream(scenario) << text.str() << "sweep:\n  values:\n    pde.parameters.wrong_coupling: [false, true]\n";
+  }
+  const auto dir = scratch / "batch";
+  const std::vector<std::string> args = {"--plugin-path", VERIFICATION_PLUGIN_DIR, "batch", scenario.string(),
+                                         "-o", dir.string(), "--set", "simulation.t_end=1"};
+  const CliResult lenient = RunCli(args);
+  ASSERT_EQ(lenient.exit_code, 0) << lenient.err;
+  EXPECT_NE(lenient.out.find("1 run(s) missed"), std::string::npos) << lenient.out;
+  const auto verdicts = [&] {
+    std::map<std::string, std::pair<std::string, std::string>> by_value;  // value -> (status, verdict)
+    for (const auto& row : batch::ReadSummaryCsv(dir / "summary.csv").rows) {
+      by_value[row.values.at(0)] = {row.status, row.verification};
+    }
+    return by_value;
+  };
+  auto rows = verdicts();
+  EXPECT_EQ(rows["false"], (std::pair<std::string, std::string>{"complete", "ok"}));
+  EXPECT_EQ(rows["true"], (std::pair<std::string, std::string>{"complete", "missed"}));
+
+  std::vector<std::string> strict_args = args;
+  strict_args.push_back("--strict");
+  const CliResult strict = RunCli(strict_args);
+  EXPECT_EQ(strict.exit_code, 1) << strict.err;  // a batch with a failed run
+  EXPECT_NE(strict.out.find("verification (--strict)"), std::string::npos) << strict.out;
+  rows = verdicts();
+  EXPECT_EQ(rows["false"], (std::pair<std::string, std::string>{"complete", "ok"}));
+  EXPECT_EQ(rows["true"].first, "failed");
 }
 
 }  // namespace

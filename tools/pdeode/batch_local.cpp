@@ -55,7 +55,7 @@ batch::RunOutcome OutcomeOf(int status, const batch::RunTask& task) {
 }  // namespace
 
 batch::RunTask TaskOf(const batch::BatchPlan& plan, const batch::PlannedRun& run) {
-  return batch::RunTask{run.sweep_run.id, plan.scenario_file, run.overrides, run.file, run.log};
+  return batch::RunTask{run.sweep_run.id, plan.scenario_file, run.overrides, run.file, run.log, plan.strict};
 }
 
 void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry, BatchProgress& progress) {

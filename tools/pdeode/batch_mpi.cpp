@@ -74,15 +74,17 @@ std::string SerializeTask(std::size_t index, const batch::RunTask& task) {
   namespace fs = std::filesystem;
   std::vector<std::string> fields = {std::to_string(index), task.id,
                                      fs::absolute(task.scenario_file).string(),
-                                     fs::absolute(task.output).string(), fs::absolute(task.log).string()};
+                                     fs::absolute(task.output).string(), fs::absolute(task.log).string(),
+                                     task.strict ? "strict" : "lenient"};
   fields.insert(fields.end(), task.overrides.begin(), task.overrides.end());
   return Join(fields);
 }
 
 std::pair<std::size_t, batch::RunTask> DeserializeTask(const std::string& text) {
   const auto fields = Split(text);
-  PDEODE_DEMAND(fields.size() >= 5);
-  batch::RunTask task{fields[1], fields[2], {fields.begin() + 5, fields.end()}, fields[3], fields[4]};
+  PDEODE_DEMAND(fields.size() >= 6);
+  batch::RunTask task{fields[1], fields[2], {fields.begin() + 6, fields.end()}, fields[3], fields[4],
+                      fields[5] == "strict"};
   return {std::stoul(fields[0]), task};
 }
 

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -28,6 +29,7 @@ struct BatchCommandOptions {
   int jobs{1};
   std::vector<std::string> overrides;
   bool force{false};
+  bool strict{false};
 };
 
 std::filesystem::path DefaultDirectory(const std::string& scenario) {
@@ -41,6 +43,7 @@ batch::BatchPlan Plan(const BatchCommandOptions& options, HostContext& context) 
   batch_options.directory = options.directory.empty() ? DefaultDirectory(options.scenario)
                                                       : std::filesystem::path(options.directory);
   batch_options.force = options.force;
+  batch_options.strict = options.strict;
   batch::BatchPlan plan = batch::PlanBatch(batch_options, context.Registry());
   std::error_code error;
   std::filesystem::create_directories(plan.directory / "logs", error);
@@ -81,10 +84,18 @@ int Finish(const batch::BatchPlan& plan, const BatchProgress& progress) {
   if (progress.done() > 0 && progress.elapsed() > 0) {
     std::printf("throughput %.3g runs/s\n", progress.done() / progress.elapsed());
   }
+  const auto missed = static_cast<std::size_t>(std::count_if(
+      table.rows.begin(), table.rows.end(), [](const auto& row) { return row.verification == "missed"; }));
+  if (missed > 0) {
+    std::printf("verified   %zu run(s) missed what their design promised (column 'verification'; "
+                "--strict fails them)\n", missed);
+  }
   std::printf("summary    %s\nindex      %s\n", csv.c_str(), index.c_str());
   for (const auto& row : table.rows) {
     if (row.status != "complete")
       std::printf("  %-8s %s: %s\n", row.status.c_str(), row.id.c_str(), row.message.c_str());
+    else if (row.verification == "missed")
+      std::printf("  %-8s %s: verification missed (see its log and /verification)\n", "complete", row.id.c_str());
   }
   return complete == table.rows.size() ? 0 : 1;
 }
@@ -146,6 +157,9 @@ CommandAction AddBatchCommand(CLI::App& app, HostContext& context) {
                       "override a value in every run, e.g. --set simulation.t_end=5 (repeatable; "
                       "not a swept key)");
   command->add_flag("--force", options->force, "redo every run, also the complete ones");
+  command->add_flag("--strict", options->strict,
+                    "fail a run whose closed loop misses the eigenvalues its design promised (and "
+                    "redo kept runs that did); without it the summary's verification column says so");
   return [&context, options]() {
     if (MpiWorld::Launched()) return RunUnderMpi(*options, context);
     const batch::BatchPlan plan = Plan(*options, context);

@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "plot_script.h"
 #include "pdeode/analysis/compare.h"
+#include "pdeode/synthesis/design.h"
 #include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
 
@@ -34,9 +35,11 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
       "robustness margin and design time; draw overlay plots of |w| and u");
   command->add_option("scenario", options->scenario, "scenario YAML file")->required();
   command->add_option("-o,--output", options->output, "output folder (default out/<scenario name>-compare)");
-  command->add_option("--designs", options->designs, "designs to run, e.g. --designs sylvester,backstepping")
-      ->delimiter(',')
-      ->check(CLI::IsMember({"sylvester", "backstepping"}));
+  std::string registered;
+  for (const auto& method : synthesis::DesignMethods()) registered += (registered.empty() ? "" : ", ") + method.name;
+  command->add_option("--designs", options->designs,
+                      "designs to run, comma-separated (registered methods: " + registered + ")")
+      ->delimiter(',');
   command->add_option("--set", options->overrides,
                       "override a scenario value for every design, e.g. --set pde.resolution=50 (repeatable)");
   command->add_flag("--no-margin", options->no_margin, "skip the robustness-margin search");
@@ -48,13 +51,12 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
     compare.force = options->force;
     if (options->no_margin) compare.margin = false;
     if (!options->designs.empty()) {
-      std::vector<DesignMethod> methods;
+      std::vector<MethodName> methods;
       for (const auto& name : options->designs) {
-        const DesignMethod method = name == "sylvester" ? DesignMethod::kSylvester : DesignMethod::kBackstepping;
-        if (std::find(methods.begin(), methods.end(), method) != methods.end()) {
-          throw InputError(fmt::format("--designs: '{}' is listed twice", name));
+        for (const auto& listed : methods) {
+          if (listed.name == name) throw InputError(fmt::format("--designs: '{}' is listed twice", name));
         }
-        methods.push_back(method);
+        methods.push_back(MethodName{name, InputLocation{"--designs"}});
       }
       compare.designs = methods;
     }

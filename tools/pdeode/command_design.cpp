@@ -12,7 +12,7 @@
 #include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
 #include "pdeode/scenario/scenario.h"
-#include "pdeode/storage/design_record.h"
+#include "pdeode/synthesis/design.h"
 #include "pdeode/storage/run_file.h"
 #include "pdeode/simulation/run.h"
 
@@ -45,7 +45,7 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
       throw InputError(fmt::format("{}: simulation.loop is 'open': there is no design to make", scenario.source_name));
     }
     const auto& design = *prepared.design;
-    std::fputs(FormatDesignSummary(design).c_str(), stdout);
+    std::fputs(synthesis::FormatDesignSummary(design).c_str(), stdout);
     if (prepared.verification) {
       std::printf("  verification: %s\n", prepared.verification->Summary().c_str());
       for (const auto& finding : prepared.verification->findings) std::printf("    %s\n", finding.c_str());

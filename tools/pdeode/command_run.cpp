@@ -92,10 +92,8 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     const bool observer = scenario.pde.role == Role::kSensor;
     std::printf("\n%-28s %s\n", "run", scenario.name.empty() ? scenario.source_name.c_str() : scenario.name.c_str());
     std::printf("%-28s %s\n", "file", run.output.c_str());
-    if (result.design) {
-      const auto& design = *result.design;
-      std::printf("%-28s %s%s%s\n", "design", ToString(design.method), result.law.empty() ? "" : ": ",
-                  result.law.c_str());
+    if (!result.design_method.empty()) {
+      std::printf("%-28s %s: %s\n", "design", result.design_method.c_str(), result.law.c_str());
     }
     if (result.verification) {
       std::printf("%-28s %s\n", "verification", result.verification->Summary().c_str());

@@ -13,6 +13,7 @@
 #include "pdeode/pde/parameters.h"
 #include "pdeode/simulation/run.h"
 #include "pdeode/storage/run_file.h"
+#include "pdeode/synthesis/design.h"
 
 namespace pdeode::analysis {
 
@@ -27,10 +28,7 @@ std::string ScenarioName(const Scenario& scenario, const std::filesystem::path& 
 /// p₀ of the margin family's plugin parameter, from the scenario or the schema's default.
 double NominalParameter(const Scenario& scenario, PluginRegistry& registry, const std::string& name) {
   const auto fail = [&](const std::string& message) {
-    if (scenario.compare.node && scenario.compare.node->Has("margin") &&
-        scenario.compare.node->Required("margin").Has("parameter")) {
-      scenario.compare.node->Required("margin").Required("parameter").Fail(message);
-    }
+    if (!scenario.compare.margin_parameter_at.where.empty()) scenario.compare.margin_parameter_at.Fail(message);
     throw InputError("compare.margin.parameter: " + message);
   };
   const ParameterSchema& schema = registry.Get(scenario.pde.plugin).Schema();
@@ -61,7 +59,7 @@ Scenario AlongFamily(const Scenario& base, const std::string& parameter, double 
   return perturbed;
 }
 
-void WriteAnalysisOf(const DesignResult& result, const Eigen::VectorXcd& eigenvalues, const Comparison& comparison) {
+void WriteAnalysisOf(const DesignColumn& result, const Eigen::VectorXcd& eigenvalues, const Comparison& comparison) {
   AnalysisRecord record;
   record.eigenvalues = eigenvalues;
   record.spectral_abscissa = result.spectral_abscissa;
@@ -91,13 +89,13 @@ double LoopAbscissa(const simulation::ClosedLoop& loop, const Verification& nomi
 }
 
 std::string LawOf(const simulation::PreparedDesign& prepared) {
-  return prepared.realization ? prepared.realization->law : "open loop";
+  return prepared.design ? prepared.design->law : "open loop";
 }
 
 }  // namespace
 
-std::filesystem::path RunFileFor(const std::filesystem::path& dir, const std::string& name, DesignMethod method) {
-  return dir / fmt::format("{}_{}.h5", name, ToString(method));
+std::filesystem::path RunFileFor(const std::filesystem::path& dir, const std::string& name, const std::string& method) {
+  return dir / fmt::format("{}_{}.h5", name, method);
 }
 
 Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegistry& registry,
@@ -114,13 +112,16 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
   comparison.margin_options.max = base.compare.margin_max;
   comparison.margin_options.tolerance = base.compare.margin_tolerance;
   const bool with_margin = options.margin.value_or(base.compare.margin);
-  const std::vector<DesignMethod> methods = options.designs.value_or(base.compare.designs);
+  std::vector<std::string> methods;
+  for (const MethodName& method : options.designs.value_or(base.compare.designs)) {
+    methods.push_back(synthesis::FindDesignMethod(method).name);  // a misspelt name: refused here
+  }
   comparison.markdown = options.output_dir / "comparison.md";
   comparison.csv = options.output_dir / "comparison.csv";
 
   // Check every output before anything runs: a refused command leaves nothing behind.
   std::vector<std::filesystem::path> outputs{comparison.markdown, comparison.csv};
-  for (DesignMethod method : methods) outputs.push_back(RunFileFor(options.output_dir, comparison.scenario_name, method));
+  for (const std::string& method : methods) outputs.push_back(RunFileFor(options.output_dir, comparison.scenario_name, method));
   if (!options.force) {
     for (const auto& path : outputs) {
       if (std::filesystem::exists(path)) {
@@ -136,24 +137,24 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
                              : NominalParameter(base, registry, comparison.margin_parameter);
   std::filesystem::create_directories(options.output_dir);
 
-  for (DesignMethod method : methods) {
+  for (const std::string& method : methods) {
     std::vector<std::string> overrides = options.overrides;
-    overrides.push_back(fmt::format("design.method={}", ToString(method)));
+    overrides.push_back(fmt::format("design.method={}", method));
     const Scenario scenario = LoadScenario(scenario_file, overrides);
-    DesignResult result;
+    DesignColumn result;
     result.method = method;
-    say(fmt::format("{}: design", ToString(method)));
+    say(fmt::format("{}: design", method));
     std::optional<simulation::PreparedDesign> prepared;
     try {
       prepared = simulation::PrepareDesign(scenario, registry, logger);
     } catch (const DesignError& error) {
       result.status = std::string("refused: ") + error.what();
-      logger->warn("{} design refused: {}", ToString(method), error.what());
+      logger->warn("{} design refused: {}", method, error.what());
       comparison.designs.push_back(std::move(result));
       continue;
     } catch (const NumericalError& error) {
       result.status = std::string("failed: ") + error.what();
-      logger->warn("{} design failed: {}", ToString(method), error.what());
+      logger->warn("{} design failed: {}", method, error.what());
       comparison.designs.push_back(std::move(result));
       continue;
     }
@@ -161,7 +162,7 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
     simulation::ReportVerification(*prepared, options.strict, logger);
     result.design_seconds = prepared->design_seconds;
     result.file = RunFileFor(options.output_dir, comparison.scenario_name, method);
-    say(fmt::format("{}: simulate -> {}", ToString(method), result.file.string()));
+    say(fmt::format("{}: simulate -> {}", method, result.file.string()));
     simulation::RunOptions run;
     run.output = result.file;
     run.force = options.force;
@@ -187,16 +188,16 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
       // The table's spectrum is that of the simulated (perturbed) loop, like its trajectory.
       result.spectral_abscissa =
           LoopAbscissa(simulation::AssembleScenarioLoop(scenario, *prepared, registry), verification,
-                       prepared->promise.targets.size());
+                       prepared->design->promise.targets.size());
     }
     if (with_margin && scenario.pde.role == Role::kSensor) {
       logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
     } else if (with_margin) {
-      say(fmt::format("{}: robustness margin along {}", ToString(method), comparison.margin_parameter));
+      say(fmt::format("{}: robustness margin along {}", method, comparison.margin_parameter));
       const auto abscissa = [&](double delta) {
         const Scenario moved = AlongFamily(scenario, comparison.margin_parameter, nominal, delta);
         return LoopAbscissa(simulation::AssembleScenarioLoop(moved, *prepared, registry), verification,
-                            prepared->promise.targets.size());
+                            prepared->design->promise.targets.size());
       };
       result.margin = SearchMargin(abscissa, comparison.margin_options);
     }
@@ -217,7 +218,7 @@ std::string Number(double value, int digits = 4) {
   return fmt::format("{:.{}g}", value, digits);
 }
 
-std::string MarginText(const DesignResult& result, bool observer) {
+std::string MarginText(const DesignColumn& result, bool observer) {
   if (!result.margin) return observer ? "n/a (observer)" : "not computed";
   const auto& m = *result.margin;
   if (!m.nominal_stable) return "0 (nominal loop not stable)";
@@ -234,11 +235,11 @@ std::string FormatComparisonMarkdown(const Comparison& comparison) {
                                  comparison.scenario_file);
   std::string header = "| |", rule = "|---|";
   for (const auto& design : comparison.designs) {
-    header += fmt::format(" {} |", ToString(design.method));
+    header += fmt::format(" {} |", design.method);
     rule += "---|";
   }
   text += header + "\n" + rule + "\n";
-  const auto row = [&](const std::string& name, const std::function<std::string(const DesignResult&)>& cell) {
+  const auto row = [&](const std::string& name, const std::function<std::string(const DesignColumn&)>& cell) {
     std::string line = "| " + name + " |";
     for (const auto& design : comparison.designs) line += " " + (design.complete() ? cell(design) : "—") + " |";
     text += line + "\n";
@@ -248,24 +249,24 @@ std::string FormatComparisonMarkdown(const Comparison& comparison) {
     status += " " + (design.complete() ? std::string("complete") : design.status.substr(0, design.status.find(':'))) + " |";
   }
   text += status + "\n";
-  row("decay rate, trajectory", [](const DesignResult& d) { return Number(d.metrics.decay_rate); });
-  row("decay rate, spectrum", [](const DesignResult& d) { return Number(-d.spectral_abscissa); });
-  row("verification", [](const DesignResult& d) { return d.verdict; });
-  row("∫\\|u\\|² dt", [](const DesignResult& d) { return Number(d.metrics.control_energy); });
-  row("peak \\|u\\|", [](const DesignResult& d) { return Number(d.metrics.peak_control); });
-  row("time to 1 %", [](const DesignResult& d) { return Number(d.metrics.settling_time); });
+  row("decay rate, trajectory", [](const DesignColumn& d) { return Number(d.metrics.decay_rate); });
+  row("decay rate, spectrum", [](const DesignColumn& d) { return Number(-d.spectral_abscissa); });
+  row("verification", [](const DesignColumn& d) { return d.verdict; });
+  row("∫\\|u\\|² dt", [](const DesignColumn& d) { return Number(d.metrics.control_energy); });
+  row("peak \\|u\\|", [](const DesignColumn& d) { return Number(d.metrics.peak_control); });
+  row("time to 1 %", [](const DesignColumn& d) { return Number(d.metrics.settling_time); });
   const bool observer = comparison.role == Role::kSensor;
   row(fmt::format("robustness margin ({})", comparison.margin_parameter),
-      [observer](const DesignResult& d) { return MarginText(d, observer); });
-  row("design time [s]", [](const DesignResult& d) { return Number(d.design_seconds, 3); });
-  row("simulation time [s]", [](const DesignResult& d) { return Number(d.simulation_seconds, 3); });
-  row("closed-loop states", [](const DesignResult& d) { return std::to_string(d.states); });
+      [observer](const DesignColumn& d) { return MarginText(d, observer); });
+  row("design time [s]", [](const DesignColumn& d) { return Number(d.design_seconds, 3); });
+  row("simulation time [s]", [](const DesignColumn& d) { return Number(d.simulation_seconds, 3); });
+  row("closed-loop states", [](const DesignColumn& d) { return std::to_string(d.states); });
   text += "\n";
   for (const auto& design : comparison.designs) {
     if (design.complete()) {
-      text += fmt::format("- **{}**: {}; file `{}`.\n", ToString(design.method), design.law, design.file.string());
+      text += fmt::format("- **{}**: {}; file `{}`.\n", design.method, design.law, design.file.string());
     } else {
-      text += fmt::format("- **{}**: {}\n", ToString(design.method), design.status);
+      text += fmt::format("- **{}**: {}\n", design.method, design.status);
     }
   }
   text += fmt::format(
@@ -296,11 +297,11 @@ std::string FormatComparisonCsv(const Comparison& comparison) {
   for (const auto& d : comparison.designs) {
     const auto g = [](double value) { return std::isnan(value) ? std::string("nan") : fmt::format("{:.12g}", value); };
     if (!d.complete()) {
-      text += fmt::format("{},{},,,,,,,,,,,,,,\n", ToString(d.method), quoted(d.status));
+      text += fmt::format("{},{},,,,,,,,,,,,,,\n", d.method, quoted(d.status));
       continue;
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    text += fmt::format("{},complete,{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", ToString(d.method),
+    text += fmt::format("{},complete,{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", d.method,
                         g(d.metrics.decay_rate), g(-d.spectral_abscissa), g(d.metrics.control_energy),
                         g(d.metrics.peak_control), g(d.metrics.settling_time),
                         g(d.margin ? d.margin->margin() : nan), g(d.margin ? d.margin->plus : nan),

@@ -55,7 +55,7 @@ void CheckRun(const BatchPlan& plan, const PlannedRun& run, const ScenarioNode& 
 }
 
 /// Keep the run's file, or why not.
-std::string Judge(const PlannedRun& run, const BatchPlan& plan, bool force) {
+std::string Judge(const PlannedRun& run, const BatchPlan& plan, bool force, bool strict) {
   const RunRecord record = ReadRunRecord(run.file);
   switch (record.state) {
     case RunRecord::State::kMissing:
@@ -70,6 +70,8 @@ std::string Judge(const PlannedRun& run, const BatchPlan& plan, bool force) {
       break;
   }
   if (force) return "forced";
+  // Kept from a run without --strict, it would not have completed with it.
+  if (strict && record.verification == "missed") return "missed verification";
   try {
     const std::string current =
         RunFingerprint(plan.scenario_text, plan.scenario_file.string(), run.overrides);
@@ -106,6 +108,7 @@ BatchPlan PlanBatch(const BatchOptions& options, PluginRegistry& registry) {
   plan.scenario_file = options.scenario_file;
   plan.scenario_text = base.text;
   plan.directory = options.directory;
+  plan.strict = options.strict;
   plan.sweep = ExpandSweep(*base.sweep);
   CheckSetsAgainstSweep(options.overrides, plan.sweep, *base.sweep);
   for (const auto& sweep_run : plan.sweep.runs) {
@@ -116,7 +119,7 @@ BatchPlan PlanBatch(const BatchOptions& options, PluginRegistry& registry) {
     run.file = options.directory / (sweep_run.id + ".h5");
     run.log = options.directory / "logs" / (sweep_run.id + ".log");
     CheckRun(plan, run, *base.sweep, registry);
-    run.reason = Judge(run, plan, options.force);
+    run.reason = Judge(run, plan, options.force, options.strict);
     run.run = run.reason != "complete";
     plan.runs.push_back(std::move(run));
   }

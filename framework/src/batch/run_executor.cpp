@@ -74,6 +74,7 @@ RunOutcome ExecuteRun(const RunTask& task, PluginRegistry& registry) {
       simulation::RunOptions options;
       options.output = task.output;
       options.force = true;
+      options.strict = task.strict;
       options.overrides = task.overrides;
       simulation::RunScenario(scenario, registry, options, logger);
       outcome.complete = true;

@@ -32,6 +32,7 @@ SummaryTable CollectSummary(const BatchPlan& plan) {
     for (const auto& assignment : run.sweep_run.assignments) row.values.push_back(assignment.value);
     row.status = ToString(record.state);
     row.message = record.message;
+    row.verification = record.verification;
     const std::map<std::string, double> metrics(record.metrics.begin(), record.metrics.end());
     for (const auto& name : table.metric_names) {
       const auto found = metrics.find(name);

@@ -20,6 +20,7 @@ namespace {
 const char* const kIdColumn = "run_id";
 const char* const kStatusColumn = "status";
 const char* const kMessageColumn = "message";
+const char* const kVerificationColumn = "verification";
 
 std::string CsvField(const std::string& text) {
   if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
@@ -101,6 +102,7 @@ void WriteSummaryCsv(const SummaryTable& table, const std::filesystem::path& fil
   header.insert(header.end(), table.key_paths.begin(), table.key_paths.end());
   header.push_back(kStatusColumn);
   header.push_back(kMessageColumn);
+  header.push_back(kVerificationColumn);
   header.insert(header.end(), table.metric_names.begin(), table.metric_names.end());
   text += CsvLine(header);
   for (const auto& row : table.rows) {
@@ -108,6 +110,7 @@ void WriteSummaryCsv(const SummaryTable& table, const std::filesystem::path& fil
     fields.insert(fields.end(), row.values.begin(), row.values.end());
     fields.push_back(row.status);
     fields.push_back(row.message);
+    fields.push_back(row.verification);
     for (const auto& metric : row.metrics) fields.push_back(FormatMetric(metric));
     text += CsvLine(fields);
   }
@@ -139,14 +142,17 @@ SummaryTable ReadSummaryCsv(const std::filesystem::path& file) {
   if (header.front() != kIdColumn || status == header.end() || status + 1 == header.end() ||
       *(status + 1) != kMessageColumn) {
     throw InputError(
-        fmt::format("{}:1: expected the header 'run_id,<swept keys>,status,message,<metrics>' "
+        fmt::format("{}:1: expected the header 'run_id,<swept keys>,status,message,verification,<metrics>' "
                     "of a pdeode batch summary",
                     name));
   }
   SummaryTable table;
   const auto keys = static_cast<std::size_t>(status - header.begin()) - 1;
   table.key_paths.assign(header.begin() + 1, status);
-  table.metric_names.assign(status + 2, header.end());
+  // Summaries written before the verification column existed have none.
+  const bool verified = status + 2 != header.end() && *(status + 2) == kVerificationColumn;
+  const std::size_t first_metric = keys + (verified ? 4 : 3);
+  table.metric_names.assign(header.begin() + static_cast<long>(first_metric), header.end());
   for (std::size_t r = 1; r < records.size(); ++r) {
     const auto& fields = records[r];
     if (fields.size() != header.size()) {
@@ -158,8 +164,9 @@ SummaryTable ReadSummaryCsv(const std::filesystem::path& file) {
     row.values.assign(fields.begin() + 1, fields.begin() + 1 + static_cast<long>(keys));
     row.status = fields[keys + 1];
     row.message = fields[keys + 2];
+    if (verified) row.verification = fields[keys + 3];
     for (std::size_t m = 0; m < table.metric_names.size(); ++m) {
-      const std::string& field = fields[keys + 3 + m];
+      const std::string& field = fields[first_metric + m];
       if (field.empty()) {
         row.metrics.push_back(std::nullopt);
         continue;

@@ -3,6 +3,15 @@
 #include <cstdio>
 #include <cstdlib>
 
+namespace pdeode {
+
+void InputLocation::Fail(const std::string& message) const {
+  if (where.empty()) throw InputError(message);
+  throw InputError(where + ": " + message);
+}
+
+}  // namespace pdeode
+
 namespace pdeode::detail {
 
 void AbortOnBrokenInvariant(const char* condition, const char* file, int line,

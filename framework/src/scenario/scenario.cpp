@@ -9,14 +9,11 @@
 
 namespace pdeode {
 
-void MatrixEntry::Fail(const ScenarioNode& fallback, const std::string& message) const {
-  if (node) node->Fail(message);
+void MatrixEntry::Fail(const InputLocation& fallback, const std::string& message) const {
+  if (at) at->Fail(message);
   fallback.Fail(message);
 }
 
-const char* ToString(DesignMethod method) {
-  return method == DesignMethod::kSylvester ? "sylvester" : "backstepping";
-}
 
 const char* ToString(DesignType type) {
   switch (type) {
@@ -33,9 +30,10 @@ namespace {
 /// matrix by convention (F, J in the actuator case are n × 1 for one input), otherwise as a row.
 MatrixEntry ReadMatrix(const ScenarioNode& parent, const std::string& key, bool flat_is_column) {
   MatrixEntry entry;
-  entry.node = parent.Optional(key);
-  if (!entry.node) return entry;
-  const auto& node = *entry.node;
+  const auto found = parent.Optional(key);
+  if (!found) return entry;
+  const auto& node = *found;
+  entry.at = node.Locate();
   if (node.IsScalar()) {
     entry.value = Eigen::MatrixXd::Constant(1, 1, node.AsReal());
   } else {
@@ -53,11 +51,11 @@ MatrixEntry ReadMatrix(const ScenarioNode& parent, const std::string& key, bool 
 PlantSection ReadPlant(const ScenarioNode& node, Role role) {
   node.ExpectKeys({"E", "F", "G", "H", "J", "w0"});
   PlantSection plant;
-  plant.node = node;
+  plant.at = node.Locate();
   plant.E = ReadMatrix(node, "E", false);
-  if (!plant.E.node) node.Fail("missing required key 'E'");
+  if (!plant.E.given()) node.Fail("missing required key 'E'");
   if (plant.E.value.rows() != plant.E.value.cols() || plant.E.value.rows() == 0) {
-    plant.E.node->Fail(fmt::format("E must be a square n x n matrix, got {} x {}",
+    plant.E.at->Fail(fmt::format("E must be a square n x n matrix, got {} x {}",
                                    plant.E.value.rows(), plant.E.value.cols()));
   }
   const Eigen::Index n = plant.E.value.rows();
@@ -66,8 +64,8 @@ PlantSection ReadPlant(const ScenarioNode& node, Role role) {
   plant.H = ReadMatrix(node, "H", false);
   // J is n × m (a column for one input) in the actuator cascade, p × n (a row) in the sensor one.
   plant.J = ReadMatrix(node, "J", role == Role::kActuator);
-  if (!plant.F.node) node.Fail("missing required key 'F'");
-  if (!plant.G.node) node.Fail("missing required key 'G'");
+  if (!plant.F.given()) node.Fail("missing required key 'F'");
+  if (!plant.G.given()) node.Fail("missing required key 'G'");
   if (auto w0 = node.Optional("w0")) {
     plant.initial_state = w0->AsVector(static_cast<int>(n));
   } else {
@@ -79,7 +77,7 @@ PlantSection ReadPlant(const ScenarioNode& node, Role role) {
 PdeSection ReadPde(const ScenarioNode& node) {
   node.ExpectKeys({"plugin", "role", "resolution", "plugin_path", "parameters"});
   PdeSection pde;
-  pde.node = node;
+  pde.at = node.Locate();
   pde.plugin = node.Required("plugin").AsString();
   pde.role = node.Required("role").AsChoice({"actuator", "sensor"}) == "actuator" ? Role::kActuator
                                                                                  : Role::kSensor;
@@ -116,11 +114,12 @@ Complex ReadPole(const ScenarioNode& node) {
 GainSection ReadGain(const ScenarioNode& node) {
   node.ExpectKeys({"poles", "lqr", "gain"});
   GainSection gain;
-  gain.node = node;
+  gain.at = node.Locate();
   int given = 0;
   if (auto poles = node.Optional("poles")) {
     ++given;
     gain.kind = GainSection::Kind::kPoles;
+    gain.value_at = poles->Locate();
     const auto elements = poles->Elements();
     gain.poles.resize(static_cast<Eigen::Index>(elements.size()));
     for (std::size_t i = 0; i < elements.size(); ++i) {
@@ -137,10 +136,13 @@ GainSection ReadGain(const ScenarioNode& node) {
     gain.kind = GainSection::Kind::kLqr;
     gain.q = lqr->Required("Q").AsMatrix();
     gain.r = lqr->Required("R").AsMatrix();
+    gain.value_at = lqr->Required("Q").Locate();
+    gain.r_at = lqr->Required("R").Locate();
   }
   if (auto explicit_gain = node.Optional("gain")) {
     ++given;
     gain.kind = GainSection::Kind::kExplicit;
+    gain.value_at = explicit_gain->Locate();
     gain.gain = ReadMatrix(node, "gain", false).value;
   }
   if (given != 1) node.Fail("give exactly one of 'poles', 'lqr' or 'gain'");
@@ -151,10 +153,10 @@ DesignSection ReadDesign(const ScenarioNode& node) {
   node.ExpectKeys({"method", "type", "controller", "observer", "margin_tolerance",
                    "margin_warning", "backstepping"});
   DesignSection design;
-  design.node = node;
-  design.method = node.Required("method").AsChoice({"sylvester", "backstepping"}) == "sylvester"
-                      ? DesignMethod::kSylvester
-                      : DesignMethod::kBackstepping;
+  design.at = node.Locate();
+  design.type_at = node.Required("type").Locate();
+  const ScenarioNode method = node.Required("method");
+  design.method = MethodName{method.AsString(), method.Locate()};
   const std::string type = node.Required("type").AsChoice({"state", "output", "observer"});
   design.type = type == "state"    ? DesignType::kState
                 : type == "output" ? DesignType::kOutput
@@ -168,10 +170,10 @@ DesignSection ReadDesign(const ScenarioNode& node) {
     node.Fail(fmt::format("design type '{}' needs an 'observer' section (poles, lqr or gain)", type));
   }
   if (design.type == DesignType::kObserver && design.controller.kind != GainSection::Kind::kNone) {
-    design.controller.node->Fail("an observer design has no controller; remove this section");
+    design.controller.at.Fail("an observer design has no controller; remove this section");
   }
   if (design.type == DesignType::kState && design.observer.kind != GainSection::Kind::kNone) {
-    design.observer.node->Fail("a state-feedback design has no observer; use type: output");
+    design.observer.at.Fail("a state-feedback design has no observer; use type: output");
   }
   if (auto tolerance = node.Optional("margin_tolerance")) {
     design.margin_tolerance = tolerance->AsReal();
@@ -183,7 +185,7 @@ DesignSection ReadDesign(const ScenarioNode& node) {
   }
   if (auto backstepping = node.Optional("backstepping")) {
     backstepping->ExpectKeys({"law", "string_damping"});
-    design.backstepping.node = *backstepping;
+    design.backstepping.at = backstepping->Locate();
     if (auto law = backstepping->Optional("law")) {
       design.backstepping.law = law->AsChoice({"auto", "transport", "heat", "heat_neumann", "string"});
     }
@@ -199,7 +201,8 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
   node.ExpectKeys({"t_end", "dt_output", "rtol", "atol", "max_step", "integrator", "loop", "input",
                    "disturbance", "initial_profiles"});
   SimulationSection simulation;
-  simulation.node = node;
+  if (auto input = node.Optional("input")) simulation.input_at = input->Locate();
+  if (auto disturbance = node.Optional("disturbance")) simulation.disturbance_at = disturbance->Locate();
   const auto positive = [&](const char* key, double* target) {
     if (auto value = node.Optional(key)) {
       *target = value->AsReal();
@@ -253,7 +256,7 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
 PerturbSection ReadPerturb(const ScenarioNode& node) {
   node.ExpectKeys({"parameters", "generator_scale"});
   PerturbSection perturb;
-  perturb.node = node;
+  perturb.at = node.Locate();
   if (auto parameters = node.Optional("parameters")) perturb.parameters = parameters->AsRawParameters();
   if (auto scale = node.Optional("generator_scale")) {
     perturb.generator_scale = scale->AsReal();
@@ -265,23 +268,23 @@ PerturbSection ReadPerturb(const ScenarioNode& node) {
 CompareSection ReadCompare(const ScenarioNode& node) {
   node.ExpectKeys({"designs", "margin"});
   CompareSection compare;
-  compare.node = node;
   if (auto designs = node.Optional("designs")) {
     compare.designs.clear();
     for (const auto& element : designs->Elements()) {
-      const auto method = element.AsChoice({"sylvester", "backstepping"}) == "sylvester"
-                              ? DesignMethod::kSylvester
-                              : DesignMethod::kBackstepping;
-      if (std::find(compare.designs.begin(), compare.designs.end(), method) != compare.designs.end()) {
-        element.Fail("this design is listed twice");
+      MethodName method{element.AsString(), element.Locate()};
+      for (const auto& listed : compare.designs) {
+        if (listed.name == method.name) element.Fail("this design is listed twice");
       }
-      compare.designs.push_back(method);
+      compare.designs.push_back(std::move(method));
     }
     if (compare.designs.empty()) designs->Fail("expected a list of designs (sylvester, backstepping)");
   }
   if (auto margin = node.Optional("margin")) {
     margin->ExpectKeys({"parameter", "max", "tolerance", "enabled"});
-    if (auto parameter = margin->Optional("parameter")) compare.margin_parameter = parameter->AsString();
+    if (auto parameter = margin->Optional("parameter")) {
+      compare.margin_parameter = parameter->AsString();
+      compare.margin_parameter_at = parameter->Locate();
+    }
     if (auto max = margin->Optional("max")) {
       compare.margin_max = max->AsReal();
       if (!(compare.margin_max > 0)) max->Fail("expected a positive bound");
@@ -311,12 +314,12 @@ Scenario ReadScenario(const ScenarioNode& root) {
   scenario.design = ReadDesign(root.Required("design"));
   const bool actuator = scenario.pde.role == Role::kActuator;
   if (actuator && scenario.design.type == DesignType::kObserver) {
-    scenario.design.node->Required("type").Fail(
+    scenario.design.type_at.Fail(
         "an actuator cascade takes design type 'state' or 'output'; 'observer' is for pde.role: "
         "sensor");
   }
   if (!actuator && scenario.design.type != DesignType::kObserver) {
-    scenario.design.node->Required("type").Fail(
+    scenario.design.type_at.Fail(
         "a sensor cascade takes design type 'observer'");
   }
   if (auto simulation = root.Optional("simulation")) scenario.simulation = ReadSimulation(*simulation);

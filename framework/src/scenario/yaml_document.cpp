@@ -91,10 +91,14 @@ std::string ScenarioNode::Location() const {
   return FormatMark(source_->name, node_->Mark());
 }
 
-void ScenarioNode::Fail(const std::string& message) const {
-  if (path_.empty()) throw InputError(fmt::format("{}: {}", Location(), message));
-  throw InputError(fmt::format("{}: {}: {}", Location(), path_, message));
+InputLocation ScenarioNode::Locate() const {
+  const std::string location = Location();
+  // An override's location ("--set key") already names the key.
+  if (path_.empty() || location == "--set " + path_) return InputLocation{location};
+  return InputLocation{fmt::format("{}: {}", location, path_)};
 }
+
+void ScenarioNode::Fail(const std::string& message) const { Locate().Fail(message); }
 
 bool ScenarioNode::IsMap() const { return node_->IsMap(); }
 bool ScenarioNode::IsSequence() const { return node_->IsSequence(); }

@@ -34,10 +34,9 @@ struct Signals {
 };
 
 Signals ReadSignals(const std::vector<std::string>& texts, Eigen::Index size, const std::string& key,
-                    const Scenario& scenario) {
+                    const InputLocation& at) {
   if (static_cast<Eigen::Index>(texts.size()) > size) {
-    scenario.simulation.node->Required(key.substr(key.rfind('.') + 1))
-        .Fail(fmt::format("has {} expressions, but there are only {} signals here", texts.size(), size));
+    at.Fail(fmt::format("has {} expressions, but there are only {} signals here", texts.size(), size));
   }
   Signals signals;
   signals.size = size;
@@ -84,27 +83,28 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
   for (const auto& path : scenario.pde.plugin_path) {
     if (std::filesystem::is_directory(path)) registry.ScanFolder(path); else registry.LoadFile(path);
   }
+  // The method is looked up first: a misspelt name is refused before any work is done.
+  const synthesis::DesignMethodEntry& method = synthesis::FindDesignMethod(scenario.design.method);
   PreparedDesign prepared;
   const auto design_start = Clock::now();
   prepared.model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
   prepared.pde = std::make_unique<synthesis::DesignPde>(*prepared.model, scenario.pde.role,
-                                                        scenario.pde.resolution, scenario.design.method);
-  prepared.plant = synthesis::BindPlant(scenario.plant, prepared.pde->inputs(), prepared.pde->outputs(),
-                                        scenario.pde.role);
+                                                        scenario.pde.resolution, method.needs);
+  prepared.problem = synthesis::BindProblem(scenario.plant, scenario.design, prepared.pde->inputs(),
+                                            prepared.pde->outputs(), scenario.pde.role);
   if (scenario.simulation.loop != SimulationSection::Loop::kOpen) {
-    auto designed = synthesis::Design(scenario.plant, *prepared.pde, scenario.design, scenario.pde.role, logger);
-    prepared.design = std::move(designed.record);
-    prepared.realization = std::move(designed.realization);
-    prepared.promise = std::move(designed.promise);
+    prepared.design = synthesis::Design(prepared.problem, *prepared.pde, logger);
   }
   // Design time = model, discretisation and synthesis: what a method costs before the first step.
   prepared.design_seconds = Seconds(design_start);
-  if (prepared.design) prepared.design->design_seconds = prepared.design_seconds;
-  if (prepared.realization) {
+  if (prepared.design) {
+    prepared.design->design_seconds = prepared.design_seconds;
     // The design checked on the loop it drives: the nominal cascade closed by its realization.
-    const auto cascade = synthesis::BuildDiscreteCascade(prepared.plant, prepared.pde->discrete(), scenario.pde.role);
-    const ClosedLoop nominal = AssembleClosedLoop(cascade, &*prepared.realization, Eigen::VectorXd::Zero(cascade.states()));
-    prepared.verification = analysis::VerifyLoop(nominal, prepared.promise, *prepared.pde);
+    const auto cascade =
+        synthesis::BuildDiscreteCascade(prepared.problem.plant, prepared.pde->discrete(), scenario.pde.role);
+    const ClosedLoop nominal =
+        AssembleClosedLoop(cascade, &prepared.design->realization, Eigen::VectorXd::Zero(cascade.states()));
+    prepared.verification = analysis::VerifyLoop(nominal, prepared.design->promise, *prepared.pde);
   }
   return prepared;
 }
@@ -131,20 +131,20 @@ ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& 
                                 PluginRegistry& registry, DiscreteSystem* simulated) {
   PdeModelPtr perturbed_model;
   DiscreteSystem system = SimulatedSystem(scenario, *prepared.model, *prepared.pde, registry, &perturbed_model);
-  if (prepared.realization && system.A.rows() != prepared.pde->discrete().A.rows()) {
+  if (prepared.design && system.A.rows() != prepared.pde->discrete().A.rows()) {
     throw InputError(fmt::format(
         "perturb: the simulated PDE has {} discrete states, the designed-for one {}; a "
         "perturbation must keep the grid (change coefficients, not the resolution)",
         system.A.rows(), prepared.pde->discrete().A.rows()));
   }
   const synthesis::DiscreteCascade cascade =
-      synthesis::BuildDiscreteCascade(prepared.plant, system, scenario.pde.role);
+      synthesis::BuildDiscreteCascade(prepared.problem.plant, system, scenario.pde.role);
   Eigen::VectorXd x0(cascade.states());
-  x0.head(cascade.plant_states) = prepared.plant.initial_state;
+  x0.head(cascade.plant_states) = prepared.problem.plant.initial_state;
   x0.tail(cascade.pde_states) =
       InitialPdeState(system, scenario.simulation.initial_profiles, "simulation.initial_profiles");
-  const bool open = scenario.simulation.loop == SimulationSection::Loop::kOpen || !prepared.realization;
-  ClosedLoop loop = AssembleClosedLoop(cascade, open ? nullptr : &*prepared.realization, x0);
+  const bool open = scenario.simulation.loop == SimulationSection::Loop::kOpen || !prepared.design;
+  ClosedLoop loop = AssembleClosedLoop(cascade, open ? nullptr : &prepared.design->realization, x0);
   if (simulated != nullptr) *simulated = std::move(system);
   return loop;
 }
@@ -287,9 +287,11 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   }
   const PreparedDesign& prepared = options.prepared != nullptr ? *options.prepared : *own;
   RunResult result;
-  result.design = prepared.design;
+  if (prepared.design) {
+    result.design_method = prepared.design->method;
+    result.law = prepared.design->law;
+  }
   result.verification = prepared.verification;
-  if (prepared.realization) result.law = prepared.realization->law;
   result.design_seconds = prepared.design_seconds;
 
   // 3. The simulated closed loop and the exogenous signals.
@@ -297,8 +299,10 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   const ClosedLoop loop = AssembleScenarioLoop(scenario, prepared, registry, &simulated);
   const bool actuator = scenario.pde.role == Role::kActuator;
   const Signals signals =
-      actuator ? ReadSignals(scenario.simulation.disturbance, loop.B_ex.cols(), "simulation.disturbance", scenario)
-               : ReadSignals(scenario.simulation.input, loop.B_ex.cols(), "simulation.input", scenario);
+      actuator ? ReadSignals(scenario.simulation.disturbance, loop.B_ex.cols(), "simulation.disturbance",
+                             scenario.simulation.disturbance_at)
+               : ReadSignals(scenario.simulation.input, loop.B_ex.cols(), "simulation.input",
+                             scenario.simulation.input_at);
   result.method = ChooseMethod(scenario, prepared.pde->info().stiffness);
   result.state_size = loop.A.rows();
 
@@ -306,7 +310,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   //    Anything that fails from here on marks the file failed before it is reported.
   RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, result.method));
   try {
-    if (result.design) file.WriteDesign(*result.design);
+    if (prepared.design) file.WriteDesign(*prepared.design);
     if (prepared.verification) file.WriteVerification(*prepared.verification);
     file.WriteGrid(simulated.nodes);
     file.Flush();

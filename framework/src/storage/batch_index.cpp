@@ -109,15 +109,17 @@ void WriteSummaryIndex(const SummaryTable& table, const std::string& scenario_fi
     for (const auto& key : table.key_paths) keys += (keys.empty() ? "" : "\n") + key;
     index.Attribute("swept_keys", keys);
 
-    std::vector<std::string> ids, statuses, messages;
+    std::vector<std::string> ids, statuses, messages, verdicts;
     for (const auto& row : table.rows) {
       ids.push_back(row.id);
       statuses.push_back(row.status);
       messages.push_back(row.message);
+      verdicts.push_back(row.verification);
     }
     index.Strings("/run_id", ids);
     index.Strings("/status", statuses);
     index.Strings("/message", messages);
+    index.Strings("/verification", verdicts);
     index.Group("/values");
     for (std::size_t k = 0; k < table.key_paths.size(); ++k) {
       std::vector<std::string> values;

@@ -2,35 +2,12 @@
 
 #include <fmt/format.h>
 
+#include "pdeode/storage/run_file.h"
+
 namespace pdeode {
 
-namespace {
-
-std::string FormatComplex(Complex z) {
-  if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z))) return fmt::format("{:.7g}", z.real());
-  return fmt::format("{:.7g}{:+.7g}i", z.real(), z.imag());
-}
-
-std::string FormatMatrix(const Eigen::MatrixXd& m) {
-  if (m.size() == 0) return "[]";
-  std::string text = "[";
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    text += i ? "; " : "";
-    for (Eigen::Index j = 0; j < m.cols(); ++j) text += fmt::format("{}{:.7g}", j ? ", " : "", m(i, j));
-  }
-  return text + "]";
-}
-
-std::string FormatEigenvalues(const Eigen::VectorXcd& values) {
-  std::string text = "{";
-  for (Eigen::Index i = 0; i < values.size(); ++i) text += (i ? ", " : "") + FormatComplex(values(i));
-  return text + "}";
-}
-
-}  // namespace
-
 void WriteVerificationGroup(H5File& file, const analysis::Verification& verification) {
-  const std::string group = "/verification";
+  const std::string group = run_layout::kVerification;
   file.WriteComplexVector(group + "/eigenvalues", verification.eigenvalues);
   const Eigen::Index k = static_cast<Eigen::Index>(verification.targets.size());
   Eigen::VectorXcd targets(k), nearest(k);
@@ -61,98 +38,45 @@ void WriteVerificationGroup(H5File& file, const analysis::Verification& verifica
   file.SetAttribute(group, "findings", findings);
 }
 
-void WriteDesignGroup(H5File& file, const synthesis::SylvesterDesign& design) {
-  const bool actuator = design.role == Role::kActuator;
-  file.EnsureGroup("/design");
-  file.WriteMatrix("/design/E", design.plant.E);
-  file.WriteMatrix("/design/T", design.split.t);
-  file.WriteMatrix("/design/E1", design.split.e1);
-  file.WriteComplexVector("/design/eig_E1", design.split.eigenvalues1);
-  file.WriteVector("/design/margin", design.margins.margins);
-  if (actuator) {
-    file.WriteMatrix("/design/PiB", design.PiB);
-    file.WriteMatrix("/design/PiB_h", design.PiB_h);
-    file.WriteMatrix("/design/K_w", design.K_w);
-    file.WriteMatrix("/design/K_z", design.K_z);
-  } else {
-    file.WriteMatrix("/design/CPi", design.CPi);
-    file.WriteMatrix("/design/CPi_h", design.PiB_h);
-    file.WriteMatrix("/design/Pi2L", design.Pi2L);
+namespace {
+
+/// The method's record written as datasets and attributes of /design.
+class DesignGroupSink final : public synthesis::RecordSink {
+ public:
+  explicit DesignGroupSink(H5File& file) : file_(file) {}
+  void Matrix(const std::string& name, const Eigen::MatrixXd& value) override { file_.WriteMatrix(Path(name), value); }
+  void Vector(const std::string& name, const Eigen::VectorXd& value) override { file_.WriteVector(Path(name), value); }
+  void Eigenvalues(const std::string& name, const Eigen::VectorXcd& value) override {
+    file_.WriteComplexVector(Path(name), value);
   }
-  file.WriteMatrix("/design/K", design.K);
-  file.WriteMatrix("/design/L", design.L);
-  file.WriteMatrix("/design/L_w", design.L_w);
-  file.WriteComplexVector("/design/achieved_eigs_K", design.achieved_eigs_K);
-  file.WriteComplexVector("/design/achieved_eigs_L", design.achieved_eigs_L);
-  file.WriteMatrix("/design/Pi_h", design.Pi_h);
-  file.SetAttribute("/design", "method", std::string(ToString(design.method)));
-  file.SetAttribute("/design", "law", design.law);
-  file.SetAttribute("/design", "type", std::string(ToString(design.type)));
-  file.SetAttribute("/design", "role", std::string(ToString(design.role)));
-  file.SetAttribute("/design", "projection_error_estimate", design.projection.error_estimate);
-  file.SetAttribute("/design", "pi_relative_residual", design.pi_residual);
-  file.SetAttribute("/design", "resolution", static_cast<std::int64_t>(design.resolution));
-  file.SetAttribute("/design", "design_seconds", design.design_seconds);
-  file.SetAttribute("/design", "gain_method_K", design.gain_method_K);
-  file.SetAttribute("/design", "gain_method_L", design.gain_method_L);
+  void Text(const std::string& name, const std::string& value) override { file_.SetAttribute(kGroup, name, value); }
+  void Real(const std::string& name, double value) override { file_.SetAttribute(kGroup, name, value); }
+  void Integer(const std::string& name, std::int64_t value) override { file_.SetAttribute(kGroup, name, value); }
+
+ private:
+  static constexpr const char* kGroup = run_layout::kDesign;
+  static std::string Path(const std::string& name) { return std::string(kGroup) + "/" + name; }
+  H5File& file_;
+};
+
+}  // namespace
+
+void WriteDesignGroup(H5File& file, const synthesis::DesignResult& design) {
+  const char* group = run_layout::kDesign;
+  file.EnsureGroup(group);
+  file.SetAttribute(group, "method", design.method);
+  file.SetAttribute(group, "law", design.law);
+  file.SetAttribute(group, "type", std::string(ToString(design.type)));
+  file.SetAttribute(group, "role", std::string(ToString(design.role)));
+  file.SetAttribute(group, "resolution", static_cast<std::int64_t>(design.resolution));
+  file.SetAttribute(group, "design_seconds", design.design_seconds);
   std::string warnings;
   for (const auto& warning : design.warnings) warnings += (warnings.empty() ? "" : "\n") + warning;
-  file.SetAttribute("/design", "warnings", warnings);
-}
-
-std::string FormatDesignSummary(const synthesis::SylvesterDesign& design) {
-  const bool actuator = design.role == Role::kActuator;
-  std::string text;
-  text += fmt::format("design: {}, {} ({} cascade)\n", ToString(design.method), ToString(design.type),
-                      ToString(design.role));
-  if (design.method == DesignMethod::kBackstepping) {
-    text += fmt::format("  law                {}\n", design.law);
-    text += fmt::format("  sigma(E1)          {}\n", FormatEigenvalues(design.split.eigenvalues1));
-    if (actuator) {
-      text += fmt::format("  K on w1 ({})   {}\n", design.gain_method_K, FormatMatrix(design.K));
-      text += fmt::format("  sigma(E + F K)     {}\n", FormatEigenvalues(design.achieved_eigs_K));
-      text += fmt::format("  law: u = K_w w + K_z z, K_w = {}, |K_z| = {:.6g} (N = {})\n",
-                          FormatMatrix(design.K_w), design.K_z.norm(), design.K_z.cols());
-    }
-    if (design.role == Role::kSensor) {
-      text += fmt::format("  L on w1 ({})   {}\n", design.gain_method_L, FormatMatrix(design.L.transpose()));
-      text += fmt::format("  sigma(E - L_bs G)  {}   (L_bs = -T [L; 0], bs.md sign)\n",
-                          FormatEigenvalues(design.achieved_eigs_L));
-      text += fmt::format("  injection: ODE {} , |PDE| = {:.6g}\n", FormatMatrix(design.L_w.transpose()),
-                          design.Pi2L.norm());
-    } else if (design.L_w.size() > 0) {
-      text += fmt::format("  L ({})   {}\n", design.gain_method_L, FormatMatrix(design.L_w.transpose()));
-      text += fmt::format("  sigma(E + L G)  {}\n", FormatEigenvalues(design.achieved_eigs_L));
-    }
-    for (const auto& warning : design.warnings) text += "  note: " + warning + "\n";
-    text += fmt::format("  design time {:.3f} s\n", design.design_seconds);
-    return text;
+  file.SetAttribute(group, "warnings", warnings);
+  if (design.record) {
+    DesignGroupSink sink(file);
+    design.record->Store(sink);
   }
-  text += fmt::format("  plant after moving unstable PDE modes: n = {} ({} moved)\n",
-                      design.plant.E.rows(), design.plant.E.rows() - design.plant.original_states);
-  text += fmt::format("  sigma(E1)          {}\n", FormatEigenvalues(design.split.eigenvalues1));
-  text += fmt::format("  PBH margins        {}\n", FormatMatrix(design.margins.margins.transpose()));
-  if (actuator) {
-    text += fmt::format("  PiB1 (exact)       {}   (contour error estimate {:.1e})\n",
-                        FormatMatrix(design.PiB.transpose()), design.projection.error_estimate);
-    text += fmt::format("  Pi_h B_h (N = {})  {}   (Sylvester residual {:.1e})\n", design.resolution,
-                        FormatMatrix(design.PiB_h.transpose()), design.pi_residual);
-    text += fmt::format("  K ({})   {}\n", design.gain_method_K, FormatMatrix(design.K));
-    text += fmt::format("  sigma(E1 + (PiB1 + J1) K)  {}\n", FormatEigenvalues(design.achieved_eigs_K));
-  } else {
-    text += fmt::format("  C1Pi (exact)       {}   (contour error estimate {:.1e})\n",
-                        FormatMatrix(design.CPi), design.projection.error_estimate);
-    text += fmt::format("  C_h Pi_h (N = {})  {}   (Sylvester residual {:.1e})\n", design.resolution,
-                        FormatMatrix(design.PiB_h), design.pi_residual);
-  }
-  if (design.L.size() > 0) {
-    text += fmt::format("  L ({})   {}\n", design.gain_method_L, FormatMatrix(design.L.transpose()));
-    text += fmt::format("  sigma({})  {}\n", actuator ? "E + L G" : "E1 + L (C1Pi + J1)",
-                        FormatEigenvalues(design.achieved_eigs_L));
-  }
-  for (const auto& warning : design.warnings) text += "  warning: " + warning + "\n";
-  text += fmt::format("  design time {:.3f} s\n", design.design_seconds);
-  return text;
 }
 
 }  // namespace pdeode

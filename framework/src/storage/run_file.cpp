@@ -18,10 +18,11 @@ namespace {
 // H5File has no group listing, so the few C calls a batch needs beyond it live here.
 using Id = H5Handle;
 
-/// A string attribute of the root group, or `fallback` when it is absent or not a string.
-std::string RootString(hid_t file, const char* name, const std::string& fallback = "") {
-  if (H5Aexists(file, name) <= 0) return fallback;
-  Id attribute(H5Aopen(file, name, H5P_DEFAULT), H5Aclose);
+/// A (fixed-length) string attribute of the object `object`, or `fallback` when it is absent or
+/// not a string.
+std::string StringAttribute(hid_t file, const char* object, const char* name, const std::string& fallback = "") {
+  if (H5Aexists_by_name(file, object, name, H5P_DEFAULT) <= 0) return fallback;
+  Id attribute(H5Aopen_by_name(file, object, name, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (!attribute.valid()) return fallback;
   Id type(H5Aget_type(attribute.get()), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0) return fallback;
@@ -31,6 +32,8 @@ std::string RootString(hid_t file, const char* name, const std::string& fallback
   while (!value.empty() && value.back() == '\0') value.pop_back();
   return value;
 }
+
+std::string RootString(hid_t file, const char* name) { return StringAttribute(file, run_layout::kRoot, name); }
 
 herr_t CollectScalar(hid_t group, const char* name, const H5L_info_t*, void* data) {
   auto& metrics = *static_cast<std::vector<std::pair<std::string, double>>*>(data);
@@ -80,7 +83,7 @@ RunFileWriter::RunFileWriter(const std::filesystem::path& file, bool overwrite, 
   }
 }
 
-void RunFileWriter::WriteDesign(const synthesis::SylvesterDesign& design) { WriteDesignGroup(file_, design); }
+void RunFileWriter::WriteDesign(const synthesis::DesignResult& design) { WriteDesignGroup(file_, design); }
 
 void RunFileWriter::WriteVerification(const analysis::Verification& verification) {
   WriteVerificationGroup(file_, verification);
@@ -177,6 +180,9 @@ RunRecord ReadRunRecord(const std::filesystem::path& file) {
     record.message = status.empty() ? "no status attribute (not a pdeode run file)"
                                     : fmt::format("unknown status '{}'", status);
     return record;
+  }
+  if (H5Lexists(h5.get(), run_layout::kVerification, H5P_DEFAULT) > 0) {
+    record.verification = StringAttribute(h5.get(), run_layout::kVerification, "verdict");
   }
   if (H5Lexists(h5.get(), run_layout::kMetrics, H5P_DEFAULT) > 0) {
     Id metrics(H5Gopen2(h5.get(), run_layout::kMetrics, H5P_DEFAULT), H5Gclose);

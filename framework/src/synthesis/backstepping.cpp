@@ -483,35 +483,4 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
   return out;
 }
 
-void FillSylvesterDesign(const BacksteppingDesign& bs, SylvesterDesign* design) {
-  PDEODE_DEMAND(design != nullptr);
-  design->method = DesignMethod::kBackstepping;
-  design->law = bs.law_name;
-  design->role = bs.role;
-  design->type = bs.role == Role::kActuator ? DesignType::kState : DesignType::kObserver;
-  design->K.resize(0, 0);
-  design->L.resize(0, 0);
-  design->Pi_h.resize(0, 0);
-  design->PiB_h.resize(0, 0);
-  design->PiB.resize(0, 0);
-  design->CPi.resize(0, 0);
-  if (bs.role == Role::kActuator) {
-    design->K_w = bs.K_w;
-    design->K_z = bs.K_z;
-    design->achieved_eigs_K = bs.target_eigenvalues;
-    design->gain_method_K = "backstepping: " + bs.law_name;
-    design->state_size = static_cast<int>(bs.K_z.cols());
-  } else {
-    design->L_w = bs.L_w;
-    design->Pi2L = bs.Pi2L;
-    design->achieved_eigs_L = bs.target_eigenvalues;
-    design->gain_method_L = "backstepping: " + bs.law_name;
-    design->state_size = static_cast<int>(bs.Pi2L.rows());
-  }
-  design->resolution = design->state_size;
-  design->warnings.push_back("design computed by backstepping (" + bs.law_name +
-                             "), not by the Sylvester equations; Pi_h and the projections PiB1 / C1Pi are empty");
-  for (const auto& note : bs.notes) design->warnings.push_back(note);
-}
-
 }  // namespace pdeode::synthesis

@@ -138,9 +138,8 @@ DiscreteSystem WithInputFilter(const DiscreteSystem& plain) {
   return filtered;
 }
 
-DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, DesignMethod method)
+DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const PdeRequirements& needs)
     : model_(model), info_(model.Info()) {
-  const bool sylvester = method == DesignMethod::kSylvester;
   if (std::find(info_.roles.begin(), info_.roles.end(), role) == info_.roles.end()) {
     std::string supported;
     for (Role r : info_.roles) supported += (supported.empty() ? "" : ", ") + std::string(ToString(r));
@@ -149,7 +148,7 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, DesignMet
   }
   resolution_ = resolution > 0 ? resolution : info_.default_resolution;
   moved_modes_ = model.UnstableModes();
-  filtered_ = sylvester && role == Role::kActuator && !info_.input_admissible;
+  filtered_ = needs.filter_non_admissible_input && role == Role::kActuator && !info_.input_admissible;
   inputs_ = static_cast<int>(info_.input_names.size());
   outputs_ = static_cast<int>(info_.output_names.size());
   stable_abscissa_ = info_.stable_part_abscissa;
@@ -157,7 +156,7 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, DesignMet
   // Transport lines and absorbing strings have an empty spectrum (abscissa −∞), but G grows like
   // e^{−s ℓ/c} to the left: keep the contour of the Riesz–Dunford integral near σ(E1) anyway.
   stable_abscissa_ = std::max(stable_abscissa_, -4.0);
-  if (sylvester && !(stable_abscissa_ < 0)) {
+  if (needs.exponentially_stable_part && !(stable_abscissa_ < 0)) {
     throw DesignError(fmt::format(
         "the PDE ({}) is not exponentially stable once its unstable modes are moved out "
         "(spectral abscissa of the stable part {:g}); the Sylvester design needs Assumption 3.1 "

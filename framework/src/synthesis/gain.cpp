@@ -11,15 +11,25 @@
 
 namespace pdeode::synthesis {
 
-std::string FormatComplex(Complex z) {
-  if (std::abs(z.imag()) < 1e-14 * std::max(1.0, std::abs(z))) return fmt::format("{:.6g}", z.real());
-  return fmt::format("{:.6g}{:+.6g}i", z.real(), z.imag());
+std::string FormatComplex(Complex z, int digits) {
+  if (std::abs(z.imag()) < 1e-14 * std::max(1.0, std::abs(z))) return fmt::format("{:.{}g}", z.real(), digits);
+  return fmt::format("{:.{}g}{:+.{}g}i", z.real(), digits, z.imag(), digits);
 }
 
-std::string FormatList(const Eigen::VectorXcd& values) {
+std::string FormatList(const Eigen::VectorXcd& values, int digits) {
   std::string text;
-  for (Eigen::Index i = 0; i < values.size(); ++i) text += (i ? ", " : "") + FormatComplex(values(i));
+  for (Eigen::Index i = 0; i < values.size(); ++i) text += (i ? ", " : "") + FormatComplex(values(i), digits);
   return "{" + text + "}";
+}
+
+std::string FormatMatrix(const Eigen::MatrixXd& m, int digits) {
+  if (m.size() == 0) return "[]";
+  std::string text;
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    text += i ? "; " : "";
+    for (Eigen::Index j = 0; j < m.cols(); ++j) text += fmt::format("{}{:.{}g}", j ? ", " : "", m(i, j), digits);
+  }
+  return "[" + text + "]";
 }
 
 Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& m) {
@@ -45,7 +55,7 @@ Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
   switch (section.kind) {
     case GainSection::Kind::kPoles: {
       if (section.poles.size() != n) {
-        section.node->Required("poles").Fail(
+        section.value_at.Fail(
             fmt::format("has {} poles, expected {} (the size of E1)", section.poles.size(), n));
       }
       const auto placed = observer ? numerics::PlaceObserverPoles(a, b, section.poles)
@@ -56,10 +66,10 @@ Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
     }
     case GainSection::Kind::kLqr: {
       if (section.q.rows() != n || section.q.cols() != n) {
-        section.node->Required("lqr").Required("Q").Fail(fmt::format("Q must be {} x {}", n, n));
+        section.value_at.Fail(fmt::format("Q must be {} x {}", n, n));
       }
       if (section.r.rows() != m || section.r.cols() != m) {
-        section.node->Required("lqr").Required("R").Fail(fmt::format("R must be {} x {}", m, m));
+        section.r_at.Fail(fmt::format("R must be {} x {}", m, m));
       }
       *method = "lqr";
       if (observer) {
@@ -72,7 +82,7 @@ Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
       const Eigen::Index rows = observer ? n : m;
       const Eigen::Index cols = observer ? m : n;
       if (section.gain.rows() != rows || section.gain.cols() != cols) {
-        section.node->Required("gain").Fail(fmt::format(
+        section.value_at.Fail(fmt::format(
             "{} must be {} x {}{}, got {} x {}", observer ? "L" : "K", rows, cols,
             observer ? " (n1 x outputs)" : " (inputs x n1)", section.gain.rows(), section.gain.cols()));
       }

@@ -6,7 +6,7 @@ namespace pdeode::synthesis {
 
 PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eigen::Index pde_outputs,
                         Role role) {
-  const ScenarioNode& where = *plant.node;
+  const InputLocation& where = plant.at;
   const Eigen::Index n = plant.E.value.rows();
   const Eigen::Index m = pde_inputs;
   const Eigen::Index q = pde_outputs;
@@ -18,17 +18,17 @@ PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eige
     }
   };
   const auto or_zero = [](const MatrixEntry& entry, Eigen::Index rows, Eigen::Index cols) {
-    return entry.node ? entry.value : Eigen::MatrixXd(Eigen::MatrixXd::Zero(rows, cols));
+    return entry.given() ? entry.value : Eigen::MatrixXd(Eigen::MatrixXd::Zero(rows, cols));
   };
   PlantMatrices bound;
   bound.E = plant.E.value;
   bound.initial_state = plant.initial_state;
   if (role == Role::kActuator) {
     expect(plant.F, "F", n, q, fmt::format("n x q: the PDE has {} output(s)", q));
-    if (plant.J.node) expect(plant.J, "J", n, m, fmt::format("n x m: the PDE has {} input(s)", m));
+    if (plant.J.given()) expect(plant.J, "J", n, m, fmt::format("n x m: the PDE has {} input(s)", m));
     const Eigen::Index p = plant.G.value.rows();
     expect(plant.G, "G", p, n, "p x n");
-    if (plant.H.node) expect(plant.H, "H", p, q, "p x q");
+    if (plant.H.given()) expect(plant.H, "H", p, q, "p x q");
     bound.F = plant.F.value;
     bound.G = plant.G.value;
     bound.H = or_zero(plant.H, p, q);
@@ -37,15 +37,20 @@ PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eige
     const Eigen::Index mu = plant.F.value.cols();
     expect(plant.F, "F", n, mu, "n x (number of plant inputs)");
     expect(plant.G, "G", m, n, fmt::format("(PDE inputs) x n: the PDE has {} input(s)", m));
-    if (plant.H.node) expect(plant.H, "H", m, mu, "(PDE inputs) x (plant inputs)");
-    if (plant.J.node) expect(plant.J, "J", q, n, fmt::format("p x n: the PDE has {} output(s)", q));
+    if (plant.H.given()) expect(plant.H, "H", m, mu, "(PDE inputs) x (plant inputs)");
+    if (plant.J.given()) expect(plant.J, "J", q, n, fmt::format("p x n: the PDE has {} output(s)", q));
     bound.F = plant.F.value;
     bound.G = plant.G.value;
     bound.H = or_zero(plant.H, m, mu);
     bound.J = or_zero(plant.J, q, n);
   }
-  bound.has_J = plant.J.node.has_value() && !bound.J.isZero();
+  bound.has_J = plant.J.given() && !bound.J.isZero();
   return bound;
+}
+
+CascadeProblem BindProblem(const PlantSection& plant, const DesignSection& design, Eigen::Index pde_inputs,
+                           Eigen::Index pde_outputs, Role role) {
+  return CascadeProblem{role, BindPlant(plant, pde_inputs, pde_outputs, role), design};
 }
 
 }  // namespace pdeode::synthesis

@@ -99,4 +99,13 @@ ControllerRealization CascadeObserverRealization(const DiscreteCascade& cascade,
   return realization;
 }
 
+CascadeGain ObserverGainOnCascade(const Eigen::MatrixXd& augmented, Eigen::Index plant_states,
+                                  Eigen::Index pde_states, const Eigen::MatrixXd& mode_right) {
+  CascadeGain gain;
+  gain.on_w = augmented.topRows(plant_states);
+  gain.on_z = Eigen::MatrixXd::Zero(pde_states, augmented.cols());
+  if (mode_right.cols() > 0) gain.on_z = mode_right * augmented.bottomRows(mode_right.cols());
+  return gain;
+}
+
 }  // namespace pdeode::synthesis

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "pdeode/core/error.h"
@@ -148,14 +147,14 @@ DeflatedSylvester SolveDeflatedSylvester(Role role, const Eigen::MatrixXd& e1, c
   return result;
 }
 
-SylvesterDesign DesignSylvester(const PlantSection& plant_section, const DesignPde& pde,
-                                const DesignSection& section, Role role,
+SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& pde,
                                 const std::shared_ptr<spdlog::logger>& logger) {
-  const auto start = std::chrono::steady_clock::now();
+  const DesignSection& section = problem.design;
+  const Role role = problem.role;
   SylvesterDesign design;
   design.role = role;
   design.type = section.type;
-  design.plant = AugmentPlant(BindPlant(plant_section, pde.inputs(), pde.outputs(), role), pde, role);
+  design.plant = AugmentPlant(problem.plant, pde, role);
   const AugmentedPlant& plant = design.plant;
 
   // 1. Split E: T⁻¹ E T = diag(E1, E2), closed right half-plane part first.
@@ -171,7 +170,6 @@ SylvesterDesign DesignSylvester(const PlantSection& plant_section, const DesignP
   const auto& discrete = pde.discrete();
   design.resolution = pde.resolution();
   design.state_size = discrete.state_size();
-  const Eigen::Index n_plant = plant.E.rows();
   const Eigen::Index k_modes = static_cast<Eigen::Index>(pde.moved_modes().size());
 
   const auto g_stable = [&pde](Complex s) { return pde.Transfer(s); };
@@ -244,9 +242,6 @@ SylvesterDesign DesignSylvester(const PlantSection& plant_section, const DesignP
     design.PiB_h = Eigen::MatrixXd(discrete.C) * design.Pi_h;
     design.Pi2L = design.Pi_h * design.L;
   }
-  (void)n_plant;
-  design.design_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   logger->info("Sylvester design: n1 = {}, PiB/CPi error estimate {:.1e}, discrete Pi residual {:.1e}",
                n1, design.projection.error_estimate, design.pi_residual);
   return design;

@@ -36,7 +36,7 @@ namespace pdeode::analysis {
 struct CompareOptions {
   std::filesystem::path output_dir;          ///< created if missing
   std::vector<std::string> overrides;        ///< `--set` assignments, applied to every design
-  std::optional<std::vector<DesignMethod>> designs;  ///< replaces compare.designs
+  std::optional<std::vector<MethodName>> designs;  ///< replaces compare.designs
   std::optional<bool> margin;                ///< replaces compare.margin.enabled
   bool force{false};                         ///< overwrite existing run files and tables
   bool strict{false};                        ///< a design that misses its verification is an error
@@ -44,8 +44,8 @@ struct CompareOptions {
 };
 
 /// One design's column.
-struct DesignResult {
-  DesignMethod method{DesignMethod::kSylvester};
+struct DesignColumn {
+  std::string method;  ///< the design method, e.g. "sylvester"
   std::string status;  ///< `complete`, `refused: <why>` (the design does not apply) or `failed: <why>`
   std::string law;     ///< what was designed (theorem or bs.md law)
   std::filesystem::path file;  ///< empty when refused
@@ -66,7 +66,7 @@ struct Comparison {
   std::string tracked_signal;    ///< "w" or "error = w - w_hat"
   std::string margin_parameter;  ///< the family of the margin search
   MarginOptions margin_options;
-  std::vector<DesignResult> designs;
+  std::vector<DesignColumn> designs;
   std::filesystem::path markdown, csv;  ///< the table files written
 };
 
@@ -83,6 +83,6 @@ std::string FormatComparisonMarkdown(const Comparison& comparison);
 std::string FormatComparisonCsv(const Comparison& comparison);
 
 /// The run file of `method` for the scenario `name` in `dir`: DIR/<name>_<method>.h5.
-std::filesystem::path RunFileFor(const std::filesystem::path& dir, const std::string& name, DesignMethod method);
+std::filesystem::path RunFileFor(const std::filesystem::path& dir, const std::string& name, const std::string& method);
 
 }  // namespace pdeode::analysis

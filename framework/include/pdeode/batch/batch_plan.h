@@ -35,6 +35,7 @@ struct BatchPlan {
   std::filesystem::path directory;
   Sweep sweep;
   std::vector<PlannedRun> runs;
+  bool strict{false};  ///< a run whose design misses its verification fails (`--strict`)
   std::size_t CountToRun() const;
 };
 
@@ -43,6 +44,7 @@ struct BatchOptions {
   std::vector<std::string> overrides;  ///< `--set`, applied to every run before the sweep's
   std::filesystem::path directory;
   bool force{false};  ///< redo every run
+  bool strict{false};  ///< fail runs whose design misses its verification; redo kept ones that did
 };
 
 /// Reads the scenario, expands its sweep and checks every generated run before anything runs:

@@ -22,6 +22,7 @@ struct RunTask {
   std::vector<std::string> overrides;
   std::filesystem::path output;  ///< replaced if it exists
   std::filesystem::path log;     ///< the run's log; its folder must exist; removed if empty
+  bool strict{false};            ///< a design that misses its verification fails the run
 };
 
 struct RunOutcome {

@@ -23,6 +23,7 @@ struct SummaryTable {
     std::vector<std::string> values;             ///< per key path, canonical YAML text
     std::string status;                          ///< complete, failed, running, missing, unreadable
     std::string message;                         ///< the failure reason
+    std::string verification;                    ///< the design's verdict: ok, missed, or empty
     std::vector<std::optional<double>> metrics;  ///< per metric name; empty when absent
   };
   std::vector<Row> rows;

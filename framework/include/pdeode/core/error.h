@@ -53,6 +53,15 @@ class __attribute__((visibility("default"))) IoError : public Error {
   using Error::Error;
 };
 
+/// A place in the input an error found later can name: "file:line:col: key.path" (or
+/// "--set key" for an override), captured when the input is read. A plain value: the steps after
+/// the bind step carry these instead of parse nodes.
+struct InputLocation {
+  std::string where;  ///< empty: the message stands alone
+  /// @throws InputError "where: message".
+  [[noreturn]] void Fail(const std::string& message) const;
+};
+
 namespace detail {
 [[noreturn]] void AbortOnBrokenInvariant(const char* condition, const char* file, int line,
                                          const std::string& detail);

@@ -19,12 +19,13 @@
 
 namespace pdeode {
 
-/// A matrix as read, with the node it came from (for dimension errors found later).
+/// A matrix as read, with where it was written (for dimension errors found later).
 struct MatrixEntry {
   Eigen::MatrixXd value;
-  std::optional<ScenarioNode> node;  ///< empty when the key was absent (a default was used)
+  std::optional<InputLocation> at;  ///< empty when the key was absent (a default was used)
+  bool given() const { return at.has_value(); }
   /// Throws InputError at the key's location (or at `fallback` when the key was absent).
-  [[noreturn]] void Fail(const ScenarioNode& fallback, const std::string& message) const;
+  [[noreturn]] void Fail(const InputLocation& fallback, const std::string& message) const;
 };
 
 /// `plant:` — ẇ = Ew + F C_Λ z + J u, y = Gw + H C_Λ z (actuator);
@@ -32,7 +33,7 @@ struct MatrixEntry {
 struct PlantSection {
   MatrixEntry E, F, G, H, J;
   Eigen::VectorXd initial_state;  ///< `w0`, default zero
-  std::optional<ScenarioNode> node;
+  InputLocation at;
 };
 
 /// `pde:`
@@ -42,7 +43,7 @@ struct PdeSection {
   int resolution{0};  ///< 0: the plugin's default
   std::vector<std::filesystem::path> plugin_path;  ///< searched after the default path
   std::map<std::string, RawParameter> parameters;
-  std::optional<ScenarioNode> node;
+  InputLocation at;
 };
 
 /// How a gain is chosen: placed poles, LQR weights, or given explicitly.
@@ -52,31 +53,39 @@ struct GainSection {
   Eigen::VectorXcd poles;
   Eigen::MatrixXd q, r;     ///< LQR weights
   Eigen::MatrixXd gain;     ///< explicit K (m × n1) or L (n1 × p)
-  std::optional<ScenarioNode> node;
+  InputLocation at;        ///< the section
+  InputLocation value_at;  ///< its `poles`, `lqr.Q` or `gain` key
+  InputLocation r_at;      ///< `lqr.R`
 };
 
-enum class DesignMethod { kSylvester, kBackstepping };
 enum class DesignType { kState, kOutput, kObserver };
-const char* ToString(DesignMethod method);
 const char* ToString(DesignType type);
+
+/// A design method named in the scenario (`design.method`, an entry of `compare.designs`): the
+/// name is checked against the registered methods (synthesis/design.h) by the bind step.
+struct MethodName {
+  std::string name;
+  InputLocation at;  ///< where it was written (empty for a default)
+};
 
 /// `design.backstepping:` — options of the backstepping laws (framework/.../backstepping.h).
 struct BacksteppingSection {
   std::string law{"auto"};     ///< auto | transport | heat | heat_neumann | string
   double string_damping{1.0};  ///< c > 0 of bs.md §3a (target w_x(0) = c w_t(0))
-  std::optional<ScenarioNode> node;
+  InputLocation at;
 };
 
 /// `design:`
 struct DesignSection {
-  DesignMethod method{DesignMethod::kSylvester};
+  MethodName method{"sylvester", {}};
   DesignType type{DesignType::kState};
   GainSection controller;  ///< K: E1 + (ΠB1 + J1) K Hurwitz (actuator)
   GainSection observer;    ///< L: E + L G (actuator, output feedback) or E1 + L(C1Π + J1) (sensor)
   double margin_tolerance{1e-8};  ///< a PBH margin below this (relative) refuses the design
   double margin_warning{1e-3};    ///< below this it warns
   BacksteppingSection backstepping;
-  std::optional<ScenarioNode> node;
+  InputLocation at;
+  InputLocation type_at;
 };
 
 /// `simulation:` — how `pdeode run` integrates the closed loop.
@@ -93,7 +102,7 @@ struct SimulationSection {
   std::vector<std::string> input;        ///< sensor: plant input u(t), one expression per column of F
   std::vector<std::string> disturbance;  ///< actuator: added to the control u(t)
   std::map<std::string, std::string> initial_profiles;  ///< profile name → expression in x
-  std::optional<ScenarioNode> node;
+  InputLocation input_at, disturbance_at;  ///< `simulation.input`, `simulation.disturbance`
 };
 const char* ToString(SimulationSection::Integrator integrator);
 
@@ -101,19 +110,19 @@ const char* ToString(SimulationSection::Integrator integrator);
 struct PerturbSection {
   std::map<std::string, RawParameter> parameters;  ///< plugin parameters overridden in simulation
   double generator_scale{0.0};                      ///< δ: A_h ← (1 + δ) A_h
-  std::optional<ScenarioNode> node;
+  InputLocation at;
 };
 
 /// `compare:` — what `pdeode compare` runs and how it measures robustness.
 struct CompareSection {
-  std::vector<DesignMethod> designs{DesignMethod::kSylvester, DesignMethod::kBackstepping};
+  std::vector<MethodName> designs{{"sylvester", {}}, {"backstepping", {}}};
   /// The perturbation family of the robustness margin: `generator_scale` (A_h ← (1 + δ) A_h) or
   /// the name of a numeric plugin parameter p (p ← p₀ (1 + δ)).
   std::string margin_parameter{"generator_scale"};
   double margin_max{10.0};        ///< search δ ∈ (−min(1, max), max)
   double margin_tolerance{1e-3};  ///< bisection stops at this width (absolute, in δ)
   bool margin{true};              ///< false: skip the search
-  std::optional<ScenarioNode> node;
+  InputLocation margin_parameter_at;  ///< `compare.margin.parameter` (empty: the default)
 };
 
 struct Scenario {

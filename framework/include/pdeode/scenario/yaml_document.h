@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "pdeode/core/error.h"
 #include "pdeode/pde/parameters.h"
 
 namespace YAML {
@@ -41,6 +42,8 @@ class ScenarioNode {
   const std::string& path() const { return path_; }  ///< "" for the document root
   /// "file:line:col".
   std::string Location() const;
+  /// This node's place, for errors found after parsing (Fail on it = Fail here).
+  InputLocation Locate() const;
   const std::string& source_name() const { return source_->name; }
   const std::string& source_text() const { return source_->text; }
 

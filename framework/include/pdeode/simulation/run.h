@@ -17,7 +17,6 @@
 #include "pdeode/simulation/integrator.h"
 #include "pdeode/simulation/metrics.h"
 #include "pdeode/synthesis/design.h"
-#include "pdeode/synthesis/sylvester_design.h"
 
 namespace spdlog {
 class logger;
@@ -26,14 +25,12 @@ class logger;
 namespace pdeode::simulation {
 
 /// The design half of a run: the plugin's model, the PDE as the design sees it, the bound
-/// plant, the design's record, its realization and its promise.
+/// problem and the design (its record, realization and promise).
 struct PreparedDesign {
   PdeModelPtr model;
-  std::unique_ptr<synthesis::DesignPde> pde;          ///< refers to *model (declared after it)
-  synthesis::PlantMatrices plant;                    ///< the scenario's plant, sizes checked
-  std::optional<synthesis::SylvesterDesign> design;  ///< empty for open-loop runs
-  std::optional<synthesis::ControllerRealization> realization;  ///< empty for open-loop runs
-  synthesis::DesignPromise promise;
+  std::unique_ptr<synthesis::DesignPde> pde;         ///< refers to *model (declared after it)
+  synthesis::CascadeProblem problem;                ///< the scenario's plant and design, bound
+  std::optional<synthesis::DesignResult> design;    ///< empty for open-loop runs
   /// The nominal closed loop checked against the promise (analysis/verification.h).
   std::optional<analysis::Verification> verification;
   double design_seconds{0.0};
@@ -67,9 +64,9 @@ struct RunOptions {
 };
 
 struct RunResult {
-  std::optional<synthesis::SylvesterDesign> design;  ///< empty for open-loop runs
+  std::string design_method;  ///< e.g. "sylvester" (empty for open-loop runs)
+  std::string law;     ///< what the realization realizes (empty for open-loop runs)
   std::optional<analysis::Verification> verification;  ///< empty for open-loop runs
-  std::string law;  ///< what the realization realizes (empty for open-loop runs)
   RunMetrics metrics;
   IntegratorStats stats;
   Method method{Method::kBdf};

@@ -28,7 +28,7 @@ namespace analysis {
 struct Verification;
 }
 namespace synthesis {
-struct SylvesterDesign;
+struct DesignResult;
 }
 
 /// The paths of the run-file layout.
@@ -38,6 +38,8 @@ inline constexpr const char* kStatus = "status";
 inline constexpr const char* kGridX = "/grid/x";
 inline constexpr const char* kTrajectory = "/trajectory";
 inline constexpr const char* kMetrics = "/metrics";
+inline constexpr const char* kDesign = "/design";
+inline constexpr const char* kVerification = "/verification";
 inline constexpr const char* kAnalysis = "/analysis";
 /// `/trajectory/<name>`.
 std::string Trajectory(const std::string& name);
@@ -79,7 +81,7 @@ class RunFileWriter {
   /// Creates the file (refusing an existing one unless `overwrite`) with `status = running` and
   /// the header. @throws IoError when it cannot be created.
   RunFileWriter(const std::filesystem::path& file, bool overwrite, const RunHeader& header);
-  void WriteDesign(const synthesis::SylvesterDesign& design);
+  void WriteDesign(const synthesis::DesignResult& design);
   void WriteVerification(const analysis::Verification& verification);
   void WriteGrid(const Eigen::VectorXd& nodes);
   /// A row stream `/trajectory/<name>` of `columns` values per output time.
@@ -108,6 +110,7 @@ struct RunRecord {
   };
   State state{State::kMissing};
   std::string message;  ///< the failure reason (kFailed, kUnreadable)
+  std::string verification;  ///< `/verification` verdict ("ok", "missed"); empty without one
   /// The `/metrics` scalars in name order (complete runs).
   std::vector<std::pair<std::string, double>> metrics;
   std::string scenario_yaml;  ///< root attributes, for telling what the file was made from

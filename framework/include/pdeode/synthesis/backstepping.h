@@ -64,8 +64,6 @@
 
 namespace pdeode::synthesis {
 
-struct SylvesterDesign;
-
 enum class BacksteppingLaw {
   kAuto,                        ///< detect from the transfer function (and the discrete profiles)
   kTransport,                   ///< §1a / §1b: G(s) = e^{−sD}
@@ -119,12 +117,6 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
 /// @throws DesignError naming the eigenvalues when the PDE has modes with Re >= 0 (no law of
 ///         bs.md covers them).
 void RefuseUnstableModes(const PdeModel& model);
-
-/// Copies K_w, K_z (actuator) or L_w, Pi2L (sensor) into `design`, sets role, type = kState,
-/// resolution / state_size, the achieved eigenvalues and gain_method_*, and clears the
-/// Sylvester-only fields (Pi_h, K, L, split) so the host cannot mistake them for a Sylvester
-/// solution; a warning records the law.
-void FillSylvesterDesign(const BacksteppingDesign& bs, SylvesterDesign* design);
 
 /// The configuration identified from G(s): the law and the normalized length D.
 struct IdentifiedConfiguration {

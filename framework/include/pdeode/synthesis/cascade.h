@@ -26,17 +26,22 @@ struct AugmentedPlant {
   Eigen::Index original_states{0};  ///< n of the scenario's plant; the rest are PDE modes
 };
 
+/// What a design method needs of the PDE it is handed (each method states its own, see
+/// synthesis/design.h). The defaults are the Sylvester designs' needs: an exponentially stable
+/// stable part (Assumptions 3.1 / 4.1) and the Remark 3.5 filter for a non-admissible input. The
+/// backstepping laws act on the plain PDE (Dirichlet inputs are their setting) and bring their
+/// own target damping (the undamped string), so they ask for neither.
+struct PdeRequirements {
+  bool exponentially_stable_part{true};
+  bool filter_non_admissible_input{true};
+};
+
 /// The PDE as the design sees it: stable (after moving modes), possibly filtered.
 class DesignPde {
  public:
-  /// `method` decides what the design needs: the Sylvester designs need an exponentially stable
-  /// stable part (Assumptions 3.1 / 4.1) and the Remark 3.5 filter for a non-admissible input;
-  /// the backstepping laws act on the plain PDE (bs.md: Dirichlet inputs are their setting) and
-  /// bring their own target damping (the undamped string of §3a), so neither applies to them.
-  /// @throws InputError if the plugin does not support `role`; DesignError if a Sylvester design
-  ///         is asked of a PDE that is not exponentially stable once its unstable modes are moved.
-  DesignPde(const PdeModel& model, Role role, int resolution,
-            DesignMethod method = DesignMethod::kSylvester);
+  /// @throws InputError if the plugin does not support `role`; DesignError if `needs` asks for an
+  ///         exponentially stable part and the PDE is not, once its unstable modes are moved.
+  DesignPde(const PdeModel& model, Role role, int resolution, const PdeRequirements& needs = {});
 
   /// G_s(s): the stable part's transfer function, divided by (s + 1) when filtered.
   Eigen::MatrixXcd Transfer(Complex s) const;

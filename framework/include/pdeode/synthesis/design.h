@@ -1,30 +1,32 @@
 #pragma once
 /// @file
-/// The design a scenario asks for (`design.method`): the Sylvester designs of the paper
-/// (sylvester_design.h) or the backstepping laws of bs.md (backstepping.h), both returned as
-/// one record the simulation consumes. Same plant, same PDE, same gain section: this is what
-/// makes `pdeode compare` a side-by-side comparison.
+/// What a design hands on, and the registered design methods (`design.method`).
 ///
-/// What the gain section means for each method (n1 = the unstable part of E, E1 = T⁻¹ E T top):
-///  - Sylvester: K with σ(E1 + (ΠB1 + J1) K) as asked (Theorem 3.2); L with σ(E1 + L (C1Π + J1))
-///    (Theorem 4.2) or σ(E1 + L1 G1) (Theorem 3.4).
-///  - backstepping: K = K1 T⁻¹|top with σ(E1 + F1 K1) as asked, so σ(E + F K) = that ∪ σ(E2)
-///    (the target ODE of bs.md §1a–§4); the sensor gain L_bs = −T [L1; 0] with σ(E1 + L1 G1) as
-///    asked (bs.md's E − L_bs G Hurwitz). Output feedback (actuator, `type: output`) by the
-///    separation principle: the ODE observer L = T [L1; 0] with σ(E1 + L1 G1) as asked, a copy
-///    of the PDE driven by u, and the backstepping law on the estimates.
-/// The same poles therefore give both methods the same ODE target spectrum.
+/// A design method is one function from a CascadeProblem (synthesis/problem.h) and the PDE as
+/// the method needs it (DesignPde built with the method's PdeRequirements) to a DesignResult:
+///  - its own record (DesignRecord: what `pdeode design` prints and the run file's /design
+///    group stores), of a type only the method knows;
+///  - one ControllerRealization (synthesis/realization.h), from which the closed loop is
+///    assembled whatever the method;
+///  - the DesignPromise that the verification (analysis/verification.h) checks on that loop.
+/// The methods shipped: the Sylvester designs of the paper (sylvester_design.h) and the
+/// backstepping laws (backstepping_method.h). A new method is one source file in this folder and
+/// one entry in DesignMethods() (design_methods.cpp); nothing else changes.
+///
+/// Same plant, same PDE, same gain section for every method: this is what makes
+/// `pdeode compare` a side-by-side comparison.
 
-#include <complex>
+#include <Eigen/Dense>
+
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "pdeode/scenario/scenario.h"
 #include "pdeode/synthesis/cascade.h"
+#include "pdeode/synthesis/problem.h"
 #include "pdeode/synthesis/realization.h"
-#include "pdeode/synthesis/sylvester_design.h"
 
 namespace spdlog {
 class logger;
@@ -44,27 +46,73 @@ struct DesignPromise {
   /// system); NaN: that of the discretised PDE's stable part (Sylvester: σ(A_s) is kept).
   double pde_abscissa{std::numeric_limits<double>::quiet_NaN()};
   std::string pde_what;
+
+  void Add(const Eigen::VectorXcd& values, const std::string& what);
 };
 
-/// One design: the method's record, the realization the closed loop is built from, the promise.
+/// Where a record puts what it stores (the run file's /design group: storage/design_record.h).
+/// Matrices and vectors become datasets, the rest attributes of the group.
+class RecordSink {
+ public:
+  virtual ~RecordSink() = default;
+  virtual void Matrix(const std::string& name, const Eigen::MatrixXd& value) = 0;
+  virtual void Vector(const std::string& name, const Eigen::VectorXd& value) = 0;
+  virtual void Eigenvalues(const std::string& name, const Eigen::VectorXcd& value) = 0;
+  virtual void Text(const std::string& name, const std::string& value) = 0;
+  virtual void Real(const std::string& name, double value) = 0;
+  virtual void Integer(const std::string& name, std::int64_t value) = 0;
+};
+
+/// A method's own record of one design.
+class DesignRecord {
+ public:
+  virtual ~DesignRecord() = default;
+  /// The lines `pdeode design` prints below the common header (each indented by two spaces).
+  virtual std::string Summary() const = 0;
+  /// The method's matrices and attributes (docs/hdf5-layout.md, /design).
+  virtual void Store(RecordSink& sink) const = 0;
+};
+
+/// One design.
 struct DesignResult {
-  SylvesterDesign record;
+  std::string method;  ///< the registered name, e.g. "sylvester"
+  std::string law;     ///< what the realization realizes, e.g. "Theorem 3.4 output feedback"
+  Role role{Role::kActuator};
+  DesignType type{DesignType::kState};
+  int resolution{0};   ///< the discretisation the design was made on
+  double design_seconds{0.0};
+  std::vector<std::string> warnings;
+  std::shared_ptr<const DesignRecord> record;
   ControllerRealization realization;
   DesignPromise promise;
 };
 
-/// The design of `section.method` for the cascade (plant, pde). `pde` must have been built for
-/// that method (DesignPde(model, role, resolution, section.method)).
+using DesignFunction = DesignResult (*)(const CascadeProblem& problem, const DesignPde& pde,
+                                        const std::shared_ptr<spdlog::logger>& logger);
+
+/// A registered design method.
+struct DesignMethodEntry {
+  std::string name;     ///< what `design.method` and `compare.designs` say
+  std::string summary;  ///< one line: what it designs
+  PdeRequirements needs;
+  DesignFunction design{nullptr};
+};
+
+/// Every registered method, in the order `compare` lists them by default.
+const std::vector<DesignMethodEntry>& DesignMethods();
+
+/// @throws InputError at `method.at` naming the registered methods when there is none by that name.
+const DesignMethodEntry& FindDesignMethod(const MethodName& method);
+
+/// The design of `problem.design.method` on `pde`, which must have been built with that method's
+/// `needs`; its time is measured.
 /// @throws DesignError for an unsolvable design or a configuration the method does not cover
 ///         (named); InputError for gain sections of the wrong size.
-DesignResult Design(const PlantSection& plant, const DesignPde& pde, const DesignSection& section,
-                    Role role, const std::shared_ptr<spdlog::logger>& logger);
+DesignResult Design(const CascadeProblem& problem, const DesignPde& pde,
+                    const std::shared_ptr<spdlog::logger>& logger);
 
-/// The backstepping design (bs.md) with the gains chosen as described in the file comment.
-/// @throws DesignError for PDE configurations no law covers, a plant with J ≠ 0, or unstable
-///         PDE modes (e.g. the Neumann rod of the paper's Example 5.1: zero eigenvalue).
-SylvesterDesign DesignBacksteppingFor(const PlantSection& plant, const DesignPde& pde,
-                                      const DesignSection& section, Role role,
-                                      const std::shared_ptr<spdlog::logger>& logger);
+/// What `pdeode design` prints: the method, type and role, the record's lines, the warnings and
+/// the design time.
+std::string FormatDesignSummary(const DesignResult& design);
 
 }  // namespace pdeode::synthesis

@@ -27,9 +27,11 @@ Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& m);
 /// @throws DesignError naming `what` and the offending eigenvalue unless all have Re < 0.
 void DemandHurwitz(const Eigen::VectorXcd& eigenvalues, const std::string& what);
 
-/// "1.5" or "-0.2+0.96i" (6 significant digits).
-std::string FormatComplex(Complex z);
+/// "1.5" or "-0.2+0.96i" (`digits` significant digits).
+std::string FormatComplex(Complex z, int digits = 6);
 /// "{a, b, c}".
-std::string FormatList(const Eigen::VectorXcd& values);
+std::string FormatList(const Eigen::VectorXcd& values, int digits = 6);
+/// "[a, b; c, d]" (rows separated by ';'), "[]" for an empty matrix.
+std::string FormatMatrix(const Eigen::MatrixXd& m, int digits = 6);
 
 }  // namespace pdeode::synthesis

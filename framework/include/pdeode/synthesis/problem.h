@@ -1,8 +1,10 @@
 #pragma once
 /// @file
 /// The bind step between the scenario and synthesis: the scenario's plant checked once against
-/// the PDE's sizes and handed on as plain matrices. Nothing below this step sees a scenario node;
-/// every dimension error found here names the file, line and key (`plant.F`, ...).
+/// the PDE's sizes and handed on as plain matrices, with the design section, as one
+/// CascadeProblem. The scenario's sections are plain values (what was read and where it was
+/// written, as InputLocation); no parse node reaches synthesis or simulation. Every dimension
+/// error found here or later names the file, line and key (`plant.F`, `design.controller.poles`).
 ///
 /// Sizes (n plant states, m PDE inputs, q PDE outputs, p measurements, m_u plant inputs):
 ///   actuator  ẇ = E w + F C_Λ z + J u,  ż = A z + B u,          y = G w + H C_Λ z
@@ -30,5 +32,17 @@ struct PlantMatrices {
 /// @throws InputError at the offending key (file:line, key path, expected and found sizes).
 PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eigen::Index pde_outputs,
                         Role role);
+
+/// What a design method is handed: the cascade's role, its plant with every size checked, and
+/// the scenario's `design:` section (gain requests, tolerances, method options).
+struct CascadeProblem {
+  Role role{Role::kActuator};
+  PlantMatrices plant;
+  DesignSection design;
+};
+
+/// BindPlant, and the design section as read.
+CascadeProblem BindProblem(const PlantSection& plant, const DesignSection& design, Eigen::Index pde_inputs,
+                           Eigen::Index pde_outputs, Role role);
 
 }  // namespace pdeode::synthesis

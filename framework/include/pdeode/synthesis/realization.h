@@ -5,7 +5,7 @@
 /// the estimate ŵ (observers),
 ///     x_c' = A_c x_c + Σ B_s s,   out = C_c x_c + Σ D_s s,   s ∈ {x = [w; z_h], y, u_plant},
 /// with sparse blocks. The closed loop is one generic interconnection of the cascade with it
-/// (simulation/interconnection.h), whatever method made the design.
+/// (simulation/closed_loop.h), whatever method made the design.
 ///
 /// The three shapes the designs use:
 ///  - static state feedback u = K_w w + K_z z_h (Theorem 3.2; backstepping laws): no states;
@@ -65,6 +65,16 @@ ControllerRealization StateFeedbackRealization(const Eigen::MatrixXd& k_w, const
 ControllerRealization ObserverBasedRealization(const DiscreteCascade& cascade, const Eigen::MatrixXd& l_w,
                                                const Eigen::MatrixXd& l_z, const Eigen::MatrixXd& k_w,
                                                const Eigen::MatrixXd& k_z, std::string law);
+
+/// An observer gain on the design's augmented ODE coordinates [w; ζ] ((n + k) × p), put onto the
+/// discrete cascade (N PDE states): its w rows, and its ζ rows acting along V (`mode_right`,
+/// N × k; k = 0 when no mode was moved).
+struct CascadeGain {
+  Eigen::MatrixXd on_w;  ///< n × p
+  Eigen::MatrixXd on_z;  ///< N × p
+};
+CascadeGain ObserverGainOnCascade(const Eigen::MatrixXd& augmented, Eigen::Index plant_states,
+                                  Eigen::Index pde_states, const Eigen::MatrixXd& mode_right);
 
 /// x̂' = A x̂ + B u + L (C x̂ − y), output ŵ = [I 0] x̂. States: w_hat (n), z_hat (N).
 ControllerRealization CascadeObserverRealization(const DiscreteCascade& cascade, const Eigen::MatrixXd& l_w,

@@ -21,6 +21,8 @@
 #include "pdeode/numerics/spectral_split.h"
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/synthesis/cascade.h"
+#include "pdeode/synthesis/design.h"
+#include "pdeode/synthesis/problem.h"
 
 namespace spdlog {
 class logger;
@@ -28,12 +30,8 @@ class logger;
 
 namespace pdeode::synthesis {
 
-/// The record of a design. The Sylvester designs fill all of it; a backstepping design
-/// (synthesis/design.h) fills the gains, K (on w1), L, the plant and split, and leaves the
-/// Sylvester-only fields (Π_h, ΠB1, C1Π, projection, margins) empty.
+/// The record of a Sylvester design (the `sylvester` method's DesignRecord holds one).
 struct SylvesterDesign {
-  DesignMethod method{DesignMethod::kSylvester};
-  std::string law;                 ///< backstepping: the law of bs.md used; empty for Sylvester
   Role role{Role::kActuator};
   DesignType type{DesignType::kState};
   AugmentedPlant plant;            ///< after moving the unstable PDE modes in
@@ -66,19 +64,21 @@ struct SylvesterDesign {
   double pi_residual{0.0};
   int factorizations{0};
 
-  double design_seconds{0.0};
   std::vector<std::string> warnings;
-  /// Backstepping only: max Re of the target PDE's eigenvalues (NaN when unknown).
-  double backstepping_pde_abscissa{0.0};
 };
 
-/// Carries out the Sylvester design of `section` for the cascade (plant, pde).
+/// Carries out the Sylvester design of `problem.design` for the cascade (problem.plant, pde).
 /// @throws DesignError naming the eigenvalue, the margin and the tolerance when the problem is
 ///         not solvable, or when a gain does not make its closed loop Hurwitz.
 /// @throws InputError for gains of the wrong size.
-SylvesterDesign DesignSylvester(const PlantSection& plant, const DesignPde& pde,
-                                const DesignSection& section, Role role,
+SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& pde,
                                 const std::shared_ptr<spdlog::logger>& logger);
+
+/// The `sylvester` design method (synthesis/design.h): DesignSylvester, its realization (static
+/// state feedback, the output-feedback controller, or the cascade observer) and its promise
+/// (the requested poles, σ(E2), the filter pole; the PDE's stable part is kept).
+DesignResult DesignWithSylvester(const CascadeProblem& problem, const DesignPde& pde,
+                                 const std::shared_ptr<spdlog::logger>& logger);
 
 /// The discrete Sylvester equations with the moved modes deflated (their directions V, with
 /// left vectors U, UᵀV = I, are excluded by bordering: one sparse (N+k) solve per eigenvalue).

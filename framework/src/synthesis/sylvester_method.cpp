@@ -1,0 +1,127 @@
+// The Sylvester designs as a design method (synthesis/design.h): the record, the realization
+// and the promise of a SylvesterDesign.
+
+#include <fmt/format.h>
+
+#include "pdeode/synthesis/design.h"
+#include "pdeode/synthesis/gain.h"
+#include "pdeode/synthesis/sylvester_design.h"
+
+namespace pdeode::synthesis {
+
+namespace {
+
+constexpr int kDigits = 7;
+
+class SylvesterRecord final : public DesignRecord {
+ public:
+  explicit SylvesterRecord(SylvesterDesign design) : design_(std::move(design)) {}
+
+  std::string Summary() const override {
+    const SylvesterDesign& d = design_;
+    const bool actuator = d.role == Role::kActuator;
+    std::string text;
+    text += fmt::format("  plant after moving unstable PDE modes: n = {} ({} moved)\n", d.plant.E.rows(),
+                        d.plant.E.rows() - d.plant.original_states);
+    text += fmt::format("  sigma(E1)          {}\n", FormatList(d.split.eigenvalues1, kDigits));
+    text += fmt::format("  PBH margins        {}\n", FormatMatrix(d.margins.margins.transpose(), kDigits));
+    if (actuator) {
+      text += fmt::format("  PiB1 (exact)       {}   (contour error estimate {:.1e})\n",
+                          FormatMatrix(d.PiB.transpose(), kDigits), d.projection.error_estimate);
+      text += fmt::format("  Pi_h B_h (N = {})  {}   (Sylvester residual {:.1e})\n", d.resolution,
+                          FormatMatrix(d.PiB_h.transpose(), kDigits), d.pi_residual);
+      text += fmt::format("  K ({})   {}\n", d.gain_method_K, FormatMatrix(d.K, kDigits));
+      text += fmt::format("  sigma(E1 + (PiB1 + J1) K)  {}\n", FormatList(d.achieved_eigs_K, kDigits));
+    } else {
+      text += fmt::format("  C1Pi (exact)       {}   (contour error estimate {:.1e})\n",
+                          FormatMatrix(d.CPi, kDigits), d.projection.error_estimate);
+      text += fmt::format("  C_h Pi_h (N = {})  {}   (Sylvester residual {:.1e})\n", d.resolution,
+                          FormatMatrix(d.PiB_h, kDigits), d.pi_residual);
+    }
+    if (d.L.size() > 0) {
+      text += fmt::format("  L ({})   {}\n", d.gain_method_L, FormatMatrix(d.L.transpose(), kDigits));
+      text += fmt::format("  sigma({})  {}\n", actuator ? "E + L G" : "E1 + L (C1Pi + J1)",
+                          FormatList(d.achieved_eigs_L, kDigits));
+    }
+    return text;
+  }
+
+  void Store(RecordSink& sink) const override {
+    const SylvesterDesign& d = design_;
+    sink.Matrix("E", d.plant.E);
+    sink.Matrix("T", d.split.t);
+    sink.Matrix("E1", d.split.e1);
+    sink.Eigenvalues("eig_E1", d.split.eigenvalues1);
+    sink.Vector("margin", d.margins.margins);
+    if (d.role == Role::kActuator) {
+      sink.Matrix("PiB", d.PiB);
+      sink.Matrix("PiB_h", d.PiB_h);
+      sink.Matrix("K_w", d.K_w);
+      sink.Matrix("K_z", d.K_z);
+    } else {
+      sink.Matrix("CPi", d.CPi);
+      sink.Matrix("CPi_h", d.PiB_h);
+      sink.Matrix("Pi2L", d.Pi2L);
+    }
+    sink.Matrix("K", d.K);
+    sink.Matrix("L", d.L);
+    sink.Matrix("L_w", d.L_w);
+    sink.Eigenvalues("achieved_eigs_K", d.achieved_eigs_K);
+    sink.Eigenvalues("achieved_eigs_L", d.achieved_eigs_L);
+    sink.Matrix("Pi_h", d.Pi_h);
+    sink.Real("projection_error_estimate", d.projection.error_estimate);
+    sink.Real("pi_relative_residual", d.pi_residual);
+    sink.Text("gain_method_K", d.gain_method_K);
+    sink.Text("gain_method_L", d.gain_method_L);
+  }
+
+ private:
+  SylvesterDesign design_;
+};
+
+/// The law's name, as the realization and the comparison table show it.
+std::string SylvesterLaw(const SylvesterDesign& design, const DesignPde& pde) {
+  std::string law = design.role == Role::kSensor         ? "Theorem 4.2 observer"
+                    : design.type == DesignType::kOutput ? "Theorem 3.4 output feedback"
+                                                         : "Theorem 3.2 state feedback";
+  if (pde.filtered()) law += " with the Remark 3.5 input filter";
+  if (!pde.moved_modes().empty()) law += fmt::format(" ({} PDE mode(s) moved into the ODE)", pde.moved_modes().size());
+  return law;
+}
+
+}  // namespace
+
+DesignResult DesignWithSylvester(const CascadeProblem& problem, const DesignPde& pde,
+                                 const std::shared_ptr<spdlog::logger>& logger) {
+  SylvesterDesign design = DesignSylvester(problem, pde, logger);
+  DesignResult result;
+  result.law = SylvesterLaw(design, pde);
+  result.warnings = design.warnings;
+  DesignPromise& promise = result.promise;
+  const DiscreteCascade cascade = BuildDiscreteCascade(problem.plant, pde.discrete(), problem.role);
+  const Eigen::Index n = problem.plant.states();
+  if (problem.role == Role::kActuator) {
+    promise.Add(design.achieved_eigs_K, "sigma(E1 + (PiB1 + J1) K) (the requested controller poles)");
+    promise.Add(design.split.eigenvalues2, "sigma(E2) (the plant's stable modes, kept)");
+    if (design.type == DesignType::kOutput) {
+      promise.Add(design.achieved_eigs_L, "sigma(E + L G) (the requested observer poles)");
+      const CascadeGain l = ObserverGainOnCascade(design.L_w, n, cascade.pde_states, pde.mode_right());
+      result.realization = ObserverBasedRealization(cascade, l.on_w, l.on_z, design.K_w, design.K_z, result.law);
+    } else {
+      result.realization = StateFeedbackRealization(design.K_w, design.K_z, result.law);
+    }
+    if (pde.filtered()) promise.targets.push_back({Complex(-1.0, 0.0), "the Remark 3.5 input filter pole"});
+  } else {
+    promise.Add(design.achieved_eigs_L, "sigma(E1 + L (C1Pi + J1)) (the requested observer poles)");
+    promise.Add(design.split.eigenvalues2, "sigma(E2) (the plant's stable modes, kept)");
+    CascadeGain l = ObserverGainOnCascade(design.L_w, n, cascade.pde_states, pde.mode_right());
+    l.on_z += design.Pi2L;
+    result.realization = CascadeObserverRealization(cascade, l.on_w, l.on_z, result.law);
+  }
+  promise.pde_what = pde.filtered() ? "the discretised PDE's stable part with the input filter"
+                                    : "the discretised PDE's stable part";
+  result.record = std::make_shared<SylvesterRecord>(std::move(design));
+  return result;
+}
+
+}  // namespace pdeode::synthesis
