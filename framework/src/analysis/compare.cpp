@@ -82,10 +82,8 @@ void WriteAnalysisOf(const DesignColumn& result, const Eigen::VectorXcd& eigenva
 /// nominal abscissa and the margin search can never disagree.
 double LoopAbscissa(const simulation::ClosedLoop& loop, const Verification& nominal, std::size_t targets) {
   const VerificationOptions options;
-  const double promised = std::isfinite(nominal.promised_abscissa) ? nominal.promised_abscissa : 0.0;
-  const double shift = promised + std::max(1.0, 0.5 * std::abs(promised));
   return SpectralAbscissa(DecisiveEigenvalues(DecisiveMatrix(loop), static_cast<Eigen::Index>(targets) + 12,
-                                              shift, options.dense_limit));
+                                              DecisiveShift(nominal.promised_abscissa), options.dense_limit));
 }
 
 std::string LawOf(const simulation::PreparedDesign& prepared) {

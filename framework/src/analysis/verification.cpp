@@ -45,6 +45,15 @@ double DiscretePdeAbscissa(const synthesis::DesignPde& pde, const VerificationOp
   return abscissa;
 }
 
+}  // namespace
+
+double DecisiveShift(double promised_abscissa) {
+  const double promised = std::isfinite(promised_abscissa) ? promised_abscissa : 0.0;
+  return promised + std::max(1.0, 0.5 * std::abs(promised));
+}
+
+namespace {
+
 /// What the data say about a miss: the moved modes' exact couplings against the discrete ones.
 std::vector<std::string> LikelyCauses(const synthesis::DesignPde& pde, double tolerance) {
   std::vector<std::string> causes;
@@ -105,8 +114,8 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
 
   const SparseMatrix decisive = DecisiveMatrix(loop);
   const Eigen::Index count = static_cast<Eigen::Index>(promise.targets.size()) + 12;
-  const double shift = (std::isfinite(promised) ? promised : 0.0) + std::max(1.0, 0.5 * std::abs(promised));
-  result.eigenvalues = DecisiveEigenvalues(decisive, count, shift, options.dense_limit, &result.spectrum_method);
+  result.eigenvalues =
+      DecisiveEigenvalues(decisive, count, DecisiveShift(promised), options.dense_limit, &result.spectrum_method);
   result.spectral_abscissa = SpectralAbscissa(result.eigenvalues);
 
   // One computed eigenvalue per promised one (a double pole needs two), nearest first.

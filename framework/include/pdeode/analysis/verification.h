@@ -63,6 +63,11 @@ struct Verification {
 /// The decisive matrix of a loop: the loop (controllers) or the observer block (observers).
 SparseMatrix DecisiveMatrix(const simulation::ClosedLoop& loop);
 
+/// The shift the decisive eigenvalues are computed around for a loop promised to have spectral
+/// abscissa `promised_abscissa` (0 when not finite): right of it by max(1, |promised| / 2). One rule
+/// for the verification and for compare's spectra, so the two cannot disagree.
+double DecisiveShift(double promised_abscissa);
+
 /// @throws NumericalError when the spectrum cannot be computed.
 Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::DesignPromise& promise,
                         const synthesis::DesignPde& pde, const VerificationOptions& options = {});
