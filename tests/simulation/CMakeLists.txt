@@ -3,7 +3,7 @@
 # reproducibility, bad scenario sections, the perturb and open-loop modes. The tests drive the
 # real command-line tool (PDEODE_CLI) and read its HDF5 files back with pdeode's H5File.
 pdeode_add_test(NAME simulation_test
-  SOURCES example51_run_test.cpp example52_run_test.cpp run_robustness_test.cpp
+  SOURCES example51_run_test.cpp example52_run_test.cpp run_robustness_test.cpp input_limits_test.cpp
   LIBS hdf5::hdf5)
 target_compile_definitions(simulation_test PRIVATE
   PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"

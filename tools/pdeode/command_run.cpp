@@ -63,6 +63,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     std::vector<std::string> overrides;
     bool force{false};
     bool strict{false};
+    double max_output_gb{4.0};
   };
   auto options = std::make_shared<Options>();
   auto* command = app.add_subcommand("run", "design, simulate and store one scenario run (HDF5)");
@@ -71,6 +72,10 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
   command->add_option("--set", options->overrides,
                       "override a scenario value, e.g. --set simulation.t_end=5 (repeatable)");
   command->add_flag("--force", options->force, "overwrite an existing output file");
+  command->add_option("--max-output-gb", options->max_output_gb,
+                      "refuse a run whose trajectory would store more than this many GB (uncompressed)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   command->add_flag("--strict", options->strict,
                     "refuse (exit 2, nothing written) a design whose closed loop misses the eigenvalues it promised");
   return [&context, options]() {
@@ -79,6 +84,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     run.strict = options->strict;
     run.output = options->output.empty() ? DefaultOutput(scenario) : std::filesystem::path(options->output);
     run.force = options->force;
+    run.max_output_bytes = options->max_output_gb * 1e9;
     run.overrides = options->overrides;
     if (run.output.has_parent_path() && !std::filesystem::exists(run.output.parent_path()) &&
         options->output.empty()) {

@@ -121,10 +121,23 @@ Eigen::RowVectorXd SchurSingleInput(const Eigen::MatrixXd& a, const Eigen::Vecto
     k += kt * u.col(n - 1).adjoint();
     assigned[static_cast<size_t>(n - 1)] = true;
   }
-  // With one input the assigning gain is unique, so the complex computation returns the real K.
-  PDEODE_DEMAND_MSG(k.imag().norm() <= 1e-6 * std::max(1.0, k.norm()),
-                    "single-input Schur pole placement returned a complex gain (‖Im K‖ = {})",
-                    k.imag().norm());
+  // With one input the assigning gain is unique, so the complex computation returns the real K;
+  // an imaginary part beyond rounding means the placement lost every digit (poles far from σ(A)
+  // relative to the input's reach: K grows like the product of the distances).
+  const double imaginary = k.imag().norm() / std::max(1.0, k.norm());
+  if (!(imaginary <= 1e-6)) {
+    std::string requested;
+    for (const Complex& lambda : poles) {
+      requested += requested.empty() ? "" : ", ";
+      requested += lambda.imag() == 0.0 ? fmt::format("{:.6g}", lambda.real())
+                                        : fmt::format("{:.6g}{:+.6g}i", lambda.real(), lambda.imag());
+    }
+    throw DesignError(fmt::format(
+        "pole placement: the requested poles {{{}}} cannot be placed reliably: the gain (|K| = {:.3e}) "
+        "lost its accuracy (relative imaginary part {:.1e} of a gain that must be real); choose poles "
+        "nearer to the open-loop eigenvalues, or use lqr",
+        requested, k.norm(), imaginary));
+  }
   return k.real();
 }
 

@@ -50,6 +50,11 @@ CareSolution SolveCare(const Eigen::Ref<const Eigen::MatrixXd>& a,
                       "SolveCare: Q is not symmetric");
   PDEODE_THROW_UNLESS((r - r.transpose()).norm() <= 1e-12 * std::max(1.0, r.norm()),
                       "SolveCare: R is not symmetric");
+  if (n > 0) {
+    const double q_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(q, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    PDEODE_THROW_UNLESS(q_min >= -1e-12 * std::max(1.0, q.norm()),
+                        "SolveCare: Q must be positive semidefinite (its smallest eigenvalue is {:.6g})", q_min);
+  }
   const Eigen::LLT<Eigen::MatrixXd> r_llt(r);
   PDEODE_THROW_UNLESS(r_llt.info() == Eigen::Success, "SolveCare: R is not positive definite");
   const Eigen::MatrixXd g = b * r_llt.solve(b.transpose());  // B R⁻¹ Bᵀ

@@ -220,6 +220,14 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
   if (simulation.dt_output > simulation.t_end) {
     node.Required("dt_output").Fail("dt_output is larger than t_end");
   }
+  if (simulation.t_end / simulation.dt_output > kMaxOutputTimes) {
+    (node.Has("dt_output") ? node.Required("dt_output") : node.Required("t_end"))
+        .Fail(fmt::format("t_end / dt_output = {:.3g} output times; at most {:.0e} are stored (raise dt_output)",
+                          simulation.t_end / simulation.dt_output, kMaxOutputTimes));
+  }
+  if (simulation.rtol >= 1.0) {
+    node.Required("rtol").Fail(fmt::format("expected a relative tolerance below 1, got {:g}", simulation.rtol));
+  }
   if (auto value = node.Optional("integrator")) {
     const std::string name = value->AsChoice({"auto", "bdf", "adams"});
     simulation.integrator = name == "auto"  ? SimulationSection::Integrator::kAuto
@@ -322,7 +330,18 @@ Scenario ReadScenario(const ScenarioNode& root) {
     scenario.design.type_at.Fail(
         "a sensor cascade takes design type 'observer'");
   }
-  if (auto simulation = root.Optional("simulation")) scenario.simulation = ReadSimulation(*simulation);
+  if (auto simulation = root.Optional("simulation")) {
+    scenario.simulation = ReadSimulation(*simulation);
+    // Each cascade has one exogenous signal: the actuator's disturbance on u, the sensor plant's input.
+    if (actuator && simulation->Has("input")) {
+      simulation->Required("input").Fail("an actuator cascade has no plant input besides the control; "
+                                         "use simulation.disturbance (added to u)");
+    }
+    if (!actuator && simulation->Has("disturbance")) {
+      simulation->Required("disturbance").Fail("a sensor cascade's exogenous signal is the plant's input: "
+                                               "use simulation.input");
+    }
+  }
   if (auto perturb = root.Optional("perturb")) scenario.perturb = ReadPerturb(*perturb);
   if (auto compare = root.Optional("compare")) scenario.compare = ReadCompare(*compare);
   scenario.sweep = root.Optional("sweep");

@@ -36,6 +36,47 @@ bool IsNonFiniteSpelling(const std::string& text) {
   return false;
 }
 
+/// Refuses a document whose tree, with aliases expanded as every reader walks them, has more than
+/// kMaxScenarioNodes nodes; the walk stops at the bound, so a small file of nested aliases
+/// (9 levels of 9 references: 9⁹ leaves) costs no more than a large legal one.
+void BoundTree(const YAML::Node& root, const std::string& source_name) {
+  std::vector<YAML::Node> pending{root};
+  std::size_t visited = 0;
+  while (!pending.empty()) {
+    const YAML::Node node = pending.back();
+    pending.pop_back();
+    if (++visited > kMaxScenarioNodes) {
+      throw InputError(fmt::format(
+          "{}: the document has more than {} values (counting every use of an alias); a scenario "
+          "is expected to be far smaller",
+          source_name, kMaxScenarioNodes));
+    }
+    if (node.IsSequence()) {
+      for (const auto& element : node) pending.push_back(element);
+    } else if (node.IsMap()) {
+      for (const auto& entry : node) {
+        pending.push_back(entry.first);
+        pending.push_back(entry.second);
+      }
+    }
+  }
+}
+
+YAML::Node LoadOneDocument(const std::string& text, const std::string& source_name) {
+  if (text.size() > kMaxScenarioBytes) {
+    throw InputError(fmt::format("{}: {} bytes; a scenario is at most {} bytes", source_name, text.size(),
+                                 kMaxScenarioBytes));
+  }
+  std::vector<YAML::Node> documents = YAML::LoadAll(text);
+  if (documents.size() > 1) {
+    throw InputError(fmt::format("{}: {} YAML documents (separated by '---'); a scenario is one document",
+                                 FormatMark(source_name, documents[1].Mark()), documents.size()));
+  }
+  YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  BoundTree(root, source_name);
+  return root;
+}
+
 }  // namespace
 
 ScenarioNode::ScenarioNode(std::shared_ptr<Source> source, const YAML::Node& node,
@@ -59,7 +100,7 @@ ScenarioNode& ScenarioNode::operator=(const ScenarioNode& other) {
 ScenarioNode ScenarioNode::LoadString(const std::string& text, const std::string& source_name) {
   auto source = std::make_shared<Source>(Source{source_name, text, {}});
   try {
-    YAML::Node root = YAML::Load(text);
+    YAML::Node root = LoadOneDocument(text, source_name);
     return ScenarioNode(std::move(source), root, "");
   } catch (const YAML::Exception& error) {
     throw InputError(fmt::format("{}: YAML syntax error: {}", FormatMark(source_name, error.mark),
@@ -68,6 +109,14 @@ ScenarioNode ScenarioNode::LoadString(const std::string& text, const std::string
 }
 
 ScenarioNode ScenarioNode::LoadFile(const std::filesystem::path& file) {
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error)) {
+    throw InputError(fmt::format("{}: is a folder, expected a scenario file", file.string()));
+  }
+  const auto size = std::filesystem::file_size(file, error);
+  if (!error && size > kMaxScenarioBytes) {
+    throw InputError(fmt::format("{}: {} bytes; a scenario is at most {} bytes", file.string(), size, kMaxScenarioBytes));
+  }
   std::ifstream stream(file);
   if (!stream) {
     throw InputError(fmt::format("{}: cannot open scenario file", file.string()));
@@ -282,7 +331,7 @@ void ScenarioNode::Override(const std::string& assignment) {
   source_->overridden.push_back(path);
   YAML::Node value;
   try {
-    value = YAML::Load(assignment.substr(equals + 1));
+    value = LoadOneDocument(assignment.substr(equals + 1), "--set " + path);
   } catch (const YAML::Exception& error) {
     throw InputError(fmt::format("--set '{}': the value is not valid YAML: {}", assignment, error.msg));
   }

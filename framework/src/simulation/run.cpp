@@ -267,6 +267,29 @@ RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error) {
   return record;
 }
 
+/// The values one output row stores: t, w, u, y, every profile, and the controller's or observer's
+/// states (a bound: the filter input and the estimation error are counted too).
+double ValuesPerRow(const ClosedLoop& loop, const DiscreteSystem& simulated) {
+  double values = 1.0 + 3.0 * static_cast<double>(loop.plant_states) + 2.0 * static_cast<double>(loop.U.rows()) +
+                  static_cast<double>(loop.Y.rows()) + static_cast<double>(loop.controller.size);
+  for (const auto& profile : simulated.profiles) values += static_cast<double>(profile.map.rows());
+  return values;
+}
+
+/// @throws InputError at simulation.dt_output when the trajectory would exceed `limit` bytes.
+void RefuseOversizedOutput(const Scenario& scenario, const ClosedLoop& loop, const DiscreteSystem& simulated,
+                           double limit) {
+  const double rows = std::floor(scenario.simulation.t_end / scenario.simulation.dt_output) + 1.0;
+  const double bytes = 8.0 * rows * ValuesPerRow(loop, simulated);
+  if (bytes > limit) {
+    throw InputError(fmt::format(
+        "simulation.dt_output: the run would store {:.0f} output rows of {:.0f} values, {:.3g} GB before "
+        "compression (limit {:.3g} GB): raise dt_output, shorten t_end, lower pde.resolution, or raise the "
+        "limit (pdeode run --max-output-gb)",
+        rows, ValuesPerRow(loop, simulated), bytes / 1e9, limit / 1e9));
+  }
+}
+
 RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, Method method) {
   return RunHeader{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin, ToString(method)};
 }
@@ -305,6 +328,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
                              scenario.simulation.input_at);
   result.method = ChooseMethod(scenario, prepared.pde->info().stiffness);
   result.state_size = loop.A.rows();
+  RefuseOversizedOutput(scenario, loop, simulated, options.max_output_bytes);
 
   // 4. The run file: header, design, verification, grid; then the trajectory and the metrics.
   //    Anything that fails from here on marks the file failed before it is reported.

@@ -28,9 +28,19 @@ std::string Parent(const std::string& path) {
 }  // namespace
 
 H5File::H5File(const std::filesystem::path& path, Mode mode) : path_(path) {
+  // Attributes of any size (a scenario text beyond 64 KiB): dense attribute storage from the
+  // first attribute on, which needs the HDF5 1.8 object format (read by every HDF5 since 2008).
+  Handle creation(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (mode == Mode::kCreateNew || mode == Mode::kTruncate) {
+    if (creation.get() < 0 || access.get() < 0 || H5Pset_attr_phase_change(creation.get(), 0, 0) < 0 ||
+        H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST) < 0) {
+      throw IoError(fmt::format("{}: cannot set up the HDF5 file's properties", path.string()));
+    }
+  }
   switch (mode) {
-    case Mode::kCreateNew: file_ = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT); break;
-    case Mode::kTruncate: file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT); break;
+    case Mode::kCreateNew: file_ = H5Fcreate(path.c_str(), H5F_ACC_EXCL, creation.get(), access.get()); break;
+    case Mode::kTruncate: file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), access.get()); break;
     case Mode::kReadOnly: file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT); break;
     case Mode::kReadWrite: file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT); break;
   }

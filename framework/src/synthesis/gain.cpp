@@ -47,6 +47,25 @@ void DemandHurwitz(const Eigen::VectorXcd& eigenvalues, const std::string& what)
   }
 }
 
+namespace {
+
+/// Runs `compute`, naming the gain section's key in a refusal it raises (the poles or weights
+/// asked for are what cannot be met, or are not valid weights).
+template <typename Compute>
+auto AtKey(const InputLocation& at, Compute compute) -> decltype(compute()) {
+  try {
+    return compute();
+  } catch (const DesignError& error) {
+    if (at.where.empty()) throw;
+    throw DesignError(at.where + ": " + error.what());
+  } catch (const InputError& error) {
+    if (at.where.empty()) throw;
+    throw InputError(at.where + ": " + error.what());
+  }
+}
+
+}  // namespace
+
 Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                            bool observer, std::string* method, double* condition) {
   // Observer gains L (a + L c) are placed on the dual pair (aᵀ, cᵀ); `b` is c then.
@@ -58,8 +77,9 @@ Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
         section.value_at.Fail(
             fmt::format("has {} poles, expected {} (the size of E1)", section.poles.size(), n));
       }
-      const auto placed = observer ? numerics::PlaceObserverPoles(a, b, section.poles)
-                                   : numerics::PlacePoles(a, b, section.poles);
+      const auto placed = AtKey(section.value_at, [&] {
+        return observer ? numerics::PlaceObserverPoles(a, b, section.poles) : numerics::PlacePoles(a, b, section.poles);
+      });
       *method = "poles (" + placed.method + ")";
       *condition = placed.eigenvector_condition;
       return placed.gain;
@@ -72,11 +92,10 @@ Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
         section.r_at.Fail(fmt::format("R must be {} x {}", m, m));
       }
       *method = "lqr";
-      if (observer) {
-        const auto lqr = numerics::Lqr(a.transpose(), b.transpose(), section.q, section.r);
-        return lqr.k.transpose();
-      }
-      return numerics::Lqr(a, b, section.q, section.r).k;
+      return AtKey(section.at, [&]() -> Eigen::MatrixXd {
+        if (observer) return numerics::Lqr(a.transpose(), b.transpose(), section.q, section.r).k.transpose();
+        return numerics::Lqr(a, b, section.q, section.r).k;
+      });
     }
     case GainSection::Kind::kExplicit: {
       const Eigen::Index rows = observer ? n : m;

@@ -88,6 +88,9 @@ struct DesignSection {
   InputLocation type_at;
 };
 
+/// The most output times a run stores (t_end / dt_output): a bound on the rows of a run file.
+inline constexpr double kMaxOutputTimes = 1e7;
+
 /// `simulation:` — how `pdeode run` integrates the closed loop.
 struct SimulationSection {
   enum class Integrator { kAuto, kBdf, kAdams };

@@ -28,6 +28,11 @@ class Node;
 
 namespace pdeode {
 
+/// What the reader accepts at most (docs/scenario-format.md, "Limits"): far above any scenario,
+/// low enough that reading one costs bounded memory and time.
+inline constexpr std::size_t kMaxScenarioBytes = 1u << 20;   ///< 1 MiB of text
+inline constexpr std::size_t kMaxScenarioNodes = 100000;      ///< values, aliases expanded
+
 class ScenarioNode {
  public:
   /// Parses a file. @throws InputError "file:line:col: ..." for syntax errors or a missing file.

@@ -56,6 +56,8 @@ struct RunOptions {
   std::filesystem::path output;  ///< the HDF5 file to write
   bool force{false};             ///< overwrite an existing file
   bool strict{false};            ///< a design that misses its verification is an error
+  /// A run whose trajectory would store more than this (uncompressed) is refused before it starts.
+  double max_output_bytes{4e9};
   std::vector<std::string> overrides;  ///< recorded in the file (`--set` values)
   /// Called after each output time with (t, t_end).
   std::function<void(double, double)> progress;

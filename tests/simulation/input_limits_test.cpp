@@ -1,0 +1,108 @@
+// Valid-looking inputs that used to abort, run without end, or claim a result they did not
+// compute: each is refused with exit 2 and one line naming the key, or now runs to a complete,
+// readable file.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "sim_test_util.h"
+
+namespace pdeode::simulation::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Exit 2, exactly one `pdeode: error:` line, containing every fragment.
+void ExpectRefusal(const std::vector<std::string>& args, const std::vector<std::string>& fragments) {
+  const CliResult result = RunCli(args);
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  const auto errors = LinesStartingWith(result.err, "pdeode: error:");
+  ASSERT_EQ(errors.size(), 1u) << result.err;
+  for (const auto& fragment : fragments) {
+    EXPECT_NE(errors[0].find(fragment), std::string::npos) << "missing '" << fragment << "' in: " << errors[0];
+  }
+}
+
+TEST(DesignLimits, PolesTooFastToPlaceAreRefusedAtTheirKey) {
+  // Used to abort (exit 134) on a complex gain: K ~ 6e18 loses every digit.
+  ExpectRefusal({"design", Ex51(), "--set", "design.controller.poles=[-1e6, -2e6, -3e6]"},
+                {"design.controller.poles", "cannot be placed reliably"});
+}
+
+TEST(DesignLimits, AnIndefiniteLqrWeightIsNamed) {
+  ExpectRefusal({"design", Ex51(), "--set", "design.controller={lqr: {Q: [[1, 0, 0], [0, -1, 0], [0, 0, 1]], R: [[1]]}}"},
+                {"design.controller", "Q must be positive semidefinite"});
+}
+
+TEST(OutputLimits, OutputTimesAreBoundedBeforeAnythingRuns) {
+  // t_end = 1e18 used to overflow the step count: zero steps, one row, NaN decay, `complete`.
+  const ScratchDir scratch;
+  const auto file = scratch / "out.h5";
+  ExpectRefusal({"run", Ex51(), "-o", file.string(), "--set", "simulation.t_end=1e18"},
+                {"simulation.dt_output", "output times"});
+  ExpectRefusal({"run", Ex51(), "-o", file.string(), "--set", "simulation.dt_output=1e-300"},
+                {"simulation.dt_output", "output times"});
+  EXPECT_FALSE(fs::exists(file));
+}
+
+TEST(OutputLimits, ATrajectoryBeyondTheLimitIsRefusedWithItsSize) {
+  // Example 5.1 stores 401 rows of about 800 values (2.6 MB); a 1 MB limit refuses it, saying so.
+  const ScratchDir scratch;
+  const auto file = scratch / "out.h5";
+  ExpectRefusal({"run", Ex51(), "-o", file.string(), "--max-output-gb", "0.001"},
+                {"simulation.dt_output", "401 output rows", "GB before compression"});
+  EXPECT_FALSE(fs::exists(file));
+}
+
+TEST(ReaderLimits, ALongScenarioIsStoredWhole) {
+  // A scenario text above 64 KiB used to fail as an HDF5 attribute ("cannot write attribute").
+  const ScratchDir scratch;
+  const auto scenario = scratch / "long.yaml";
+  std::ofstream(scenario) << ReadFile(Ex51()) << "# " << std::string(100000, 'x') << "\n";
+  const auto file = scratch / "long.h5";
+  const CliResult result = RunCli({"run", scenario.string(), "-o", file.string(), "--set", "simulation.t_end=1"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(ReadStringAttribute(file, "/", "status"), "complete");
+  EXPECT_EQ(ReadStringAttribute(file, "/", "scenario_yaml").size(), ReadFile(scenario.string()).size());
+}
+
+TEST(ReaderLimits, WhatTheReaderCannotTakeWholeIsRefused) {
+  const ScratchDir scratch;
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const auto path = scratch / name;
+    std::ofstream(path) << text;
+    return path.string();
+  };
+  ExpectRefusal({"design", write("two.yaml", ReadFile(Ex51()) + "---\nname: second\n")},
+                {"two.yaml:", "2 YAML documents"});
+  ExpectRefusal({"design", scratch.path().string()}, {"is a folder"});
+  // Nine levels of nine aliases: 9^9 leaves once expanded; refused at once, not walked.
+  std::string bomb = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i < 10; ++i) {
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 9; ++k) bomb += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  ExpectRefusal({"design", write("bomb.yaml", bomb)}, {"bomb.yaml", "more than 100000 values"});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  ExpectRefusal({"design", write("huge.yaml", ReadFile(Ex51()) + "# " + std::string(2 << 20, 'x') + "\n")},
+                {"huge.yaml", "a scenario is at most 1048576 bytes"});
+  ExpectRefusal({"design", Ex51(), "--set", "simulation.rtol=10"}, {"simulation.rtol", "below 1"});
+  ExpectRefusal({"design", Ex51(), "--set", "simulation.input=[\"sin(t)\"]"},
+                {"simulation.input", "use simulation.disturbance"});
+}
+
+}  // namespace
+}  // namespace pdeode::simulation::testing
