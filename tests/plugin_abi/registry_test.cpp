@@ -125,6 +125,19 @@ TEST(PluginRegistry, ScanSkipsForeignFilesAndKeepsGoodPlugins) {
                                        HasSubstr("README.txt: not a shared library name")));
 }
 
+TEST(PluginRegistry, ATruncatedPluginIsSkippedInsteadOfCrashingTheProcess) {
+  // dlopen of a half-copied library maps segments past its end: the first touch is SIGBUS.
+  TempFolder folder("truncated");
+  const fs::path copy = folder.path() / "abi_good.so";
+  fs::copy_file(PluginFile("abi_good"), copy);
+  fs::resize_file(copy, fs::file_size(copy) / 2);
+  CapturingRegistry capture;
+  capture.registry->ScanFolder(folder.path());
+  EXPECT_FALSE(capture.registry->Has("abi_good"));
+  EXPECT_THAT(capture.log.str(), HasSubstr("truncated"));
+  EXPECT_THAT(LoadError(copy), AllOf(HasSubstr(copy.string()), HasSubstr("truncated")));
+}
+
 TEST(PluginRegistry, ScanOfTheBrokenPluginFolderWarnsButDoesNotThrow) {
   CapturingRegistry capture;
   EXPECT_NO_THROW(capture.registry->ScanFolder(kPluginDir));

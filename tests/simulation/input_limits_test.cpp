@@ -104,5 +104,22 @@ TEST(ReaderLimits, WhatTheReaderCannotTakeWholeIsRefused) {
                 {"simulation.input", "use simulation.disturbance"});
 }
 
+TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
+  // CLI11's own exit codes (105-109) and a Python traceback with exit 0 used to leak out.
+  ExpectRefusal({"run"}, {"scenario is required"});
+  ExpectRefusal({"design", Ex51(), "--no-such-option"}, {"--no-such-option"});
+  ExpectRefusal({"batch", Ex51(), "-j", "0"}, {"--jobs"});
+  ExpectRefusal({"run", Ex51(), "-o", std::string(300, 'a') + ".h5"}, {"File name too long"});
+  ExpectRefusal({"run", Ex51(), "-o", "/no-such-folder-for-pdeode/run.h5"},
+                {"cannot create the HDF5 file", "the folder '/no-such-folder-for-pdeode' does not exist"});
+  const ScratchDir scratch;
+  std::ofstream(scratch / "summary.csv") << "run_id,k,status,message,verification,m\nx,1,complete,,ok,0.5\n";
+  ExpectRefusal({"report", scratch.path().string(), "--x", "k"}, {"--x requires --y"});
+  ExpectRefusal({"report", scratch.path().string(), "--x", "k", "--y", "m", "-o", "/no-such-folder-for-pdeode/p.png"},
+                {"does not exist"});
+  // Global options are accepted after the subcommand too.
+  EXPECT_EQ(RunCli({"design", Ex51(), "--log-level", "warn"}).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace pdeode::simulation::testing

@@ -106,6 +106,10 @@ CommandAction AddReportCommand(CLI::App& app, HostContext& /*context*/) {
         options->output.empty()
             ? (csv.parent_path() / fmt::format("{}_vs_{}.png", options->y, options->x)).string()
             : options->output;
+    const std::filesystem::path folder = std::filesystem::path(output).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder)) {
+      throw InputError(fmt::format("-o {}: the folder '{}' does not exist", output, folder.string()));
+    }
     // A missing matplotlib is a warning with the command to run: the table was printed.
     RunPlotScript(PlotScriptPath("PDEODE_PLOT_REPORT_SCRIPT", PDEODE_PLOT_REPORT_SCRIPT),
                   {csv.string(), "--x", options->x, "--y", options->y, "-o", output});

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <new>
+#include <string>
 
 #include "commands.h"
 #include "pdeode/core/error.h"
@@ -32,6 +34,21 @@ PluginRegistry& HostContext::Registry() {
 
 }  // namespace pdeode::cli
 
+namespace {
+
+/// Messages are printed as one line: control characters (a newline or ESC in an echoed value)
+/// become spaces.
+std::string OneLine(const std::string& text) {
+  std::string line = text;
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+  for (char& c : line) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  }
+  return line;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace pdeode;
   cli::HostContext context;
@@ -40,6 +57,8 @@ int main(int argc, char** argv) {
                "pdeode"};
   app.set_version_flag("--version", std::string("pdeode ") + kVersion);
   app.require_subcommand(1);
+  // Global options (--log-level, --plugin-path) are accepted after the subcommand too.
+  app.fallthrough();
   app.add_option("--log-level", context.log_level,
                  "trace|debug|info|warn|error|critical|off (SPDLOG_LEVEL also works, e.g. "
                  "SPDLOG_LEVEL=pdeode.plugins=debug)")
@@ -63,7 +82,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    return app.exit(error);
+    if (error.get_exit_code() == 0) return app.exit(error);  // --help, --version
+    // A command-line error is bad input like any other: one line, exit 2.
+    std::fprintf(stderr, "pdeode: error: %s (see 'pdeode --help')\n", OneLine(error.what()).c_str());
+    return 2;
   }
 
   try {
@@ -73,7 +95,15 @@ int main(int argc, char** argv) {
       if (subcommand->parsed()) return action();
     }
   } catch (const Error& error) {
-    std::fprintf(stderr, "pdeode: error: %s\n", error.what());
+    std::fprintf(stderr, "pdeode: error: %s\n", OneLine(error.what()).c_str());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& error) {
+    // A path the system refuses (too long, a symlink loop, no permission): the user's input.
+    std::fprintf(stderr, "pdeode: error: %s\n", OneLine(error.what()).c_str());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "pdeode: error: out of memory: the request needs more memory than this machine "
+                         "has (lower pde.resolution or -N)\n");
     return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "pdeode: unexpected failure: %s\n", error.what());

@@ -1,12 +1,15 @@
 #include "pdeode/plugin/registry.h"
 
 #include <boost/dll/shared_library.hpp>
+#include <elf.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 #include <system_error>
 
@@ -59,6 +62,44 @@ bool LooksLikeSharedLibrary(const fs::path& file) {
          file.extension() == ".dylib";
 }
 
+/// Whether `file` is a 64-bit ELF file whose headers and loadable segments all lie inside it.
+/// dlopen maps the segments a truncated library claims, and touching them ends the process with
+/// SIGBUS: a half-copied plugin in a search folder must be skipped, not kill every command.
+bool WholeElfFile(const fs::path& file, std::string* reason) {
+  std::error_code error;
+  const auto size = fs::file_size(file, error);
+  std::ifstream in(file, std::ios::binary);
+  Elf64_Ehdr header{};
+  if (error || !in.read(reinterpret_cast<char*>(&header), sizeof header) ||
+      std::memcmp(header.e_ident, ELFMAG, SELFMAG) != 0 || header.e_ident[EI_CLASS] != ELFCLASS64) {
+    *reason = "not a loadable shared library (not a 64-bit ELF file)";
+    return false;
+  }
+  const auto inside = [size](std::uint64_t offset, std::uint64_t length) {
+    return offset <= size && length <= size - offset;
+  };
+  if (header.e_phentsize != sizeof(Elf64_Phdr) ||
+      !inside(header.e_phoff, std::uint64_t{header.e_phnum} * sizeof(Elf64_Phdr)) ||
+      !inside(header.e_shoff, std::uint64_t{header.e_shnum} * header.e_shentsize)) {
+    *reason = fmt::format("truncated or damaged ELF file ({} bytes; its headers lie beyond the end)", size);
+    return false;
+  }
+  in.seekg(static_cast<std::streamoff>(header.e_phoff));
+  for (int i = 0; i < header.e_phnum; ++i) {
+    Elf64_Phdr segment{};
+    if (!in.read(reinterpret_cast<char*>(&segment), sizeof segment)) {
+      *reason = "truncated ELF file (program headers)";
+      return false;
+    }
+    if (segment.p_type == PT_LOAD && !inside(segment.p_offset, segment.p_filesz)) {
+      *reason = fmt::format("truncated ELF file ({} bytes; a loadable segment ends at byte {})", size,
+                            segment.p_offset + segment.p_filesz);
+      return false;
+    }
+  }
+  return true;
+}
+
 /// Opens `file` as a shared library and checks that it exports the pdeode descriptor.
 /// Returns false with `reason` set when the file is no library or a library that is no plugin:
 /// both are skipped quietly when scanning folders, and are errors when a file is named.
@@ -67,6 +108,7 @@ bool LooksLikeSharedLibrary(const fs::path& file) {
 /// initializers of a foreign library, never any pdeode code.)
 bool OpenPluginLibrary(const fs::path& file, boost::dll::shared_library* library,
                        std::string* reason) {
+  if (!WholeElfFile(file, reason)) return false;
   try {
     library->load(file, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
   } catch (const std::system_error& error) {

@@ -1,5 +1,7 @@
 #include "pdeode/storage/h5_file.h"
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <hdf5.h>
 
@@ -45,8 +47,20 @@ H5File::H5File(const std::filesystem::path& path, Mode mode) : path_(path) {
     case Mode::kReadWrite: file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT); break;
   }
   if (file_ < 0) {
-    throw IoError(fmt::format("{}: cannot {} the HDF5 file", path.string(),
-                              mode == Mode::kReadOnly || mode == Mode::kReadWrite ? "open" : "create"));
+    const bool open = mode == Mode::kReadOnly || mode == Mode::kReadWrite;
+    std::error_code error;
+    const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+    std::string why;
+    if (open && !std::filesystem::exists(path, error)) {
+      why = " (no such file)";
+    } else if (!open && !std::filesystem::is_directory(folder, error)) {
+      why = fmt::format(" (the folder '{}' does not exist)", folder.string());
+    } else if (!open && ::access(folder.c_str(), W_OK) != 0) {
+      why = fmt::format(" (the folder '{}' is not writable)", folder.string());
+    } else if (open) {
+      why = " (not an HDF5 file, or locked by a process writing it)";
+    }
+    throw IoError(fmt::format("{}: cannot {} the HDF5 file{}", path.string(), open ? "open" : "create", why));
   }
 }
 
