@@ -48,8 +48,11 @@ class ShiftInvert {
   Eigen::Index cols() const { return a_.cols(); }
   void set_shift(double sigma) {
     Release();
-    shifted_ = a_;
-    for (Eigen::Index i = 0; i < shifted_.rows(); ++i) shifted_.coeffRef(i, i) -= sigma;
+    // A sparse sum, not coeffRef: a loop without stored diagonal entries (the wave's [[0, I], ...])
+    // would insert each one into the compressed matrix, O(N) moves apiece.
+    SparseMatrix identity(a_.rows(), a_.cols());
+    identity.setIdentity();
+    shifted_ = a_ - sigma * identity;
     shifted_.makeCompressed();
     const int n = static_cast<int>(shifted_.rows());
     symbolic_ = klu_analyze(n, shifted_.outerIndexPtr(), shifted_.innerIndexPtr(), &common_);

@@ -63,8 +63,8 @@ void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* 
   double estimate = lambda;
   double residual = std::numeric_limits<double>::infinity();
   for (int iteration = 0; iteration < 40; ++iteration) {
-    Eigen::SparseLU<SparseMatrix, Eigen::AMDOrdering<int>> lu(BorderedShift(a, sigma, l, r));
-    Eigen::SparseLU<SparseMatrix, Eigen::AMDOrdering<int>> lu_t(BorderedShift(a_t, sigma, r, l));
+    Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu(BorderedShift(a, sigma, l, r));
+    Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_t(BorderedShift(a_t, sigma, r, l));
     if (lu.info() != Eigen::Success || lu_t.info() != Eigen::Success) {
       throw NumericalError(fmt::format(
           "moving the unstable PDE mode at {:g} into the ODE: the bordered eigenvector system of "

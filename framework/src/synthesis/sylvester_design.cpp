@@ -102,7 +102,7 @@ DeflatedSylvester SolveDeflatedSylvester(Role role, const Eigen::MatrixXd& e1, c
     for (Eigen::Index i = n1 - 1; i >= 0; --i) {
       Eigen::RowVectorXcd rhs = r.row(i);
       for (Eigen::Index j = i + 1; j < n1; ++j) rhs -= t(i, j) * y.row(j);
-      Eigen::SparseLU<ComplexSparse, Eigen::AMDOrdering<int>> lu(Bordered(a_h, t(i, i), true, u, v));
+      Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu(Bordered(a_h, t(i, i), true, u, v));
       if (lu.info() != Eigen::Success) {
         throw DesignError(fmt::format("t I - A_h is singular at t = {}: an eigenvalue of E1 is an "
                                       "eigenvalue of the discretised PDE", FormatComplex(t(i, i))));
@@ -126,7 +126,7 @@ DeflatedSylvester SolveDeflatedSylvester(Role role, const Eigen::MatrixXd& e1, c
     for (Eigen::Index c = 0; c < n1; ++c) {
       Eigen::VectorXcd rhs = r.col(c);
       for (Eigen::Index j = 0; j < c; ++j) rhs -= t(j, c) * z.col(j);
-      Eigen::SparseLU<ComplexSparse, Eigen::AMDOrdering<int>> lu(Bordered(a_h, t(c, c), false, v, u));
+      Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu(Bordered(a_h, t(c, c), false, v, u));
       if (lu.info() != Eigen::Success) {
         throw DesignError(fmt::format("t I - A_h is singular at t = {}: an eigenvalue of E1 is an "
                                       "eigenvalue of the discretised PDE", FormatComplex(t(c, c))));

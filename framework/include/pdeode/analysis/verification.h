@@ -32,8 +32,9 @@ struct VerificationOptions {
   /// O(h) for the backstepping quadratures): 2e-2 holds for every shipped scenario at its
   /// resolution, and a wrong design misses by far more.
   double tolerance{2e-2};
-  /// Dense spectra up to this many states; shift-invert Arnoldi above (analysis/spectrum.h).
-  Eigen::Index dense_limit{1500};
+  /// Dense spectra up to this many states (all eigenvalues; about 0.2 s at 600, 1.2 s at 1000);
+  /// shift-invert Arnoldi above (analysis/spectrum.h), 0.07 s for Example 5.1 at N = 4000.
+  Eigen::Index dense_limit{600};
 };
 
 struct TargetCheck {
