@@ -7,6 +7,7 @@ add_library(pdeode_framework SHARED
   src/core/error.cpp
   src/core/expression.cpp
   src/core/logging.cpp
+  src/core/memory.cpp
   src/pde/parameters.cpp
   src/pde/conformance.cpp
   src/pde/operator.cpp

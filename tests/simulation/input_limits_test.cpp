@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "pdeode/core/memory.h"
 #include "sim_test_util.h"
 
 namespace pdeode::simulation::testing {
@@ -43,6 +44,14 @@ TEST(DesignLimits, PolesTooFastToPlaceAreRefusedAtTheirKey) {
 TEST(DesignLimits, AnIndefiniteLqrWeightIsNamed) {
   ExpectRefusal({"design", Ex51(), "--set", "design.controller={lqr: {Q: [[1, 0, 0], [0, -1, 0], [0, 0, 1]], R: [[1]]}}"},
                 {"design.controller", "Q must be positive semidefinite"});
+}
+
+TEST(DesignLimits, ARequestBeyondTheMachinesMemoryIsRefusedWithItsEstimate) {
+  // Used to end in std::bad_alloc (exit 3) or the out-of-memory killer.
+  if (AvailableMemoryBytes() > 150e9) GTEST_SKIP() << "this machine could hold the request";
+  ExpectRefusal({"design", Ex51(), "--set", "pde.resolution=10000000"},
+                {"pde.resolution = 10000000", "needs about 90 GB", "available"});
+  ExpectRefusal({"plugin-check", "diffusion", "-N", "100000000"}, {"needs about 200 GB"});
 }
 
 TEST(OutputLimits, OutputTimesAreBoundedBeforeAnythingRuns) {

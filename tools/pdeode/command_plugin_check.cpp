@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "pdeode/core/memory.h"
 #include "pdeode/core/error.h"
 #include "pdeode/pde/conformance.h"
 
@@ -46,6 +47,11 @@ CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context) {
         options->plugin, ParseAssignments(options->assignments), "--set");
     ConformanceOptions conformance;
     conformance.resolutions = options->resolutions;
+    double nodes = 0;
+    for (int n : options->resolutions) nodes += n;
+    // Measured: 350 MB for the diffusion plugin's checks at N = 4e5 (0.9 kB a node), doubled
+    // for two-state plugins.
+    RefuseBeyondMemory(2e3 * nodes, fmt::format("-N {}", nodes), "about 2 kB per grid node of the checked resolutions");
     const auto report = RunConformance(*model, options->plugin, conformance);
     const std::string text = options->json ? report.ToJson() : report.ToText();
     std::fputs(text.c_str(), stdout);

@@ -8,6 +8,7 @@
 
 #include "pdeode/core/error.h"
 #include "pdeode/core/expression.h"
+#include "pdeode/core/memory.h"
 #include "pdeode/simulation/closed_loop.h"
 #include "pdeode/storage/h5_file.h"
 #include "pdeode/storage/run_file.h"
@@ -18,6 +19,10 @@ namespace pdeode::simulation {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// Peak memory per grid node of a design and run (Example 5.1 at N = 10⁵: 441 MB for 10⁵ states,
+/// doubled for plugins with two states per node).
+constexpr double kBytesPerNode = 9e3;
 
 double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
@@ -88,6 +93,10 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
   PreparedDesign prepared;
   const auto design_start = Clock::now();
   prepared.model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
+  const int resolution = scenario.pde.resolution > 0 ? scenario.pde.resolution : prepared.model->Info().default_resolution;
+  RefuseBeyondMemory(kBytesPerNode * resolution, fmt::format("pde.resolution = {}", resolution),
+                     "measured: 4.4 kB per discrete state for the design, its verification and the run, "
+                     "up to two states per grid node");
   prepared.pde = std::make_unique<synthesis::DesignPde>(*prepared.model, scenario.pde.role,
                                                         scenario.pde.resolution, method.needs);
   prepared.problem = synthesis::BindProblem(scenario.plant, scenario.design, prepared.pde->inputs(),
