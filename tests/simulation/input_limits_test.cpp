@@ -113,6 +113,47 @@ TEST(ReaderLimits, WhatTheReaderCannotTakeWholeIsRefused) {
                 {"simulation.input", "use simulation.disturbance"});
 }
 
+/// A 3 MB tmpfs at `folder` for the test's lifetime (root only; else the test is skipped).
+class TinyDisk {
+ public:
+  explicit TinyDisk(const fs::path& folder) : folder_(folder) {
+    fs::create_directories(folder_);
+    const std::string command = "mount -t tmpfs -o size=3m tmpfs '" + folder_.string() + "' 2>/dev/null";
+    mounted_ = std::system(command.c_str()) == 0;
+  }
+  ~TinyDisk() {
+    if (mounted_) (void)std::system(("umount '" + folder_.string() + "'").c_str());
+  }
+  bool mounted() const { return mounted_; }
+
+ private:
+  fs::path folder_;
+  bool mounted_{false};
+};
+
+TEST(DiskFull, ARunOntoAFullDiskFailsCleanlyAndNothingClaimsCompleteness) {
+  // Used to end in SIGSEGV at exit, with `status = complete` over data that does not read back.
+  const ScratchDir scratch;
+  const TinyDisk disk(scratch / "tiny");
+  if (!disk.mounted()) GTEST_SKIP() << "needs root to mount a tmpfs";
+  // Example 5.1 writes about 2.4 MB at N = 400; at N = 560 the disk fills while the file is
+  // closed, at N = 700 while the trajectory is written.
+  for (const char* resolution : {"560", "700"}) {
+    const auto file = scratch / "tiny" / "run.h5";
+    fs::remove(file);
+    const CliResult result = RunCli({"run", Ex51(), "-o", file.string(), "--set", std::string("pde.resolution=") + resolution});
+    EXPECT_EQ(result.exit_code, 2) << resolution << ": " << result.err;
+    const auto errors = LinesStartingWith(result.err, "pdeode: error:");
+    ASSERT_EQ(errors.size(), 1u) << result.err;
+    EXPECT_NE(errors[0].find("No space left on device"), std::string::npos) << errors[0];
+    try {
+      EXPECT_NE(ReadStringAttribute(file, "/", "status"), "complete") << resolution;
+    } catch (const std::exception&) {
+      // Unreadable is not a claim of completeness.
+    }
+  }
+}
+
 TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
   // CLI11's own exit codes (105-109) and a Python traceback with exit 0 used to leak out.
   ExpectRefusal({"run"}, {"scenario is required"});

@@ -341,6 +341,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
 
   // 4. The run file: header, design, verification, grid; then the trajectory and the metrics.
   //    Anything that fails from here on marks the file failed before it is reported.
+  {
   RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, result.method));
   try {
     if (prepared.design) file.WriteDesign(*prepared.design);
@@ -358,6 +359,19 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   } catch (const std::exception& error) {
     file.MarkFailed(error.what());
     throw;
+  }
+  }
+  // 5. `complete` means the closed file reads back (a full disk can fail the last writes).
+  const RunRecord written = ReadRunRecord(options.output);
+  if (written.state != RunRecord::State::kComplete) {
+    const std::string reason = fmt::format("the file does not read back after closing ({}{}{})", ToString(written.state),
+                                           written.message.empty() ? "" : ": ", written.message);
+    try {
+      MarkFailed(options.output, reason);
+    } catch (const std::exception&) {
+      // The status cannot be rewritten either; the error below is what the user sees.
+    }
+    throw IoError(fmt::format("{}: {}", options.output.string(), reason));
   }
   return result;
 }

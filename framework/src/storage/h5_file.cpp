@@ -6,6 +6,8 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 
 #include "pdeode/core/error.h"
 #include "pdeode/storage/h5_handle.h"
@@ -18,9 +20,20 @@ using Handle = H5Handle;
 
 /// HDF5's automatic error printing goes to stderr; pdeode reports errors itself.
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    // No library shutdown at exit: every file is closed by its owner; after a failed write
+    // (disk full) HDF5 1.10 would retry closing the file there and crash (SIGSEGV).
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const SilenceHdf5 silence_hdf5;
+
+/// " (No space left on device)" when the failed HDF5 write left a system error, else "".
+std::string SystemReason() {
+  const int error = errno;
+  return error == 0 ? "" : fmt::format(" ({})", std::strerror(error));
+}
 
 std::string Parent(const std::string& path) {
   const auto slash = path.rfind('/');
@@ -235,7 +248,8 @@ Eigen::MatrixXd H5File::ReadMatrix(const std::string& path) const {
 
 void H5File::Flush() {
   for (RowAppender* appender : appenders_) appender->WriteBuffered();
-  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) Fail("/", "cannot flush");
+  errno = 0;
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) Fail("/", "cannot flush" + SystemReason());
 }
 
 H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int width, int chunk_rows)
@@ -281,9 +295,10 @@ void H5File::RowAppender::WriteBuffered() {
   const hsize_t count[2] = {static_cast<hsize_t>(buffered_), static_cast<hsize_t>(width_)};
   H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
   Handle memory(H5Screate_simple(2, count, nullptr), H5Sclose);
+  errno = 0;
   if (width_ > 0 &&
       H5Dwrite(dataset_, H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, buffer_.data()) < 0) {
-    file_.Fail(path_, "cannot append rows");
+    file_.Fail(path_, "cannot append rows" + SystemReason());
   }
   rows_ += buffered_;
   buffered_ = 0;

@@ -35,6 +35,72 @@ std::string StringAttribute(hid_t file, const char* object, const char* name, co
 
 std::string RootString(hid_t file, const char* name) { return StringAttribute(file, run_layout::kRoot, name); }
 
+herr_t CollectDatasetName(hid_t, const char* name, const H5L_info_t*, void* data) {
+  static_cast<std::vector<std::string>*>(data)->push_back(name);
+  return 0;
+}
+
+/// Reads the last row of a 2-D dataset ("" when it reads): the last chunk written is the one a
+/// full disk loses.
+std::string LastRowUnreadable(hid_t dataset, const std::string& path) {
+  Id space(H5Dget_space(dataset), H5Sclose);
+  hsize_t dims[2] = {0, 0};
+  if (!space.valid() || H5Sget_simple_extent_ndims(space.get()) != 2 ||
+      H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0) {
+    return path + " has no readable extent";
+  }
+  if (dims[0] == 0 || dims[1] == 0) return "";
+  const hsize_t start[2] = {dims[0] - 1, 0};
+  const hsize_t count[2] = {1, dims[1]};
+  Id memory(H5Screate_simple(2, count, nullptr), H5Sclose);
+  std::vector<double> row(dims[1]);
+  if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
+      H5Dread(dataset, H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, row.data()) < 0) {
+    return path + " does not read back";
+  }
+  return "";
+}
+
+/// What of the group `path` does not read back, recursively ("" when everything does).
+std::string UnreadableGroup(hid_t file, const std::string& path) {
+  Id group(H5Gopen2(file, path.c_str(), H5P_DEFAULT), H5Gclose);
+  if (!group.valid()) return path + " cannot be opened";
+  std::vector<std::string> names;
+  hsize_t index = 0;
+  if (H5Literate(group.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectDatasetName, &names) < 0) {
+    return path + " cannot be listed";
+  }
+  for (const auto& name : names) {
+    const std::string child = path + "/" + name;
+    H5O_info_t info;
+    if (H5Oget_info_by_name(file, child.c_str(), &info, H5P_DEFAULT) < 0) {
+      return child + " cannot be opened";
+    }
+    if (info.type == H5O_TYPE_GROUP) {
+      const std::string inner = UnreadableGroup(file, child);
+      if (!inner.empty()) return inner;
+      continue;
+    }
+    Id dataset(H5Dopen2(file, child.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!dataset.valid()) return child + " cannot be opened";
+    const std::string row = LastRowUnreadable(dataset.get(), child);
+    if (!row.empty()) return row;
+  }
+  return "";
+}
+
+/// What of a complete file's data does not read back ("" when everything does): the last row of
+/// every /trajectory dataset, and the /metrics group.
+std::string UnreadableData(hid_t file) {
+  if (H5Lexists(file, run_layout::kTrajectory, H5P_DEFAULT) <= 0) return "it has no /trajectory";
+  const std::string trajectory = UnreadableGroup(file, run_layout::kTrajectory);
+  if (!trajectory.empty()) return trajectory;
+  if (H5Lexists(file, run_layout::kMetrics, H5P_DEFAULT) <= 0) return "it has no /metrics";
+  Id metrics(H5Gopen2(file, run_layout::kMetrics, H5P_DEFAULT), H5Gclose);
+  if (!metrics.valid()) return "/metrics cannot be opened";
+  return "";
+}
+
 herr_t CollectScalar(hid_t group, const char* name, const H5L_info_t*, void* data) {
   auto& metrics = *static_cast<std::vector<std::pair<std::string, double>>*>(data);
   Id dataset(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
@@ -103,6 +169,7 @@ void RunFileWriter::WriteMetrics(const RunMetricsRecord& metrics) {
 }
 
 void RunFileWriter::MarkComplete() {
+  file_.Flush();  // the data first: a status `complete` is only written over data on disk
   file_.SetAttribute(run_layout::kRoot, run_layout::kStatus, std::string("complete"));
   file_.Flush();
 }
@@ -180,6 +247,16 @@ RunRecord ReadRunRecord(const std::filesystem::path& file) {
     record.message = status.empty() ? "no status attribute (not a pdeode run file)"
                                     : fmt::format("unknown status '{}'", status);
     return record;
+  }
+  if (record.state == RunRecord::State::kComplete) {
+    // `complete` is a claim about the data: every trajectory dataset and the metrics must open and
+    // read (a full disk can leave a status written but the data's last chunks lost).
+    const std::string unreadable = UnreadableData(h5.get());
+    if (!unreadable.empty()) {
+      record.state = RunRecord::State::kUnreadable;
+      record.message = "marked complete, but " + unreadable;
+      return record;
+    }
   }
   if (H5Lexists(h5.get(), run_layout::kVerification, H5P_DEFAULT) > 0) {
     record.verification = StringAttribute(h5.get(), run_layout::kVerification, "verdict");
