@@ -68,6 +68,7 @@ TEST_F(RunRecordTest, FailedAndCompleteFilesAreLeftAlone) {
   {
     H5File file(Task().output, H5File::Mode::kTruncate);
     file.SetAttribute("/", "status", std::string("complete"));
+    file.WriteMatrix("/trajectory/t", Eigen::MatrixXd::Constant(3, 1, 0.5));
     file.WriteScalar("/metrics/peak_control", 2.5);
     file.WriteScalar("/metrics/decay_rate", 0.25);
   }
@@ -77,6 +78,18 @@ TEST_F(RunRecordTest, FailedAndCompleteFilesAreLeftAlone) {
   ASSERT_EQ(record.metrics.size(), 2u);  // in name order
   EXPECT_EQ(record.metrics[0], (std::pair<std::string, double>{"decay_rate", 0.25}));
   EXPECT_EQ(record.metrics[1], (std::pair<std::string, double>{"peak_control", 2.5}));
+}
+
+TEST_F(RunRecordTest, ACompleteStatusOverMissingDataIsUnreadable) {
+  // `complete` is a claim about the data (a full disk can write the status but lose the data).
+  {
+    H5File file(Task().output, H5File::Mode::kCreateNew);
+    file.SetAttribute("/", "status", std::string("complete"));
+    file.WriteScalar("/metrics/decay_rate", 0.25);
+  }
+  const RunRecord record = ReadRunRecord(Task().output);
+  EXPECT_EQ(record.state, RunRecord::State::kUnreadable);
+  EXPECT_EQ(record.message, "marked complete, but it has no /trajectory");
 }
 
 TEST_F(RunRecordTest, FilesThatAreNotRunFilesAreUnreadableAndReplacedOnFailure) {
