@@ -2,7 +2,10 @@
 // compute: each is refused with exit 2 and one line naming the key, or now runs to a complete,
 // readable file.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
@@ -10,6 +13,7 @@
 #include <string>
 
 #include "pdeode/core/memory.h"
+#include "pdeode/storage/h5_file.h"
 #include "sim_test_util.h"
 
 namespace pdeode::simulation::testing {
@@ -154,11 +158,36 @@ TEST(DiskFull, ARunOntoAFullDiskFailsCleanlyAndNothingClaimsCompleteness) {
   }
 }
 
+TEST(Concurrency, AFileBeingWrittenIsNotOverwrittenAndAFolderHoldsOneBatch) {
+  // `run --force` used to truncate a file another run was writing (which then exited 0 with an
+  // unreadable file); two batches into one folder ran interleaved.
+  const ScratchDir scratch;
+  const auto file = scratch / "busy.h5";
+  {
+    H5File writer(file, H5File::Mode::kCreateNew);  // holds HDF5's lock, as a running run does
+    writer.SetAttribute("/", "status", std::string("running"));
+    writer.Flush();
+    ExpectRefusal({"run", Ex51(), "-o", file.string(), "--force"}, {"another process is writing this file"});
+  }
+  EXPECT_EQ(ReadStringAttribute(file, "/", "status"), "running");  // untouched
+
+  const auto folder = scratch / "batch";
+  fs::create_directories(folder);
+  const int fd = ::open((folder / "batch.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  ExpectRefusal({"batch", std::string(PDEODE_SOURCE_DIR) + "/scenarios/sweep_heat_dirichlet_robustness.yaml", "-o",
+                 folder.string()},
+                {"another pdeode batch is running in this folder"});
+  ::close(fd);
+}
+
 TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
   // CLI11's own exit codes (105-109) and a Python traceback with exit 0 used to leak out.
   ExpectRefusal({"run"}, {"scenario is required"});
   ExpectRefusal({"design", Ex51(), "--no-such-option"}, {"--no-such-option"});
   ExpectRefusal({"batch", Ex51(), "-j", "0"}, {"--jobs"});
+  ExpectRefusal({"run", Ex51(), "-o", ""}, {"-o: the output name is empty"});
   ExpectRefusal({"run", Ex51(), "-o", std::string(300, 'a') + ".h5"}, {"File name too long"});
   ExpectRefusal({"run", Ex51(), "-o", "/no-such-folder-for-pdeode/run.h5"},
                 {"cannot create the HDF5 file", "the folder '/no-such-folder-for-pdeode' does not exist"});

@@ -6,7 +6,13 @@
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -36,6 +42,20 @@ std::filesystem::path DefaultDirectory(const std::string& scenario) {
   return std::filesystem::path("out") / std::filesystem::path(scenario).stem();
 }
 
+/// Holds DIR/batch.lock (flock) for the rest of the process: a second batch into the same folder
+/// is refused instead of interleaving its runs and summaries with this one's.
+void LockFolder(const std::filesystem::path& directory) {
+  const auto file = directory / "batch.lock";
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(fmt::format("{}: cannot create the batch lock ({})", file.string(), std::strerror(errno)));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw InputError(fmt::format("{}: another pdeode batch is running in this folder (it holds {})",
+                                 directory.string(), file.string()));
+  }
+  // The descriptor stays open, and the lock held, until the process ends.
+}
+
 batch::BatchPlan Plan(const BatchCommandOptions& options, HostContext& context) {
   batch::BatchOptions batch_options;
   batch_options.scenario_file = options.scenario;
@@ -50,6 +70,7 @@ batch::BatchPlan Plan(const BatchCommandOptions& options, HostContext& context) 
   if (error)
     throw IoError(
         fmt::format("{}: cannot create the output folder ({})", plan.directory.string(), error.message()));
+  LockFolder(plan.directory);
   return plan;
 }
 

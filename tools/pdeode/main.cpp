@@ -92,7 +92,13 @@ int main(int argc, char** argv) {
     SetLogLevel(context.log_level);
     LoadLogLevelsFromEnvironment();  // SPDLOG_LEVEL refines --log-level per logger
     for (const auto& [subcommand, action] : actions) {
-      if (subcommand->parsed()) return action();
+      if (!subcommand->parsed()) continue;
+      // `-o ""` is a mistake, not a request for the default name.
+      const CLI::Option* output = subcommand->get_option_no_throw("--output");
+      if (output != nullptr && output->count() > 0 && output->as<std::string>().empty()) {
+        throw InputError("-o: the output name is empty (leave -o out for the default)");
+      }
+      return action();
     }
   } catch (const Error& error) {
     std::fprintf(stderr, "pdeode: error: %s\n", OneLine(error.what()).c_str());

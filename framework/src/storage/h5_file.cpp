@@ -1,5 +1,7 @@
 #include "pdeode/storage/h5_file.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -42,7 +44,25 @@ std::string Parent(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+/// Refuses to truncate a file another process is writing: HDF5 truncates on open before it
+/// takes its lock, so the other writer's file would be destroyed. HDF5 locks with flock, which
+/// conflicts with a probe through a second open file description.
+void RefuseIfBeingWritten(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;  // absent (or unreadable: H5Fcreate reports it)
+  const bool locked = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  if (locked) {
+    throw IoError(fmt::format("{}: another process is writing this file; it was not overwritten", path.string()));
+  }
+}
+
+}  // namespace
+
 H5File::H5File(const std::filesystem::path& path, Mode mode) : path_(path) {
+  if (mode == Mode::kTruncate) RefuseIfBeingWritten(path);
   // Attributes of any size (a scenario text beyond 64 KiB): dense attribute storage from the
   // first attribute on, which needs the HDF5 1.8 object format (read by every HDF5 since 2008).
   Handle creation(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
