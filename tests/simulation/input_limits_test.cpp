@@ -58,6 +58,18 @@ TEST(DesignLimits, ARequestBeyondTheMachinesMemoryIsRefusedWithItsEstimate) {
   ExpectRefusal({"plugin-check", "diffusion", "-N", "100000000"}, {"needs about 200 GB"});
 }
 
+TEST(DesignLimits, AnUnresolvedGridIsNamedAsTheLikelyCause) {
+  // A string with speed 1e-8: on 200 nodes the discrete C_h Pi_h is [0, 0] while the exact C1Pi
+  // is not; the observer then does not converge. Used to pass without a word.
+  const CliResult warned = RunCli({"design", Ex52(), "--set", "pde.parameters.speed=1e-8"});
+  EXPECT_EQ(warned.exit_code, 0) << warned.err;
+  EXPECT_NE(warned.err.find("likely cause: C1Pi (exact, from G) and C_h Pi_h (discrete) disagree"), std::string::npos)
+      << warned.err;
+  ExpectRefusal({"design", Ex52(), "--set", "pde.parameters.speed=1e-8", "--strict"}, {"raise pde.resolution"});
+  const CliResult good = RunCli({"design", Ex52()});
+  EXPECT_EQ(good.err.find("likely cause"), std::string::npos) << good.err;
+}
+
 TEST(OutputLimits, OutputTimesAreBoundedBeforeAnythingRuns) {
   // t_end = 1e18 used to overflow the step count: zero steps, one row, NaN decay, `complete`.
   const ScratchDir scratch;

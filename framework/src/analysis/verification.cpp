@@ -55,8 +55,24 @@ double DecisiveShift(double promised_abscissa) {
 namespace {
 
 /// What the data say about a miss: the moved modes' exact couplings against the discrete ones.
-std::vector<std::string> LikelyCauses(const synthesis::DesignPde& pde, double tolerance) {
+std::vector<std::string> LikelyCauses(const synthesis::DesignPde& pde, const synthesis::DesignPromise& promise,
+                                      double tolerance) {
   std::vector<std::string> causes;
+  for (const auto& agreement : promise.agreements) {
+    if (agreement.exact.size() == 0 || agreement.exact.rows() != agreement.discrete.rows() ||
+        agreement.exact.cols() != agreement.discrete.cols()) {
+      continue;
+    }
+    const double scale = std::max(agreement.exact.norm(), agreement.discrete.norm());
+    const double mismatch = (agreement.exact - agreement.discrete).norm() / std::max(scale, 1e-300);
+    if (mismatch > tolerance) {
+      const auto text = [](const Eigen::MatrixXd& m) {
+        return fmt::format("[{:.6g}]", fmt::join(m.data(), m.data() + m.size(), ", "));
+      };
+      causes.push_back(fmt::format("{} disagree: {} against {} (relative difference {:.2g}): {}", agreement.what,
+                                   text(agreement.exact), text(agreement.discrete), mismatch, agreement.hint));
+    }
+  }
   const auto& modes = pde.moved_modes();
   const auto& discrete = pde.discrete();
   for (std::size_t j = 0; j < modes.size(); ++j) {
@@ -184,7 +200,7 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
   }
   result.verdict = ok ? "ok" : "missed";
   if (!ok) {
-    for (const auto& cause : LikelyCauses(pde, options.tolerance)) result.findings.push_back("likely cause: " + cause);
+    for (const auto& cause : LikelyCauses(pde, promise, options.tolerance)) result.findings.push_back("likely cause: " + cause);
   }
   return result;
 }

@@ -118,6 +118,14 @@ DesignResult DesignWithSylvester(const CascadeProblem& problem, const DesignPde&
     l.on_z += design.Pi2L;
     result.realization = CascadeObserverRealization(cascade, l.on_w, l.on_z, result.law);
   }
+  const std::string resolve =
+      "the grid does not resolve the PDE near sigma(E1): raise pde.resolution (or check the plugin's "
+      "Discretize() against its Transfer())";
+  if (problem.role == Role::kActuator) {
+    promise.agreements.push_back({"PiB1 (exact, from G) and Pi_h B_h (discrete)", design.PiB, design.PiB_h, resolve});
+  } else {
+    promise.agreements.push_back({"C1Pi (exact, from G) and C_h Pi_h (discrete)", design.CPi, design.PiB_h, resolve});
+  }
   promise.pde_what = pde.filtered() ? "the discretised PDE's stable part with the input filter"
                                     : "the discretised PDE's stable part";
   result.record = std::make_shared<SylvesterRecord>(std::move(design));

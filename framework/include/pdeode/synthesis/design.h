@@ -46,6 +46,14 @@ struct DesignPromise {
   /// system); NaN: that of the discretised PDE's stable part (Sylvester: σ(A_s) is kept).
   double pde_abscissa{std::numeric_limits<double>::quiet_NaN()};
   std::string pde_what;
+  /// Quantities the design computed twice, exactly and on the grid; when the loop misses its
+  /// targets, one that disagrees is named as the likely cause (with `hint`).
+  struct Agreement {
+    std::string what;  ///< e.g. "PiB1"
+    Eigen::MatrixXd exact, discrete;
+    std::string hint;
+  };
+  std::vector<Agreement> agreements;
 
   void Add(const Eigen::VectorXcd& values, const std::string& what);
 };
