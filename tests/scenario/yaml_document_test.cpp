@@ -48,8 +48,10 @@ TEST(YamlDocument, ReadsMatricesVectorsAndScalars) {
 }
 
 TEST(YamlDocument, SyntaxErrorNamesLineAndColumn) {
+  // An unclosed bracket is reported where it opens (yaml-cpp gives up a line later).
   EXPECT_THAT(ErrorOf([] { Parse("plant:\n  E: [1, 2\n  F: 3\n"); }),
-              AllOf(HasSubstr("bad.yaml:3:"), HasSubstr("YAML syntax error")));
+              AllOf(HasSubstr("bad.yaml:2:6:"), HasSubstr("YAML syntax error")));
+  EXPECT_THAT(ErrorOf([] { Parse("plant:\n  E: 1\n  F: : 3\n"); }), HasSubstr("bad.yaml:3:"));
 }
 
 TEST(YamlDocument, UnknownKeyIsAnErrorAtItsLine) {

@@ -194,6 +194,23 @@ TEST(Concurrency, AFileBeingWrittenIsNotOverwrittenAndAFolderHoldsOneBatch) {
   ::close(fd);
 }
 
+TEST(ReaderMessages, TheyPointWhereTheMistakeIs) {
+  const ScratchDir scratch;
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const auto path = scratch / name;
+    std::ofstream(path) << text;
+    return path.string();
+  };
+  // Reported one line late, at the next key, before.
+  ExpectRefusal({"design", write("unclosed.yaml", "name: x\nplant:\n  E: [[0, 1], [-1, 0]\n  F: [0, 1]\n")},
+                {"unclosed.yaml:3:6:", "never closed"});
+  ExpectRefusal({"design", write("tab.yaml", "name: x\nplant:\n\tE: 1\n")}, {"tab.yaml:3:", "tab"});
+  // A key created by --set was blamed on the file.
+  ExpectRefusal({"design", Ex51(), "--set", "foo.bar=1"}, {"--set foo: unknown key"});
+  // An entry near the floating-point range ended in "G(s) is not finite at s = inf-nani".
+  ExpectRefusal({"design", Ex51(), "--set", "plant.E=[[1e308, 0], [0, 1]]"}, {"--set plant.E", "below 1e150"});
+}
+
 TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
   // CLI11's own exit codes (105-109) and a Python traceback with exit 0 used to leak out.
   ExpectRefusal({"run"}, {"scenario is required"});

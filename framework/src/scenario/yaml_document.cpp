@@ -36,6 +36,51 @@ bool IsNonFiniteSpelling(const std::string& text) {
   return false;
 }
 
+/// Where a syntax error is: yaml-cpp reports an unclosed '[' or '{' where it gave up (the next
+/// line, or the end); the opening bracket is where the user must look.
+std::string SyntaxErrorPlace(const std::string& text, const std::string& source_name, const YAML::Exception& error) {
+  if (error.msg.find("flow not found") == std::string::npos) return FormatMark(source_name, error.mark);
+  std::vector<std::pair<int, int>> open;  // (line, column) of each unclosed bracket
+  int line = 1, column = 0;
+  char quote = 0;
+  bool comment = false;
+  for (char c : text) {
+    ++column;
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote != 0) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '"' || c == '\'') quote = c;
+    else if (c == '#') comment = true;
+    else if (c == '[' || c == '{') open.emplace_back(line, column);
+    else if ((c == ']' || c == '}') && !open.empty()) open.pop_back();
+  }
+  if (open.empty()) return FormatMark(source_name, error.mark);
+  return fmt::format("{}:{}:{}", source_name, open.back().first, open.back().second);
+}
+
+/// A hint for the syntax errors whose yaml-cpp message does not say what to change.
+std::string SyntaxErrorHint(const std::string& text, const YAML::Exception& error) {
+  if (error.mark.is_null()) return "";
+  std::size_t start = 0;
+  for (int line = 0; line < error.mark.line && start != std::string::npos; ++line) {
+    start = text.find('\n', start);
+    if (start != std::string::npos) ++start;
+  }
+  if (start == std::string::npos) return "";
+  const std::string line = text.substr(start, text.find('\n', start) - start);
+  if (line.find('\t') != std::string::npos) return " (this line has a tab: YAML indents with spaces)";
+  if (error.msg.find("flow not found") != std::string::npos) return " (this bracket is never closed)";
+  return "";
+}
+
 /// Refuses a document whose tree, with aliases expanded as every reader walks them, has more than
 /// kMaxScenarioNodes nodes; the walk stops at the bound, so a small file of nested aliases
 /// (9 levels of 9 references: 9⁹ leaves) costs no more than a large legal one.
@@ -103,8 +148,8 @@ ScenarioNode ScenarioNode::LoadString(const std::string& text, const std::string
     YAML::Node root = LoadOneDocument(text, source_name);
     return ScenarioNode(std::move(source), root, "");
   } catch (const YAML::Exception& error) {
-    throw InputError(fmt::format("{}: YAML syntax error: {}", FormatMark(source_name, error.mark),
-                                 error.msg));
+    throw InputError(fmt::format("{}: YAML syntax error: {}{}", SyntaxErrorPlace(text, source_name, error),
+                                 error.msg, SyntaxErrorHint(text, error)));
   }
 }
 
@@ -355,6 +400,7 @@ void ScenarioNode::Override(const std::string& assignment) {
     if (!next.IsDefined() || next.IsNull()) {
       current[key] = YAML::Node(YAML::NodeType::Map);
       next = current[key];
+      source_->overridden.push_back(walked);  // created by this --set: errors there name it
     }
     current.reset(next);
     start = dot + 1;

@@ -20,6 +20,11 @@ PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eige
   const auto or_zero = [](const MatrixEntry& entry, Eigen::Index rows, Eigen::Index cols) {
     return entry.given() ? entry.value : Eigen::MatrixXd(Eigen::MatrixXd::Zero(rows, cols));
   };
+  // Entries near the floating-point range leave no eigenvalue computable (1e308 squared is inf).
+  if (!(plant.E.value.cwiseAbs().maxCoeff() < 1e150)) {
+    plant.E.Fail(where, fmt::format("E has an entry of magnitude {:.3g}: entries must stay below 1e150 for "
+                                    "its eigenvalues to be computable", plant.E.value.cwiseAbs().maxCoeff()));
+  }
   PlantMatrices bound;
   bound.E = plant.E.value;
   bound.initial_state = plant.initial_state;
