@@ -70,6 +70,19 @@ TEST(DesignLimits, AnUnresolvedGridIsNamedAsTheLikelyCause) {
   EXPECT_EQ(good.err.find("likely cause"), std::string::npos) << good.err;
 }
 
+TEST(DesignLimits, StiffOrShortRodsAndAHurwitzPlantEndCleanly) {
+  // Used to abort: "lu.info() == Eigen::Success" (1 mm rod, a = 2.5e5) and "schur.info()" after
+  // "E is Hurwitz ... K = 0".
+  EXPECT_EQ(RunCli({"design", Ex51(), "--set", "pde.parameters.a=2.5e5"}).exit_code, 0);
+  ExpectRefusal({"design", Ex51(), "--set", "pde.parameters.length=0.001"}, {"contour quadrature not converged"});
+  const CliResult hurwitz = RunCli({"design", std::string(PDEODE_SOURCE_DIR) + "/scenarios/compare_transport_delay.yaml",
+                                    "--set", "plant.E=[[-1, 0], [0, -2]]"});
+  EXPECT_EQ(hurwitz.exit_code, 0) << hurwitz.err;
+  EXPECT_NE(hurwitz.err.find("E is Hurwitz"), std::string::npos) << hurwitz.err;
+  // 1e308 overflows the rod's mode normalisation: a plugin-contract error naming the values.
+  ExpectRefusal({"design", Ex51(), "--set", "pde.parameters.length=1e308"}, {"UnstableModes()", "coupling ["});
+}
+
 TEST(OutputLimits, OutputTimesAreBoundedBeforeAnythingRuns) {
   // t_end = 1e18 used to overflow the step count: zero steps, one row, NaN decay, `complete`.
   const ScratchDir scratch;
@@ -209,6 +222,11 @@ TEST(ReaderMessages, TheyPointWhereTheMistakeIs) {
   ExpectRefusal({"design", Ex51(), "--set", "foo.bar=1"}, {"--set foo: unknown key"});
   // An entry near the floating-point range ended in "G(s) is not finite at s = inf-nani".
   ExpectRefusal({"design", Ex51(), "--set", "plant.E=[[1e308, 0], [0, 1]]"}, {"--set plant.E", "below 1e150"});
+  ExpectRefusal({"design", write("deep.yaml", "name: " + std::string(2000, '[') + std::string(2000, ']') + "\n")},
+                {"deep.yaml:1:", "nested too deeply"});
+  // A symlink loop in --plugin-path used to be an "unexpected failure" (exit 3).
+  fs::create_symlink(scratch / "loop", scratch / "loop");
+  ExpectRefusal({"--plugin-path", (scratch / "loop").string(), "plugins"}, {"Too many levels of symbolic links"});
 }
 
 TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {

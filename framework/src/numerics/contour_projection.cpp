@@ -97,9 +97,14 @@ ContourProjection Integrate(const std::vector<ContourCircle>& circles,
   const double eps = std::numeric_limits<double>::epsilon();
   while (true) {
     if (2 * m > options.max_nodes) {
+      const double size = (sum / static_cast<double>(m)).norm();
       throw DesignError(fmt::format(
-          "{}: contour quadrature not converged with {} nodes per circle (error estimate {:.3e})",
-          what, m, out.error_estimate));
+          "{}: contour quadrature not converged with {} nodes per circle (error estimate {:.3e} against a "
+          "result of size {:.3e}, relative tolerance {:.0e}){}",
+          what, m, out.error_estimate, size, options.relative_tolerance,
+          size < 1e-8 ? ": the PDE's transfer function is nearly zero around the plant's unstable "
+                        "eigenvalues, so the PDE barely passes the input at those frequencies"
+                      : ""));
     }
     add_nodes(2 * m, 1, 2);  // the odd nodes of the 2M rule; the even ones are the M rule
     m *= 2;

@@ -77,6 +77,7 @@ std::string SyntaxErrorHint(const std::string& text, const YAML::Exception& erro
   if (start == std::string::npos) return "";
   const std::string line = text.substr(start, text.find('\n', start) - start);
   if (line.find('\t') != std::string::npos) return " (this line has a tab: YAML indents with spaces)";
+  if (error.msg == "bad file") return " (nested too deeply, or not YAML text)";
   if (error.msg.find("flow not found") != std::string::npos) return " (this bracket is never closed)";
   return "";
 }

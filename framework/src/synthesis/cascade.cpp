@@ -172,9 +172,12 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
         !std::isfinite(mode.eigenvalue) || !mode.output_coupling.allFinite() ||
         !mode.input_coupling.allFinite()) {
       throw PluginError(fmt::format(
-          "plugin contract: UnstableModes() of the PDE ({}) returned the mode at {:g} with an output "
-          "coupling of {} entries and an input coupling of {} (expected {} and {}, all finite)",
-          info_.description, mode.eigenvalue, mode.output_coupling.size(), mode.input_coupling.size(),
+          "plugin contract: UnstableModes() of the PDE ({}) returned the mode at {:g} with output "
+          "coupling [{:g}] and input coupling [{:g}] (expected {} and {} finite entries); for extreme "
+          "parameters the plugin should refuse them instead",
+          info_.description, mode.eigenvalue, fmt::join(mode.output_coupling.data(),
+                                                         mode.output_coupling.data() + mode.output_coupling.size(), ", "),
+          fmt::join(mode.input_coupling.data(), mode.input_coupling.data() + mode.input_coupling.size(), ", "),
           outputs_, inputs_));
     }
   }
