@@ -14,6 +14,7 @@
 
 #include "pdeode/core/memory.h"
 #include "pdeode/storage/h5_file.h"
+#include "pdeode/storage/run_file.h"
 #include "sim_test_util.h"
 
 namespace pdeode::simulation::testing {
@@ -227,6 +228,31 @@ TEST(ReaderMessages, TheyPointWhereTheMistakeIs) {
   // A symlink loop in --plugin-path used to be an "unexpected failure" (exit 3).
   fs::create_symlink(scratch / "loop", scratch / "loop");
   ExpectRefusal({"--plugin-path", (scratch / "loop").string(), "plugins"}, {"Too many levels of symbolic links"});
+}
+
+TEST(DiskFull, ABatchOntoAFullDiskRecordsFailuresAndNoFileClaimsWhatItLacks) {
+  // The sweep of compare_heat_dirichlet writes 8.5 MB in 14 runs; the disk holds 3 MB.
+  const ScratchDir scratch;
+  const TinyDisk disk(scratch / "tiny");
+  if (!disk.mounted()) GTEST_SKIP() << "needs root to mount a tmpfs";
+  const auto folder = scratch / "tiny" / "batch";
+  const CliResult result = RunCli(
+      {"batch", std::string(PDEODE_SOURCE_DIR) + "/scenarios/sweep_heat_dirichlet_robustness.yaml", "-o", folder.string()});
+  EXPECT_TRUE(result.exit_code == 1 || result.exit_code == 2) << result.exit_code << "\n" << result.err;
+  int claimed = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().extension() != ".h5" || entry.path().filename() == "index.h5") continue;
+    std::string status;
+    try {
+      status = ReadStringAttribute(entry.path(), "/", "status");
+    } catch (const std::exception&) {
+      continue;  // unreadable: claims nothing
+    }
+    if (status != "complete") continue;
+    ++claimed;
+    EXPECT_EQ(ReadRunRecord(entry.path()).state, RunRecord::State::kComplete) << entry.path() << " says complete";
+  }
+  std::printf("  %d run(s) complete before the disk filled\n", claimed);
 }
 
 TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
