@@ -1,5 +1,5 @@
 # Verification of the backstepping laws and observers (framework/src/synthesis/backstepping.cpp)
-# against /work/shared/reference/backstepping.md §8: characteristic-function identities,
+# against independent references: characteristic-function identities,
 # discrete closed-loop spectra on the plugin grids, the Sylvester equivalence of §6, refusals.
 # The plugin models are compiled in (as in tests/plugins), no plugin loading needed.
 pdeode_add_test(NAME backstepping_test

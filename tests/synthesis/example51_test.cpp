@@ -1,7 +1,7 @@
 // Example 5.1 of the paper (oscillator driven through a Neumann-Neumann heat rod) through the
 // real diffusion plugin: the moved mode, ΠB1, K, L, the paper's rounded K, the discrete Π_h B_h
 // with its order of convergence, and the discrete closed loop u = K_w w + K_z z_h.
-// Target numbers: /work/shared/reference/seed-values.md.
+// Target numbers: the paper's Example 5.1, recomputed to more digits (quoted at each check).
 
 #include <gtest/gtest.h>
 

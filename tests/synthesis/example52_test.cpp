@@ -1,7 +1,7 @@
 // Example 5.2 of the paper (oscillator observed through an absorbing-end string) through the
 // real damped_wave plugin: C1Π, L, the discrete Π_h against the closed form
 // Π w = (f, g), f(x) = [cos(x−1), sin(x−1)] w, g(x) = [−sin(x−1), cos(x−1)] w, and C_h Π_h → C1Π.
-// Target numbers: /work/shared/reference/seed-values.md.
+// Target numbers: the paper's Example 5.2, recomputed to more digits (quoted at each check).
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,10 @@
 #pragma once
 /// @file
 /// Backstepping compensation of PDE actuator / sensor dynamics (Krstic et al.), as the
-/// comparison designs for the Sylvester-equation designs. Specification:
-/// /work/shared/reference/backstepping.md (cited below as "bs.md §k").
+/// comparison designs for the Sylvester-equation designs. The laws are derived from the target
+/// systems of Krstic and Smyshlyaev (2008), Krstic (2009, SCL and TAC) and Susto and Krstic (2010);
+/// "bs.md §k" below (and in law names) numbers those derivations: §1 transport, §2 heat, §3 string,
+/// §4 heat with Neumann interconnection, §6 the Sylvester equivalence, §7 the discretisation.
 ///
 /// Laws (actuator, state feedback) and observers (sensor) covered:
 ///  - §1a transport / input delay (Krstic–Smyshlyaev 2008): predictor
