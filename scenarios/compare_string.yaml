@@ -8,7 +8,7 @@
 #
 # What it shows. The two families do not cover the same strings. The Sylvester design needs an
 # exponentially stable PDE (Assumption 3.1): this string is not, and pdeode refuses that
-# column, saying why. Backstepping (bs.md §3a) brings its own damping through the target
+# column, saying why. Backstepping (docs/backstepping.md §3a) brings its own damping through the target
 # system's boundary condition w_x(0) = c w_t(0) (design.backstepping.string_damping, c = 0.5),
 # which puts the target string's eigenvalues on Re λ = ln|(1 − c)/(1 + c)|/2 ≈ −0.55.
 # What a reader should see (`pdeode compare scenarios/compare_string.yaml`): a refused

@@ -47,7 +47,7 @@
 ///   v̇_0 = 2c²(z_1 − z_0)/h² − (2c²k/h) v_0 (damped; k = 0: free) and
 ///   v̇_N = 2c²(z_{N−1} − z_N)/h² + (2c²/h) u (Neumann). A Dirichlet input enters the stencil of
 ///   node N−1; a fixed end sets z_0 = 0.
-///   Grid-mode damping (backstepping.md §7): the central scheme keeps grid-scale modes with group
+///   Grid-mode damping (docs/backstepping.md §7): the central scheme keeps grid-scale modes with group
 ///   velocity → 0 that never reach the damped boundary (Re λ ≈ −1e-6 for Example 5.2). We add a
 ///   Kelvin–Voigt term β z_xxt with β = ν c h²/ℓ, assembled as the dissipative graph Laplacian
 ///   −(β/h) Σ (v_{j+1} − v_j)² over the edges whose two velocities are known (a Dirichlet node's

@@ -1,5 +1,5 @@
 #pragma once
-// Shared fixtures of the backstepping tests: the test plant of backstepping.md §8, Gauss–Legendre
+// Shared fixtures of the backstepping tests: the test plant of docs/backstepping.md §8, Gauss–Legendre
 // quadrature, the plugin configurations the laws cover, closed-loop matrices and eigenvalue matching.
 
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@ namespace pdeode::synthesis::bstest {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-// backstepping.md §8: A (eigenvalues 0.955, −0.18 ± 0.96i), B, C, K (σ(A+BK) ≈ {−1,−1.5,−2}),
+// docs/backstepping.md §8: A (eigenvalues 0.955, −0.18 ± 0.96i), B, C, K (σ(A+BK) ≈ {−1,−1.5,−2}),
 // L (σ(A−LC) ≈ {−2,−2.5,−3}). K, L are given to 9 digits, so the tests compare with σ(A+BK)
 // and σ(A−LC) as computed, never with the rounded nominal values.
 struct Plant {

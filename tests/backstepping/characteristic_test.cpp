@@ -1,4 +1,4 @@
-// Test 1 (backstepping.md §8): the characteristic-function identities. Inserting e^{st}(X0, φ(x))
+// Test 1 (docs/backstepping.md §8): the characteristic-function identities. Inserting e^{st}(X0, φ(x))
 // into the original closed loop (plant + law, or observer error system) gives a scalar Δ(s)
 // whose zeros are the closed-loop eigenvalues; the kernels are right iff
 //     Δ(s) = f_target(s) · det(sI − A − BK) / det(sI − A)      (A − LC for observers),
@@ -121,7 +121,7 @@ TEST_P(Characteristic, Observers) {
   EXPECT_LT(e1, kTol) << "§1b delay observer, D = " << d;
   EXPECT_LT(e2, kTol) << "§2b heat observer, D = " << d;
 
-  // §3b (derived in bs.md only): Δ(s) = cosh(sD) + c(s + CL) sinh(sD)/s + C R(s) G(D) L
+  // §3b (derived in docs/backstepping.md only): Δ(s) = cosh(sD) + c(s + CL) sinh(sD)/s + C R(s) G(D) L
   //   + ∫ sinh(s(D−y))/s · C G(y) (A + s) L dy.
   for (const double c : {0.5, 1.0, 2.0}) {
     const Eigen::VectorXd gd = ObserverOdeGain(Law::kString, p.A, p.L, d, c);
@@ -144,7 +144,7 @@ TEST_P(Characteristic, Observers) {
   }
 }
 
-// Negative control (bs.md §0 pitfall): the block [I 0] e^{Mx} [0; I] = A·Sh is NOT Sh; a heat
+// Negative control (docs/backstepping.md §0 pitfall): the block [I 0] e^{Mx} [0; I] = A·Sh is NOT Sh; a heat
 // kernel built from it must fail the identity by O(1).
 TEST(CharacteristicControl, WrongHeatBlockFails) {
   const double d = 1.0;

@@ -1,7 +1,7 @@
-// Test 3 (backstepping.md §6): with K_N = K e^{ED} (transport) or K Ch_E(D) (heat, Dirichlet
+// Test 3 (docs/backstepping.md §6): with K_N = K e^{ED} (transport) or K Ch_E(D) (heat, Dirichlet
 // interconnection) or K Sh_E(D) (Neumann interconnection), the Sylvester law
 // u = K_N (w + Π_h z), Π_h from numerics::SolveDiscreteSylvesterActuator (convention
-// E Π = Π A_h + F C_h, the negative of bs.md §6's Π), coincides with the backstepping law up to
+// E Π = Π A_h + F C_h, the negative of docs/backstepping.md §6's Π), coincides with the backstepping law up to
 // the discretisation error. Compared: K_w exactly (up to the algebraic-loop factor, which the
 // Sylvester law does not have, O(h) for transport, 1 for heat), K_z rows relative to their norm,
 // and the action of K_z on smooth profiles (what the laws do to resolved states).

@@ -2,7 +2,7 @@
 // quadrature of the kernels on the plugin nodes, algebraic loop solved) closed around the
 // plugin's A_h, B_h, C_h give eigenvalues near σ(E + F K) (and, for heat, near the target PDE
 // spectrum −((2k+1)π/(2D))²) that converge as N grows. Errors are those of the schemes
-// (second-order FD/upwind, trapezoid; bs.md §7: heat ~1e-4–3e-3 at N = 300), so the tests check
+// (second-order FD/upwind, trapezoid; docs/backstepping.md §7: heat ~1e-4–3e-3 at N = 300), so the tests check
 // (a) an absolute bound at the finer grid and (b) that the error decreases by the expected
 // factor between the two grids. Observed values are printed.
 #include <cstdio>
@@ -98,7 +98,7 @@ TEST(Spectrum, StringActuatorLowFrequency) {
     std::printf("string §3a c=%.1f: ODE eig err %.2e (N=100), %.2e (N=200); PDE rel err %.2e, %.2e\n",
                 c, e1.ode, e2.ode, e1.pde, e2.pde);
     // Second order once the σ(0) U̇ endpoint term uses u_t(x_{N−1}) (observed ratio ≈ 4;
-    // dropping it, bs.md §7, gave O(h) errors 0.16–0.22 at N = 200). The target string
+    // dropping it, docs/backstepping.md §7, gave O(h) errors 0.16–0.22 at N = 200). The target string
     // eigenvalues are matched relatively (the first four of the set).
     EXPECT_LT(e2.ode, 1e-2) << c;
     EXPECT_LT(e2.pde, 1e-3) << c;
@@ -119,7 +119,7 @@ TEST(Spectrum, TransportObserver) {
 TEST(Spectrum, HeatObserver) {
   // σ(A − LC) = {−2, −2.5, −3}: −2.5 nearly coincides with the first target PDE eigenvalue
   // −π²/4 = −2.467; the near-double eigenvalue is ill-conditioned (error ~ sqrt of the
-  // perturbation), bs.md §7 reports ~2e-2 there. So −2.5 and −π²/4 get a 3e-2 bound, the
+  // perturbation), docs/backstepping.md §7 reports ~2e-2 there. So −2.5 and −π²/4 get a 3e-2 bound, the
   // others the O(h²) bound 3e-3 of the actuator tests.
   const plugins::diffusion::DiffusionModel model(HeatConfig());
   const Plant p = TestPlant();

@@ -93,7 +93,7 @@ Eigen::VectorXcd ObserverEigenvalues(const Scenario& scenario, PluginRegistry& r
 }
 
 TEST(BacksteppingScenario, HeatObserverErrorConvergesToTheObserverPoles) {
-  // bs.md §2b: the error system's spectrum → σ(E − L_bs G) ∪ the target rod as h → 0, at the
+  // docs/backstepping.md §2b: the error system's spectrum → σ(E − L_bs G) ∪ the target rod as h → 0, at the
   // order of the plugin's second-order finite differences (observed: 1.61 from N = 40 to 80,
   // 1.84 from 80 to 160, above 1.8 from 160 to 320 — pre-asymptotic below N = 80).
   auto registry = BuiltPlugins();
@@ -131,19 +131,19 @@ void ExpectDesignError(const Scenario& scenario, PluginRegistry& registry, const
 
 TEST(BacksteppingScenario, RefusesWhatNoLawCovers) {
   auto registry = BuiltPlugins();
-  // A Robin end: G(s) is none of bs.md's transfer functions.
+  // A Robin end: G(s) is none of docs/backstepping.md's transfer functions.
   ExpectDesignError(LoadScenarioText(kHeatOutputFeedback, "a.yaml",
                                      {"pde.parameters.free_end_bc=robin", "pde.parameters.robin_coefficient=1"}),
                     *registry, "backstepping");
   // The law asked for does not match the PDE.
   ExpectDesignError(LoadScenarioText(kHeatOutputFeedback, "b.yaml", {"design.backstepping.law=transport"}),
                     *registry, "transport");
-  // J ≠ 0 (the control also enters the ODE) is outside bs.md, reported at plant.J.
+  // J ≠ 0 (the control also enters the ODE) is outside docs/backstepping.md, reported at plant.J.
   ExpectDesignError(LoadScenarioText(kHeatOutputFeedback, "c.yaml", {"plant.J=[1, 0]"}), *registry, "plant.J");
   // The paper's Example 5.1 rod has the eigenvalue 0.
   ExpectDesignError(LoadScenario(ScenarioFile("natarajan_ex51.yaml"), {"design.method=backstepping"}), *registry,
                     "not the setting of §2a");
-  // The string observer of bs.md §3b is not offered (it needs dY/dt).
+  // The string observer of docs/backstepping.md §3b is not offered (it needs dY/dt).
   ExpectDesignError(LoadScenario(ScenarioFile("natarajan_ex52.yaml"), {"design.method=backstepping"}), *registry,
                     "backstepping");
 }

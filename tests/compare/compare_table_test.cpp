@@ -92,7 +92,7 @@ TEST(CompareTable, HeatDirichletLoopsHaveTheirTargetSpectra) {
 }
 
 TEST(CompareTable, TransportDesignsCoincideAsBsSection6Says) {
-  // One input: the poles fix K, and K_N = K e^{ED} makes the two laws the same (bs.md §6). The
+  // One input: the poles fix K, and K_N = K e^{ED} makes the two laws the same (docs/backstepping.md §6). The
   // runs then agree up to the discretisation of the predictor's integral (trapezoid, O(h²)).
   ScratchDir dir;
   const Comparison comparison = CompareWithoutMargin(dir, "compare_transport_delay.yaml", {"pde.resolution=100", "simulation.t_end=10"});
@@ -101,7 +101,7 @@ TEST(CompareTable, TransportDesignsCoincideAsBsSection6Says) {
   const auto& s = comparison.designs[0].metrics;
   const auto& b = comparison.designs[1].metrics;
   // ∫|u|² and the spectra agree to the O(h²) discretisation (h = 0.01: 1e-3). The peak is u(0):
-  // z(·, 0) = 0 while z(1, 0) = u(0) ≠ 0 is a jump the trapezoid endpoint term (bs.md §7) sees
+  // z(·, 0) = 0 while z(1, 0) = u(0) ≠ 0 is a jump the trapezoid endpoint term (docs/backstepping.md §7) sees
   // at O(h), so the peaks agree to 2e-2 only.
   EXPECT_NEAR(b.control_energy / s.control_energy, 1.0, 1e-3);
   EXPECT_NEAR(b.peak_control / s.peak_control, 1.0, 2e-2);

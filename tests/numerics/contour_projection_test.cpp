@@ -44,7 +44,7 @@ TEST(ContourProjection, Example51TransferSeriesMatchesClosedForm) {
   }
 }
 
-// Seed value (seed-values.md, recomputed independently to 8 decimals): tolerance 1e-7 covers
+// Seed value (the paper's value, recomputed independently to 8 decimals): tolerance 1e-7 covers
 // the seed's rounding (5e-9) with margin; the quadrature itself is converged to ~1e-13.
 TEST(ContourProjection, Example51PiB) {
   Eigen::MatrixXd e1(3, 3);

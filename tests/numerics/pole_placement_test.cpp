@@ -38,7 +38,7 @@ TEST(PlacePoles, Example51StateFeedback) {
             1e-10);
 }
 
-// L = [−3, −1.75, −0.75]ᵀ is exact (seed-values.md): 1e-12.
+// L = [−3, −1.75, −0.75]ᵀ is exact (the paper's values, recomputed): 1e-12.
 TEST(PlaceObserverPoles, Example51Observer) {
   const Eigen::RowVector3d g(1, 0, 0);
   const PolePlacement p = PlaceObserverPoles(Example51E(), g, Poles({-0.5, -1.0, -1.5}));

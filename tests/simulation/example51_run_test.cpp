@@ -156,7 +156,7 @@ TEST(Example51Run, DecaysAndMatchesAnIndependentModalComputation) {
   ASSERT_EQ(run.t.size(), 401);  // t_end / dt_output + 1
   ASSERT_EQ(run.w.cols(), 2);
 
-  // The claim of the paper (seed-values.md): |w(20)| below 1% of |w(0)|.
+  // The claim of the paper (the paper's values, recomputed): |w(20)| below 1% of |w(0)|.
   const double w0 = run.w.row(0).norm(), w20 = run.w.row(RowAt(run, 20.0, kDt)).norm();
   std::printf("ex51 N=100: |w(0)| = %.6g, |w(20)| = %.6g (ratio %.3g)\n", w0, w20, w20 / w0);
   EXPECT_NEAR(w0, std::sqrt(2.0), 1e-15);

@@ -29,6 +29,13 @@ std::string ReadFile(const std::string& path) {
   return text.str();
 }
 
+/// Writes `text` to scratch/name and returns the path.
+std::string WriteIn(const ScratchDir& scratch, const std::string& name, const std::string& text) {
+  const auto path = scratch / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
 /// Exit 2, exactly one `pdeode: error:` line, containing every fragment.
 void ExpectRefusal(const std::vector<std::string>& args, const std::vector<std::string>& fragments) {
   const CliResult result = RunCli(args);
@@ -118,11 +125,7 @@ TEST(ReaderLimits, ALongScenarioIsStoredWhole) {
 
 TEST(ReaderLimits, WhatTheReaderCannotTakeWholeIsRefused) {
   const ScratchDir scratch;
-  const auto write = [&](const std::string& name, const std::string& text) {
-    const auto path = scratch / name;
-    std::ofstream(path) << text;
-    return path.string();
-  };
+  const auto write = [&](const std::string& name, const std::string& text) { return WriteIn(scratch, name, text); };
   ExpectRefusal({"design", write("two.yaml", ReadFile(Ex51()) + "---\nname: second\n")},
                 {"two.yaml:", "2 YAML documents"});
   ExpectRefusal({"design", scratch.path().string()}, {"is a folder"});
@@ -210,11 +213,7 @@ TEST(Concurrency, AFileBeingWrittenIsNotOverwrittenAndAFolderHoldsOneBatch) {
 
 TEST(ReaderMessages, TheyPointWhereTheMistakeIs) {
   const ScratchDir scratch;
-  const auto write = [&](const std::string& name, const std::string& text) {
-    const auto path = scratch / name;
-    std::ofstream(path) << text;
-    return path.string();
-  };
+  const auto write = [&](const std::string& name, const std::string& text) { return WriteIn(scratch, name, text); };
   // Reported one line late, at the next key, before.
   ExpectRefusal({"design", write("unclosed.yaml", "name: x\nplant:\n  E: [[0, 1], [-1, 0]\n  F: [0, 1]\n")},
                 {"unclosed.yaml:3:6:", "never closed"});

@@ -1,4 +1,4 @@
-// Backstepping laws and observers of bs.md (see backstepping.h for conventions and provenance).
+// Backstepping laws and observers of docs/backstepping.md (see backstepping.h for conventions and provenance).
 #include "pdeode/synthesis/backstepping.h"
 
 #include <fmt/format.h>
@@ -136,7 +136,7 @@ CoshSinh MatrixCoshSinh(const MatrixXd& a, double x) {
   m.topRightCorner(n, n) = a;
   m.bottomLeftCorner(n, n).setIdentity();
   const MatrixXd e = (m * x).exp();
-  // e^{Mx} = [[Ch, A Sh], [Sh, Ch]]: Sh is the LOWER-left block (bs.md §0 pitfall).
+  // e^{Mx} = [[Ch, A Sh], [Sh, Ch]]: Sh is the LOWER-left block (docs/backstepping.md §0 pitfall).
   return {e.topLeftCorner(n, n), e.bottomLeftCorner(n, n)};
 }
 
@@ -220,7 +220,7 @@ MatrixXd EquivalentSylvesterGain(BacksteppingLaw law, const MatrixXd& a, const M
     default: break;
   }
   throw DesignError(fmt::format(
-      "backstepping: no Sylvester-equivalent gain is stated for the law '{}' (bs.md §6 covers "
+      "backstepping: no Sylvester-equivalent gain is stated for the law '{}' (docs/backstepping.md §6 covers "
       "transport and heat only)",
       ToString(law)));
 }
@@ -232,7 +232,7 @@ IdentifiedConfiguration IdentifyConfiguration(const PdeModel& model, Backsteppin
   const Eigen::MatrixXcd g1 = model.TransferFunction(Complex(1.0, 0.0));
   if (g1.rows() != 1 || g1.cols() != 1) {
     throw DesignError(fmt::format(
-        "backstepping: the PDE has {} outputs and {} inputs; the laws of bs.md are for one "
+        "backstepping: the PDE has {} outputs and {} inputs; the laws of docs/backstepping.md are for one "
         "boundary input and one output",
         g1.rows(), g1.cols()));
   }
@@ -261,7 +261,7 @@ IdentifiedConfiguration IdentifyConfiguration(const PdeModel& model, Backsteppin
                                             : std::string("G(1) does not fit"));
   }
   throw DesignError(fmt::format(
-      "backstepping: the PDE's transfer function is not one a backstepping law of bs.md covers "
+      "backstepping: the PDE's transfer function is not one a backstepping law of docs/backstepping.md covers "
       "(G(1) = {:.6g}{:+.6g}i; tolerance {:.1e}):{}\nCovered: transport z_t = z_x (speed rescaled, "
       "no reaction); heat with Neumann end at the ODE and Dirichlet input (§2a); heat with "
       "Dirichlet end and flux output (Neumann interconnection §4); undamped string with free end "
@@ -278,7 +278,7 @@ void RefuseUnstableModes(const PdeModel& model) {
   std::string values;
   for (const auto& mode : modes) values += fmt::format("{}{:g}", values.empty() ? "" : ", ", mode.eigenvalue);
   throw DesignError(fmt::format(
-      "backstepping: the PDE has eigenvalues with Re >= 0 ({}); the laws of bs.md act on a stable "
+      "backstepping: the PDE has eigenvalues with Re >= 0 ({}); the laws of docs/backstepping.md act on a stable "
       "PDE with a Dirichlet input (e.g. the paper's Example 5.1, a Neumann input on a rod with the "
       "eigenvalue 0, is not the setting of §2a). Use design.method: sylvester, which moves such "
       "modes into the ODE",
@@ -336,7 +336,7 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
   if (!RowIsZero(pz->map, last)) {
     throw DesignError(fmt::format(
         "backstepping ({}): the input node x = l is a state of the discrete view, so the input is "
-        "not a Dirichlet (value) input as the laws of bs.md assume (G(s) matches, the boundary "
+        "not a Dirichlet (value) input as the laws of docs/backstepping.md assume (G(s) matches, the boundary "
         "conditions do not); refused",
         ToString(id.law)));
   }
@@ -356,13 +356,13 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
   switch (id.law) {
     case BacksteppingLaw::kTransport:
       out.law_name = role == Role::kActuator
-                         ? "bs.md §1a transport/delay predictor (Krstic-Smyshlyaev 2008) [derived]"
-                         : "bs.md §1b sensor-delay observer (Krstic-Smyshlyaev 2008) [derived]";
+                         ? "docs/backstepping.md §1a transport/delay predictor (Krstic-Smyshlyaev 2008) [derived]"
+                         : "docs/backstepping.md §1b sensor-delay observer (Krstic-Smyshlyaev 2008) [derived]";
       break;
     case BacksteppingLaw::kHeat:
       out.law_name = role == Role::kActuator
-                         ? "bs.md §2a heat actuator (Krstic 2009 SCL) [derived]"
-                         : "bs.md §2b heat sensor observer (Krstic 2009 SCL) [derived here, "
+                         ? "docs/backstepping.md §2a heat actuator (Krstic 2009 SCL) [derived]"
+                         : "docs/backstepping.md §2b heat sensor observer (Krstic 2009 SCL) [derived here, "
                            "not taken from the paper]";
       for (int k = 0; k < 6; ++k) {
         out.target_pde_eigenvalues.conservativeResize(k + 1);
@@ -370,14 +370,14 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
       }
       break;
     case BacksteppingLaw::kHeatNeumannInterconnection:
-      out.law_name = "bs.md §4 heat, Neumann interconnection (Susto-Krstic 2010) [derived]";
+      out.law_name = "docs/backstepping.md §4 heat, Neumann interconnection (Susto-Krstic 2010) [derived]";
       for (int k = 1; k <= 6; ++k) {
         out.target_pde_eigenvalues.conservativeResize(k);
         out.target_pde_eigenvalues(k - 1) = -std::pow(k * kPi / id.D, 2);
       }
       break;
     case BacksteppingLaw::kString: {
-      out.law_name = "bs.md §3a string actuator (Krstic 2009 TAC) [derived]";
+      out.law_name = "docs/backstepping.md §3a string actuator (Krstic 2009 TAC) [derived]";
       const int count = 6;
       if (std::abs(c - 1.0) > 1e-14) {
         out.target_pde_eigenvalues.resize(count);
@@ -416,7 +416,7 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
     }
     double loop = 0.0;
     if (RowIsZero(pz->map, last)) {
-      loop = qz(last);  // u(D) = U: the algebraic loop of bs.md §7
+      loop = qz(last);  // u(D) = U: the algebraic loop of docs/backstepping.md §7
       qz(last) = 0.0;
     }
     if (wave) {
@@ -448,12 +448,12 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
   // Sensor.
   if (id.law == BacksteppingLaw::kHeatNeumannInterconnection) {
     throw DesignError(
-        "backstepping: no observer is given for the Neumann interconnection (bs.md §4 treats the "
+        "backstepping: no observer is given for the Neumann interconnection (docs/backstepping.md §4 treats the "
         "actuator only)");
   }
   if (id.law == BacksteppingLaw::kString) {
     throw DesignError(
-        "backstepping: the string sensor observer of bs.md §3b (derived there, not from the "
+        "backstepping: the string sensor observer of docs/backstepping.md §3b (derived there, not from the "
         "paper) needs the output derivative dY/dt in its boundary condition, and its delayed-output "
         "alternative needs 2D of stored output; neither fits the host's observer structure "
         "(injection through C_h z_hat - y only). Refused.");

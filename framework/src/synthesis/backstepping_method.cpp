@@ -69,11 +69,7 @@ class BacksteppingRecord final : public DesignRecord {
     } else {
       sink.Matrix("Pi2L", d_.law.Pi2L);
     }
-    sink.Matrix("K", d_.K);
-    sink.Matrix("L", d_.L);
-    sink.Matrix("L_w", d_.L_w);
-    sink.Eigenvalues("achieved_eigs_K", d_.achieved_eigs_K);
-    sink.Eigenvalues("achieved_eigs_L", d_.achieved_eigs_L);
+    StoreGains(sink, d_.K, d_.L, d_.L_w, d_.achieved_eigs_K, d_.achieved_eigs_L);
     sink.Eigenvalues("target_pde_eigenvalues", d_.law.target_pde_eigenvalues);
     sink.Real("normalized_length", d_.law.D);
     sink.Real("loop_factor", d_.law.loop_factor);

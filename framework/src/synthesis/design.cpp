@@ -12,6 +12,15 @@ void DesignPromise::Add(const Eigen::VectorXcd& values, const std::string& what)
   for (Eigen::Index i = 0; i < values.size(); ++i) targets.push_back({values(i), what});
 }
 
+void StoreGains(RecordSink& sink, const Eigen::MatrixXd& k, const Eigen::MatrixXd& l, const Eigen::MatrixXd& l_w,
+                const Eigen::VectorXcd& achieved_k, const Eigen::VectorXcd& achieved_l) {
+  sink.Matrix("K", k);
+  sink.Matrix("L", l);
+  sink.Matrix("L_w", l_w);
+  sink.Eigenvalues("achieved_eigs_K", achieved_k);
+  sink.Eigenvalues("achieved_eigs_L", achieved_l);
+}
+
 const DesignMethodEntry& FindDesignMethod(const MethodName& method) {
   std::string names;
   for (const auto& entry : DesignMethods()) {

@@ -63,11 +63,7 @@ class SylvesterRecord final : public DesignRecord {
       sink.Matrix("CPi_h", d.PiB_h);
       sink.Matrix("Pi2L", d.Pi2L);
     }
-    sink.Matrix("K", d.K);
-    sink.Matrix("L", d.L);
-    sink.Matrix("L_w", d.L_w);
-    sink.Eigenvalues("achieved_eigs_K", d.achieved_eigs_K);
-    sink.Eigenvalues("achieved_eigs_L", d.achieved_eigs_L);
+    StoreGains(sink, d.K, d.L, d.L_w, d.achieved_eigs_K, d.achieved_eigs_L);
     sink.Matrix("Pi_h", d.Pi_h);
     sink.Real("projection_error_estimate", d.projection.error_estimate);
     sink.Real("pi_relative_residual", d.pi_residual);

@@ -47,7 +47,7 @@ struct CompareOptions {
 struct DesignColumn {
   std::string method;  ///< the design method, e.g. "sylvester"
   std::string status;  ///< `complete`, `refused: <why>` (the design does not apply) or `failed: <why>`
-  std::string law;     ///< what was designed (theorem or bs.md law)
+  std::string law;     ///< what was designed (theorem or docs/backstepping.md law)
   std::filesystem::path file;  ///< empty when refused
   simulation::RunMetrics metrics;
   Eigen::Index states{0};

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// ΠB1 and C1Π from the PDE's transfer function alone (paper Lemma 3.1 / Lemma 4.1,
-/// DESIGN.md §4 step 4), by the Riesz–Dunford integral evaluated with the trapezoid rule.
+/// a step of synthesis/sylvester_design.cpp), by the Riesz–Dunford integral evaluated with the trapezoid rule.
 ///
 /// Derivation (actuator case, Theorem 3.2 with A1, B1, C1, G(s) = C1Λ (sI − A1)⁻¹ B1). For Γ a
 /// contour enclosing σ(E1) and leaving σ(A1) outside,

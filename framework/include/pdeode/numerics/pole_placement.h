@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Eigenvalue assignment for the finite-dimensional gains (DESIGN.md §4 step 6).
+/// Eigenvalue assignment for the finite-dimensional gains (a step of synthesis/sylvester_design.cpp).
 ///
 /// Sign convention — pdeode uses **A + B K** everywhere, like the paper (E1 + ΠB1 K and
 /// E1 + L C1Π Hurwitz): PlacePoles(A, B, poles) returns K with σ(A + B K) = poles, and

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Continuous-time algebraic Riccati equation and LQR (DESIGN.md §4 step 6, the LQR option).
+/// Continuous-time algebraic Riccati equation and LQR (a step of synthesis/sylvester_design.cpp, the LQR option).
 /// Sign convention as in pole_placement.h: the returned gain K makes A + B K Hurwitz.
 
 #include <Eigen/Dense>

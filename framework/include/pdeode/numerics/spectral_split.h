@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Splitting E into its unstable and stable parts (paper eq. act:Edecom, DESIGN.md §4 step 1).
+/// Splitting E into its unstable and stable parts (paper eq. act:Edecom, a step of synthesis/sylvester_design.cpp).
 
 #include <Eigen/Dense>
 

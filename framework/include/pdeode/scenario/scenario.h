@@ -71,7 +71,7 @@ struct MethodName {
 /// `design.backstepping:` — options of the backstepping laws (framework/.../backstepping.h).
 struct BacksteppingSection {
   std::string law{"auto"};     ///< auto | transport | heat | heat_neumann | string
-  double string_damping{1.0};  ///< c > 0 of bs.md §3a (target w_x(0) = c w_t(0))
+  double string_damping{1.0};  ///< c > 0 of docs/backstepping.md §3a (target w_x(0) = c w_t(0))
   InputLocation at;
 };
 

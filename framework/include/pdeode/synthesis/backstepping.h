@@ -3,8 +3,7 @@
 /// Backstepping compensation of PDE actuator / sensor dynamics (Krstic et al.), as the
 /// comparison designs for the Sylvester-equation designs. The laws are derived from the target
 /// systems of Krstic and Smyshlyaev (2008), Krstic (2009, SCL and TAC) and Susto and Krstic (2010);
-/// "bs.md §k" below (and in law names) numbers those derivations: §1 transport, §2 heat, §3 string,
-/// §4 heat with Neumann interconnection, §6 the Sylvester equivalence, §7 the discretisation.
+/// docs/backstepping.md states them, and "§k" below (and in law names) cites its sections.
 ///
 /// Laws (actuator, state feedback) and observers (sensor) covered:
 ///  - §1a transport / input delay (Krstic–Smyshlyaev 2008): predictor
@@ -18,11 +17,11 @@
 ///  - §3a string with a free end at the ODE (Krstic 2009 TAC), design damping c > 0:
 ///        U = K G(D) X + ∫ k(D−y) u dy + ∫ σ(D−y) u_t dy  (G = cosh(Ax) + c sinh(Ax)).
 /// Ch(x) = Σ A^k x^{2k}/(2k)!, Sh(x) = Σ A^k x^{2k+1}/(2k+1)! are read off e^{Mx},
-/// M = [[0, A], [I, 0]]: Ch = [I 0] e^{Mx} [I; 0], Sh = [0 I] e^{Mx} [I; 0] (bs.md §0).
+/// M = [[0, A], [I, 0]]: Ch = [I 0] e^{Mx} [I; 0], Sh = [0 I] e^{Mx} [I; 0] (docs/backstepping.md §0).
 ///
-/// PROVENANCE. bs.md had only the abstracts of the papers: every formula there is DERIVED from the
-/// stated target systems and checked numerically; the observers §1b, §2b and in particular the
-/// string observer §3b are derived there, not copied from the papers. The §3b observer needs the
+/// PROVENANCE. Every formula is DERIVED from the papers' stated target systems and checked
+/// numerically; the observers §1b, §2b and in particular the string observer §3b are derived,
+/// not copied from the papers. The §3b observer needs the
 /// output derivative Ẏ (or 2D of stored output for the delayed-output alternative); neither fits
 /// the host's observer structure (injection through C_h ẑ − y only), so DesignBackstepping
 /// refuses the string in the sensor role; its kernels are available below (StringObserverShape)
@@ -36,11 +35,11 @@
 ///
 /// SIGN CONVENTIONS (differ from the Sylvester code, read this):
 ///  - actuator gain K (m × n) with E + F K Hurwitz (as the Sylvester code's K on the stable part);
-///  - observer gain L (n × p) with E − L G Hurwitz (bs.md §0). The Sylvester code uses E + L G;
+///  - observer gain L (n × p) with E − L G Hurwitz (docs/backstepping.md §0). The Sylvester code uses E + L G;
 ///    pass −L_sylvester. The host's observer is ŵ' = Eŵ + L_w (C_h ẑ − y) + F u,
 ///    ẑ' = A_h ẑ + B_h G ŵ + Pi2L (C_h ẑ − y), so the returned L_w = −(ODE gain) and
-///    Pi2L = −(PDE injection kernel at the nodes) (the injection is on y − ŷ in bs.md).
-///  - Equivalence with the Sylvester law (bs.md §6): in the solver's convention E Π = Π A_h + F C_h
+///    Pi2L = −(PDE injection kernel at the nodes) (the injection is on y − ŷ in docs/backstepping.md).
+///  - Equivalence with the Sylvester law (docs/backstepping.md §6): in the solver's convention E Π = Π A_h + F C_h
 ///    (numerics::SolveDiscreteSylvesterActuator), the Sylvester law is u = K_N (w + Π_h z), and it
 ///    coincides with the backstepping law for K_N = K e^{ED} (transport), K Ch(D) (heat §2a),
 ///    K Sh(D) (heat §4) — see EquivalentSylvesterGain().
@@ -48,10 +47,10 @@
 /// DISCRETE LEVEL. ∫ kernel(y) u(y) dy becomes a row vector on the plugin's state: trapezoid
 /// weights on the plugin nodes times the kernel at the nodes, mapped through the profile map
 /// ("z", or "displacement" / "velocity"). The input node x = ℓ is not a state; its trapezoid term
-/// multiplies U itself (bs.md §7): transport and string solve the algebraic loop,
+/// multiplies U itself (docs/backstepping.md §7): transport and string solve the algebraic loop,
 ///     U = (...)/(1 − (h/2s) kernel(0)),
 /// heat has kernel Sh(0) = 0 there (no loop). The string's σ(0) U̇ endpoint term (U̇ is not in the
-/// state) uses u_t(x_{N−1}) = U̇ + O(h), which keeps the law second order; dropping it (bs.md §7)
+/// state) uses u_t(x_{N−1}) = U̇ + O(h), which keeps the law second order; dropping it (docs/backstepping.md §7)
 /// gave O(h) eigenvalue errors of 0.2 at N = 200. Before the law is assembled, the discrete view
 /// is checked to have a Dirichlet input node that is not a state and y = u(0) (or u(0) = 0 for
 /// §4): a transfer function alone does not fix the boundary conditions.
@@ -86,7 +85,7 @@ struct BacksteppingOptions {
 struct BacksteppingDesign {
   Role role{Role::kActuator};
   BacksteppingLaw law{BacksteppingLaw::kTransport};
-  std::string law_name;        ///< e.g. "bs.md §2a heat actuator (Krstic 2009 SCL)"
+  std::string law_name;        ///< e.g. "docs/backstepping.md §2a heat actuator (Krstic 2009 SCL)"
   double D{0.0};               ///< normalized length (delay, or ℓ/√a, or ℓ/c)
   double scale{1.0};           ///< s = ℓ/D, ξ = x/s
   double string_damping{0.0};  ///< c (string only)
@@ -117,7 +116,7 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
                                       const BacksteppingOptions& options = {});
 
 /// @throws DesignError naming the eigenvalues when the PDE has modes with Re >= 0 (no law of
-///         bs.md covers them).
+///         docs/backstepping.md covers them).
 void RefuseUnstableModes(const PdeModel& model);
 
 /// The configuration identified from G(s): the law and the normalized length D.
@@ -132,7 +131,7 @@ IdentifiedConfiguration IdentifyConfiguration(const PdeModel& model, Backsteppin
 
 // --- continuous kernels (exposed for verification) ---------------------------------------------
 
-/// Ch(x), Sh(x) of A from one expm of M = [[0, A], [I, 0]] (bs.md §0).
+/// Ch(x), Sh(x) of A from one expm of M = [[0, A], [I, 0]] (docs/backstepping.md §0).
 struct CoshSinh {
   Eigen::MatrixXd ch, sh;
 };
@@ -153,7 +152,7 @@ double ActuatorVelocityKernel(BacksteppingLaw law, const Eigen::MatrixXd& a,
                               const Eigen::MatrixXd& b, const Eigen::MatrixXd& k, double xi,
                               double c = 1.0);
 
-/// Observer, bs.md sign: X̂' = AX̂ + BU + ℓ_X (Y − û(0)), û_t = (PDE) + ℓ(x) (Y − û(0)).
+/// Observer, docs/backstepping.md sign: X̂' = AX̂ + BU + ℓ_X (Y − û(0)), û_t = (PDE) + ℓ(x) (Y − û(0)).
 /// ℓ_X = e^{AD}L (transport), Ch(D)L (heat), G(D)L (string §3b, derived only).
 Eigen::VectorXd ObserverOdeGain(BacksteppingLaw law, const Eigen::MatrixXd& a,
                                 const Eigen::MatrixXd& l, double d, double c = 1.0);
@@ -164,7 +163,7 @@ double ObserverPdeGain(BacksteppingLaw law, const Eigen::MatrixXd& a, const Eige
 /// G(x) = cosh(Ax) + c sinh(Ax) (the §3a / §3b shape function).
 Eigen::MatrixXd StringObserverShape(const Eigen::MatrixXd& a, double x, double c);
 
-/// K_N of bs.md §6 for which the Sylvester law u = K_N (w + Π z) equals the backstepping law.
+/// K_N of docs/backstepping.md §6 for which the Sylvester law u = K_N (w + Π z) equals the backstepping law.
 /// @throws DesignError for the string (no such simple relation is claimed).
 Eigen::MatrixXd EquivalentSylvesterGain(BacksteppingLaw law, const Eigen::MatrixXd& a,
                                         const Eigen::MatrixXd& k, double d);

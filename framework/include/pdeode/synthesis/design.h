@@ -71,6 +71,11 @@ class RecordSink {
   virtual void Integer(const std::string& name, std::int64_t value) = 0;
 };
 
+/// The datasets every method's gains are stored under: K, L, L_w, achieved_eigs_K,
+/// achieved_eigs_L (docs/hdf5-layout.md, /design).
+void StoreGains(RecordSink& sink, const Eigen::MatrixXd& k, const Eigen::MatrixXd& l, const Eigen::MatrixXd& l_w,
+                const Eigen::VectorXcd& achieved_k, const Eigen::VectorXcd& achieved_l);
+
 /// A method's own record of one design.
 class DesignRecord {
  public:
