@@ -2,7 +2,7 @@
 // conformance_suite.h). Each loads the plugin from the build's plugin folder, checks schema and
 // shapes, and runs RunConformance (G_h -> G at the declared order, eigenvalues, spectrum).
 // `ctest -V -R PluginConformance` prints every report with the observed orders.
-#include "tests/conformance/conformance_suite.h"
+#include "pdeode/testing/conformance_suite.h"
 
 // Configurations with an eigenvalue that A_h reproduces exactly (λ = 0: the Neumann-Neumann
 // constant mode, the damped-wave rigid mode) exercise the round-off threshold of check 2, which

@@ -2,7 +2,7 @@
 /// @file
 /// The reusable conformance suite for PDE plugins: one line per plugin configuration.
 ///
-///   #include "tests/conformance/conformance_suite.h"
+///   #include "pdeode/testing/conformance_suite.h"
 ///   PDEODE_PLUGIN_CONFORMANCE(DiffusionExample51, "diffusion", {{"input_type", "flux"}});
 ///   PDEODE_PLUGIN_CONFORMANCE(DiffusionDefaults, "diffusion", {});
 ///   PDEODE_PLUGIN_CONFORMANCE_AT(MyLag, "/path/to/example_lag.so", "example_lag", {});
