@@ -10,8 +10,10 @@ add_library(pdeode_framework SHARED
   src/core/memory.cpp
   src/pde/parameters.cpp
   src/pde/conformance.cpp
+  src/pde/contract.cpp
   src/pde/operator.cpp
   src/plugin/registry.cpp
+  src/plugin/checked_model.cpp
   src/scenario/scenario.cpp
   src/storage/design_record.cpp
   src/storage/h5_file.cpp

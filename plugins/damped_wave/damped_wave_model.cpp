@@ -85,16 +85,14 @@ void SortEigenvalues(std::vector<Complex>& values, double scale) {
 const ParameterSchema& DampedWaveSchema() {
   static const ParameterSchema schema = [] {
     ParameterSchema s;
-    s.AddReal("length", 1.0, "m", "length ℓ of the string (0, ℓ); the ODE sits at x = 0", 0.0,
-              std::nullopt, /*minimum_exclusive=*/true);
-    s.AddReal("speed", 1.0, "m/s", "wave speed c in z_tt = c² z_xx − d z_t", 0.0, std::nullopt,
-              /*minimum_exclusive=*/true);
-    s.AddReal("damping", 0.0, "1/s", "viscous damping d ≥ 0 in z_tt = c² z_xx − d z_t", 0.0);
+    s.AddReal("length", 1.0, "m", "length ℓ of the string (0, ℓ); the ODE sits at x = 0", Range::Above(0.0));
+    s.AddReal("speed", 1.0, "m/s", "wave speed c in z_tt = c² z_xx − d z_t", Range::Above(0.0));
+    s.AddReal("damping", 0.0, "1/s", "viscous damping d ≥ 0 in z_tt = c² z_xx − d z_t", Range::AtLeast(0.0));
     s.AddChoice("left_boundary", "damped", {"free", "fixed", "damped"},
                 "condition at x = 0: free z_x = 0, fixed z = 0, damped z_x = k z_t");
     s.AddReal("boundary_damping", 1.0, "s/m",
-              "k > 0 in the damped end z_x(0) = k z_t(0); c k = 1 absorbs (Example 5.2)", 0.0,
-              std::nullopt, /*minimum_exclusive=*/true);
+              "k > 0 in the damped end z_x(0) = k z_t(0); c k = 1 absorbs (Example 5.2)",
+              Range::Above(0.0));
     s.AddChoice("input", "dirichlet", {"dirichlet", "neumann"},
                 "input at x = ℓ: z(ℓ) = u (dirichlet) or z_x(ℓ) = u (neumann)");
     s.AddChoice("output", "displacement", {"displacement", "velocity", "slope"},
@@ -102,7 +100,7 @@ const ParameterSchema& DampedWaveSchema() {
     s.AddReal("numerical_viscosity", 0.5, "",
               "ν ≥ 0: grid-mode damping β z_xxt, β = ν c h²/ℓ (O(h²) on smooth modes); 0 = plain "
               "central differences",
-              0.0);
+              Range::AtLeast(0.0));
     return s;
   }();
   return schema;

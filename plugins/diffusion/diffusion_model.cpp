@@ -125,8 +125,7 @@ std::string Coordinate(double x) { return fmt::format("{:g}", x); }
 const ParameterSchema& DiffusionSchema() {
   static const ParameterSchema schema = [] {
     ParameterSchema s;
-    s.AddReal("length", 1.0, "m", "rod length ℓ; the domain is (0, ℓ)", 0.0, std::nullopt,
-              /*minimum_exclusive=*/true);
+    s.AddReal("length", 1.0, "m", "rod length ℓ; the domain is (0, ℓ)", Range::Above(0.0));
     s.AddExpression("a", "1", "m^2/s",
                     "diffusivity a(x) in z_t = (a z_x)_x + r z; must be > 0 on [0, ℓ]");
     s.AddExpression("r", "0", "1/s", "reaction coefficient r(x) in z_t = (a z_x)_x + r z");

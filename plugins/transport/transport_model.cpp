@@ -20,10 +20,8 @@ const char* SchemeName(Scheme scheme) {
 const ParameterSchema& TransportSchema() {
   static const ParameterSchema schema = [] {
     ParameterSchema s;
-    s.AddReal("length", 1.0, "m", "length ℓ of the line (0, ℓ); the ODE sits at x = 0", 0.0,
-              std::nullopt, /*minimum_exclusive=*/true);
-    s.AddReal("speed", 1.0, "m/s", "transport speed c, toward x = 0 (delay ℓ/c)", 0.0,
-              std::nullopt, /*minimum_exclusive=*/true);
+    s.AddReal("length", 1.0, "m", "length ℓ of the line (0, ℓ); the ODE sits at x = 0", Range::Above(0.0));
+    s.AddReal("speed", 1.0, "m/s", "transport speed c, toward x = 0 (delay ℓ/c)", Range::Above(0.0));
     s.AddReal("reaction", 0.0, "1/s",
               "reaction r in z_t = c z_x + r z (any sign; the spectrum stays empty, G gains "
               "e^{rℓ/c})");

@@ -61,3 +61,34 @@ target_compile_definitions(external_conformance_test PRIVATE
 gtest_discover_tests(external_conformance_test DISCOVERY_TIMEOUT 60
   TEST_PREFIX "external."
   PROPERTIES FIXTURES_REQUIRED pdeode_external_plugin)
+
+# ---- plugins with one deliberate defect each (tests/verification/lumped_mass_rod.cpp) ----------
+# One source, one plugin per defect, all in their own folder so no other test sees them. Each must
+# be caught: by plugin-check (and the GoogleTest kit), and where it breaks the contract by the
+# host in every command (exit 2, naming the plugin and the method). Defect 3 is an honest
+# first-order scheme declared as such: it must pass.
+set(PDEODE_FLAWED_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/flawed_plugins)
+set(PDEODE_FLAWED_PLUGINS)
+foreach(defect IN ITEMS 1:mass_in_g 2:reaction_sign 3:first_order 4:eigenvalues
+                        5:derivative_sign 6:b_shape 7:nonfinite_g 8:asymmetric_gram)
+  string(REPLACE ":" ";" parts ${defect})
+  list(GET parts 0 number)
+  list(GET parts 1 name)
+  pdeode_add_plugin(NAME lumped_mass_rod_${name}
+    SOURCES ${PROJECT_SOURCE_DIR}/tests/verification/lumped_mass_rod.cpp
+    OUTPUT_DIRECTORY ${PDEODE_FLAWED_PLUGIN_DIR})
+  target_compile_definitions(lumped_mass_rod_${name} PRIVATE LUMPED_MASS_ROD_DEFECT=${number})
+  list(APPEND PDEODE_FLAWED_PLUGINS lumped_mass_rod_${name})
+endforeach()
+# The correct plugin as well, in the same folder, so the tests compare like with like.
+pdeode_add_plugin(NAME lumped_mass_rod_correct
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/verification/lumped_mass_rod.cpp
+  OUTPUT_DIRECTORY ${PDEODE_FLAWED_PLUGIN_DIR})
+list(APPEND PDEODE_FLAWED_PLUGINS lumped_mass_rod_correct)
+
+pdeode_add_test(NAME flawed_plugin_test SOURCES flawed_plugin_test.cpp LIBS hdf5::hdf5)
+target_compile_definitions(flawed_plugin_test PRIVATE
+  PDEODE_FLAWED_PLUGIN_DIR="${PDEODE_FLAWED_PLUGIN_DIR}"
+  PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"
+  PDEODE_SIM_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/simulation/fixtures")
+add_dependencies(flawed_plugin_test ${PDEODE_FLAWED_PLUGINS} pdeode_cli)

@@ -11,8 +11,8 @@ namespace {
 
 ParameterSchema MakeSchema() {
   ParameterSchema schema;
-  schema.AddReal("length", 1.0, "m", "rod length", 0.0, std::nullopt, true)
-      .AddInteger("modes", 3, "modes kept", 1, 50)
+  schema.AddReal("length", 1.0, "m", "rod length", Range::Above(0.0))
+      .AddInteger("modes", 3, "modes kept", Range::Between(1, 50))
       .AddBoolean("lumped", false, "lumped mass")
       .AddChoice("left_bc", "neumann", {"dirichlet", "neumann", "robin"}, "BC at x = 0")
       .AddExpression("a", "1", "m^2/s", "diffusivity");

@@ -150,9 +150,8 @@ class LagPlugin final : public pdeode::PdePlugin {
  public:
   LagPlugin() {
     schema_.AddReal("length", 1.0, "m", "thickness ℓ of the wall (0, ℓ); z(ℓ) = u is the input",
-                    0.0, std::nullopt, /*minimum_exclusive=*/true);
-    schema_.AddReal("diffusivity", 1.0, "m^2/s", "thermal diffusivity k in z_t = k z_xx", 0.0,
-                    std::nullopt, /*minimum_exclusive=*/true);
+                    pdeode::Range::Above(0.0));
+    schema_.AddReal("diffusivity", 1.0, "m^2/s", "thermal diffusivity k in z_t = k z_xx", pdeode::Range::Above(0.0));
     schema_.AddChoice("output", "flux", {"flux", "mean"},
                       "flux: y = k z_x(0), the heat flux into the cold face; mean: y = (1/ℓ) ∫ z");
   }

@@ -38,7 +38,7 @@ class LagModel final : public pdeode::PdeModel {
 
 class LagPlugin final : public pdeode::PdePlugin {
  public:
-  LagPlugin() { schema_.AddReal("rate", 1.0, "1/s", "decay rate k", 0.0, 100.0, true); }
+  LagPlugin() { schema_.AddReal("rate", 1.0, "1/s", "decay rate k", pdeode::Range::AboveUpTo(0.0, 100.0)); }
   std::string Description() const override { return "test plugin: first-order lag"; }
   const pdeode::ParameterSchema& Schema() const override { return schema_; }
   std::unique_ptr<pdeode::PdeModel> CreateModel(const pdeode::ParameterSet& parameters,

@@ -88,7 +88,8 @@ TEST(DesignLimits, StiffOrShortRodsAndAHurwitzPlantEndCleanly) {
   EXPECT_EQ(hurwitz.exit_code, 0) << hurwitz.err;
   EXPECT_NE(hurwitz.err.find("E is Hurwitz"), std::string::npos) << hurwitz.err;
   // 1e308 overflows the rod's mode normalisation: a plugin-contract error naming the values.
-  ExpectRefusal({"design", Ex51(), "--set", "pde.parameters.length=1e308"}, {"UnstableModes()", "coupling ["});
+  ExpectRefusal({"design", Ex51(), "--set", "pde.parameters.length=1e308"},
+                {"plugin 'diffusion' broke its contract: UnstableModes()", "coupling C phi = [", "more"});
 }
 
 TEST(OutputLimits, OutputTimesAreBoundedBeforeAnythingRuns) {

@@ -14,8 +14,20 @@
 // 1/(ℓ + m); res_{s=0} G = 1/D'(0) = 1/(ℓ + m).
 //
 // `wrong_coupling = true` reports the input coupling 1/ℓ instead (a plugin author's mistake:
-// forgetting the mass). Nothing else changes, so the conformance check still passes: it cannot
-// see the coupling. Tests use it to check that the mistake shows in the closed loop.
+// forgetting the mass). Nothing else changes: the verification tests check that the mistake
+// shows in the closed loop, the conformance tests that plugin-check sees it (the residue).
+//
+// `reaction` r adds r z to both equations (A + rI): G_r(s) = G(s − r), every eigenvalue shifts by
+// r, the eigenfunctions stay. r < 0 leaves no unstable mode; r must stay below μ_1², so that the
+// shifted constant mode is the only one with Re ≥ 0.
+//
+// Built with LUMPED_MASS_ROD_DEFECT=<k> (tests/conformance), the plugin carries one deliberate
+// defect of the kind plugin authors make, for the tests that plugin-check and the host catch it:
+//   1 the mass doubled in G        2 the sign of r in G (invisible at the default r = 0)
+//   3 an honest first-order scheme at the mass, (m + h) z_0' = (z_1 − z_0)/h, declared order 1 (no
+//     defect: it must pass)        4 wrong eigenvalues (the roots for the mass m/2)
+//   5 the sign of dG/ds            6 B_h one row short         7 G(s) not finite
+//   8 a non-symmetric Gram matrix
 //
 // Discrete view at N: nodes x_i = i h, h = ℓ/N, i = 0..N, all states,
 //     (m + h/2) z_0' = (z_1 − z_0)/h,   z_i' = (z_{i+1} − 2 z_i + z_{i−1})/h²,
@@ -32,7 +44,13 @@
 #include "pdeode/core/error.h"
 #include "pdeode/plugin/abi.h"
 
+#ifndef LUMPED_MASS_ROD_DEFECT
+#define LUMPED_MASS_ROD_DEFECT 0
+#endif
+
 namespace {
+
+constexpr int kDefect = LUMPED_MASS_ROD_DEFECT;
 
 using pdeode::Complex;
 
@@ -91,12 +109,16 @@ double Root(int k, double length, double mass) {
 
 class LumpedMassRodModel final : public pdeode::PdeModel {
  public:
-  LumpedMassRodModel(double length, double mass, bool wrong_coupling)
-      : length_(length), mass_(mass), wrong_coupling_(wrong_coupling) {
+  LumpedMassRodModel(double length, double mass, double reaction, bool wrong_coupling)
+      : length_(length), mass_(mass), reaction_(reaction), wrong_coupling_(wrong_coupling) {
     PDEODE_THROW_UNLESS(std::isfinite(length_) && length_ > 0.0,
                         "lumped_mass_rod: length must be positive and finite, got {}", length_);
     PDEODE_THROW_UNLESS(std::isfinite(mass_) && mass_ > 0.0,
                         "lumped_mass_rod: mass must be positive and finite, got {}", mass_);
+    const double mu1 = Root(1, length_, mass_);
+    PDEODE_THROW_UNLESS(reaction_ < mu1 * mu1,
+                        "lumped_mass_rod: reaction {} would make a second mode unstable (it must "
+                        "stay below mu_1^2 = {})", reaction_, mu1 * mu1);
   }
 
   pdeode::ModelInfo Info() const override {
@@ -106,9 +128,10 @@ class LumpedMassRodModel final : public pdeode::PdeModel {
     info.output_names = {"z(0)"};
     info.stiffness = pdeode::StiffnessClass::kParabolic;
     info.default_resolution = 100;
-    info.declared_order = 2.0;
+    info.declared_order = kDefect == 3 ? 1.0 : 2.0;
     const double mu1 = Root(1, length_, mass_);
-    info.stable_part_abscissa = -mu1 * mu1;
+    // Without an unstable mode (r < 0) the shifted constant mode is the rightmost eigenvalue.
+    info.stable_part_abscissa = reaction_ < 0.0 ? reaction_ : reaction_ - mu1 * mu1;
     info.input_admissible = true;
     info.description = "heat rod z_t = z_xx on (0, " + Number(length_) + "), lumped mass m = " +
                        Number(mass_) + " at x = 0 (m z_t(0) = z_x(0)), z_x(" + Number(length_) +
@@ -117,29 +140,32 @@ class LumpedMassRodModel final : public pdeode::PdeModel {
   }
 
   Eigen::MatrixXcd TransferFunction(Complex s) const override {
-    const ScaledDenominator den = Denominator(s, length_, mass_);
+    if (kDefect == 7) return Eigen::MatrixXcd::Constant(1, 1, Complex(std::nan(""), 0.0));
+    const ScaledDenominator den = Denominator(Shifted(s), length_, kDefect == 1 ? 2.0 * mass_ : mass_);
     return Eigen::MatrixXcd::Constant(1, 1, den.f / den.d);
   }
 
   Eigen::MatrixXcd TransferFunctionDerivative(Complex s) const override {
-    const ScaledDenominator den = Denominator(s, length_, mass_);
-    return Eigen::MatrixXcd::Constant(1, 1, -den.f * den.dprime / (den.d * den.d));
+    const ScaledDenominator den = Denominator(Shifted(s), length_, kDefect == 1 ? 2.0 * mass_ : mass_);
+    const double sign = kDefect == 5 ? 1.0 : -1.0;
+    return Eigen::MatrixXcd::Constant(1, 1, sign * den.f * den.dprime / (den.d * den.d));
   }
 
   std::vector<Complex> KnownEigenvalues(int count) const override {
     std::vector<Complex> values;
     if (count <= 0) return values;
-    values.emplace_back(0.0, 0.0);
+    values.emplace_back(reaction_, 0.0);
     for (int k = 1; static_cast<int>(values.size()) < count; ++k) {
-      const double mu = Root(k, length_, mass_);
-      values.emplace_back(-mu * mu, 0.0);
+      const double mu = Root(k, length_, kDefect == 4 ? 0.5 * mass_ : mass_);
+      values.emplace_back(reaction_ - mu * mu, 0.0);
     }
     return values;
   }
 
   std::vector<pdeode::UnstableMode> UnstableModes() const override {
+    if (reaction_ < 0.0) return {};
     pdeode::UnstableMode mode;
-    mode.eigenvalue = 0.0;
+    mode.eigenvalue = reaction_;
     mode.output_coupling = Eigen::VectorXd::Constant(1, 1.0);  // C φ = φ(0) = 1
     // ⟨B, ψ⟩ = ψ(ℓ) = 1/(ℓ + m); the deliberate mistake forgets the mass (and, like a real
     // mistake, says nothing about it: the description stays the same).
@@ -157,7 +183,7 @@ class LumpedMassRodModel final : public pdeode::PdeModel {
     const double h = length_ / n_cells;
     using Triplet = Eigen::Triplet<double>;
     std::vector<Triplet> a, gram, identity;
-    const double w0 = mass_ + 0.5 * h;
+    const double w0 = kDefect == 3 ? mass_ + h : mass_ + 0.5 * h;  // 3: the O(h) mass node
     a.emplace_back(0, 0, -1.0 / (h * w0));
     a.emplace_back(0, 1, 1.0 / (h * w0));
     for (int i = 1; i < n_cells; ++i) {
@@ -172,10 +198,12 @@ class LumpedMassRodModel final : public pdeode::PdeModel {
       identity.emplace_back(i, i, 1.0);
     }
     pdeode::DiscreteSystem system;
+    for (int i = 0; i < n; ++i) a.emplace_back(i, i, reaction_);
+    if (kDefect == 8) gram.emplace_back(0, 1, h);
     system.A.resize(n, n);
     system.A.setFromTriplets(a.begin(), a.end());
-    system.B.resize(n, 1);
-    system.B.insert(n_cells, 0) = 2.0 / h;
+    system.B.resize(kDefect == 6 ? n - 1 : n, 1);
+    system.B.insert(kDefect == 6 ? n_cells - 1 : n_cells, 0) = 2.0 / h;
     system.C.resize(1, n);
     system.C.insert(0, 0) = 1.0;
     system.D.resize(1, 1);
@@ -192,19 +220,22 @@ class LumpedMassRodModel final : public pdeode::PdeModel {
 
  private:
   static std::string Number(double value) { return fmt::format("{:g}", value); }
+  /// G_r(s) = G(s − r); defect 2 shifts the wrong way.
+  Complex Shifted(Complex s) const { return kDefect == 2 ? s + reaction_ : s - reaction_; }
 
   double length_;
   double mass_;
+  double reaction_;
   bool wrong_coupling_;
 };
 
 class LumpedMassRodPlugin final : public pdeode::PdePlugin {
  public:
   LumpedMassRodPlugin() {
-    schema_.AddReal("length", 1.0, "m", "length l of the rod (0, l); z_x(l) = u is the input", 0.0,
-                    {}, true);
-    schema_.AddReal("mass", 0.5, "m", "lumped thermal mass m at x = 0: m z_t(0) = z_x(0)", 0.0,
-                    {}, true);
+    schema_.AddReal("length", 1.0, "m", "length l of the rod (0, l); z_x(l) = u is the input", pdeode::Range::Above(0.0));
+    schema_.AddReal("mass", 0.5, "m", "lumped thermal mass m at x = 0: m z_t(0) = z_x(0)", pdeode::Range::Above(0.0));
+    schema_.AddReal("reaction", 0.0, "1/s",
+                    "r in z_t = z_xx + r z and m z_t(0) = z_x(0) + r m z(0) (below mu_1^2)");
     schema_.AddBoolean("wrong_coupling", false,
                        "test only: report the WRONG input coupling 1/l of the zero mode instead "
                        "of 1/(l + m)");
@@ -220,9 +251,9 @@ class LumpedMassRodPlugin final : public pdeode::PdePlugin {
   const pdeode::ParameterSchema& Schema() const override { return schema_; }
   std::unique_ptr<pdeode::PdeModel> CreateModel(const pdeode::ParameterSet& parameters,
                                                 const pdeode::HostServices& /*services*/) const override {
-    return std::make_unique<LumpedMassRodModel>(parameters.GetReal("length"),
-                                                parameters.GetReal("mass"),
-                                                parameters.GetBoolean("wrong_coupling"));
+    return std::make_unique<LumpedMassRodModel>(
+        parameters.GetReal("length"), parameters.GetReal("mass"), parameters.GetReal("reaction"),
+        parameters.GetBoolean("wrong_coupling"));
   }
 
  private:
@@ -231,4 +262,5 @@ class LumpedMassRodPlugin final : public pdeode::PdePlugin {
 
 }  // namespace
 
-PDEODE_REGISTER_PLUGIN(LumpedMassRodPlugin, "lumped_mass_rod", "1.0.0")
+// PDEODE_PLUGIN_NAME is the CMake target name (pdeode_add_plugin): one source, several plugins.
+PDEODE_REGISTER_PLUGIN(LumpedMassRodPlugin, PDEODE_PLUGIN_NAME, "1.0.0")

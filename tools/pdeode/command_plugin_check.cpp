@@ -1,14 +1,16 @@
-// `pdeode plugin-check NAME [--set key=value ...] [--json] [-N n ...]`: the conformance check of
-// one plugin configuration (framework/include/pdeode/pde/conformance.h). Exit status 0 when every
-// check passes, 1 when one fails, 2 for bad input.
+// `pdeode plugin-check NAME [--set key=value ...] [--each] [--json] [-N n ...]`: the conformance
+// check of one plugin configuration, or with --each of every choice value and of each real
+// parameter off its default (framework/include/pdeode/pde/conformance.h). Exit status 0 when every
+// check passes, 1 when one fails, 2 for bad input or a plugin that breaks the contract.
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "commands.h"
-#include "pdeode/core/memory.h"
 #include "pdeode/core/error.h"
+#include "pdeode/core/memory.h"
 #include "pdeode/pde/conformance.h"
 
 namespace pdeode::cli {
@@ -24,27 +26,95 @@ std::map<std::string, RawParameter> ParseAssignments(const std::vector<std::stri
   return raw;
 }
 
+namespace {
+
+/// A value of a real parameter away from its default and inside its range: 1.5 times the
+/// default (0.5 for a zero default), pulled halfway back toward the default at a bound.
+double OffDefault(const ParameterSpec& spec, double value) {
+  double candidate = value != 0.0 ? 1.5 * value : 0.5;
+  if (spec.maximum && candidate > *spec.maximum) candidate = 0.5 * (value + *spec.maximum);
+  const bool below = spec.minimum && (spec.minimum_exclusive ? candidate <= *spec.minimum : candidate < *spec.minimum);
+  if (below) candidate = 0.5 * (value + *spec.minimum);
+  return candidate;
+}
+
+/// One configuration of --each: the user's --set values plus the varied ones.
+struct Configuration {
+  std::vector<std::string> assignments;
+  std::vector<std::vector<std::string>> fallbacks;  ///< tried in order if the plugin refuses
+};
+
+/// Every choice value, then each real parameter off its default (with the choice variations as
+/// fallbacks, for a parameter that only applies with some choice), each one change away from
+/// the user's configuration. Parameters the user set stay as set.
+std::vector<Configuration> EachConfiguration(const ParameterSchema& schema,
+                                             const std::vector<std::string>& base) {
+  const auto set_by_user = [&base](const std::string& name) {
+    for (const auto& assignment : base) {
+      if (assignment.rfind(name + "=", 0) == 0) return true;
+    }
+    return false;
+  };
+  const auto with = [&base](std::vector<std::string> extra) {
+    std::vector<std::string> all = base;
+    all.insert(all.end(), extra.begin(), extra.end());
+    return all;
+  };
+  std::vector<Configuration> configurations{{base, {}}};
+  std::vector<std::vector<std::string>> choice_changes;
+  for (const auto& spec : schema.specs()) {
+    if (spec.type != ParameterType::kChoice || set_by_user(spec.name)) continue;
+    for (const auto& choice : spec.choices) {
+      if (choice == spec.DefaultText()) continue;
+      choice_changes.push_back({spec.name + "=" + choice});
+      configurations.push_back({with(choice_changes.back()), {}});
+    }
+  }
+  for (const auto& spec : schema.specs()) {
+    if (spec.type != ParameterType::kReal || set_by_user(spec.name)) continue;
+    const double value = std::get<double>(spec.default_value);
+    const std::string assignment = fmt::format("{}={:g}", spec.name, OffDefault(spec, value));
+    Configuration configuration{with({assignment}), {}};
+    for (const auto& change : choice_changes) {
+      configuration.fallbacks.push_back(with({assignment, change.front()}));
+    }
+    configurations.push_back(std::move(configuration));
+  }
+  return configurations;
+}
+
+std::string Joined(const std::vector<std::string>& assignments) {
+  std::string text;
+  for (const auto& a : assignments) text += (text.empty() ? "" : " ") + a;
+  return text.empty() ? "defaults" : text;
+}
+
+}  // namespace
+
 CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context) {
   struct Options {
     std::string plugin;
     std::vector<std::string> assignments;
     std::vector<int> resolutions;
+    bool each{false};
     bool json{false};
   };
   auto options = std::make_shared<Options>();
   auto* command = app.add_subcommand(
       "plugin-check",
-      "check a plugin's discrete view against its exact view: G_h(s) -> G(s) with the observed "
-      "order, eigenvalues, spectrum location");
+      "check a plugin against its contract and its discrete view against its exact view: shapes, "
+      "G_h(s) -> G(s) and eigenvalues at the declared order, dG/ds, the unstable modes' residue "
+      "and projection, the spectrum");
   command->add_option("plugin", options->plugin, "plugin name (see `pdeode plugins`)")->required();
   command->add_option("--set", options->assignments,
                       "parameter value, e.g. --set length=2 --set input_type=value (repeatable)");
   command->add_option("-N,--resolution", options->resolutions,
                       "resolutions to compare (default: N/2, N, 2N of the plugin's default N)");
-  command->add_flag("--json", options->json, "print the report as JSON");
+  command->add_flag("--each", options->each,
+                    "also check every choice value and each real parameter off its default (one "
+                    "change at a time from the --set configuration)");
+  command->add_flag("--json", options->json, "print the report as JSON (one object per line with --each)");
   return [&context, options]() {
-    const auto model = context.Registry().CreateModel(
-        options->plugin, ParseAssignments(options->assignments), "--set");
     ConformanceOptions conformance;
     conformance.resolutions = options->resolutions;
     double nodes = 0;
@@ -52,10 +122,54 @@ CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context) {
     // Measured: 350 MB for the diffusion plugin's checks at N = 4e5 (0.9 kB a node), doubled
     // for two-state plugins.
     RefuseBeyondMemory(2e3 * nodes, fmt::format("-N {}", nodes), "about 2 kB per grid node of the checked resolutions");
-    const auto report = RunConformance(*model, options->plugin, conformance);
-    const std::string text = options->json ? report.ToJson() : report.ToText();
-    std::fputs(text.c_str(), stdout);
-    return report.passed() ? 0 : 1;
+
+    std::vector<Configuration> configurations{{options->assignments, {}}};
+    if (options->each) {
+      configurations = EachConfiguration(context.Registry().Get(options->plugin).Schema(), options->assignments);
+    }
+    int passed = 0, failed = 0, unsupported = 0;
+    std::string contract_error;
+    for (std::size_t k = 0; k < configurations.size(); ++k) {
+      std::vector<std::vector<std::string>> attempts{configurations[k].assignments};
+      attempts.insert(attempts.end(), configurations[k].fallbacks.begin(), configurations[k].fallbacks.end());
+      PdeModelPtr model;
+      std::vector<std::string> used;
+      std::string refusal;
+      for (const auto& attempt : attempts) {
+        try {
+          model = context.Registry().CreateModel(options->plugin, ParseAssignments(attempt), "--set");
+          used = attempt;
+          break;
+        } catch (const InputError& error) {
+          // The user's own configuration must be valid; a varied one may not be supported.
+          if (k == 0) throw;
+          if (refusal.empty()) refusal = error.what();
+        }
+      }
+      if (!model) {
+        ++unsupported;
+        if (!options->json) {
+          std::printf("plugin-check %s with %s: not supported by the plugin (%s)\n", options->plugin.c_str(),
+                      Joined(configurations[k].assignments).c_str(), refusal.c_str());
+        }
+        continue;
+      }
+      const auto report = RunConformance(*model, options->plugin, conformance);
+      std::string text = options->json ? report.ToJson() : report.ToText();
+      if (options->each && !options->json) {
+        text = fmt::format("[{}/{}] parameters: {}\n", k + 1, configurations.size(), Joined(used)) + text;
+      }
+      std::fputs(text.c_str(), stdout);
+      report.passed() ? ++passed : ++failed;
+      if (contract_error.empty()) contract_error = report.contract_error;
+    }
+    if (options->each && !options->json) {
+      std::printf("plugin-check %s --each: %zu configurations: %d passed, %d failed, %d not supported by the plugin\n",
+                  options->plugin.c_str(), configurations.size(), passed, failed, unsupported);
+    }
+    std::fflush(stdout);
+    if (!contract_error.empty()) throw PluginError(contract_error);
+    return failed == 0 ? 0 : 1;
   };
 }
 

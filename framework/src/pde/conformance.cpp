@@ -9,6 +9,10 @@
 #include <limits>
 
 #include "pdeode/core/error.h"
+#include "pdeode/pde/contract.h"
+// The mode check uses the designs' own projection onto the unstable modes (DesignPde), so it
+// checks what the designs will use, not a second implementation of it.
+#include "pdeode/synthesis/cascade.h"
 
 namespace pdeode {
 
@@ -59,63 +63,172 @@ Eigen::MatrixXcd DiscreteTransferFunction(const DiscreteSystem& system, Complex 
   return g;
 }
 
+namespace {
+
+/// Observed order from the two finest of `errors` at `resolutions` (inf when exact).
+double ObservedOrder(const std::vector<double>& errors, const std::vector<int>& resolutions,
+                     double exact_threshold) {
+  const std::size_t last = errors.size() - 1;
+  if (errors[last] < exact_threshold) return std::numeric_limits<double>::infinity();
+  if (last == 0) return 0.0;
+  return std::log(errors[last - 1] / errors[last]) /
+         std::log(static_cast<double>(resolutions[last]) / resolutions[last - 1]);
+}
+
+/// (1/2πi) ∮ G(s) ds on the circle |s − λ| = ρ, by the trapezoidal rule (exponentially accurate
+/// for a function analytic in an annulus around the circle). `scale` receives ρ max |G| on the
+/// circle, the size of the integrand: the yardstick for a residue that should be 0.
+Eigen::MatrixXcd Residue(const PdeModel& model, Complex lambda, double radius, double* scale) {
+  constexpr int kPoints = 128;
+  const double pi = 3.14159265358979323846;
+  Eigen::MatrixXcd sum;
+  *scale = 0.0;
+  for (int k = 0; k < kPoints; ++k) {
+    const Complex unit = std::polar(1.0, 2.0 * pi * (k + 0.5) / kPoints);
+    const Eigen::MatrixXcd g = model.TransferFunction(lambda + radius * unit) * (radius * unit);
+    *scale = std::max(*scale, g.cwiseAbs().maxCoeff());
+    sum = k == 0 ? g : Eigen::MatrixXcd(sum + g);
+  }
+  return sum / static_cast<double>(kPoints);
+}
+
+void Fail(ConformanceReport* report, const std::string& what) { report->failures.push_back(what); }
+
+/// Runs one stage; a throwing plugin call becomes a failure naming the stage.
+template <typename Stage>
+void Attempt(ConformanceReport* report, const char* stage, Stage run) {
+  try {
+    run();
+  } catch (const std::exception& error) {
+    Fail(report, fmt::format("{}: could not be checked: {}", stage, error.what()));
+  }
+}
+
+}  // namespace
+
 ConformanceReport RunConformance(const PdeModel& model, const std::string& plugin_name,
                                  const ConformanceOptions& options) {
-  const ModelInfo info = model.Info();
   ConformanceReport report;
   report.plugin = plugin_name;
+  report.order_slack = options.order_slack;
+  report.resolutions = options.resolutions;
+  for (int resolution : report.resolutions) {
+    PDEODE_THROW_UNLESS(resolution >= 2, "plugin-check: resolution {} is below 2", resolution);
+  }
+  ModelInfo info;
+  try {
+    info = model.Info();
+  } catch (const std::exception& error) {
+    Fail(&report, fmt::format("Info(): could not be checked: {}", error.what()));
+    return report;
+  }
   report.description = info.description;
   report.declared_order = info.declared_order;
-  report.order_slack = options.order_slack;
   report.stable_part_abscissa = info.stable_part_abscissa;
-  report.resolutions = options.resolutions;
+  for (auto& line : InfoViolations(info)) Fail(&report, line);
+  if (!report.passed()) {
+    report.contract_error = fmt::format("plugin '{}' broke its contract: {}", plugin_name, report.failures.front());
+    return report;
+  }
   if (report.resolutions.empty()) {
     const int n = std::max(info.default_resolution, 8);
     report.resolutions = {n / 2, n, 2 * n};
   }
-  for (int resolution : report.resolutions) {
-    PDEODE_THROW_UNLESS(resolution >= 2, "plugin-check: resolution {} is below 2", resolution);
-  }
   const auto points = options.points.empty() ? DefaultConformancePoints() : options.points;
+  const double slack = options.order_slack;
 
+  // 0. The contract: every discrete view and every exact value has the promised shape.
   std::vector<DiscreteSystem> systems;
-  for (int resolution : report.resolutions) systems.push_back(model.Discretize(resolution));
-
-  // 1. G_h(s) -> G(s).
-  for (const Complex s : points) {
-    TransferCheck check;
-    check.s = s;
-    const Eigen::MatrixXcd exact = model.TransferFunction(s);
-    for (const auto& system : systems) {
-      check.errors.push_back(RelativeError(DiscreteTransferFunction(system, s), exact));
+  Attempt(&report, "Discretize", [&] {
+    for (int resolution : report.resolutions) {
+      systems.push_back(model.Discretize(resolution));
+      for (auto& line : DiscreteViolations(info, systems.back(), resolution)) Fail(&report, line);
     }
-    const std::size_t last = check.errors.size() - 1;
-    const double fine = check.errors[last];
-    const double coarse = last > 0 ? check.errors[last - 1] : fine;
-    const double ratio = static_cast<double>(report.resolutions[last]) /
-                         static_cast<double>(report.resolutions[last > 0 ? last - 1 : last]);
-    if (fine < kExactThreshold) {
-      check.observed_order = std::numeric_limits<double>::infinity();
-      check.passed = true;
-    } else {
-      check.observed_order = last > 0 ? std::log(coarse / fine) / std::log(ratio) : 0.0;
-      check.passed = check.observed_order >= info.declared_order - options.order_slack;
+  });
+  std::vector<Eigen::MatrixXcd> exact(points.size());
+  Attempt(&report, "TransferFunction", [&] {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      exact[i] = model.TransferFunction(points[i]);
+      for (auto& line : TransferViolations(info, exact[i], points[i], "TransferFunction")) Fail(&report, line);
     }
-    if (!check.passed) {
-      report.failures.push_back(fmt::format(
-          "G_h(s) at s = {}: observed order {:.2f} is below the declared {} - slack {} "
-          "(errors {:.3e} -> {:.3e})",
-          FormatComplex(s), check.observed_order, info.declared_order, options.order_slack,
-          coarse, fine));
-    }
-    report.transfer.push_back(check);
+  });
+  std::vector<UnstableMode> modes;
+  Attempt(&report, "UnstableModes()", [&] {
+    modes = model.UnstableModes();
+    for (auto& line : UnstableModeViolations(info, modes)) Fail(&report, line);
+  });
+  std::vector<Complex> known;
+  const int known_count = options.eigenvalue_count + static_cast<int>(modes.size());
+  Attempt(&report, "KnownEigenvalues", [&] {
+    known = model.KnownEigenvalues(known_count);
+    for (auto& line : KnownEigenvalueViolations(known, known_count)) Fail(&report, line);
+  });
+  if (!report.passed()) {  // the checks below index by the promised shapes
+    const std::string& first = report.failures.front();
+    const auto host = first.find("plugin '" + plugin_name + "' broke its contract");
+    report.contract_error = host != std::string::npos
+                                ? first.substr(host)  // the host's own message (CheckedModel)
+                                : fmt::format("plugin '{}' broke its contract: {}", plugin_name, first);
+    return report;
   }
 
-  // 2 and 3 need the spectrum of A_h; dense, which is fine at conformance resolutions.
+  // 1. G_h(s) -> G(s) at the declared order.
+  Attempt(&report, "G_h(s)", [&] {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      TransferCheck check;
+      check.s = points[i];
+      for (const auto& system : systems) {
+        check.errors.push_back(RelativeError(DiscreteTransferFunction(system, check.s), exact[i]));
+      }
+      check.observed_order = ObservedOrder(check.errors, report.resolutions, kExactThreshold);
+      check.passed = check.observed_order >= info.declared_order - slack;
+      if (!check.passed) {
+        const std::size_t last = check.errors.size() - 1;
+        Fail(&report, fmt::format(
+            "G_h(s) at s = {}: observed order {:.2f} is below the declared {} - slack {} "
+            "(errors {:.3e} -> {:.3e} from N = {} to {})",
+            FormatComplex(check.s), check.observed_order, info.declared_order, slack,
+            check.errors[last > 0 ? last - 1 : last], check.errors[last],
+            report.resolutions[last > 0 ? last - 1 : last], report.resolutions[last]));
+      }
+      report.transfer.push_back(check);
+    }
+  });
+
+  // 2. dG/ds against the central difference of G.
+  Attempt(&report, "TransferFunctionDerivative", [&] {
+    for (const Complex s : points) {
+      const Eigen::MatrixXcd derivative = model.TransferFunctionDerivative(s);
+      if (derivative.size() == 0) continue;
+      for (auto& line : TransferViolations(info, derivative, s, "TransferFunctionDerivative")) {
+        Fail(&report, line);
+        return;
+      }
+      const double delta = 1e-4 * std::max(1.0, std::abs(s));
+      const Eigen::MatrixXcd difference =
+          (model.TransferFunction(s + delta) - model.TransferFunction(s - delta)) / (2.0 * delta);
+      DerivativeCheck check;
+      check.s = s;
+      check.error = RelativeError(derivative, difference);
+      check.passed = check.error <= 1e-5;
+      if (!check.passed) {
+        Fail(&report, fmt::format(
+            "dG/ds at s = {}: TransferFunctionDerivative differs from the central difference of "
+            "TransferFunction by {:.3e} (relative; allowed 1e-5)", FormatComplex(s), check.error));
+      }
+      report.derivative.push_back(check);
+    }
+  });
+
+  // 3 and 5 need the spectrum of A_h; dense, which is fine at conformance resolutions.
   std::vector<Eigen::VectorXcd> spectra;
   for (const auto& system : systems) {
     Eigen::EigenSolver<Eigen::MatrixXd> solver(Eigen::MatrixXd(system.A), false);
-    PDEODE_DEMAND(solver.info() == Eigen::Success);
+    if (solver.info() != Eigen::Success) {
+      Fail(&report, fmt::format("spectrum: the dense eigensolver did not converge on A_h ({} states)",
+                                system.A.rows()));
+      return report;
+    }
     spectra.push_back(solver.eigenvalues());
   }
   const auto nearest = [](const Eigen::VectorXcd& spectrum, Complex target, Eigen::Index* where) {
@@ -130,13 +243,15 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     return best;
   };
 
-  // A discrete eigenvalue that is exact (the Neumann rod's λ = 0) is found only up to the dense
-  // eigensolver's round-off, which grows with ‖A_h‖: below this it counts as exact.
+  // 3. Eigenvalues at the declared order. A discrete eigenvalue that is exact (the Neumann rod's
+  // λ = 0) is found only up to the dense eigensolver's round-off, which grows with ‖A_h‖: below
+  // this it counts as exact.
   const double a_norm = Eigen::MatrixXd(systems.back().A).cwiseAbs().colwise().sum().maxCoeff();
   const double exact_threshold = std::max(1e-10, 1e3 * std::numeric_limits<double>::epsilon() * a_norm);
   double leading_error = 0.0;  // discrete error of the known eigenvalue nearest the axis
   double leading_real = -std::numeric_limits<double>::infinity();
-  for (const Complex lambda : model.KnownEigenvalues(options.eigenvalue_count)) {
+  for (std::size_t index = 0; index < known.size(); ++index) {
+    const Complex lambda = known[index];
     EigenvalueCheck check;
     check.exact = lambda;
     for (const auto& spectrum : spectra) {
@@ -144,24 +259,90 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
       check.errors.push_back(nearest(spectrum, lambda, &where));
     }
     const double fine = check.errors.back();
-    if (lambda.real() > leading_real) {
+    const bool unstable_mode = std::any_of(modes.begin(), modes.end(), [&](const UnstableMode& mode) {
+      return std::abs(mode.eigenvalue - lambda) <= 1e-9 * std::max(1.0, std::abs(lambda));
+    });
+    if (!unstable_mode && lambda.real() > leading_real) {  // the leading eigenvalue of the stable part
       leading_real = lambda.real();
       leading_error = fine;
     }
-    const bool decreasing = check.errors.size() < 2 || fine <= check.errors.front() || fine < exact_threshold;
-    check.passed = decreasing && fine <= 1e-2 * std::max(1.0, std::abs(lambda));
+    check.observed_order = ObservedOrder(check.errors, report.resolutions, exact_threshold);
+    check.passed = check.observed_order >= info.declared_order - slack;
     if (!check.passed) {
-      report.failures.push_back(fmt::format(
-          "eigenvalue {}: nearest eigenvalue of A_h is {:.3e} away at N = {} (errors must "
-          "decrease with N and end below 1e-2 max(1, |lambda|))",
-          FormatComplex(lambda), fine, report.resolutions.back()));
+      const std::size_t last = check.errors.size() - 1;
+      Fail(&report, fmt::format(
+          "eigenvalue {}: the nearest eigenvalue of A_h converges at order {:.2f}, below the "
+          "declared {} - slack {} (distance {:.3e} -> {:.3e} from N = {} to {}); is the "
+          "eigenvalue right?",
+          FormatComplex(lambda), check.observed_order, info.declared_order, slack,
+          check.errors[last > 0 ? last - 1 : last], fine,
+          report.resolutions[last > 0 ? last - 1 : last], report.resolutions[last]));
     }
     report.eigenvalues.push_back(check);
   }
 
+  // 4. Unstable modes: the exact residue, and the framework's projection at each resolution.
+  for (const auto& mode : modes) {
+    UnstableModeCheck check;
+    check.eigenvalue = mode.eigenvalue;
+    const Eigen::MatrixXd claimed = mode.output_coupling * mode.input_coupling;  // Cφ⟨B, ψ⟩
+    Attempt(&report, "unstable mode residue", [&] {
+      double gap = std::numeric_limits<double>::infinity();
+      for (const Complex other : known) {
+        const double distance = std::abs(other - mode.eigenvalue);
+        if (distance > 1e-9 * std::max(1.0, std::abs(mode.eigenvalue))) gap = std::min(gap, distance);
+      }
+      for (const auto& other : modes) {
+        const double distance = std::abs(other.eigenvalue - mode.eigenvalue);
+        if (distance > 0.0) gap = std::min(gap, distance);
+      }
+      const double radius = std::isfinite(gap) ? 0.25 * gap : 0.1 * std::max(1.0, std::abs(mode.eigenvalue));
+      double integrand = 0.0;
+      const Eigen::MatrixXcd residue = Residue(model, mode.eigenvalue, radius, &integrand);
+      const Eigen::MatrixXcd claimed_c = claimed.cast<Complex>();
+      // Relative to the claim, or to the integrand's size where the claim is 0 (Cφ = 0: an output
+      // that does not see the mode).
+      const double size = std::max({claimed.cwiseAbs().maxCoeff(), integrand, 1e-300});
+      check.residue_error = (residue - claimed_c).cwiseAbs().maxCoeff() / size;
+    });
+    bool converging = true;
+    Attempt(&report, "unstable mode projection", [&] {
+      const Role role = info.roles.front();
+      for (int resolution : report.resolutions) {
+        const synthesis::DesignPde pde(model, role, resolution, synthesis::PdeRequirements{false, false});
+        const auto& modes_h = pde.moved_modes();
+        const auto it = std::find_if(modes_h.begin(), modes_h.end(),
+                                     [&](const UnstableMode& m) { return m.eigenvalue == mode.eigenvalue; });
+        const Eigen::Index j = it - modes_h.begin();
+        const Eigen::RowVectorXd coupling_h = pde.mode_left().col(j).transpose() * pde.discrete().B;
+        const double size = std::max(mode.input_coupling.cwiseAbs().maxCoeff(), 1.0);
+        check.coupling_errors.push_back((coupling_h - mode.input_coupling).cwiseAbs().maxCoeff() / size);
+      }
+      const double order = ObservedOrder(check.coupling_errors, report.resolutions, 1e-8);
+      converging = order >= info.declared_order - slack;
+    });
+    const bool residue_ok = check.residue_error <= 1e-6;
+    check.passed = residue_ok && converging && !check.coupling_errors.empty();
+    if (!residue_ok) {
+      Fail(&report, fmt::format(
+          "unstable mode {:g}: the residue of G there differs from C phi <B, psi> by {:.3e} "
+          "(relative); check the couplings, and that psi is normalised by <phi, psi> = 1 in the "
+          "inner product of gram", mode.eigenvalue, check.residue_error));
+    }
+    if (!check.coupling_errors.empty() && !converging) {
+      Fail(&report, fmt::format(
+          "unstable mode {:g}: the discrete input coupling psi_h^T B_h of A_h's eigenvectors (scaled "
+          "so that C_h phi_h = C phi) does not converge to the plugin's <B, psi> at the declared "
+          "order (relative errors {:.3e} -> {:.3e})",
+          mode.eigenvalue, check.coupling_errors.front(), check.coupling_errors.back()));
+    }
+    report.unstable_modes.push_back(check);
+  }
+
+  // 5. The stable part of σ(A_h) lies left of the declared abscissa.
   Eigen::VectorXcd spectrum = spectra.back();
   std::vector<bool> removed(static_cast<std::size_t>(spectrum.size()), false);
-  for (const auto& mode : model.UnstableModes()) {
+  for (const auto& mode : modes) {
     Eigen::Index where = 0;
     nearest(spectrum, mode.eigenvalue, &where);
     removed[static_cast<std::size_t>(where)] = true;
@@ -180,10 +361,9 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   report.spectrum_passed =
       max_real <= info.stable_part_abscissa + 1e-8 * std::max(1.0, radius) + leading_error;
   if (!report.spectrum_passed) {
-    report.failures.push_back(fmt::format(
+    Fail(&report, fmt::format(
         "spectrum: max Re sigma(A_h) = {:.6g} at N = {} exceeds the declared abscissa {:.6g} of "
-        "the stable part",
-        max_real, report.resolutions.back(), info.stable_part_abscissa));
+        "the stable part", max_real, report.resolutions.back(), info.stable_part_abscissa));
   }
   return report;
 }
@@ -202,17 +382,40 @@ std::string ConformanceReport::ToText() const {
                                              : fmt::format(" {:>8.2f}", check.observed_order);
     text += check.passed ? "  ok\n" : "  FAIL\n";
   }
+  if (!derivative.empty()) {
+    double worst = 0.0;
+    for (const auto& check : derivative) worst = std::max(worst, check.error);
+    bool ok = true;
+    for (const auto& check : derivative) ok = ok && check.passed;
+    text += fmt::format("  dG/ds against the central difference of G: max relative error {:.3e}  {}\n",
+                        worst, ok ? "ok" : "FAIL");
+  }
   if (!eigenvalues.empty()) {
     text += "  eigenvalues of A_h, distance to the known ones:\n";
     for (const auto& check : eigenvalues) {
       text += fmt::format("    {:<16}", FormatComplex(check.exact));
       for (double e : check.errors) text += fmt::format(" {:>11.3e}", e);
+      text += std::isinf(check.observed_order) ? "    exact"
+                                               : fmt::format(" {:>8.2f}", check.observed_order);
       text += check.passed ? "  ok\n" : "  FAIL\n";
     }
   }
-  text += fmt::format("  spectrum: max Re sigma(A_h) = {:.6g} (declared abscissa {:.6g})  {}\n",
-                      max_real_part, stable_part_abscissa, spectrum_passed ? "ok" : "FAIL");
-  text += passed() ? "  PASSED\n" : fmt::format("  FAILED ({} checks)\n", failures.size());
+  for (const auto& check : unstable_modes) {
+    text += fmt::format("  unstable mode {:g}: residue of G vs C phi <B, psi>: {:.3e}; discrete <B, psi>:",
+                        check.eigenvalue, check.residue_error);
+    for (double e : check.coupling_errors) text += fmt::format(" {:.3e}", e);
+    text += check.passed ? "  ok\n" : "  FAIL\n";
+  }
+  if (!transfer.empty()) {
+    text += fmt::format("  spectrum: max Re sigma(A_h) = {:.6g} (declared abscissa {:.6g})  {}\n",
+                        max_real_part, stable_part_abscissa, spectrum_passed ? "ok" : "FAIL");
+  }
+  if (passed()) {
+    text += "  PASSED\n";
+  } else {
+    text += fmt::format("  FAILED ({} {}):\n", failures.size(), failures.size() == 1 ? "check" : "checks");
+    for (const auto& line : failures) text += "    - " + line + "\n";
+  }
   return text;
 }
 
@@ -220,11 +423,17 @@ std::string ConformanceReport::ToJson() const {
   const auto number = [](double x) {
     return std::isfinite(x) ? fmt::format("{:.17g}", x) : std::string("null");
   };
-  const auto escape = [](const std::string& s) {
+  const auto escape = [](const std::string& s) {  // RFC 8259: quote, backslash, controls
     std::string out;
-    for (char c : s) {
-      if (c == '"' || c == '\\') out += '\\';
-      out += c;
+    for (const char c : s) {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += c;
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        out += fmt::format("\\u{:04x}", static_cast<int>(c));
+      } else {
+        out += c;
+      }
     }
     return out;
   };
@@ -253,6 +462,23 @@ std::string ConformanceReport::ToJson() const {
                         number(check.exact.real()), number(check.exact.imag()));
     for (std::size_t j = 0; j < check.errors.size(); ++j) {
       json += (j ? ", " : "") + number(check.errors[j]);
+    }
+    json += fmt::format("], \"observed_order\": {}, \"passed\": {}}}", number(check.observed_order),
+                        check.passed ? "true" : "false");
+  }
+  json += "], \"derivative\": [";
+  for (std::size_t i = 0; i < derivative.size(); ++i) {
+    json += fmt::format("{}{{\"s\": [{}, {}], \"error\": {}, \"passed\": {}}}", i ? ", " : "",
+                        number(derivative[i].s.real()), number(derivative[i].s.imag()),
+                        number(derivative[i].error), derivative[i].passed ? "true" : "false");
+  }
+  json += "], \"unstable_modes\": [";
+  for (std::size_t i = 0; i < unstable_modes.size(); ++i) {
+    const auto& check = unstable_modes[i];
+    json += fmt::format("{}{{\"eigenvalue\": {}, \"residue_error\": {}, \"coupling_errors\": [",
+                        i ? ", " : "", number(check.eigenvalue), number(check.residue_error));
+    for (std::size_t j = 0; j < check.coupling_errors.size(); ++j) {
+      json += (j ? ", " : "") + number(check.coupling_errors[j]);
     }
     json += fmt::format("], \"passed\": {}}}", check.passed ? "true" : "false");
   }

@@ -55,31 +55,28 @@ ParameterSchema& ParameterSchema::Add(ParameterSpec spec) {
 }
 
 ParameterSchema& ParameterSchema::AddReal(std::string name, double default_value,
-                                          std::string unit, std::string doc,
-                                          std::optional<double> minimum,
-                                          std::optional<double> maximum,
-                                          bool minimum_exclusive) {
+                                          std::string unit, std::string doc, Range range) {
   ParameterSpec spec;
   spec.name = std::move(name);
   spec.type = ParameterType::kReal;
   spec.default_value = default_value;
-  spec.minimum = minimum;
-  spec.maximum = maximum;
-  spec.minimum_exclusive = minimum_exclusive;
+  spec.minimum = range.minimum;
+  spec.maximum = range.maximum;
+  spec.minimum_exclusive = range.minimum_exclusive;
   spec.unit = std::move(unit);
   spec.doc = std::move(doc);
   return Add(std::move(spec));
 }
 
 ParameterSchema& ParameterSchema::AddInteger(std::string name, long long default_value,
-                                             std::string doc, std::optional<double> minimum,
-                                             std::optional<double> maximum) {
+                                             std::string doc, Range range) {
   ParameterSpec spec;
   spec.name = std::move(name);
   spec.type = ParameterType::kInteger;
   spec.default_value = default_value;
-  spec.minimum = minimum;
-  spec.maximum = maximum;
+  spec.minimum = range.minimum;
+  spec.maximum = range.maximum;
+  spec.minimum_exclusive = range.minimum_exclusive;
   spec.doc = std::move(doc);
   return Add(std::move(spec));
 }

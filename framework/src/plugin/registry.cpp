@@ -3,6 +3,7 @@
 #include <boost/dll/shared_library.hpp>
 #include <elf.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -15,7 +16,9 @@
 
 #include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
+#include "pdeode/pde/contract.h"
 #include "pdeode/plugin/abi.h"
+#include "pdeode/plugin/checked_model.h"
 
 namespace fs = std::filesystem;
 
@@ -205,6 +208,12 @@ std::shared_ptr<const LoadedPlugin> PluginRegistry::Instantiate(boost::dll::shar
   if (!plugin) {
     throw PluginError(fmt::format("{}: the factory of plugin '{}' returned null", where, name));
   }
+  // The schema is static data: a broken one is refused at load, before any scenario uses it.
+  const std::vector<std::string> schema_violations = SchemaViolations(plugin->Schema(), name);
+  if (!schema_violations.empty()) {
+    throw PluginError(fmt::format("{}: plugin '{}' broke its contract: {}", where, name,
+                                  fmt::join(schema_violations, "; ")));
+  }
   return std::make_shared<const LoadedPlugin>(std::move(library), std::move(plugin), name,
                                               version, fs::absolute(file));
 }
@@ -312,8 +321,14 @@ PdeModelPtr PluginRegistry::CreateModel(const std::string& name,
     throw PluginError(fmt::format("plugin '{}' ({}) failed to create a model: {}", name,
                                   loaded->file().string(), error.what()));
   }
-  PDEODE_DEMAND_MSG(model != nullptr, "plugin '{}' returned a null model", name);
-  return PdeModelPtr(model.release(), LibraryHoldingDeleter{std::move(loaded)});
+  if (!model) {
+    throw PluginError(fmt::format("plugin '{}' ({}): CreateModel returned no model", name,
+                                  loaded->file().string()));
+  }
+  // Every result the model hands over is checked from here on (plugin/checked_model.h); the
+  // inner pointer holds the library, the guard itself is host code.
+  PdeModelPtr inner(model.release(), LibraryHoldingDeleter{std::move(loaded)});
+  return PdeModelPtr(new CheckedModel(std::move(inner), name), LibraryHoldingDeleter{});
 }
 
 }  // namespace pdeode

@@ -5,18 +5,31 @@
 /// by the reusable GoogleTest suite in tests/conformance (one line per plugin configuration).
 ///
 /// Checks, for resolutions N0 < N1 < N2 (each twice the previous):
+///  0. the contract (pde/contract.h): Info(), the shapes and entries of every Discretize(N), of
+///     G(s), dG/ds and the unstable modes. Nothing else runs when the shapes are wrong.
 ///  1. transfer function: e(N) = |G_h(s) − G(s)| / max(|G(s)|, 1) (max over entries) at six or
 ///     more complex points, including s = ±i and points near the imaginary axis; the observed
-///     order log2(e(N1)/e(N2)) must reach declared_order − order_slack (slack 0.3: the
-///     asymptotic regime is entered from above, and the estimate from two levels is noisy).
+///     order log(e(N1)/e(N2)) / log(N2/N1) must reach declared_order − order_slack (slack 0.3:
+///     the asymptotic regime is entered from above, and the estimate from two levels is noisy).
 ///     Errors below 1e-10 count as exact (the scheme is exact there, or round-off dominates).
-///  2. eigenvalues: each declared known eigenvalue λ is matched by the nearest eigenvalue of A_h;
-///     the error must decrease with N (or be at round-off level, max(1e-10, 1e3·eps·‖A_h‖₁):
-///     an eigenvalue the scheme has exactly) and be below 1e-2·max(1, |λ|) at the finest N.
-///  3. spectrum: max Re σ(A_h), after removing the eigenvalues nearest to the declared unstable
+///  2. derivative: where the plugin gives dG/ds, it must agree with the central difference
+///     (G(s + δ) − G(s − δ)) / 2δ, δ = 1e-4 max(1, |s|), to 1e-5 relative (the difference's own
+///     error is O(δ²) ≈ 1e-8).
+///  3. eigenvalues: each known eigenvalue λ is matched by the nearest eigenvalue of A_h; its
+///     error must fall at the declared order − slack between the two finest resolutions, like
+///     G_h, or be at round-off level, max(1e-10, 1e3·eps·‖A_h‖₁) (an eigenvalue the scheme has
+///     exactly).
+///  4. unstable modes: for each mode λ, the residue of the exact G at λ (a trapezoidal contour
+///     integral on a circle around λ that encloses no other known eigenvalue) must equal
+///     Cφ ⟨B, ψ⟩ to 1e-6; and the framework's own projection onto the mode (the discrete right
+///     and left eigenvectors of A_h that the designs use, scaled so that C_h φ_h = Cφ) must give
+///     input couplings ψ_hᵀ B_h that converge to the plugin's ⟨B, ψ⟩ at the declared order − slack
+///     (or agree to 1e-8).
+///  5. spectrum: max Re σ(A_h), after removing the eigenvalues nearest to the declared unstable
 ///     modes, must not exceed stable_part_abscissa + 1e-8·max(1, ρ(A_h)) + e_lead, where e_lead
 ///     is the discrete error of the known eigenvalue nearest the imaginary axis (a correct
 ///     scheme's leading eigenvalue may sit O(h^p) to its right).
+/// A check that cannot run (a plugin call throws) is a failure that says why.
 
 #include <string>
 #include <vector>
@@ -42,9 +55,23 @@ struct TransferCheck {
   bool passed{false};
 };
 
+struct DerivativeCheck {
+  Complex s;
+  double error{0.0};  ///< relative, against the central difference of G
+  bool passed{false};
+};
+
 struct EigenvalueCheck {
   Complex exact;
   std::vector<double> errors;  ///< |λ_h − λ| per resolution
+  double observed_order{0.0};  ///< from the two finest resolutions (inf when exact)
+  bool passed{false};
+};
+
+struct UnstableModeCheck {
+  double eigenvalue{0.0};
+  double residue_error{0.0};  ///< |res G − Cφ⟨B, ψ⟩| / max(|Cφ⟨B, ψ⟩|, ρ max|G| on the circle)
+  std::vector<double> coupling_errors;  ///< |ψ_hᵀ B_h − ⟨B, ψ⟩| / max(|⟨B, ψ⟩|, 1) per resolution
   bool passed{false};
 };
 
@@ -55,19 +82,25 @@ struct ConformanceReport {
   double order_slack{0.0};
   std::vector<int> resolutions;
   std::vector<TransferCheck> transfer;
+  std::vector<DerivativeCheck> derivative;  ///< empty when the plugin gives no dG/ds
   std::vector<EigenvalueCheck> eigenvalues;
+  std::vector<UnstableModeCheck> unstable_modes;
   double stable_part_abscissa{0.0};
   double max_real_part{0.0};  ///< of σ(A_h) without the unstable modes, at the finest N
   bool spectrum_passed{false};
   std::vector<std::string> failures;  ///< one line per failed check
+  /// Set when the plugin broke the contract (pde/contract.h): the one-line plugin error that the
+  /// host gives for it. The checks after the contract did not run.
+  std::string contract_error;
   bool passed() const { return failures.empty(); }
 
+  /// The tables, then one line per failure.
   std::string ToText() const;
   std::string ToJson() const;
 };
 
-/// Runs every check on `model`. Never throws for a failed check (they go to `failures`);
-/// throws InputError if a resolution is below 2.
+/// Runs every check on `model`. Never throws for a failed check or a throwing plugin call (they
+/// go to `failures`); throws InputError if a resolution is below 2.
 ConformanceReport RunConformance(const PdeModel& model, const std::string& plugin_name,
                                  const ConformanceOptions& options = {});
 

@@ -9,14 +9,21 @@
 ///  - the exact view, for design: G(s) at complex s, known eigenvalues, and the finitely many
 ///    eigenvalues with Re ≥ 0 with their eigenfunction data (so the framework can move them into
 ///    the ODE, as in the paper's Example 5.1);
-///  - the discrete view, for simulation: sparse A_h, B_h, C_h, D_h at a resolution N, the nodes,
-///    the Gram matrix of the state-space norm and the map from state to physical profiles.
+///  - the discrete view, for simulation: sparse A_h, B_h, C_h, D_h at a resolution N (grid
+///    cells, chosen by the user), with n states (n may differ from N: N + 1 nodes, two fields per
+///    node, ...), the nodes, the Gram matrix W of the state-space inner product and the map from
+///    state to physical profiles.
+/// Notation: m inputs, q outputs, n discrete states; ⟨z, v⟩ is the state-space inner product,
+/// the one whose discrete form is W (`DiscreteSystem::gram`): ⟨z_h, v_h⟩ = z_hᵀ W v_h.
+/// The host checks every result against this contract (pde/contract.h); `pdeode plugin-check`
+/// checks the two views against each other (pde/conformance.h).
 /// The interface is linear on purpose: the host assembles every closed loop as one sparse matrix.
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
 #include <complex>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,20 +53,24 @@ struct ModelInfo {
   StiffnessClass stiffness{StiffnessClass::kParabolic};
   int default_resolution{100};            ///< N used when a scenario gives none
   double declared_order{2.0};             ///< |G_h(s) − G(s)| = O(N^-order) at fixed s
-  /// Re of the rightmost point of σ(A) once the unstable modes are removed (≤ 0 means the
-  /// stable part is exponentially stable with that margin; used by the conformance check).
-  double stable_part_abscissa{0.0};
+  /// Required: Re of the rightmost point of σ(A) once the unstable modes are removed (< 0: the
+  /// stable part is exponentially stable with that margin, Assumption 3.1 / 4.1; −inf for an
+  /// empty spectrum). The Sylvester design refuses a PDE whose value is ≥ 0, and plugin-check
+  /// checks σ(A_h) against it. Left unset (NaN), the host refuses the model as a plugin error.
+  double stable_part_abscissa{std::numeric_limits<double>::quiet_NaN()};
   /// False where B is not admissible (e.g. Dirichlet boundary input for diffusion): the design
-  /// then inserts the first-order input filter of Remark 3.5.
+  /// then inserts the first-order input filter of Remark 3.8.
   bool input_admissible{true};
   std::string description;                ///< one line: the PDE and its boundary conditions
 };
 
 /// An eigenvalue of A with Re ≥ 0 and what the framework needs to move it into the ODE
 /// (paper, discussion below Assumption 3.1 and Example 5.1): the mode's output coupling C φ and
-/// its input coupling ⟨B, ψ⟩, with ψ the adjoint eigenfunction normalised by ⟨φ, ψ⟩ = 1. The
-/// discrete projection onto the mode is computed by the framework from A_h (left and right
-/// eigenvectors), so the plugin states only the exact data.
+/// its input coupling ⟨B, ψ⟩, with ψ the eigenfunction of the adjoint A* (adjoint in the inner
+/// product ⟨·,·⟩ of `gram`) normalised by ⟨φ, ψ⟩ = 1. Their product Cφ⟨B, ψ⟩ is the residue of
+/// G at the eigenvalue (plugin-check compares the two). The discrete projection onto the mode
+/// is computed by the framework from A_h (left and right eigenvectors), so the plugin states
+/// only the exact data.
 /// Example 5.1: λ = 0, φ = ψ = 1, C φ = φ(0) = 1, ⟨B, ψ⟩ = ψ(1) = 1.
 struct UnstableMode {
   double eigenvalue{0.0};             ///< real (complex pairs are not yet supported)
@@ -71,17 +82,19 @@ struct UnstableMode {
 /// A physical field reconstructed from the discrete state: values = map · state.
 struct ProfileMap {
   std::string name;  ///< "z", or "displacement" / "velocity" for the wave
-  SparseMatrix map;  ///< (number of nodes) × N
+  SparseMatrix map;  ///< (number of nodes) × n
 };
 
 /// The discrete view at one resolution.
 struct DiscreteSystem {
-  SparseMatrix A;      ///< N × N
-  SparseMatrix B;      ///< N × m
-  SparseMatrix C;      ///< q × N
+  SparseMatrix A;      ///< n × n
+  SparseMatrix B;      ///< n × m
+  SparseMatrix C;      ///< q × n
   SparseMatrix D;      ///< q × m
   Eigen::VectorXd nodes;    ///< coordinates of the profile points
-  SparseMatrix gram;        ///< N × N weight matrix: ‖z‖² = zᵀ W z (L², or energy H¹×L²)
+  /// n × n, symmetric positive definite: ⟨z_h, v_h⟩ = z_hᵀ W v_h, the discrete state-space inner
+  /// product (L², or energy H¹ × L² for the wave). The run files' state norms use it.
+  SparseMatrix gram;
   std::vector<ProfileMap> profiles;
   int state_size() const { return static_cast<int>(A.rows()); }
 };
@@ -96,16 +109,18 @@ class __attribute__((visibility("default"))) PdeModel {
   /// G(s) = C_Λ (sI − A)^{-1} B + D, a q × m matrix, for s ∈ ρ(A). Includes the unstable modes.
   virtual Eigen::MatrixXcd TransferFunction(Complex s) const = 0;
 
-  /// dG/ds where the plugin has it in closed form; empty matrix otherwise.
+  /// dG/ds where the plugin has it in closed form; empty matrix otherwise. plugin-check
+  /// compares it with a central difference of TransferFunction.
   virtual Eigen::MatrixXcd TransferFunctionDerivative(Complex /*s*/) const { return {}; }
 
-  /// The first `count` eigenvalues of A in order of decreasing real part (empty if unknown).
+  /// The first `count` eigenvalues of A in order of decreasing real part, those with Re ≥ 0
+  /// (the unstable modes) included; empty if unknown. plugin-check compares them with σ(A_h).
   virtual std::vector<Complex> KnownEigenvalues(int /*count*/) const { return {}; }
 
   /// Eigenvalues with Re ≥ 0, with coupling data (empty when A is exponentially stable).
   virtual std::vector<UnstableMode> UnstableModes() const { return {}; }
 
-  /// The discrete view at resolution N (N ≥ 2; the number of states may differ from N).
+  /// The discrete view at resolution N (N ≥ 2; the number of states n may differ from N).
   virtual DiscreteSystem Discretize(int resolution) const = 0;
 };
 

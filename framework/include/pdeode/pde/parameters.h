@@ -46,16 +46,29 @@ struct ParameterSpec {
   std::string DefaultText() const;
 };
 
+/// The allowed values of a real or integer parameter, by name:
+/// `Range::Above(0.0)` is (0, inf), `Range::AtLeast(0.0)` [0, inf), `Range::Between(1, 50)`
+/// [1, 50], `Range::AboveUpTo(0, 100)` (0, 100], `Range::AtMost(1)` (-inf, 1], `Range::Any()`.
+struct Range {
+  std::optional<double> minimum;
+  std::optional<double> maximum;
+  bool minimum_exclusive{false};
+
+  static Range Any() { return {}; }
+  static Range AtLeast(double low) { return {low, std::nullopt, false}; }
+  static Range Above(double low) { return {low, std::nullopt, true}; }
+  static Range AtMost(double high) { return {std::nullopt, high, false}; }
+  static Range Between(double low, double high) { return {low, high, false}; }
+  static Range AboveUpTo(double low, double high) { return {low, high, true}; }
+};
+
 /// The ordered list of parameters of one plugin.
 class ParameterSchema {
  public:
   ParameterSchema& AddReal(std::string name, double default_value, std::string unit,
-                           std::string doc, std::optional<double> minimum = std::nullopt,
-                           std::optional<double> maximum = std::nullopt,
-                           bool minimum_exclusive = false);
+                           std::string doc, Range range = Range::Any());
   ParameterSchema& AddInteger(std::string name, long long default_value, std::string doc,
-                              std::optional<double> minimum = std::nullopt,
-                              std::optional<double> maximum = std::nullopt);
+                              Range range = Range::Any());
   ParameterSchema& AddBoolean(std::string name, bool default_value, std::string doc);
   ParameterSchema& AddChoice(std::string name, std::string default_value,
                              std::vector<std::string> choices, std::string doc);

@@ -26,7 +26,9 @@ struct PdeodePluginDescriptor {
 namespace pdeode {
 
 /// Bumped whenever PdePlugin, PdeModel or any type they exchange changes layout or meaning.
-inline constexpr std::uint32_t kPluginAbiVersion = 2;  ///< 2: ParameterSet::Key
+/// 2: ParameterSet::Key. 3: ModelInfo::stable_part_abscissa required, schema ranges as Range.
+#define PDEODE_PLUGIN_ABI_VERSION 3
+inline constexpr std::uint32_t kPluginAbiVersion = PDEODE_PLUGIN_ABI_VERSION;
 
 using PluginFactory = PdePlugin*();
 
@@ -38,7 +40,7 @@ using PluginFactory = PdePlugin*();
 /// What must agree between host and plugin for C++ objects to cross: compiler, standard library
 /// ABI, language standard and Eigen (whose types appear in the interface).
 #define PDEODE_BUILD_FINGERPRINT                                                   \
-  "abi=" PDEODE_STRINGIFY(1) " gcc=" __VERSION__                                   \
+  "abi=" PDEODE_STRINGIFY(PDEODE_PLUGIN_ABI_VERSION) " gcc=" __VERSION__                                   \
   " cxx=" PDEODE_STRINGIFY(__cplusplus)                                            \
   " glibcxx_cxx11_abi=" PDEODE_STRINGIFY(_GLIBCXX_USE_CXX11_ABI)                   \
   " eigen=" PDEODE_STRINGIFY(EIGEN_WORLD_VERSION) "." PDEODE_STRINGIFY(           \
