@@ -30,9 +30,28 @@ find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixsparse s
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 
-# Where the build puts plugins; the host searches it first (framework/src/plugin/discovery.cpp).
-set(PDEODE_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/plugins)
-set(PDEODE_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/pdeode/plugins)
+# One layout for the build tree and an installed prefix, so the host finds its plugins and
+# scripts by one relative rule in both (framework/src/plugin/registry.cpp,
+# tools/pdeode/plot_script.cpp): libpdeode in <root>/<libdir>, the built-in plugins in
+# <root>/<libdir>/pdeode/plugins, the host in <root>/<bindir>, the plot scripts in
+# <root>/<datadir>/pdeode. An installed prefix can then be moved as a whole.
+foreach(kind LIBDIR BINDIR DATADIR)
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_${kind}}")
+    message(FATAL_ERROR "CMAKE_INSTALL_${kind}=${CMAKE_INSTALL_${kind}}: pdeode installs "
+                        "relocatably and needs folders relative to the prefix")
+  endif()
+endforeach()
+set(PDEODE_PLUGIN_SUBDIR pdeode/plugins)  # relative to the folder of libpdeode
+set(PDEODE_LIBRARY_BUILD_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(PDEODE_PLUGIN_BUILD_DIR ${PDEODE_LIBRARY_BUILD_DIR}/${PDEODE_PLUGIN_SUBDIR})
+set(PDEODE_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/${PDEODE_PLUGIN_SUBDIR})  # under the prefix
+set(PDEODE_RUNTIME_BUILD_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(PDEODE_DATA_BUILD_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/pdeode)
+set(PDEODE_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/pdeode)
+
+# PDEODE_DEMAND records __FILE__: make it relative to the source tree, so no path of the machine
+# that built pdeode ends up in what is installed.
+add_compile_options($<$<CXX_COMPILER_ID:GNU,Clang>:-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=>)
 
 include(PdeodeWarnings)
 add_subdirectory(framework)

@@ -5,7 +5,9 @@ include(CMakePackageConfigHelpers)
 install(TARGETS pdeode_framework EXPORT pdeodeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY framework/include/pdeode DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# version.h.in is the build's template; the configured version.h is installed below instead.
+install(DIRECTORY framework/include/pdeode DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        PATTERN "*.in" EXCLUDE)
 install(FILES ${PROJECT_BINARY_DIR}/framework/include/pdeode/core/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pdeode/core)
 install(EXPORT pdeodeTargets NAMESPACE pdeode:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdeode)
@@ -21,5 +23,7 @@ install(FILES ${PROJECT_BINARY_DIR}/pdeodeConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pdeode)
 
 # The same package from the build tree, so tests can build an out-of-tree plugin without
-# installing anything.
+# installing anything. PdeodePlugin.cmake is copied beside the config, as in an install, so one
+# pdeodeConfig.cmake serves both and names no source-tree path.
 export(EXPORT pdeodeTargets NAMESPACE pdeode:: FILE ${PROJECT_BINARY_DIR}/pdeodeTargets.cmake)
+configure_file(cmake/PdeodePlugin.cmake ${PROJECT_BINARY_DIR}/PdeodePlugin.cmake COPYONLY)

@@ -27,7 +27,8 @@ function(pdeode_add_plugin)
     VISIBILITY_INLINES_HIDDEN YES
     LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY})
   target_compile_definitions(${ARG_NAME} PRIVATE PDEODE_PLUGIN_NAME="${ARG_NAME}")
-  # Built-in plugins (no explicit folder) are installed where the installed host looks.
+  # Built-in plugins (no explicit folder) are installed where the installed host looks:
+  # PDEODE_PLUGIN_INSTALL_DIR is relative, <prefix>/<libdir>/pdeode/plugins, next to libpdeode.
   if(DEFINED PDEODE_PLUGIN_INSTALL_DIR AND NOT ARG_OUTPUT_DIRECTORY STREQUAL "" AND
      ARG_OUTPUT_DIRECTORY STREQUAL PDEODE_PLUGIN_BUILD_DIR)
     install(TARGETS ${ARG_NAME} LIBRARY DESTINATION ${PDEODE_PLUGIN_INSTALL_DIR})

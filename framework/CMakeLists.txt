@@ -24,7 +24,9 @@ set_target_properties(pdeode_framework PROPERTIES
   OUTPUT_NAME pdeode
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
-  EXPORT_NAME framework)
+  EXPORT_NAME framework
+  # Where an install puts it too: the plugins are found relative to this folder.
+  LIBRARY_OUTPUT_DIRECTORY ${PDEODE_LIBRARY_BUILD_DIR})
 
 target_include_directories(pdeode_framework PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -34,8 +36,7 @@ target_compile_features(pdeode_framework PUBLIC cxx_std_17)
 # Must be identical in every target: it changes the type boost::dll::fs::path (ODR).
 target_compile_definitions(pdeode_framework
   PUBLIC BOOST_DLL_USE_STD_FS
-  PRIVATE PDEODE_PLUGIN_BUILD_DIR="${PDEODE_PLUGIN_BUILD_DIR}"
-          PDEODE_PLUGIN_INSTALL_DIR="${PDEODE_PLUGIN_INSTALL_DIR}")
+  PRIVATE PDEODE_PLUGIN_SUBDIR="${PDEODE_PLUGIN_SUBDIR}")
 target_link_libraries(pdeode_framework
   PUBLIC Boost::headers Eigen3::Eigen spdlog::spdlog ${CMAKE_DL_LIBS}
   PRIVATE yaml-cpp PkgConfig::MUPARSER hdf5::hdf5 pdeode_warnings

@@ -13,9 +13,13 @@ add_executable(pdeode_cli
   pdeode/batch_mpi.cpp
   pdeode/batch_progress.cpp
 )
+# Relative paths from the host's folder to the library and data folders: the same in the build
+# tree and in any prefix (top-level CMakeLists.txt), so nothing absolute is compiled in.
+file(RELATIVE_PATH pdeode_lib_from_bin ${PDEODE_RUNTIME_BUILD_DIR} ${PDEODE_LIBRARY_BUILD_DIR})
+file(RELATIVE_PATH pdeode_data_from_bin ${PDEODE_RUNTIME_BUILD_DIR} ${PDEODE_DATA_BUILD_DIR})
 set_target_properties(pdeode_cli PROPERTIES OUTPUT_NAME pdeode
-                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}"
-                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+                      INSTALL_RPATH "$ORIGIN/${pdeode_lib_from_bin}"
+                      RUNTIME_OUTPUT_DIRECTORY ${PDEODE_RUNTIME_BUILD_DIR})
 target_link_libraries(pdeode_cli PRIVATE pdeode_framework CLI11::CLI11 pdeode_warnings)
 # `mpirun -n P pdeode batch` (tools/pdeode/batch_mpi.h); without MPI the rest still builds.
 find_package(MPI COMPONENTS CXX)
@@ -26,12 +30,28 @@ else()
   message(STATUS "MPI not found: pdeode batch runs on one machine only (install libopenmpi-dev)")
   target_compile_definitions(pdeode_cli PRIVATE PDEODE_WITH_MPI=0)
 endif()
-# `pdeode report` and `pdeode compare` draw with these scripts; PDEODE_PLOT_REPORT_SCRIPT and
-# PDEODE_PLOT_COMPARE_SCRIPT in the environment override them.
-target_compile_definitions(pdeode_cli PRIVATE
-  PDEODE_PLOT_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_report.py"
-  PDEODE_PLOT_COMPARE_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_compare.py")
+# `pdeode report` and `pdeode compare` draw with plot_report.py and plot_compare.py, found in
+# <host folder>/${pdeode_data_from_bin} (tools/pdeode/plot_script.cpp); PDEODE_PLOT_REPORT_SCRIPT
+# and PDEODE_PLOT_COMPARE_SCRIPT in the environment override them. plot.py draws a run file by
+# hand. The build copies them (at build time, so an edited script is picked up) to where an
+# install puts them, so the build tree's host finds them by the same rule.
+target_compile_definitions(pdeode_cli PRIVATE PDEODE_DATA_FROM_BINDIR="${pdeode_data_from_bin}")
+set(pdeode_scripts plot_report.py plot_compare.py plot.py)
+set(pdeode_script_copies)
+foreach(script ${pdeode_scripts})
+  add_custom_command(OUTPUT ${PDEODE_DATA_BUILD_DIR}/${script}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+            ${PDEODE_DATA_BUILD_DIR}/${script}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+    COMMENT "Copying ${script} to the build's data folder")
+  list(APPEND pdeode_script_copies ${PDEODE_DATA_BUILD_DIR}/${script})
+endforeach()
+add_custom_target(pdeode_scripts ALL DEPENDS ${pdeode_script_copies})
+add_dependencies(pdeode_cli pdeode_scripts)
+
 install(TARGETS pdeode_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+list(TRANSFORM pdeode_scripts PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+install(PROGRAMS ${pdeode_scripts} DESTINATION ${PDEODE_DATA_INSTALL_DIR})
 
 if(PDEODE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

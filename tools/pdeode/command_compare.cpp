@@ -81,7 +81,7 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
     if (!options->no_plot && !files.empty()) {
       files.push_back("-o");
       files.push_back((compare.output_dir / comparison.scenario_name).string());
-      RunPlotScript(PlotScriptPath("PDEODE_PLOT_COMPARE_SCRIPT", PDEODE_PLOT_COMPARE_SCRIPT), files);
+      RunPlotScript(PlotScriptPath("PDEODE_PLOT_COMPARE_SCRIPT", "plot_compare.py"), files);
     }
     int complete = 0;
     for (const auto& design : comparison.designs) complete += design.complete() ? 1 : 0;

@@ -16,7 +16,8 @@ CommandAction AddPluginsCommand(CLI::App& app, HostContext& context) {
   return [&context, verbose]() {
     const auto listing = context.Registry().List();
     if (listing.empty()) {
-      std::printf("no plugins found (searched the build folder and PDEODE_PLUGIN_PATH)\n");
+      std::printf("no plugins found (searched %s and PDEODE_PLUGIN_PATH)\n",
+                  PluginRegistry::BuiltInFolder().string().c_str());
       return 1;
     }
     for (const auto& plugin : listing) {

@@ -111,7 +111,7 @@ CommandAction AddReportCommand(CLI::App& app, HostContext& /*context*/) {
       throw InputError(fmt::format("-o {}: the folder '{}' does not exist", output, folder.string()));
     }
     // A missing matplotlib is a warning with the command to run: the table was printed.
-    RunPlotScript(PlotScriptPath("PDEODE_PLOT_REPORT_SCRIPT", PDEODE_PLOT_REPORT_SCRIPT),
+    RunPlotScript(PlotScriptPath("PDEODE_PLOT_REPORT_SCRIPT", "plot_report.py"),
                   {csv.string(), "--x", options->x, "--y", options->y, "-o", output});
     return 0;
   };

@@ -3,8 +3,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <boost/dll/runtime_symbol_info.hpp>
+
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <system_error>
 
 namespace pdeode::cli {
 
@@ -36,9 +40,14 @@ int Spawn(const std::vector<std::string>& argv_text) {
 
 }  // namespace
 
-std::string PlotScriptPath(const char* environment_variable, const char* built_in) {
-  if (const char* script = std::getenv(environment_variable)) return script;
-  return built_in;
+std::string PlotScriptPath(const char* environment_variable, const char* script) {
+  if (const char* chosen = std::getenv(environment_variable)) return chosen;
+  // /proc/self/exe (symlinks resolved): a host reached through a symlink in another bin folder
+  // still finds the scripts of its own prefix.
+  std::error_code error;
+  const std::filesystem::path program = boost::dll::program_location(error);
+  if (error || program.empty()) return script;  // the warning then shows the bare name
+  return (program.parent_path() / PDEODE_DATA_FROM_BINDIR / script).lexically_normal().string();
 }
 
 std::string ShellCommand(const std::vector<std::string>& argv) {

@@ -1,6 +1,6 @@
 #pragma once
 // Drawing is left to Python (h5py + matplotlib, Debian's python3-h5py / python3-matplotlib):
-// the host runs a script of tools/ and, when it cannot, says how to run it by hand — a missing
+// the host runs a script of tools/ (installed in share/pdeode) and, when it cannot, says how to run it by hand — a missing
 // plot never fails a command whose data were written.
 
 #include <string>
@@ -8,8 +8,10 @@
 
 namespace pdeode::cli {
 
-/// The script: $`environment_variable` if set, else `built_in` (its path in the source tree).
-std::string PlotScriptPath(const char* environment_variable, const char* built_in);
+/// The script: $`environment_variable` if set, else `script` in the data folder of this host,
+/// `<folder of the executable>/../share/pdeode` (in a build tree the build copies the scripts
+/// there; an install puts them there), so an installed or moved host never needs the sources.
+std::string PlotScriptPath(const char* environment_variable, const char* script);
 
 /// Runs `$PDEODE_PYTHON` (default /usr/bin/python3, not whatever is first on PATH) on `script`
 /// with `arguments`. Returns true on success; otherwise prints a warning with the command line.

@@ -1,5 +1,6 @@
 #include "pdeode/plugin/registry.h"
 
+#include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <elf.h>
 #include <fmt/format.h>
@@ -128,13 +129,23 @@ bool OpenPluginLibrary(const fs::path& file, boost::dll::shared_library* library
 
 }  // namespace
 
+fs::path PluginRegistry::BuiltInFolder() {
+  // The folder of the file this line was loaded from (dladdr), i.e. of libpdeode itself, not of
+  // the program: the build tree and an installed prefix both keep the built-in plugins at
+  // <folder of libpdeode>/pdeode/plugins, so neither a build path nor an install prefix is
+  // compiled in and a prefix still works after it was moved. canonical() resolves the soname
+  // symlink and any `bin/../lib` the loader used, so the folder is where the library really is.
+  std::error_code error;
+  const fs::path library = boost::dll::this_line_location(error);
+  if (error || library.empty()) return {};
+  fs::path real = fs::canonical(library, error);
+  if (error) real = fs::absolute(library, error);
+  return real.parent_path() / PDEODE_PLUGIN_SUBDIR;
+}
+
 std::vector<fs::path> PluginRegistry::DefaultSearchPath() {
   std::vector<fs::path> path;
-  if (fs::is_directory(PDEODE_PLUGIN_BUILD_DIR)) {
-    path.emplace_back(PDEODE_PLUGIN_BUILD_DIR);
-  } else {
-    path.emplace_back(PDEODE_PLUGIN_INSTALL_DIR);
-  }
+  if (fs::path built_in = BuiltInFolder(); !built_in.empty()) path.push_back(std::move(built_in));
   if (const char* env = std::getenv("PDEODE_PLUGIN_PATH")) {
     std::stringstream entries(env);
     std::string entry;

@@ -2,8 +2,11 @@
 /// @file
 /// Discovery, loading and lifetime of PDE plugins.
 ///
-/// Search order: the build's plugin folder, then `PDEODE_PLUGIN_PATH` (colon-separated), then
-/// explicit paths (a scenario's `pde.plugin_path`). Files that are not shared libraries and
+/// Search order: the built-in plugin folder, `pdeode/plugins` next to the framework library
+/// (`<build>/lib/pdeode/plugins` in a build tree, `<prefix>/lib/pdeode/plugins` once installed:
+/// both found from where libpdeode actually is, so a moved prefix still works), then
+/// `PDEODE_PLUGIN_PATH` (colon-separated), then explicit paths (`--plugin-path`, a scenario's
+/// `pde.plugin_path`). Files that are not shared libraries and
 /// shared libraries that are not pdeode plugins are skipped with a debug message. A plugin name
 /// found twice is reported (a warning naming both files); the first one found wins.
 ///
@@ -47,7 +50,10 @@ struct PluginListing {
 
 class PluginRegistry {
  public:
-  /// The default folders: the build's plugin folder, then each entry of PDEODE_PLUGIN_PATH.
+  /// `pdeode/plugins` in the folder of the loaded framework library (empty if the loader cannot
+  /// say where that is).
+  static std::filesystem::path BuiltInFolder();
+  /// The default folders: BuiltInFolder(), then each entry of PDEODE_PLUGIN_PATH.
   static std::vector<std::filesystem::path> DefaultSearchPath();
 
   explicit PluginRegistry(std::shared_ptr<spdlog::logger> logger);
