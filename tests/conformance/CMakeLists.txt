@@ -3,8 +3,9 @@
 # build tree's exported CMake package and checked by the host.
 
 # ---- built-in plugins: one PDEODE_PLUGIN_CONFORMANCE line per configuration -------------------
-pdeode_add_test(NAME builtin_conformance_test SOURCES builtin_conformance_test.cpp)
-add_dependencies(builtin_conformance_test diffusion transport damped_wave)
+# Through the same CMake function an out-of-tree plugin uses (cmake/PdeodePlugin.cmake).
+pdeode_add_conformance_test(NAME builtin_conformance_test SOURCES builtin_conformance_test.cpp
+                            PLUGINS diffusion transport damped_wave)
 
 # ---- the out-of-tree example plugin ------------------------------------------------------------
 set(PDEODE_EXTERNAL_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/external_build)

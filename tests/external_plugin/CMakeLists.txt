@@ -4,7 +4,11 @@
 #   cmake --build build
 #   pdeode --plugin-path build/example_lag.so plugin-check example_lag
 #
-# pdeode's own test suite builds it this way against the build tree (tests/conformance).
+# With -DEXAMPLE_LAG_BUILD_TESTS=ON it also builds the GoogleTest conformance suite for the
+# plugin (needs GoogleTest, libgtest-dev): `ctest --test-dir build`.
+#
+# pdeode's own test suite builds it this way against the build tree and, with the tests, against
+# an installed prefix (tests/conformance).
 cmake_minimum_required(VERSION 3.22)
 project(pdeode_example_plugin VERSION 1.0.0 LANGUAGES CXX)
 
@@ -18,3 +22,12 @@ find_package(pdeode REQUIRED)
 
 # example_lag.so in this project's binary dir (OUTPUT_DIRECTORY <dir> puts it elsewhere).
 pdeode_add_plugin(NAME example_lag SOURCES example_lag.cpp)
+
+# Off by default: the plugin itself needs nothing but pdeode.
+option(EXAMPLE_LAG_BUILD_TESTS "Build the conformance tests of example_lag" OFF)
+if(EXAMPLE_LAG_BUILD_TESTS)
+  enable_testing()
+  pdeode_add_conformance_test(NAME example_lag_conformance
+                              SOURCES example_lag_conformance_test.cpp
+                              PLUGINS example_lag)
+endif()
