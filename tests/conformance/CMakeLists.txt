@@ -1,6 +1,7 @@
 # The reusable plugin conformance suite (conformance_suite.h, header-only) applied to the
-# built-in plugins, and the out-of-tree plugin example (tests/external_plugin) built against this
-# build tree's exported CMake package and checked by the host.
+# built-in plugins, the out-of-tree plugin example (tests/external_plugin) built against this
+# build tree's exported CMake package and checked by the host, and the same example with its
+# conformance tests built against an installed (and then moved) prefix.
 
 # ---- built-in plugins: one PDEODE_PLUGIN_CONFORMANCE line per configuration -------------------
 # Through the same CMake function an out-of-tree plugin uses (cmake/PdeodePlugin.cmake).
@@ -62,3 +63,33 @@ target_compile_definitions(external_conformance_test PRIVATE
 gtest_discover_tests(external_conformance_test DISCOVERY_TIMEOUT 60
   TEST_PREFIX "external."
   PROPERTIES FIXTURES_REQUIRED pdeode_external_plugin)
+
+# ---- an installed prefix -----------------------------------------------------------------------
+# Installs this build, moves the prefix and uses it from there: its host, its plugins, its plot
+# scripts, and tests/external_plugin with its conformance tests built against it
+# (install_and_use.cmake says what is checked). Debug information names the source files by
+# design, so installed binaries are searched for tree paths only in builds without it.
+set(pdeode_scan_binaries OFF)
+if(CMAKE_BUILD_TYPE MATCHES "^(Release|MinSizeRel)$" AND NOT CMAKE_CXX_FLAGS MATCHES "(^| )-g")
+  set(pdeode_scan_binaries ON)
+endif()
+add_test(NAME conformance.install.relocatable
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_ROOT=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+    -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+    -DBINDIR=${CMAKE_INSTALL_BINDIR}
+    -DDATADIR=${CMAKE_INSTALL_DATADIR}
+    -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}
+    -DSCAN_BINARIES=${pdeode_scan_binaries}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    "-DSHARED_LINKER_FLAGS=${CMAKE_SHARED_LINKER_FLAGS}"
+    "-DMODULE_LINKER_FLAGS=${CMAKE_MODULE_LINKER_FLAGS}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_use.cmake)
+set_tests_properties(conformance.install.relocatable PROPERTIES
+  TIMEOUT 300)  # a first run compiles the plugin and its GoogleTest suite; later runs relink

@@ -5,7 +5,8 @@
 # loads an ASan plugin). Fails with the full output of the step that failed.
 #
 # Variables: SOURCE_DIR BINARY_DIR PDEODE_DIR GENERATOR BUILD_TYPE CXX_COMPILER CXX_FLAGS
-#            EXE_LINKER_FLAGS SHARED_LINKER_FLAGS MODULE_LINKER_FLAGS PLUGIN_FILE
+#            EXE_LINKER_FLAGS SHARED_LINKER_FLAGS MODULE_LINKER_FLAGS PLUGIN_FILE, and optional
+#            CONFIGURE_ARGS (more -D options for the plugin project, e.g. to build its tests).
 foreach(required SOURCE_DIR BINARY_DIR PDEODE_DIR PLUGIN_FILE)
   if(NOT DEFINED ${required} OR "${${required}}" STREQUAL "")
     message(FATAL_ERROR "build_external_plugin.cmake: -D${required}=... is required")
@@ -27,7 +28,8 @@ list(APPEND configure_args
   "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
   "-DCMAKE_EXE_LINKER_FLAGS=${EXE_LINKER_FLAGS}"
   "-DCMAKE_SHARED_LINKER_FLAGS=${SHARED_LINKER_FLAGS}"
-  "-DCMAKE_MODULE_LINKER_FLAGS=${MODULE_LINKER_FLAGS}")
+  "-DCMAKE_MODULE_LINKER_FLAGS=${MODULE_LINKER_FLAGS}"
+  ${CONFIGURE_ARGS})
 
 # A generator change cannot reuse the old cache.
 if(EXISTS ${BINARY_DIR}/CMakeCache.txt AND GENERATOR)
