@@ -123,3 +123,12 @@ target_compile_definitions(flawed_plugin_test PRIVATE
   PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"
   PDEODE_SIM_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/simulation/fixtures")
 add_dependencies(flawed_plugin_test ${PDEODE_FLAWED_PLUGINS} pdeode_cli)
+
+# ---- every built-in plugin passes plugin-check --each (each choice value, each real parameter
+# off its default): a defect that vanishes at the defaults would show here.
+foreach(plugin IN ITEMS diffusion transport damped_wave)
+  add_test(NAME conformance.each.${plugin} COMMAND $<TARGET_FILE:pdeode_cli> plugin-check ${plugin} --each)
+  set_tests_properties(conformance.each.${plugin} PROPERTIES
+    PASS_REGULAR_EXPRESSION "configurations: [0-9]+ passed, 0 failed"
+    TIMEOUT 600)
+endforeach()

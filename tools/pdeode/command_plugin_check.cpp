@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <utility>
 
 #include "commands.h"
 #include "pdeode/core/error.h"
@@ -44,9 +46,9 @@ struct Configuration {
   std::vector<std::vector<std::string>> fallbacks;  ///< tried in order if the plugin refuses
 };
 
-/// Every choice value, then each real parameter off its default (with the choice variations as
-/// fallbacks, for a parameter that only applies with some choice), each one change away from
-/// the user's configuration. Parameters the user set stay as set.
+/// Every choice value, then each real parameter (and each expression that is a plain number) off
+/// its default, with the choice changes as fallbacks for a value that only applies with some
+/// choice; one change away from the user's configuration. Parameters the user set stay as set.
 std::vector<Configuration> EachConfiguration(const ParameterSchema& schema,
                                              const std::vector<std::string>& base) {
   const auto set_by_user = [&base](const std::string& name) {
@@ -61,23 +63,39 @@ std::vector<Configuration> EachConfiguration(const ParameterSchema& schema,
     return all;
   };
   std::vector<Configuration> configurations{{base, {}}};
-  std::vector<std::vector<std::string>> choice_changes;
+  std::vector<std::pair<std::string, std::string>> choice_changes;  // (parameter, assignment)
   for (const auto& spec : schema.specs()) {
     if (spec.type != ParameterType::kChoice || set_by_user(spec.name)) continue;
     for (const auto& choice : spec.choices) {
-      if (choice == spec.DefaultText()) continue;
-      choice_changes.push_back({spec.name + "=" + choice});
-      configurations.push_back({with(choice_changes.back()), {}});
+      if (choice != spec.DefaultText()) choice_changes.emplace_back(spec.name, spec.name + "=" + choice);
     }
   }
+  // A choice value the plugin refuses with the other defaults (an output that is identically
+  // zero at that boundary) is tried with each change of another choice.
+  for (const auto& [name, change] : choice_changes) {
+    Configuration configuration{with({change}), {}};
+    for (const auto& [other_name, other] : choice_changes) {
+      if (other_name != name) configuration.fallbacks.push_back(with({change, other}));
+    }
+    configurations.push_back(std::move(configuration));
+  }
   for (const auto& spec : schema.specs()) {
-    if (spec.type != ParameterType::kReal || set_by_user(spec.name)) continue;
-    const double value = std::get<double>(spec.default_value);
+    if (set_by_user(spec.name)) continue;
+    // Reals, and expressions whose default is a plain number (a constant coefficient).
+    double value = 0.0;
+    if (spec.type == ParameterType::kReal) {
+      value = std::get<double>(spec.default_value);
+    } else if (spec.type == ParameterType::kExpression) {
+      const std::string text = spec.DefaultText();
+      char* end = nullptr;
+      value = std::strtod(text.c_str(), &end);
+      if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value)) continue;
+    } else {
+      continue;
+    }
     const std::string assignment = fmt::format("{}={:g}", spec.name, OffDefault(spec, value));
     Configuration configuration{with({assignment}), {}};
-    for (const auto& change : choice_changes) {
-      configuration.fallbacks.push_back(with({assignment, change.front()}));
-    }
+    for (const auto& change : choice_changes) configuration.fallbacks.push_back(with({assignment, change.second}));
     configurations.push_back(std::move(configuration));
   }
   return configurations;
