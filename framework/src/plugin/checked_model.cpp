@@ -11,7 +11,7 @@
 namespace pdeode {
 
 template <typename Call>
-auto CheckedModel::Guarded(const std::string& method, Call call) const -> decltype(call()) {
+auto CheckedModel::Guarded(const char* method, Call call) const -> decltype(call()) {
   try {
     return call();
   } catch (const Error&) {
@@ -68,7 +68,7 @@ std::vector<UnstableMode> CheckedModel::UnstableModes() const {
 }
 
 DiscreteSystem CheckedModel::Discretize(int resolution) const {
-  DiscreteSystem system = Guarded(fmt::format("Discretize({})", resolution),
+  DiscreteSystem system = Guarded("Discretize",
                                   [&] { return inner_->Discretize(resolution); });
   Demand(DiscreteViolations(info_, system, resolution));
   return system;

@@ -28,7 +28,7 @@ class CheckedModel final : public PdeModel {
  private:
   /// Runs one plugin call; exceptions other than pdeode::Error become PluginErrors.
   template <typename Call>
-  auto Guarded(const std::string& method, Call call) const -> decltype(call());
+  auto Guarded(const char* method, Call call) const -> decltype(call());
   /// @throws PluginError unless `violations` is empty.
   void Demand(const std::vector<std::string>& violations) const;
 
