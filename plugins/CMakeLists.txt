@@ -2,3 +2,4 @@
 add_subdirectory(diffusion)
 add_subdirectory(transport)
 add_subdirectory(damped_wave)
+add_subdirectory(heat_two_port)

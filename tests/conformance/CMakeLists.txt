@@ -6,7 +6,7 @@
 # ---- built-in plugins: one PDEODE_PLUGIN_CONFORMANCE line per configuration -------------------
 # Through the same CMake function an out-of-tree plugin uses (cmake/PdeodePlugin.cmake).
 pdeode_add_conformance_test(NAME builtin_conformance_test SOURCES builtin_conformance_test.cpp
-                            PLUGINS diffusion transport damped_wave)
+                            PLUGINS diffusion transport damped_wave heat_two_port)
 
 # ---- the out-of-tree example plugin ------------------------------------------------------------
 set(PDEODE_EXTERNAL_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/external_build)
@@ -126,7 +126,7 @@ add_dependencies(flawed_plugin_test ${PDEODE_FLAWED_PLUGINS} pdeode_cli)
 
 # ---- every built-in plugin passes plugin-check --each (each choice value, each real parameter
 # off its default): a defect that vanishes at the defaults would show here.
-foreach(plugin IN ITEMS diffusion transport damped_wave)
+foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port)
   add_test(NAME conformance.each.${plugin} COMMAND $<TARGET_FILE:pdeode_cli> plugin-check ${plugin} --each)
   set_tests_properties(conformance.each.${plugin} PROPERTIES
     PASS_REGULAR_EXPRESSION "configurations: [0-9]+ passed, 0 failed"

@@ -86,3 +86,9 @@ PDEODE_PLUGIN_CONFORMANCE(DampedWaveFixedEndViscous, "damped_wave",
 PDEODE_PLUGIN_CONFORMANCE(DampedWaveNeumannRigidMode, "damped_wave",
                           {{"boundary_damping", "0.5"}, {"input", "neumann"},
                            {"output", "velocity"}, {"damping", "0.2"}, {"speed", "2"}});
+
+// The two-port rod (m = q = 2): stable, with the constant mode unstable (r > 0), and longer.
+PDEODE_PLUGIN_CONFORMANCE(HeatTwoPortDefaults, "heat_two_port", {});
+PDEODE_PLUGIN_CONFORMANCE(HeatTwoPortUnstableMode, "heat_two_port", {{"reaction", "0.5"}});
+PDEODE_PLUGIN_CONFORMANCE(HeatTwoPortStable, "heat_two_port",
+                          {{"reaction", "-1"}, {"length", "2"}, {"diffusivity", "0.5"}});

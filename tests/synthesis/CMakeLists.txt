@@ -6,6 +6,10 @@ set(SYNTH_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 pdeode_add_plugin(NAME synth_linear SOURCES linear_plugin.cpp OUTPUT_DIRECTORY ${SYNTH_PLUGIN_DIR})
 
 pdeode_add_test(NAME synthesis_test
-  SOURCES example51_test.cpp example52_test.cpp finite_cascade_test.cpp refusal_test.cpp)
-target_compile_definitions(synthesis_test PRIVATE SYNTH_PLUGIN_DIR="${SYNTH_PLUGIN_DIR}")
-add_dependencies(synthesis_test diffusion damped_wave transport synth_linear)
+  SOURCES example51_test.cpp example52_test.cpp finite_cascade_test.cpp refusal_test.cpp
+          mimo_cascade_test.cpp
+  LIBS hdf5::hdf5)
+target_compile_definitions(synthesis_test PRIVATE SYNTH_PLUGIN_DIR="${SYNTH_PLUGIN_DIR}"
+  PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"
+  PDEODE_SIM_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/simulation/fixtures")
+add_dependencies(synthesis_test diffusion damped_wave transport heat_two_port synth_linear pdeode_cli)

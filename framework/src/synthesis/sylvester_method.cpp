@@ -27,9 +27,9 @@ class SylvesterRecord final : public DesignRecord {
     text += fmt::format("  PBH margins        {}\n", FormatMatrix(d.margins.margins.transpose(), kDigits));
     if (actuator) {
       text += fmt::format("  PiB1 (exact)       {}   (contour error estimate {:.1e})\n",
-                          FormatMatrix(d.PiB.transpose(), kDigits), d.projection.error_estimate);
+                          FormatMatrix(d.PiB, kDigits), d.projection.error_estimate);
       text += fmt::format("  Pi_h B_h (N = {})  {}   (Sylvester residual {:.1e})\n", d.resolution,
-                          FormatMatrix(d.PiB_h.transpose(), kDigits), d.pi_residual);
+                          FormatMatrix(d.PiB_h, kDigits), d.pi_residual);
       text += fmt::format("  K ({})   {}\n", d.gain_method_K, FormatMatrix(d.K, kDigits));
       text += fmt::format("  sigma(E1 + (PiB1 + J1) K)  {}\n", FormatList(d.achieved_eigs_K, kDigits));
     } else {
