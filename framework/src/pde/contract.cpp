@@ -114,8 +114,8 @@ std::vector<std::string> DiscreteViolations(const ModelInfo& info, const Discret
   }
   const std::string states = fmt::format("{} states", n);
   ExpectShape("A_h", system.A, n, n, "square", method, &violations);
-  ExpectShape("B_h", system.B, n, m, fmt::format("{}, {} inputs named by Info()", states, m), method, &violations);
-  ExpectShape("C_h", system.C, q, n, fmt::format("{} outputs named by Info(), {}", q, states), method, &violations);
+  ExpectShape("B_h", system.B, n, m, fmt::format("{}, {} input{} named by Info()", states, m, m == 1 ? "" : "s"), method, &violations);
+  ExpectShape("C_h", system.C, q, n, fmt::format("{} output{} named by Info(), {}", q, q == 1 ? "" : "s", states), method, &violations);
   ExpectShape("D_h", system.D, q, m, "q x m", method, &violations);
   ExpectShape("gram", system.gram, n, n, states, method, &violations);
   if (!violations.empty()) return violations;  // the checks below index by these shapes
