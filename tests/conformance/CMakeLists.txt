@@ -126,8 +126,13 @@ add_dependencies(flawed_plugin_test ${PDEODE_FLAWED_PLUGINS} pdeode_cli)
 
 # ---- every built-in plugin passes plugin-check --each (each choice value, each real parameter
 # off its default): a defect that vanishes at the defaults would show here.
+# The string at N = 50, 100, 200 rather than its default 100, 200, 400: the dense spectra of
+# 2N states make the default eight times slower (six minutes under ASan), and the orders already
+# hold there.
+set(each_resolutions_damped_wave -N 50 -N 100 -N 200)
 foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port)
-  add_test(NAME conformance.each.${plugin} COMMAND $<TARGET_FILE:pdeode_cli> plugin-check ${plugin} --each)
+  add_test(NAME conformance.each.${plugin}
+    COMMAND $<TARGET_FILE:pdeode_cli> plugin-check ${plugin} --each ${each_resolutions_${plugin}})
   set_tests_properties(conformance.each.${plugin} PROPERTIES
     PASS_REGULAR_EXPRESSION "configurations: [0-9]+ passed, 0 failed"
     TIMEOUT 600)
