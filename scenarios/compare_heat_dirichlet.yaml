@@ -6,7 +6,7 @@
 #             G(s) = 1/cosh(√s), a stable rod (eigenvalues -((2k+1)π/2)²)
 #
 # What it shows. The Dirichlet input is not admissible on L², so the Sylvester design
-# (Theorem 3.2) puts the first-order filter of Remark 3.5 in front of the rod (u = x_u,
+# (Theorem 3.4) puts the first-order filter of Remark 3.8 in front of the rod (u = x_u,
 # ẋ_u = -x_u + v) and acts through it; backstepping (docs/backstepping.md §2a) acts on the rod directly.
 # Both place the ODE's target poles at {-1.5, -2}; their PDE targets differ: the rod itself plus
 # the filter pole -1 for Sylvester, the Neumann-Dirichlet target rod (-π²/4 ≈ -2.47) for

@@ -4,7 +4,7 @@
 #             F = [0, 1]ᵀ, y = w1
 #   actuator  z_t = z_x on (0, 1), z(1) = u: the plant receives u(t − 1), G(s) = e^{−s}
 #
-# What it shows. The Sylvester design (Theorem 3.2) and the predictor (docs/backstepping.md §1a) are the same
+# What it shows. The Sylvester design (Theorem 3.4) and the predictor (docs/backstepping.md §1a) are the same
 # law for a delay: with one input the poles fix K, and docs/backstepping.md §6 gives K_N = K e^{E D}. Both
 # place σ(E + F K) = {-1, -1.5}.
 # What a reader should see (`pdeode compare scenarios/compare_transport_delay.yaml`): the two

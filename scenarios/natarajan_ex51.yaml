@@ -5,7 +5,7 @@
 #
 # The rod has the eigenvalue 0 (φ0 = 1); pdeode moves it into the ODE, giving the paper's
 # E = [[0,1,0],[-1,0,1],[0,0,0]], F = [0,1,0]ᵀ, J = [0,0,1]ᵀ, G = [1,0,0]. The output-feedback
-# controller Σ_c of Theorem 3.4 uses K with σ(E1 + (ΠB1 + J1)K) = {-0.5, -1, -1.5} and L with
+# controller Σ_c of Theorem 3.7 uses K with σ(E1 + (ΠB1 + J1)K) = {-0.5, -1, -1.5} and L with
 # σ(E + LG) = {-0.5, -1, -1.5}.
 # What you should see (`pdeode design`): ΠB1 = [0.0192366, -0.1646375, 0],
 # K = [2.522576, -1.360868, -3.272576], L = [-3, -1.75, -0.75]ᵀ.

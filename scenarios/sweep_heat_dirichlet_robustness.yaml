@@ -1,6 +1,6 @@
 # A robustness map as a batch: the two designs of compare_heat_dirichlet.yaml (an unstable
 # oscillator through a heat rod with Dirichlet input), each run on a rod whose generator is
-# scaled by (1 + δ), δ from -0.6 to 0.6 — the nominal controller on a wrong rod (Theorem 3.2).
+# scaled by (1 + δ), δ from -0.6 to 0.6 — the nominal controller on a wrong rod (Theorem 3.4).
 #
 #   pdeode batch scenarios/sweep_heat_dirichlet_robustness.yaml -j 2
 #   pdeode report out/sweep_heat_dirichlet_robustness --x perturb.generator_scale --y decay_rate

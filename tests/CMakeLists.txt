@@ -28,3 +28,10 @@ add_subdirectory(compare)
 add_subdirectory(batch)
 add_subdirectory(verification)
 add_subdirectory(fuzz)
+
+# Every citation of the paper uses the paper's own numbering (tests/docs/paper_numbering_check.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs.paper_numbering
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/docs/paper_numbering_check.py ${PROJECT_SOURCE_DIR})
+endif()

@@ -163,7 +163,7 @@ TEST(ContourProjection, MimoSensorAgainstRealization) {
   const Eigen::MatrixXd e1 = s * d * s.inverse();
   const Eigen::MatrixXd g1 = testing::RandomMatrix(2, 3, 53u);  // q × n1
   const ContourProjection p = ProjectedOutputFromTransfer(e1, g1, r.g(), r.abscissa);
-  // Π E1 = A Π + B G1 (Lemma 4.1), C1Π = C Π.
+  // Π E1 = A Π + B G1 (Lemma 4.3), C1Π = C Π.
   const Eigen::MatrixXd ref = r.c * testing::KroneckerSensor(e1, r.a, r.b * g1);
   ASSERT_EQ(p.value.rows(), 3);
   ASSERT_EQ(p.value.cols(), 3);

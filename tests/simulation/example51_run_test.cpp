@@ -1,7 +1,7 @@
 // Example 5.1 end to end (`pdeode run` on scenarios/natarajan_ex51.yaml): the plant state decays
-// under the output-feedback controller Σ_c of Theorem 3.4 / Remark 3.6, and the run agrees with an
+// under the output-feedback controller Σ_c of Theorem 3.7 / Remark 3.10, and the run agrees with an
 // independent modal computation of the same closed loop, integrated with a dense matrix
-// exponential. Also: the open loop does not decay; the perturb section (Theorem 3.4's robustness:
+// exponential. Also: the open loop does not decay; the perturb section (Theorem 3.7's robustness:
 // the nominal Σ_c on a perturbed rod).
 
 #include <gtest/gtest.h>
@@ -29,14 +29,14 @@ struct Rod {
 /// λn = −n²π²), truncated after M modes, built from the paper only (no pdeode code):
 ///   plant (augmented, φ0 moved in)  p = [w1, w2, ζ]:  ṗ = E p + F Σ φn(0) a_n + J u,
 ///   stable rod modes                ȧ_n = λn a_n + φn(1) u,
-///   controller Σ_c (Remark 3.6)     w̃' = (E + LG + JK1) w̃ + (F C + J K2) b − L y,  y = G p,
+///   controller Σ_c (Remark 3.10)     w̃' = (E + LG + JK1) w̃ + (F C + J K2) b − L y,  y = G p,
 ///                                   ḃ_n = λn b_n + φn(1) (K1 w̃ + K2 b),
 ///   u = K1 w̃ + K2 b,  K1 = K,  K2 = KΠ with Π φn = −√2 [1, λn, 0]ᵀ / (1 + λn²) (ex1:Piseries).
 /// φn(0) = √2 and φn(1) = √2 (−1)ⁿ: B = δ1 minus its φ0 part has ⟨B, φn⟩ = φn(1).
 /// State order: p (3), a (M), w̃ (3), b (M).
 /// The plant's rod may be perturbed (`plant`), and so may, for diagnosis only, the controller's
-/// copy of it (`copy`; Theorem 3.4's Σ_c keeps the nominal model, copy = {1, 1}):
-///   rate: the generator is rate · A (perturb.generator_scale = rate − 1, Theorem 3.4's A + δA);
+/// copy of it (`copy`; Theorem 3.7's Σ_c keeps the nominal model, copy = {1, 1}):
+///   rate: the generator is rate · A (perturb.generator_scale = rate − 1, Theorem 3.7's A + δA);
 ///   gain: the input operator is gain · B. The diffusion plugin's flux input z_x(1) = u has
 ///   B = a δ1, so perturb.parameters.a = 1.1 is rate = gain = 1.1 (ż = 1.1 (A z + B u)), which
 ///   also scales the moved mode's input: ζ' = 1.1 u.
@@ -216,7 +216,7 @@ RunFile PerturbedRun(const ScratchDir& scratch, const std::string& set, const ch
 
 TEST(Example51Run, PerturbedDiffusivityStillDecays) {
   // Diffusivity ×1.1: ż = 1.1 (A z + B u) for the plugin's flux input (B = a δ1), i.e. the
-  // generator perturbation δ = 0.1 of Theorem 3.4 plus a 10% input gain (also on the moved mode,
+  // generator perturbation δ = 0.1 of Theorem 3.7 plus a 10% input gain (also on the moved mode,
   // ζ' = 1.1 u), so slower than nominal: |w(20)|/|w(0)| ≈ 0.06 against 0.003.
   const ScratchDir scratch;
   PerturbedRun(scratch, "perturb.parameters.a=1.1", "perturb a=1.1");
@@ -228,7 +228,7 @@ TEST(Example51Run, PerturbedDiffusivityStillDecays) {
 }
 
 TEST(Example51Run, ScaledGeneratorStillDecays) {
-  // Theorem 3.4's perturbation exactly: A_h ← (1 + δ) A_h, B and C kept, δ = 0.1.
+  // Theorem 3.7's perturbation exactly: A_h ← (1 + δ) A_h, B and C kept, δ = 0.1.
   const ScratchDir scratch;
   PerturbedRun(scratch, "perturb.generator_scale=0.1", "perturb generator_scale=0.1");
   Eigen::RowVector3d k;
@@ -238,7 +238,7 @@ TEST(Example51Run, ScaledGeneratorStillDecays) {
 }
 
 TEST(Example51Run, PerturbedPlantKeepsTheNominalController) {
-  // Theorem 3.4's robustness claim is about the nominal Σ_c (built from A, B, C as designed)
+  // Theorem 3.7's robustness claim is about the nominal Σ_c (built from A, B, C as designed)
   // closing the loop around the perturbed rod A + δA; only the plant changes. Against the modal
   // computation of exactly that loop, the run must agree as well as the nominal run does (5e-5
   // |w(0)| at N = 100). For diagnosis, also the deviation from a loop whose controller copies
@@ -251,7 +251,7 @@ TEST(Example51Run, PerturbedPlantKeepsTheNominalController) {
     const double nominal_copy = ModalDeviation(run, scratch / "perturbed.h5", rod, {}, label);
     const double perturbed_copy =
         ModalDeviation(run, scratch / "perturbed.h5", rod, rod, "(controller copying the perturbed rod)");
-    std::printf("ex51 %s: max |w - w_modal|/|w(0)| = %.2e (Σ_c nominal, Theorem 3.4), %.2e (controller "
+    std::printf("ex51 %s: max |w - w_modal|/|w(0)| = %.2e (Σ_c nominal, Theorem 3.7), %.2e (controller "
                 "copying the perturbed rod)\n", label, nominal_copy, perturbed_copy);
     EXPECT_LT(nominal_copy, 5e-5) << set << ": the run's controller is not the nominal Σ_c";
   }

@@ -8,7 +8,7 @@ all N+1 nodes (h = 1/N).  The rod's zero mode is moved into the ODE
 (augmented plant E_a, F_a, J_a, G_a), the Sylvester equation
 E_a Pi = Pi A_h + F_a C_h P, Pi V = 0 is solved on range(P), K and L are
 placed at {-0.5, -1, -1.5}, and the closed-loop spectral abscissa of the
-Theorem 3.4 controller is reported for a perturbed rod generator
+Theorem 3.7 controller is reported for a perturbed rod generator
 (1 + delta) A_h.
 
 Standalone: `python3 tests/simulation/example51_spectrum_reference.py`.

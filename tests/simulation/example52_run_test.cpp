@@ -1,5 +1,5 @@
 // Example 5.2 end to end (`pdeode run` on scenarios/natarajan_ex52.yaml): the observer of
-// Theorem 4.2 for the oscillator seen through the absorbing-end string, u = sin 5t. The estimation
+// Theorem 4.4 for the oscillator seen through the absorbing-end string, u = sin 5t. The estimation
 // error |w − ŵ| against the paper's values, recomputed to more digits (quoted at each check).
 
 #include <gtest/gtest.h>

@@ -168,7 +168,7 @@ TEST(Example51, PapersRoundedGainPlacesNearTheTargets) {
 
 TEST(Example51, DiscretePiBConvergesAtSecondOrder) {
   // Π_h B_h → ΠB1: the diffusion plugin declares order 2 for G_h → G; ΠB1 is a combination of
-  // G_s(±i) values (Lemma 3.1), so the same order is expected. Assert ≥ 1.7 (declared − 0.3)
+  // G_s(±i) values (Lemma 3.3), so the same order is expected. Assert ≥ 1.7 (declared − 0.3)
   // to allow for pre-asymptotic effects at N = 50.
   const std::vector<int> resolutions{50, 100, 200, 400};
   std::vector<double> errors;
@@ -200,7 +200,7 @@ TEST(Example51, DiscretePiBConvergesAtSecondOrder) {
 
 TEST(Example51, DiscreteClosedLoopHasThePlacedEigenvalues) {
   // The simulation's closed loop: ẇ = E w + F C_h z, ż = A_h z + B_h u, u = K_w w + K_z z
-  // (original 2-state plant, the full discrete rod with its constant mode). Theorem 3.2: with
+  // (original 2-state plant, the full discrete rod with its constant mode). Theorem 3.4: with
   // ξ = w1 + Π z the loop is triangular, so σ = σ(E1 + (Π_h B_h + J1_h) K) ∪ σ(A_h stable part);
   // the discrete J1_h, λ_h and Π_h B_h differ from the exact view by O(h²) (≈ 1e-5 at N = 200),
   // so the placed eigenvalues are matched to 1e-3, and nothing may lie right of −0.5 + 1e-3.

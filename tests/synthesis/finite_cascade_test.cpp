@@ -4,7 +4,7 @@
 //    mapped to split coordinates with the design's T (t1 = rows of T⁻¹ for w1);
 //  - closed forms where short (Jordan block: ΠB = G(E) F with G and G' at 1);
 //  - the full closed loop [ẇ; ż] with u = K_w w + K_z z must have
-//    σ(E1 + (ΠB1 + J1) K) ∪ σ(E2) ∪ σ(A_stable) (Theorem 3.2: ξ = w1 + Π z triangularises it).
+//    σ(E1 + (ΠB1 + J1) K) ∪ σ(E2) ∪ σ(A_stable) (Theorem 3.4: ξ = w1 + Π z triangularises it).
 // Tolerances: everything here is a dense direct solve of size ≤ 9 or a contour quadrature with
 // relative tolerance 1e-12 (error estimate asserted), so 1e-10 leaves two digits for the
 // conditioning of the split and of the placement.
@@ -130,7 +130,7 @@ TEST(FiniteCascade, JordanBlockSensorCPiMatchesDenseSylvester) {
 // --- 4. MIMO plant ---------------------------------------------------------------------------
 
 // E: an unstable pair 0.5 ± i-ish and one stable eigenvalue (≈ −1.4), coupled, so T ≠ I and
-// the design's split coordinates matter; J ≠ 0 (Remark 3.6) on both inputs.
+// the design's split coordinates matter; J ≠ 0 (Remark 3.10) on both inputs.
 const char* kMimoPlant = R"(  E: [[0.5, 1, 0.2], [-1, 0.5, 0.4], [0.3, 0, -1.5]]
   F: [[1, 0], [0, 1], [0.5, 0.5]]
   J: [[0.1, 0], [0, 0], [0, 0.2]]
@@ -239,7 +239,7 @@ TEST(FiniteCascade, MovedModeOfAFiniteSystemGivesTheExactClosedLoop) {
   EXPECT_LT(fixed_dist, 1e-6);
 }
 
-// --- Remark 3.6 / 4.5: J makes an otherwise unreachable / invisible mode usable ---------------
+// --- Remark 3.10 / 4.8: J makes an otherwise unreachable / invisible mode usable ---------------
 
 TEST(FiniteCascade, DirectInputJReachesAModeThePdeCannot) {
   // E = diag(1, 2), F = e1: the PDE cannot reach mode 2 (see refusal_test.cpp), but J = e2 can.

@@ -1,6 +1,6 @@
 // Designs that must be refused, with messages that name what is wrong:
 //  - an unstable plant mode the PDE cannot reach (actuator) or that the sensor cannot see
-//    (Propositions 3.3 / 4.3): DesignError naming the eigenvalue, the margin and the tolerance;
+//    (Propositions 3.5 / 4.5): DesignError naming the eigenvalue, the margin and the tolerance;
 //  - malformed design sections: InputError at the key path (wrong sizes, unstable or too few
 //    poles, wrong gain sizes, wrong LQR weights, the wrong design type for the role, a role the
 //    plugin does not declare), DesignError for an explicit gain that does not stabilise.

@@ -1,5 +1,5 @@
 // The check after every design (analysis/verification.h) on the loops it must judge:
-//  - Example 5.1 (Theorem 3.4 with the rod's eigenvalue 0 moved into the ODE): verdict ok, the
+//  - Example 5.1 (Theorem 3.7 with the rod's eigenvalue 0 moved into the ODE): verdict ok, the
 //    spectral abscissa −0.5, and along generator_scale the abscissae of an independent scipy
 //    computation of the paper's controller with its PDE copy restricted to range(I − V Uᵀ)
 //    (tests/simulation/example51_spectrum_reference.py);
@@ -145,7 +145,7 @@ TEST(Verification, WrongUnstableModeCouplingIsNamed) {
 }
 
 TEST(Verification, SensorRodWithAnUnstableModeIsObservedAndSimulated) {
-  // The error dynamics of Theorem 4.2 with the rod's eigenvalue 0 moved into the ODE:
+  // The error dynamics of Theorem 4.4 with the rod's eigenvalue 0 moved into the ODE:
   // σ(E1 + L (C1Π + J1)) = {−0.5, −1, −1.5} ∪ σ(A_s), A_s the rod's stable part (first
   // eigenvalue −π², O(h²) off at N = 100); the simulated error decays at the slowest, 0.5.
   const Scenario scenario = LoadScenario(std::string(PDEODE_TEST_DATA_DIR) + "/data/sensor_rod.yaml");

@@ -1,4 +1,4 @@
-// Benchmark: the closed-loop assembly and the verification spectrum of Example 5.1 (Theorem 3.4
+// Benchmark: the closed-loop assembly and the verification spectrum of Example 5.1 (Theorem 3.7
 // output feedback through the heat rod) at N = 10³, 10⁴ and 10⁵, the reference being N = 10⁴
 // measured in the same run. Prints, per N: states and nonzeros of A_cl, the assembly's wall time
 // (best of 3) and the memory of the assembled matrix (values, row indices, column starts), the design (with its verification) wall time, and every figure
@@ -57,7 +57,7 @@ int main() {
   pdeode::PluginRegistry registry(nullptr);
   registry.ScanFolder(PDEODE_BENCH_PLUGIN_DIR);
   const Figures reference = Measure(10000, registry);
-  std::printf("Example 5.1 closed loop, Theorem 3.4 output feedback; ratios are to N = %ld scaled by N / %ld\n",
+  std::printf("Example 5.1 closed loop, Theorem 3.7 output feedback; ratios are to N = %ld scaled by N / %ld\n",
               reference.n, reference.n);
   std::printf("%8s %8s %9s %12s %8s %12s %8s %10s %8s\n", "N", "states", "nnz", "assembly[s]", "ratio",
               "memory[MiB]", "ratio", "design[s]", "ratio");

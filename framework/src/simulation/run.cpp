@@ -66,7 +66,7 @@ DiscreteSystem SimulatedSystem(const Scenario& scenario, const PdeModel& designe
     system = designed.Discretize(resolution);
   }
   if (scenario.perturb.generator_scale != 0.0) {
-    // Theorem 3.2's perturbation A + δA: the PDE generator scaled, B and C kept.
+    // Theorem 3.4's perturbation A + δA: the PDE generator scaled, B and C kept.
     system.A *= 1.0 + scenario.perturb.generator_scale;
   }
   return pde.filtered() ? synthesis::WithInputFilter(system) : system;
@@ -175,7 +175,7 @@ class TrajectoryRecorder {
     for (const auto& profile : simulated.profiles) {
       profiles_.push_back(file.Trajectory("z/" + profile.name, static_cast<int>(profile.map.rows())));
     }
-    // With the Remark 3.5 filter the PDE's boundary input is the filter state x_u (the last m
+    // With the Remark 3.8 filter the PDE's boundary input is the filter state x_u (the last m
     // PDE states); the law's output v is its input. /trajectory/u and the metrics report the
     // signal the PDE receives, so filtered and unfiltered designs are compared on the same signal.
     if (filtered && actuator) filter_ = file.Trajectory("filter_input", static_cast<int>(loop.U.rows()));

@@ -97,7 +97,7 @@ BacksteppingLaw LawFromName(const std::string& name) {
 void RefuseUncovered(const CascadeProblem& problem, const DesignPde& pde) {
   const bool actuator = problem.role == Role::kActuator;
   if (pde.filtered()) {
-    throw DesignError("backstepping: the PDE was prepared with the Remark 3.5 input filter, which "
+    throw DesignError("backstepping: the PDE was prepared with the Remark 3.8 input filter, which "
                       "belongs to the Sylvester design; build DesignPde with the backstepping "
                       "method's requirements");
   }

@@ -102,7 +102,7 @@ void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* 
 }  // namespace
 
 DiscreteSystem WithInputFilter(const DiscreteSystem& plain) {
-  // Remark 3.5: [ż; ẋ_u] = [[A, B], [0, −I]] [z; x_u] + [0; I] v, output C z (+ D x_u).
+  // Remark 3.8: [ż; ẋ_u] = [[A, B], [0, −I]] [z; x_u] + [0; I] v, output C z (+ D x_u).
   const Eigen::Index n = plain.A.rows();
   const Eigen::Index m = plain.B.cols();
   const auto copy_into = [](const SparseMatrix& from, Eigen::Index row, Eigen::Index col,
@@ -164,7 +164,7 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
         info_.description, info_.stable_part_abscissa));
   }
   if (filtered_ && !moved_modes_.empty()) {
-    throw DesignError("a PDE with unstable modes and a non-admissible input (Remark 3.5 filter) "
+    throw DesignError("a PDE with unstable modes and a non-admissible input (Remark 3.8 filter) "
                       "is not supported");
   }
   for (const auto& mode : moved_modes_) {

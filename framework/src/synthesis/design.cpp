@@ -36,7 +36,7 @@ DesignResult Design(const CascadeProblem& problem, const DesignPde& pde,
   const DesignMethodEntry& method = FindDesignMethod(problem.design.method);
   if (pde.filtered() && problem.plant.has_J) {
     throw DesignError("plant.J with a non-admissible (filtered) PDE input is not supported: the "
-                      "Remark 3.5 filter state, not the law's output, is the PDE's input");
+                      "Remark 3.8 filter state, not the law's output, is the PDE's input");
   }
   DesignResult result = method.design(problem, pde, logger);
   result.method = method.name;

@@ -54,10 +54,10 @@ void CheckMargins(const numerics::PbhMarginResult& margins, const DesignSection&
     const Complex lambda = margins.eigenvalues(i);
     const std::string what =
         observer ? fmt::format("C1Pi + J1 does not see the plant mode at lambda = {} "
-                               "(Proposition 4.3 / Assumption 4.6: G(lambda) G1 v + J1 v = 0)",
+                               "(Proposition 4.5 / Assumption 4.7: G(lambda) G1 v + J1 v = 0)",
                                FormatComplex(lambda))
                  : fmt::format("PiB1 + J1 cannot reach the plant mode at lambda = {} "
-                               "(Proposition 3.3 / Assumption 3.7: v^T F1 G(lambda) + v^T J1 = 0)",
+                               "(Proposition 3.5 / Assumption 3.9: v^T F1 G(lambda) + v^T J1 = 0)",
                                FormatComplex(lambda));
     if (relative < section.margin_tolerance) {
       throw DesignError(fmt::format("design not solvable: {}; PBH margin {:.3e} (relative) is "
@@ -178,7 +178,7 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
     design.F1 = (split.t_inv * plant.F).topRows(n1);
     design.J1 = (split.t_inv * plant.J).topRows(n1);
     design.G1 = (plant.G * split.t).leftCols(n1);
-    // 2. ΠB1 from G alone (Lemma 3.1, eq. act:Pisum, as a Riesz–Dunford integral).
+    // 2. ΠB1 from G alone (Lemma 3.3, eq. act:Pisum, as a Riesz–Dunford integral).
     if (n1 > 0) {
       design.projection = numerics::ProjectedInputFromTransfer(split.e1, design.F1, g_stable,
                                                               pde.stable_abscissa());
@@ -187,7 +187,7 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
       design.PiB = Eigen::MatrixXd::Zero(0, pde.inputs());
     }
     const Eigen::MatrixXd b = design.PiB + design.J1;
-    // 3. Solvability (Proposition 3.3 with Remark 3.6).
+    // 3. Solvability (Proposition 3.5 with Remark 3.10).
     design.margins = numerics::PbhMargins(split.e1, b);
     CheckMargins(design.margins, section, false, &design.warnings, logger);
     // 4. K: E1 + (ΠB1 + J1) K Hurwitz.
@@ -196,7 +196,7 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
                       : Eigen::MatrixXd::Zero(pde.inputs(), 0);
     design.achieved_eigs_K = Eigenvalues(split.e1 + b * design.K);
     DemandHurwitz(design.achieved_eigs_K, "E1 + (PiB1 + J1) K");
-    // 5. Output feedback: L1 with E1 + L1 G1 Hurwitz (Theorem 3.4), L = T [L1; 0].
+    // 5. Output feedback: L1 with E1 + L1 G1 Hurwitz (Theorem 3.7), L = T [L1; 0].
     if (section.type == DesignType::kOutput) {
       design.L = ChooseGain(section.observer, split.e1, design.G1, true, &design.gain_method_L,
                             &design.condition_L);
@@ -222,7 +222,7 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
     design.G1 = (plant.G * split.t).leftCols(n1);
     design.J1 = (plant.J * split.t).leftCols(n1);
     design.F1 = (split.t_inv * plant.F).topRows(n1);
-    // 2. C1Π from G alone (Lemma 4.1, eq. sen:Pisum).
+    // 2. C1Π from G alone (Lemma 4.3, eq. sen:Pisum).
     design.projection = numerics::ProjectedOutputFromTransfer(split.e1, design.G1, g_stable,
                                                              pde.stable_abscissa());
     design.CPi = design.projection.value;

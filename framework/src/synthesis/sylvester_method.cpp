@@ -77,10 +77,10 @@ class SylvesterRecord final : public DesignRecord {
 
 /// The law's name, as the realization and the comparison table show it.
 std::string SylvesterLaw(const SylvesterDesign& design, const DesignPde& pde) {
-  std::string law = design.role == Role::kSensor         ? "Theorem 4.2 observer"
-                    : design.type == DesignType::kOutput ? "Theorem 3.4 output feedback"
-                                                         : "Theorem 3.2 state feedback";
-  if (pde.filtered()) law += " with the Remark 3.5 input filter";
+  std::string law = design.role == Role::kSensor         ? "Theorem 4.4 observer"
+                    : design.type == DesignType::kOutput ? "Theorem 3.7 output feedback"
+                                                         : "Theorem 3.4 state feedback";
+  if (pde.filtered()) law += " with the Remark 3.8 input filter";
   if (!pde.moved_modes().empty()) law += fmt::format(" ({} PDE mode(s) moved into the ODE)", pde.moved_modes().size());
   return law;
 }
@@ -106,7 +106,7 @@ DesignResult DesignWithSylvester(const CascadeProblem& problem, const DesignPde&
     } else {
       result.realization = StateFeedbackRealization(design.K_w, design.K_z, result.law);
     }
-    if (pde.filtered()) promise.targets.push_back({Complex(-1.0, 0.0), "the Remark 3.5 input filter pole"});
+    if (pde.filtered()) promise.targets.push_back({Complex(-1.0, 0.0), "the Remark 3.8 input filter pole"});
   } else {
     promise.Add(design.achieved_eigs_L, "sigma(E1 + L (C1Pi + J1)) (the requested observer poles)");
     promise.Add(design.split.eigenvalues2, "sigma(E2) (the plant's stable modes, kept)");

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The robustness margin of a design along a one-parameter family of simulated PDEs: the
-/// nominal controller acting on a perturbed PDE (Theorems 3.2 and 3.4 state that small
+/// nominal controller acting on a perturbed PDE (Theorems 3.4 and 3.7 state that small
 /// perturbations of the PDE keep the loop stable; this measures how small).
 ///
 /// Family (compare.margin.parameter): `generator_scale` gives A_h ← (1 + δ) A_h; a numeric plugin

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// ΠB1 and C1Π from the PDE's transfer function alone (paper Lemma 3.1 / Lemma 4.1,
+/// ΠB1 and C1Π from the PDE's transfer function alone (paper Lemma 3.3 / Lemma 4.3,
 /// a step of synthesis/sylvester_design.cpp), by the Riesz–Dunford integral evaluated with the trapezoid rule.
 ///
-/// Derivation (actuator case, Theorem 3.2 with A1, B1, C1, G(s) = C1Λ (sI − A1)⁻¹ B1). For Γ a
+/// Derivation (actuator case, Theorem 3.4 with A1, B1, C1, G(s) = C1Λ (sI − A1)⁻¹ B1). For Γ a
 /// contour enclosing σ(E1) and leaving σ(A1) outside,
 ///     Π = (1/2πi) ∮_Γ (sI − E1)⁻¹ F1 C1Λ (sI − A1)⁻¹ ds
 /// solves E1 Π = Π A1 + F1 C1 (eq. act:sylth): writing E1 = (E1 − s) + s and A1 = (A1 − s) + s,
@@ -13,10 +13,10 @@
 /// i.e. the residues of (sI − E1)⁻¹ F1 G(s) at σ(E1): for simple eigenvalues λ_k with spectral
 /// projectors P_k,  ΠB1 = Σ_k P_k F1 G(λ_k); for a Jordan block derivatives G^(j)(λ_k) enter,
 /// but the contour integral needs none. For a SISO G this is ΠB1 = G(E1) F1 (matrix function).
-/// Dually (sensor case, Theorem 4.2, Lemma 4.1 eq. sen:Pisum),
+/// Dually (sensor case, Theorem 4.4, Lemma 4.3 eq. sen:Pisum),
 ///     Π = (1/2πi) ∮ (sI − A1)⁻¹ B1 G1 (sI − E1)⁻¹ ds  solves  Π E1 = A1 Π + B1 G1,
 ///     C1Π = (1/2πi) ∮_Γ G(s) G1 (sI − E1)⁻¹ ds,                                    (p × n1)
-/// with G(s) p × q and G1 q × n1; for a SISO G, C1Π = G1 G(E1). (Remarks 3.6/4.5: add J1.)
+/// with G(s) p × q and G1 q × n1; for a SISO G, C1Π = G1 G(E1). (Remarks 3.10/4.8: add J1.)
 ///
 /// Contour: circles s = c + r e^{iθ} around clusters of σ(E1), each lying in Re s > a where
 /// a = stable_abscissa bounds σ(A) (and the singularities of G) from the right. On a circle the

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Π on the discretised PDE state (a step of synthesis/sylvester_design.cpp): the Sylvester equations of Theorems 3.2
+/// Π on the discretised PDE state (a step of synthesis/sylvester_design.cpp): the Sylvester equations of Theorems 3.4
 /// and 4.2 with the PDE replaced by its sparse discretisation, solved by Bartels–Stewart on the
 /// small side. Cost: one sparse LU of an N × N shifted matrix per distinct eigenvalue of E1
 /// (conjugate eigenvalues share one), plus O(n1² N) dense work; never a dense N × N solve.

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// Popov–Belevitch–Hautus margins: the solvability margins of Propositions pr:act:stabcon and
-/// pr:sen:detcon (a step of synthesis/sylvester_design.cpp). For the actuator design the pair is (E1, ΠB1 + J1) (Remark 3.6),
-/// for the sensor design (C1Π + J1, E1) (Remark 4.5).
+/// pr:sen:detcon (a step of synthesis/sylvester_design.cpp). For the actuator design the pair is (E1, ΠB1 + J1) (Remark 3.10),
+/// for the sensor design (C1Π + J1, E1) (Remark 4.8).
 
 #include <Eigen/Dense>
 

@@ -11,7 +11,7 @@ struct SplitSpectrumOptions {
   /// Eigenvalues with Re λ ≥ threshold − tolerance go into E1. The default tolerance,
   /// 1e-8·max(1, ‖E‖_F), keeps eigenvalues on the imaginary axis (and the ~√eps-split computed
   /// eigenvalues of a Jordan block on it) in E1: erring towards E1 is safe for the design
-  /// (Lemma 3.1 only needs σ(E1) ∩ σ(A) = ∅), erring towards E2 is not. Negative: use default.
+  /// (Lemma 3.3 only needs σ(E1) ∩ σ(A) = ∅), erring towards E2 is not. Negative: use default.
   double tolerance{-1.0};
 };
 

@@ -109,7 +109,7 @@ struct SimulationSection {
 };
 const char* ToString(SimulationSection::Integrator integrator);
 
-/// `perturb:` — the simulated PDE differs from the designed-for one (Theorems 3.2 and 3.4).
+/// `perturb:` — the simulated PDE differs from the designed-for one (Theorems 3.4 and 3.7).
 struct PerturbSection {
   std::map<std::string, RawParameter> parameters;  ///< plugin parameters overridden in simulation
   double generator_scale{0.0};                      ///< δ: A_h ← (1 + δ) A_h

@@ -54,7 +54,7 @@
 /// gave O(h) eigenvalue errors of 0.2 at N = 200. Before the law is assembled, the discrete view
 /// is checked to have a Dirichlet input node that is not a state and y = u(0) (or u(0) = 0 for
 /// §4): a transfer function alone does not fix the boundary conditions.
-/// The plain discrete view must be given (not the Remark 3.5 filtered one of DesignPde).
+/// The plain discrete view must be given (not the Remark 3.8 filtered one of DesignPde).
 
 #include <Eigen/Dense>
 

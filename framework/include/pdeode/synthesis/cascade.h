@@ -2,8 +2,8 @@
 /// @file
 /// The cascade a design works on: the scenario's plant and the plugin's PDE, with
 ///  - the finitely many unstable PDE modes moved into the ODE (paper, below Assumption 3.1 and
-///    Example 5.1; Remarks 3.6 / 4.5 supply the J terms this creates), and
-///  - where the plugin declares B not admissible, the first-order input filter of Remark 3.5
+///    Example 5.1; Remarks 3.10 / 4.8 supply the J terms this creates), and
+///  - where the plugin declares B not admissible, the first-order input filter of Remark 3.8
 ///    (ẋ_u = −x_u + v, u = x_u) placed in front of the PDE (actuator case).
 /// Both are done on the exact view (transfer function) and on the discrete view alike.
 
@@ -28,7 +28,7 @@ struct AugmentedPlant {
 
 /// What a design method needs of the PDE it is handed (each method states its own, see
 /// synthesis/design.h). The defaults are the Sylvester designs' needs: an exponentially stable
-/// stable part (Assumptions 3.1 / 4.1) and the Remark 3.5 filter for a non-admissible input. The
+/// stable part (Assumptions 3.1 / 4.1) and the Remark 3.8 filter for a non-admissible input. The
 /// backstepping laws act on the plain PDE (Dirichlet inputs are their setting) and bring their
 /// own target damping (the undamped string), so they ask for neither.
 struct PdeRequirements {
@@ -77,7 +77,7 @@ class DesignPde {
   Eigen::VectorXd discrete_mode_eigenvalues_;
 };
 
-/// The discrete system with the Remark 3.5 input filter in front: state [z; x_u], input v.
+/// The discrete system with the Remark 3.8 input filter in front: state [z; x_u], input v.
 DiscreteSystem WithInputFilter(const DiscreteSystem& plain);
 
 /// The bound plant with the PDE's unstable modes moved in (sizes were checked by BindPlant).

@@ -89,7 +89,7 @@ class DesignRecord {
 /// One design.
 struct DesignResult {
   std::string method;  ///< the registered name, e.g. "sylvester"
-  std::string law;     ///< what the realization realizes, e.g. "Theorem 3.4 output feedback"
+  std::string law;     ///< what the realization realizes, e.g. "Theorem 3.7 output feedback"
   Role role{Role::kActuator};
   DesignType type{DesignType::kState};
   int resolution{0};   ///< the discretisation the design was made on

@@ -8,10 +8,10 @@
 /// (simulation/closed_loop.h), whatever method made the design.
 ///
 /// The three shapes the designs use:
-///  - static state feedback u = K_w w + K_z z_h (Theorem 3.2; backstepping laws): no states;
-///  - observer-based feedback (Theorem 3.4; backstepping with the separation principle): a copy
+///  - static state feedback u = K_w w + K_z z_h (Theorem 3.4; backstepping laws): no states;
+///  - observer-based feedback (Theorem 3.7; backstepping with the separation principle): a copy
 ///    x̂ = [w̃; z̃] of the discrete cascade, x̂' = A x̂ + B u + L (C x̂ − y), u = K x̂;
-///  - cascade observer (Theorem 4.2 with Remark 4.5): x̂' = A x̂ + B u + L (C x̂ − y), ŵ = [I 0] x̂.
+///  - cascade observer (Theorem 4.4 with Remark 4.8): x̂' = A x̂ + B u + L (C x̂ − y), ŵ = [I 0] x̂.
 /// With unstable PDE modes moved into the ODE, the design's augmented ODE state [w; ζ] and the
 /// stable part z_s of the PDE are one discrete PDE state: ζ = Uᵀ z_h and z_s = (I − V Uᵀ) z_h
 /// (V, U the discrete right and left eigenvectors at the moved modes). The copy therefore keeps
@@ -45,7 +45,7 @@ struct RealizationInput {
 struct ControllerRealization {
   enum class Output { kControl, kPlantEstimate };
   Output output{Output::kControl};  ///< u into the cascade, or ŵ (not fed back)
-  std::string law;                  ///< what it realizes, e.g. "Theorem 3.4 output feedback"
+  std::string law;                  ///< what it realizes, e.g. "Theorem 3.7 output feedback"
   SparseMatrix A;                   ///< n_c × n_c
   SparseMatrix C;                   ///< outputs × n_c
   std::vector<RealizationInput> inputs;

@@ -1,13 +1,13 @@
 #pragma once
 /// @file
 /// The Sylvester-equation designs of Natarajan's paper, for any plugin:
-///  - actuator, state feedback (Theorem 3.2 with Remark 3.6): u = K w1 + K Π [w2; z], with K such
+///  - actuator, state feedback (Theorem 3.4 with Remark 3.10): u = K w1 + K Π [w2; z], with K such
 ///    that E1 + (ΠB1 + J1) K is Hurwitz;
-///  - actuator, output feedback (Theorem 3.4): the same K and L = [L1; 0] with E + LG Hurwitz,
+///  - actuator, output feedback (Theorem 3.7): the same K and L = [L1; 0] with E + LG Hurwitz,
 ///    the controller Σ_c being assembled by the simulation from (K1, K2, L);
-///  - sensor, observer (Theorem 4.2 with Remark 4.5): L with E1 + L (C1Π + J1) Hurwitz, and the
+///  - sensor, observer (Theorem 4.4 with Remark 4.8): L with E1 + L (C1Π + J1) Hurwitz, and the
 ///    observer's PDE injection Π2 L.
-/// Solvability (Propositions 3.3 / 4.3) is tested through PBH margins before any gain is
+/// Solvability (Propositions 3.5 / 4.5) is tested through PBH margins before any gain is
 /// computed; no design returns a gain whose closed-loop eigenvalues it has not checked.
 
 #include <Eigen/Dense>
