@@ -17,6 +17,8 @@
 # against 1.5 for backstepping), weakly excited from this initial state (the trajectory fit
 # gives 1.11). The margins say how far the rod's generator may be scaled (δ) before a loop
 # loses stability: 0.64 for Sylvester, 0.81 for backstepping, both limited by slowing the rod.
+# The filter is a choice: `--set design.input_filter=4` moves its pole to -4 (x_u' = 4 (v - x_u),
+# DC gain 1), and the Sylvester loop's spectral decay rate becomes 1.5, that of its ODE poles.
 name: compare_heat_dirichlet
 description: "Unstable oscillator through a heat rod with Dirichlet input: Sylvester (with filter) vs backstepping"
 

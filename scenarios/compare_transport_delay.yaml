@@ -10,7 +10,8 @@
 # What a reader should see (`pdeode compare scenarios/compare_transport_delay.yaml`): the two
 # columns agree to the discretisation error (second-order upwind, N = 200): the same decay rate
 # (≈ 1), the same control effort and the same margin. The margin is along the transport speed
-# (generator scale δ: the true delay is 1/(1 + δ)): predictors tolerate a delay mismatch of a
+# (generator scale δ: A_h -> (1 + δ) A_h with B_h kept, i.e. the delay 1/(1 + δ) and the
+# input gain 1/(1 + δ)): predictors tolerate a delay mismatch of a
 # few ten per cent only. Replace the poles by `lqr:` weights to see the two families differ
 # (LQR is then solved for different pairs, (E1, ΠB1) against (E1, F1)).
 name: compare_transport_delay
@@ -44,5 +45,5 @@ simulation:
 compare:
   designs: [sylvester, backstepping]
   margin:
-    parameter: generator_scale   # A_h -> (1 + δ) A_h: the transport speed, i.e. the delay 1/(1 + δ)
+    parameter: generator_scale   # A_h -> (1 + δ) A_h, B_h kept: delay and input gain 1/(1 + δ)
     max: 10

@@ -3,7 +3,7 @@
 # scaled by (1 + δ), δ from -0.6 to 0.6 — the nominal controller on a wrong rod (Theorem 3.4).
 #
 #   pdeode batch scenarios/sweep_heat_dirichlet_robustness.yaml -j 2
-#   pdeode report out/sweep_heat_dirichlet_robustness --x perturb.generator_scale --y decay_rate
+#   pdeode report out/sweep_heat_dirichlet_robustness --x perturb.generator_scale --y decay_rate_spectrum
 #
 # What a reader should see: 14 runs, all complete, and a plot in which both decay rates peak at
 # δ = 0 (1.1 Sylvester, 1.5 backstepping) and fall on both sides; at δ = -0.6 the Sylvester

@@ -4,6 +4,7 @@
 # The plugin models are compiled in (as in tests/plugins), no plugin loading needed.
 pdeode_add_test(NAME backstepping_test
   SOURCES characteristic_test.cpp spectrum_test.cpp equivalence_test.cpp refusal_test.cpp
+          predictor_quadrature_test.cpp
           ${PROJECT_SOURCE_DIR}/plugins/transport/transport_model.cpp
           ${PROJECT_SOURCE_DIR}/plugins/diffusion/diffusion_model.cpp
           ${PROJECT_SOURCE_DIR}/plugins/damped_wave/damped_wave_model.cpp)

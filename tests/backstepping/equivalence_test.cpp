@@ -2,8 +2,7 @@
 // interconnection) or K Sh_E(D) (Neumann interconnection), the Sylvester law
 // u = K_N (w + Π_h z), Π_h from numerics::SolveDiscreteSylvesterActuator (convention
 // E Π = Π A_h + F C_h, the negative of docs/backstepping.md §6's Π), coincides with the backstepping law up to
-// the discretisation error. Compared: K_w exactly (up to the algebraic-loop factor, which the
-// Sylvester law does not have, O(h) for transport, 1 for heat), K_z rows relative to their norm,
+// the discretisation error. Compared: K_w exactly, K_z rows relative to their norm,
 // and the action of K_z on smooth profiles (what the laws do to resolved states).
 #include <cstdio>
 
@@ -28,8 +27,8 @@ Diff Compare(const PdeModel& model, int n_grid) {
   const auto sol = numerics::SolveDiscreteSylvesterActuator(p.A, d.A, p.B, d.C);
   EXPECT_LT(sol.relative_residual, 1e-10);
   const MatrixXd sylv_kz = k_n * sol.pi;
-  // Remove the loop factor: the Sylvester law acts on the same state without solving for u(ℓ).
-  const MatrixXd bs_kw = bs.K_w * bs.loop_factor, bs_kz = bs.K_z * bs.loop_factor;
+  const MatrixXd& bs_kw = bs.K_w;
+  const MatrixXd& bs_kz = bs.K_z;
   Diff out{};
   out.k_w = (bs_kw - k_n).norm() / k_n.norm();
   out.k_z_row = (bs_kz - sylv_kz).norm() / sylv_kz.norm();
@@ -58,11 +57,13 @@ TEST(SylvesterEquivalence, Transport) {
   EXPECT_LT(d2.k_w, 1e-12);
   // The upwind2 scheme's discrete Π_h differs from the trapezoid kernel in a boundary layer at
   // the ends (its one-sided stencils): the rows agree only to O(√h) in the 2-norm (observed
-  // 7.3e-2 -> 5.2e-2), their action on smooth profiles to O(h) (2.4e-3 -> 1.2e-3).
+  // 3.6e-2 -> 2.5e-2). Their action on smooth profiles agrees to O(h²) (9.5e-5 -> 2.4e-5) since
+  // the input node's quadrature term is extrapolated (docs/backstepping.md §7); with the old
+  // algebraic loop it was O(h) (2.4e-3 -> 1.2e-3).
   EXPECT_LT(d2.k_z_row, 0.1);
   EXPECT_LT(d2.k_z_row, 0.8 * d1.k_z_row);
-  EXPECT_LT(d2.k_z_smooth, 2e-3);
-  EXPECT_LT(d2.k_z_smooth, 0.6 * d1.k_z_smooth);
+  EXPECT_LT(d2.k_z_smooth, 5e-5);
+  EXPECT_LT(d2.k_z_smooth, 0.3 * d1.k_z_smooth);
 }
 
 TEST(SylvesterEquivalence, HeatDirichletInterconnection) {

@@ -54,7 +54,8 @@ void ExpectFiveCompleteAndTheFailure(const SummaryTable& table) {
     for (const auto& metric : row.metrics) EXPECT_TRUE(metric.has_value()) << row.id;
   }
   for (const char* metric :
-       {"control_energy", "decay_rate", "final_norm", "initial_norm", "peak_control", "settling_time"}) {
+       {"control_energy", "decay_rate_fit", "decay_rate_spectrum", "final_norm", "fit_end", "fit_start",
+        "initial_norm", "peak_control", "time_to_1pct"}) {
     EXPECT_THAT(table.metric_names, ::testing::Contains(metric));
   }
 }
@@ -174,7 +175,7 @@ TEST(BatchCli, ReportPrintsTheTableAndPlotsAMetricAgainstASweptKey) {
 
   const fs::path png = scratch / "decay.png";
   const ProgramResult plot =
-      RunCli({"report", dir.string(), "--x", "pde.parameters.a", "--y", "decay_rate", "-o", png.string()});
+      RunCli({"report", dir.string(), "--x", "pde.parameters.a", "--y", "decay_rate_spectrum", "-o", png.string()});
   ASSERT_EQ(plot.exit_code, 0) << Describe(plot);
   if (plot.err.find("the plot was not drawn") != std::string::npos) {
     GTEST_SKIP() << "no matplotlib for /usr/bin/python3: " << plot.err;
@@ -185,7 +186,7 @@ TEST(BatchCli, ReportPrintsTheTableAndPlotsAMetricAgainstASweptKey) {
   const ProgramResult bad = RunCli({"report", dir.string(), "--x", "pde.parameters.a", "--y", "speed"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--y speed: not a metric"));
-  EXPECT_THAT(bad.err, HasSubstr("decay_rate"));
+  EXPECT_THAT(bad.err, HasSubstr("decay_rate_spectrum"));
   const ProgramResult missing = RunCli({"report", (scratch / "nowhere").string()});
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, HasSubstr("cannot open the summary"));
@@ -228,6 +229,9 @@ TEST(BatchCli, MpirunGivesTheSameSummaryAsOneJob) {
     for (std::size_t m = 0; m < a.metrics.size(); ++m) {
       ASSERT_EQ(a.metrics[m].has_value(), b.metrics[m].has_value());
       if (!a.metrics[m]) continue;
+      // "Does not exist" (NaN, e.g. time_to_1pct not reached in a short run) in both or neither.
+      ASSERT_EQ(std::isnan(*a.metrics[m]), std::isnan(*b.metrics[m])) << a.id << " " << serial.metric_names[m];
+      if (std::isnan(*a.metrics[m])) continue;
       // The same computation in another process: equal up to round-off at most.
       EXPECT_NEAR(*a.metrics[m], *b.metrics[m], 1e-12 * std::max(1.0, std::abs(*a.metrics[m])))
           << a.id << " " << serial.metric_names[m];

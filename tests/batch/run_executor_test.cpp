@@ -47,7 +47,7 @@ TEST_F(RunExecutorTest, CompleteRunWritesItsFileAndNoLog) {
   EXPECT_GT(outcome.seconds, 0.0);
   const RunRecord record = ReadRunRecord(folder_ / "r.h5");
   EXPECT_EQ(record.state, RunRecord::State::kComplete);
-  EXPECT_EQ(record.metrics.size(), 6u);
+  EXPECT_EQ(record.metrics.size(), 9u);  // docs/metrics.md
   EXPECT_EQ(record.overrides, Task("[-0.5, -1, -1.5]").overrides);
   EXPECT_FALSE(fs::exists(folder_ / "r.log"));  // nothing logged: no empty log left behind
 }

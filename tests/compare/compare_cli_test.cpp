@@ -35,7 +35,7 @@ TEST(CompareCli, PrintsTheTableAndWritesFilesAndPlots) {
   const Output out = RunCli("compare " + ScenarioFile("compare_heat_dirichlet.yaml") + " -o " + dir.path().string() +
                             " --set pde.resolution=30 --set simulation.t_end=4 --no-margin");
   ASSERT_EQ(out.status, 0) << out.text;
-  EXPECT_NE(out.text.find("| decay rate, trajectory |"), std::string::npos) << out.text;
+  EXPECT_NE(out.text.find("| decay rate, fit [window] |"), std::string::npos) << out.text;
   EXPECT_NE(out.text.find("| robustness margin (generator_scale) | not computed | not computed |"),
             std::string::npos)
       << out.text;

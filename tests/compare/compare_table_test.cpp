@@ -51,7 +51,9 @@ TEST(CompareTable, NumbersAreRecomputableFromTheRunFiles) {
     // decay fit (QR here, normal equations in the host), whose conditioning on t ∈ [4, 8] costs
     // a few more digits: 1e-9 relative covers both.
     const Recomputed r = RecomputeMetrics(file);
-    ExpectRelative(r.decay_rate, Cell(row, "decay_rate_trajectory"), 1e-9, "decay rate (trajectory)");
+    ExpectRelative(r.decay_rate_fit, Cell(row, "decay_rate_fit"), 1e-9, "decay rate (fit)");
+    ExpectRelative(r.fit_start, Cell(row, "fit_start"), 1e-12, "fit window start");
+    ExpectRelative(r.fit_end, Cell(row, "fit_end"), 1e-12, "fit window end");
     ExpectRelative(r.control_energy, Cell(row, "control_energy"), 1e-10, "integral of |u|^2");
     ExpectRelative(r.peak_control, Cell(row, "peak_control"), 1e-10, "peak |u|");
     ExpectRelative(r.time_to_1pct, Cell(row, "time_to_1pct"), 1e-10, "time to 1%");
@@ -100,11 +102,12 @@ TEST(CompareTable, TransportDesignsCoincideAsBsSection6Says) {
   ASSERT_TRUE(comparison.designs[1].complete());
   const auto& s = comparison.designs[0].metrics;
   const auto& b = comparison.designs[1].metrics;
-  // ∫|u|² and the spectra agree to the O(h²) discretisation (h = 0.01: 1e-3). The peak is u(0):
-  // z(·, 0) = 0 while z(1, 0) = u(0) ≠ 0 is a jump the trapezoid endpoint term (docs/backstepping.md §7) sees
-  // at O(h), so the peaks agree to 2e-2 only.
+  // ∫|u|² and the spectra agree to the O(h²) discretisation (h = 0.01: 1e-3). The peak is u(0)
+  // with z(·, 0) = 0: K e^{ED} w(0) for both laws, since the predictor's quadrature has no term
+  // at the input node (docs/backstepping.md §7; the old trapezoid term with its algebraic loop
+  // made the backstepping peak 1/(1 − (h/2) K F) ≈ 1 + O(h) too small).
   EXPECT_NEAR(b.control_energy / s.control_energy, 1.0, 1e-3);
-  EXPECT_NEAR(b.peak_control / s.peak_control, 1.0, 2e-2);
+  EXPECT_NEAR(b.peak_control / s.peak_control, 1.0, 1e-12);
   EXPECT_NEAR(comparison.designs[0].spectral_abscissa, comparison.designs[1].spectral_abscissa, 1e-3);
   // K is placed with the exact ΠB1 while the loop runs with Π_h B_h: O(h²) again.
   EXPECT_NEAR(-comparison.designs[0].spectral_abscissa, 1.0, 1e-3);
@@ -125,8 +128,30 @@ TEST(CompareTable, StringRefusesSylvesterAndRunsBackstepping) {
   EXPECT_NEAR(-backstepping.spectral_abscissa, std::log(3.0) / 2, 2e-2);
   const auto rows = ReadCsv(comparison.csv);
   ASSERT_EQ(rows.size(), 2u);
-  EXPECT_EQ(rows[0].at("status").rfind("refused: ", 0), 0u);
+  EXPECT_EQ(rows[0].at("status"), "refused");
+  EXPECT_NE(rows[0].at("message").find("not exponentially stable"), std::string::npos);
   EXPECT_EQ(rows[0].at("decay_rate_spectrum"), "");
+}
+
+TEST(CompareTable, PlantJRefusesTheBacksteppingColumnOnly) {
+  // plant.J ≠ 0 (the control also enters the ODE) is covered by Remark 3.10, not by
+  // docs/backstepping.md: the table keeps the Sylvester column and marks backstepping refused,
+  // with the same status / message columns as a batch summary (docs/metrics.md).
+  ScratchDir dir;
+  const Comparison comparison = CompareWithoutMargin(
+      dir, "compare_transport_delay.yaml", {"pde.resolution=60", "simulation.t_end=3", "plant.J=[[0], [0.1]]"});
+  ASSERT_EQ(comparison.designs.size(), 2u);
+  EXPECT_TRUE(comparison.designs[0].complete()) << comparison.designs[0].status;
+  EXPECT_EQ(comparison.designs[1].status.rfind("refused: ", 0), 0u) << comparison.designs[1].status;
+  const auto rows = ReadCsv(comparison.csv);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].at("status"), "complete");
+  EXPECT_EQ(rows[0].at("message"), "");
+  EXPECT_EQ(rows[1].at("status"), "refused");
+  EXPECT_NE(rows[1].at("message").find("plant.J must be zero"), std::string::npos) << rows[1].at("message");
+  EXPECT_EQ(rows[1].at("decay_rate_spectrum"), "");
+  EXPECT_TRUE(fs::exists(comparison.markdown));
+  EXPECT_FALSE(fs::exists(RunFileFor(dir.path(), "compare_transport_delay", "backstepping")));
 }
 
 TEST(CompareTable, ExampleFiveOneRefusesBacksteppingClearly) {

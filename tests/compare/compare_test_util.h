@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -85,30 +86,36 @@ inline std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& f
   return rows;
 }
 
-/// The run metrics recomputed from /trajectory alone, by the definitions of
-/// framework/include/pdeode/simulation/metrics.h (written again here, not called).
+/// The run metrics recomputed from /trajectory alone, by the definitions of docs/metrics.md
+/// (written again here, not called). `atol`: the scenario's simulation.atol.
 struct Recomputed {
-  double decay_rate{0}, control_energy{0}, peak_control{0}, time_to_1pct{0};
+  double decay_rate_fit{0}, fit_start{0}, fit_end{0}, control_energy{0}, peak_control{0}, time_to_1pct{0};
 };
-inline Recomputed RecomputeMetrics(const H5File& file) {
+inline Recomputed RecomputeMetrics(const H5File& file, double atol = 1e-10) {
   const Eigen::MatrixXd t = file.ReadMatrix("/trajectory/t");
   const Eigen::MatrixXd w = file.ReadMatrix("/trajectory/w");
   const Eigen::MatrixXd u = file.ReadMatrix("/trajectory/u");
   Recomputed r;
   const Eigen::Index rows = t.rows();
-  const double t_end = t(rows - 1, 0);
   const double w0 = w.row(0).norm();
-  std::vector<double> ts, ys;
+  const double floor = std::max(100 * atol, 1e-12 * w0);
+  Eigen::Index above = 0;  // output times before ‖w‖ first drops to the floor
+  while (above < rows && w.row(above).norm() > floor) ++above;
   for (Eigen::Index k = 0; k < rows; ++k) {
-    const double norm = w.row(k).norm();
     if (k > 0) r.control_energy += 0.5 * (t(k, 0) - t(k - 1, 0)) * (u.row(k).squaredNorm() + u.row(k - 1).squaredNorm());
     r.peak_control = std::max(r.peak_control, u.row(k).cwiseAbs().maxCoeff());
-    if (norm >= 0.01 * w0) r.time_to_1pct = t(k, 0);
-    if (t(k, 0) >= 0.5 * t_end && norm > 1e-12 * w0) {
-      ts.push_back(t(k, 0));
-      ys.push_back(std::log(norm));
-    }
+    if (w.row(k).norm() >= 0.01 * w0) r.time_to_1pct = t(k, 0);
   }
+  if (w.row(rows - 1).norm() >= 0.01 * w0) r.time_to_1pct = std::numeric_limits<double>::quiet_NaN();
+  const double middle = 0.5 * (t(0, 0) + t(above - 1, 0));
+  std::vector<double> ts, ys;
+  for (Eigen::Index k = 0; k < above; ++k) {
+    if (t(k, 0) < middle) continue;
+    ts.push_back(t(k, 0));
+    ys.push_back(std::log(w.row(k).norm()));
+  }
+  r.fit_start = ts.front();
+  r.fit_end = ts.back();
   // Least squares y = a − σ t through a 2-column QR (not the normal equations of metrics.cpp).
   Eigen::MatrixXd design(static_cast<Eigen::Index>(ts.size()), 2);
   Eigen::VectorXd rhs(static_cast<Eigen::Index>(ts.size()));
@@ -117,7 +124,7 @@ inline Recomputed RecomputeMetrics(const H5File& file) {
     design(static_cast<Eigen::Index>(i), 1) = ts[i];
     rhs(static_cast<Eigen::Index>(i)) = ys[i];
   }
-  r.decay_rate = -design.colPivHouseholderQr().solve(rhs)(1);
+  r.decay_rate_fit = -design.colPivHouseholderQr().solve(rhs)(1);
   return r;
 }
 

@@ -9,3 +9,6 @@ target_compile_definitions(simulation_test PRIVATE
   PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"
   PDEODE_SIM_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 add_dependencies(simulation_test diffusion damped_wave transport pdeode_cli)
+
+# The run metrics on closed-form signals (docs/metrics.md), no plugins.
+pdeode_add_test(NAME metrics_test SOURCES metrics_test.cpp)

@@ -7,7 +7,7 @@ pdeode_add_plugin(NAME synth_linear SOURCES linear_plugin.cpp OUTPUT_DIRECTORY $
 
 pdeode_add_test(NAME synthesis_test
   SOURCES example51_test.cpp example52_test.cpp finite_cascade_test.cpp refusal_test.cpp
-          mimo_cascade_test.cpp
+          mimo_cascade_test.cpp input_filter_test.cpp
   LIBS hdf5::hdf5)
 target_compile_definitions(synthesis_test PRIVATE SYNTH_PLUGIN_DIR="${SYNTH_PLUGIN_DIR}"
   PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"

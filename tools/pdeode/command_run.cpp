@@ -111,8 +111,19 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     std::printf("%-28s %.3f s design, %.3f s simulation\n", "time", result.design_seconds, result.simulation_seconds);
     const char* tracked = observer ? "|w - w_hat|" : "|w|";
     std::printf("%-28s %.6g -> %.6g\n", fmt::format("{} at t = 0 -> t_end", tracked).c_str(), m.initial_norm, m.final_norm);
-    std::printf("%-28s %.6g\n", fmt::format("decay rate of {}", tracked).c_str(), m.decay_rate);
-    std::printf("%-28s %.6g\n", "time to 1%", m.settling_time);
+    std::printf("%-28s %.6g\n", "decay rate, spectrum", m.decay_rate_spectrum);
+    if (std::isnan(m.decay_rate_fit)) {
+      std::printf("%-28s n/a (%s is above the integration floor at fewer than two output times)\n", "decay rate, fit",
+                  tracked);
+    } else {
+      std::printf("%-28s %.6g (fit of log%s over t in [%.4g, %.4g])\n", "decay rate, fit", m.decay_rate_fit, tracked,
+                  m.fit_start, m.fit_end);
+    }
+    if (std::isnan(m.time_to_1pct)) {
+      std::printf("%-28s not reached by t_end\n", "time to 1%");
+    } else {
+      std::printf("%-28s %.6g\n", "time to 1%", m.time_to_1pct);
+    }
     if (!observer) {
       std::printf("%-28s %.6g\n", "integral of |u|^2", m.control_energy);
       std::printf("%-28s %.6g\n", "peak |u|", m.peak_control);

@@ -77,15 +77,6 @@ void WriteAnalysisOf(const DesignColumn& result, const Eigen::VectorXcd& eigenva
   WriteAnalysis(result.file, record);
 }
 
-/// The spectral abscissa of a (perturbed) loop, computed like the verification's: the same
-/// decisive matrix (analysis/verification.h), the same eigenvalue routine and shift, so the
-/// nominal abscissa and the margin search can never disagree.
-double LoopAbscissa(const simulation::ClosedLoop& loop, const Verification& nominal, std::size_t targets) {
-  const VerificationOptions options;
-  return SpectralAbscissa(DecisiveEigenvalues(DecisiveMatrix(loop), static_cast<Eigen::Index>(targets) + 12,
-                                              DecisiveShift(nominal.promised_abscissa), options.dense_limit));
-}
-
 std::string LawOf(const simulation::PreparedDesign& prepared) {
   return prepared.design ? prepared.design->law : "open loop";
 }
@@ -182,20 +173,15 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
     const Eigen::VectorXcd& eigenvalues = verification.eigenvalues;
     result.verdict = verification.verdict;
     result.spectral_abscissa = verification.spectral_abscissa;
-    if (!scenario.perturb.parameters.empty() || scenario.perturb.generator_scale != 0.0) {
-      // The table's spectrum is that of the simulated (perturbed) loop, like its trajectory.
-      result.spectral_abscissa =
-          LoopAbscissa(simulation::AssembleScenarioLoop(scenario, *prepared, registry), verification,
-                       prepared->design->promise.targets.size());
-    }
+    // The table's spectrum is that of the simulated (perhaps perturbed) loop, like its trajectory.
+    result.spectral_abscissa = -result.metrics.decay_rate_spectrum;
     if (with_margin && scenario.pde.role == Role::kSensor) {
       logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
     } else if (with_margin) {
       say(fmt::format("{}: robustness margin along {}", method, comparison.margin_parameter));
       const auto abscissa = [&](double delta) {
         const Scenario moved = AlongFamily(scenario, comparison.margin_parameter, nominal, delta);
-        return LoopAbscissa(simulation::AssembleScenarioLoop(moved, *prepared, registry), verification,
-                            prepared->design->promise.targets.size());
+        return LoopAbscissaLike(simulation::AssembleScenarioLoop(moved, *prepared, registry), verification);
       };
       result.margin = SearchMargin(abscissa, comparison.margin_options);
     }
@@ -247,12 +233,18 @@ std::string FormatComparisonMarkdown(const Comparison& comparison) {
     status += " " + (design.complete() ? std::string("complete") : design.status.substr(0, design.status.find(':'))) + " |";
   }
   text += status + "\n";
-  row("decay rate, trajectory", [](const DesignColumn& d) { return Number(d.metrics.decay_rate); });
-  row("decay rate, spectrum", [](const DesignColumn& d) { return Number(-d.spectral_abscissa); });
+  row("decay rate, spectrum", [](const DesignColumn& d) { return Number(d.metrics.decay_rate_spectrum); });
+  row("decay rate, fit [window]", [](const DesignColumn& d) {
+    if (std::isnan(d.metrics.decay_rate_fit)) return std::string("n/a");
+    return fmt::format("{} [{}, {}]", Number(d.metrics.decay_rate_fit), Number(d.metrics.fit_start, 3),
+                       Number(d.metrics.fit_end, 3));
+  });
   row("verification", [](const DesignColumn& d) { return d.verdict; });
   row("∫\\|u\\|² dt", [](const DesignColumn& d) { return Number(d.metrics.control_energy); });
   row("peak \\|u\\|", [](const DesignColumn& d) { return Number(d.metrics.peak_control); });
-  row("time to 1 %", [](const DesignColumn& d) { return Number(d.metrics.settling_time); });
+  row("time to 1 %", [](const DesignColumn& d) {
+    return std::isnan(d.metrics.time_to_1pct) ? std::string("not reached") : Number(d.metrics.time_to_1pct);
+  });
   const bool observer = comparison.role == Role::kSensor;
   row(fmt::format("robustness margin ({})", comparison.margin_parameter),
       [observer](const DesignColumn& d) { return MarginText(d, observer); });
@@ -268,9 +260,11 @@ std::string FormatComparisonMarkdown(const Comparison& comparison) {
     }
   }
   text += fmt::format(
-      "\nDefinitions. Decay rate, trajectory: least-squares slope of −log‖{0}‖ over the second half of "
-      "the horizon; spectrum: −max Re λ of the discretised closed loop. ∫|u|² and peak |u| of the "
-      "PDE's boundary input. Time to 1 %: last output time with ‖{0}‖ ≥ 1 % of its initial value. "
+      "\nDefinitions (docs/metrics.md). Decay rate, spectrum: −max Re λ of the simulated discrete "
+      "closed loop; fit: least-squares slope of −log‖{0}‖ over the window shown, the second half of "
+      "the interval on which ‖{0}‖ stays above 100 atol. ∫|u|² and peak |u| of the PDE's boundary "
+      "input. Time to 1 %: last output time with ‖{0}‖ ≥ 1 % of its initial value (\"not reached\" "
+      "when ‖{0}(t_end)‖ is above it). "
       "Robustness margin: the largest |δ| such that the loop with the nominal controller stays "
       "exponentially stable (spectral abscissa < −{1:g}) for all tried perturbations in [−δ, δ] "
       "along `{2}` ({3}); bracketed by doubling from 0.1 up to {4:g}, bisected to {5:g}; "
@@ -283,10 +277,11 @@ std::string FormatComparisonMarkdown(const Comparison& comparison) {
 }
 
 std::string FormatComparisonCsv(const Comparison& comparison) {
+  // The metric columns carry the names of the run files' /metrics and of the batch summary.
   std::string text =
-      "design,status,decay_rate_trajectory,decay_rate_spectrum,control_energy,peak_control,"
-      "time_to_1pct,margin,margin_plus,margin_minus,margin_plus_capped,margin_minus_capped,"
-      "design_seconds,simulation_seconds,states,file\n";
+      "design,status,message,verification,decay_rate_spectrum,decay_rate_fit,fit_start,fit_end,"
+      "control_energy,peak_control,time_to_1pct,margin,margin_plus,margin_minus,margin_plus_capped,"
+      "margin_minus_capped,design_seconds,simulation_seconds,states,file\n";
   const auto quoted = [](std::string value) {
     std::string out = "\"";
     for (char c : value) out += c == '"' ? std::string("\"\"") : std::string(1, c);
@@ -295,13 +290,17 @@ std::string FormatComparisonCsv(const Comparison& comparison) {
   for (const auto& d : comparison.designs) {
     const auto g = [](double value) { return std::isnan(value) ? std::string("nan") : fmt::format("{:.12g}", value); };
     if (!d.complete()) {
-      text += fmt::format("{},{},,,,,,,,,,,,,,\n", d.method, quoted(d.status));
+      const auto colon = d.status.find(": ");
+      const std::string status = d.status.substr(0, colon);
+      const std::string message = colon == std::string::npos ? std::string() : d.status.substr(colon + 2);
+      text += fmt::format("{},{},{},,,,,,,,,,,,,,,,,\n", d.method, status, quoted(message));
       continue;
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    text += fmt::format("{},complete,{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", d.method,
-                        g(d.metrics.decay_rate), g(-d.spectral_abscissa), g(d.metrics.control_energy),
-                        g(d.metrics.peak_control), g(d.metrics.settling_time),
+    const auto& m = d.metrics;
+    text += fmt::format("{},complete,,{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", d.method, d.verdict,
+                        g(m.decay_rate_spectrum), g(m.decay_rate_fit), g(m.fit_start), g(m.fit_end),
+                        g(m.control_energy), g(m.peak_control), g(m.time_to_1pct),
                         g(d.margin ? d.margin->margin() : nan), g(d.margin ? d.margin->plus : nan),
                         g(d.margin ? d.margin->minus : nan), d.margin && d.margin->plus_capped ? 1 : 0,
                         d.margin && d.margin->minus_capped ? 1 : 0, g(d.design_seconds),

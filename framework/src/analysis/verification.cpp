@@ -52,6 +52,13 @@ double DecisiveShift(double promised_abscissa) {
   return promised + std::max(1.0, 0.5 * std::abs(promised));
 }
 
+double LoopAbscissaLike(const simulation::ClosedLoop& loop, const Verification& nominal) {
+  const VerificationOptions options;
+  const auto count = static_cast<Eigen::Index>(nominal.targets.size()) + 12;
+  return SpectralAbscissa(DecisiveEigenvalues(DecisiveMatrix(loop), count, DecisiveShift(nominal.promised_abscissa),
+                                              options.dense_limit));
+}
+
 namespace {
 
 /// What the data say about a miss: the moved modes' exact couplings against the discrete ones.

@@ -151,7 +151,7 @@ GainSection ReadGain(const ScenarioNode& node) {
 
 DesignSection ReadDesign(const ScenarioNode& node) {
   node.ExpectKeys({"method", "type", "controller", "observer", "margin_tolerance",
-                   "margin_warning", "backstepping"});
+                   "margin_warning", "backstepping", "input_filter"});
   DesignSection design;
   design.at = node.Locate();
   design.type_at = node.Required("type").Locate();
@@ -182,6 +182,23 @@ DesignSection ReadDesign(const ScenarioNode& node) {
   if (auto warning = node.Optional("margin_warning")) {
     design.margin_warning = warning->AsReal();
     if (design.margin_warning <= 0) warning->Fail("expected a positive threshold");
+  }
+  if (auto filter = node.Optional("input_filter")) {
+    design.input_filter_at = filter->Locate();
+    const std::string text = filter->IsScalar() ? filter->AsString() : std::string();
+    if (text == "auto" || text == "off") {
+      design.input_filter.mode = text == "auto" ? InputFilter::Mode::kAuto : InputFilter::Mode::kOff;
+    } else {
+      if (!filter->IsScalar()) filter->Fail("expected auto, off, or the filter pole p > 0");
+      double pole = 0.0;
+      try {
+        pole = filter->AsReal();
+      } catch (const InputError&) {
+        filter->Fail(fmt::format("expected auto, off, or the filter pole p > 0, got '{}'", text));
+      }
+      if (!(pole > 0.0)) filter->Fail(fmt::format("expected a filter pole p > 0 (x_u' = p (v - x_u)), got {:g}", pole));
+      design.input_filter = {InputFilter::Mode::kPole, pole};
+    }
   }
   if (auto backstepping = node.Optional("backstepping")) {
     backstepping->ExpectKeys({"law", "string_damping"});

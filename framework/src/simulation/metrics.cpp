@@ -1,5 +1,6 @@
 #include "pdeode/simulation/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace pdeode::simulation {
@@ -15,22 +16,40 @@ void MetricsAccumulator::Add(double t, double signal_norm, const Eigen::VectorXd
   last_t_ = t;
   last_u2_ = u2;
   metrics_.peak_control = std::max(metrics_.peak_control, control.size() ? control.cwiseAbs().maxCoeff() : 0.0);
-  if (signal_norm >= 0.01 * metrics_.initial_norm) metrics_.settling_time = t;
+  above_1pct_at_end_ = signal_norm >= 0.01 * metrics_.initial_norm && signal_norm > 0;
+  if (above_1pct_at_end_) last_time_above_1pct_ = t;
   metrics_.final_norm = signal_norm;
-  if (t >= t_fit_start_ && signal_norm > 1e-12 * metrics_.initial_norm && signal_norm > 0) {
-    const double y = std::log(signal_norm);
-    n_ += 1;
-    st_ += t;
-    sy_ += y;
-    stt_ += t * t;
-    sty_ += t * y;
+  const double floor = std::max(100.0 * absolute_tolerance_, 1e-12 * metrics_.initial_norm);
+  if (!fell_below_floor_ && std::isfinite(signal_norm) && signal_norm > floor) {
+    above_floor_.emplace_back(t, signal_norm);
+  } else {
+    fell_below_floor_ = true;
   }
 }
 
 RunMetrics MetricsAccumulator::Result() const {
   RunMetrics result = metrics_;
-  const double denominator = n_ * stt_ - st_ * st_;
-  if (n_ >= 2 && denominator > 0) result.decay_rate = -(n_ * sty_ - st_ * sy_) / denominator;
+  if (!first_) result.time_to_1pct = above_1pct_at_end_ ? RunMetrics::kNaN : last_time_above_1pct_;
+  if (above_floor_.size() < 2) return result;
+  // The second half of the interval above the floor: the first half holds the transient.
+  const double start = 0.5 * (above_floor_.front().first + above_floor_.back().first);
+  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  for (const auto& [t, norm] : above_floor_) {
+    if (t < start) continue;
+    const double y = std::log(norm);
+    n += 1;
+    st += t;
+    sy += y;
+    stt += t * t;
+    sty += t * y;
+  }
+  const double denominator = n * stt - st * st;
+  if (n >= 2 && denominator > 0) {
+    result.decay_rate_fit = -(n * sty - st * sy) / denominator;
+    result.fit_start = std::find_if(above_floor_.begin(), above_floor_.end(),
+                                    [start](const auto& sample) { return sample.first >= start; })->first;
+    result.fit_end = above_floor_.back().first;
+  }
   return result;
 }
 

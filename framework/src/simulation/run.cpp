@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "pdeode/analysis/verification.h"
 #include "pdeode/core/error.h"
 #include "pdeode/core/expression.h"
 #include "pdeode/core/memory.h"
@@ -69,7 +70,7 @@ DiscreteSystem SimulatedSystem(const Scenario& scenario, const PdeModel& designe
     // Theorem 3.4's perturbation A + δA: the PDE generator scaled, B and C kept.
     system.A *= 1.0 + scenario.perturb.generator_scale;
   }
-  return pde.filtered() ? synthesis::WithInputFilter(system) : system;
+  return pde.filtered() ? synthesis::WithInputFilter(system, pde.filter_pole()) : system;
 }
 
 }  // namespace
@@ -98,7 +99,8 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
                      "measured: 4.4 kB per discrete state for the design, its verification and the run, "
                      "up to two states per grid node");
   prepared.pde = std::make_unique<synthesis::DesignPde>(*prepared.model, scenario.pde.role,
-                                                        scenario.pde.resolution, method.needs);
+                                                        scenario.pde.resolution, method.needs,
+                                                        scenario.design.input_filter);
   prepared.problem = synthesis::BindProblem(scenario.plant, scenario.design, prepared.pde->inputs(),
                                             prepared.pde->outputs(), scenario.pde.role);
   if (scenario.simulation.loop != SimulationSection::Loop::kOpen) {
@@ -164,8 +166,8 @@ namespace {
 class TrajectoryRecorder {
  public:
   TrajectoryRecorder(RunFileWriter& file, const ClosedLoop& loop, const DiscreteSystem& simulated,
-                     const Signals& signals, bool filtered, double t_end)
-      : loop_(loop), simulated_(simulated), signals_(signals), metrics_(t_end), d_(loop.B_ex.cols()) {
+                     const Signals& signals, bool filtered, double absolute_tolerance)
+      : loop_(loop), simulated_(simulated), signals_(signals), metrics_(absolute_tolerance), d_(loop.B_ex.cols()) {
     const bool actuator = loop.role == Role::kActuator;
     const Eigen::Index n = loop.plant_states;
     t_ = file.Trajectory("t", 1);
@@ -265,9 +267,15 @@ IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, cons
 RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error) {
   const auto& m = result.metrics;
   RunMetricsRecord record;
-  record.scalars = {{"decay_rate", m.decay_rate},       {"control_energy", m.control_energy},
-                    {"peak_control", m.peak_control},   {"settling_time", m.settling_time},
-                    {"final_norm", m.final_norm},       {"initial_norm", m.initial_norm}};
+  record.scalars = {{"decay_rate_spectrum", m.decay_rate_spectrum},
+                    {"decay_rate_fit", m.decay_rate_fit},
+                    {"fit_start", m.fit_start},
+                    {"fit_end", m.fit_end},
+                    {"control_energy", m.control_energy},
+                    {"peak_control", m.peak_control},
+                    {"time_to_1pct", m.time_to_1pct},
+                    {"final_norm", m.final_norm},
+                    {"initial_norm", m.initial_norm}};
   record.tracked_signal = tracks_error ? "error = w - w_hat" : "w";
   record.counts = {{"steps", static_cast<std::int64_t>(result.stats.steps)},
                    {"rhs_evaluations", static_cast<std::int64_t>(result.stats.rhs_evaluations)},
@@ -297,6 +305,15 @@ void RefuseOversizedOutput(const Scenario& scenario, const ClosedLoop& loop, con
         "limit (pdeode run --max-output-gb)",
         rows, ValuesPerRow(loop, simulated), bytes / 1e9, limit / 1e9));
   }
+}
+
+/// −(spectral abscissa) of the simulated loop: the verification's when the simulated plant and
+/// PDE are the design's, else that of the perturbed loop, computed the same way. NaN open loop.
+double SimulatedDecayRate(const Scenario& scenario, const PreparedDesign& prepared, const ClosedLoop& loop) {
+  if (!prepared.verification || scenario.simulation.loop == SimulationSection::Loop::kOpen) return RunMetrics::kNaN;
+  const bool perturbed = !scenario.perturb.parameters.empty() || scenario.perturb.generator_scale != 0.0;
+  return perturbed ? -analysis::LoopAbscissaLike(loop, *prepared.verification)
+                   : -prepared.verification->spectral_abscissa;
 }
 
 RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, Method method) {
@@ -348,12 +365,13 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     if (prepared.verification) file.WriteVerification(*prepared.verification);
     file.WriteGrid(simulated.nodes);
     file.Flush();
-    TrajectoryRecorder recorder(file, loop, simulated, signals, prepared.pde->filtered(), scenario.simulation.t_end);
+    TrajectoryRecorder recorder(file, loop, simulated, signals, prepared.pde->filtered(), scenario.simulation.atol);
     const auto simulation_start = Clock::now();
     result.stats = Integrate(scenario, loop, signals, result.method, recorder, file, options);
     result.simulation_seconds = Seconds(simulation_start);
     result.output_rows = recorder.rows();
     result.metrics = recorder.Metrics();
+    result.metrics.decay_rate_spectrum = SimulatedDecayRate(scenario, prepared, loop);
     file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error()));
     file.MarkComplete();
   } catch (const std::exception& error) {

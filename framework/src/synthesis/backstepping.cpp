@@ -414,9 +414,16 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
       qz(j) = w(j) * ActuatorKernel(id.law, E, F, gain, xi, c);
       if (wave) qv(j) = w(j) * ActuatorVelocityKernel(id.law, E, F, gain, xi, c);
     }
-    double loop = 0.0;
     if (RowIsZero(pz->map, last)) {
-      loop = qz(last);  // u(D) = U: the algebraic loop of docs/backstepping.md §7
+      // u(D) = U is the input itself, not a state: its quadrature term is extrapolated linearly
+      // from the two state nodes before it, u(x_N) = u(x_{N−1}) + ρ (u(x_{N−1}) − u(x_{N−2})),
+      // ρ = h_N / h_{N−1} (docs/backstepping.md §7). One O(h³) interval keeps the quadrature
+      // second order and the law free of an algebraic loop; keeping the trapezoid term and
+      // solving U = (...)/(1 − (h/2) k(0)) instead puts an O(h) factor on every gain (0.75 % on
+      // K_w at N = 200 for the unit delay), since u is not continuous at x = ℓ at t = 0.
+      const double rho = (x(last) - x(last - 1)) / (x(last - 1) - x(last - 2));
+      qz(last - 1) += (1.0 + rho) * qz(last);
+      qz(last - 2) -= rho * qz(last);
       qz(last) = 0.0;
     }
     if (wave) {
@@ -430,18 +437,10 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
         qv(last) = 0.0;
       }
     }
-    out.loop_factor = 1.0 - loop;
-    if (std::abs(out.loop_factor) < 1e-8) {
-      throw DesignError("backstepping: the quadrature's algebraic loop 1 - (h/2) k(0) is singular");
-    }
     out.continuous_ode_gain = gamma;
-    Eigen::RowVectorXd kz = qz * pz->map;
-    if (wave) kz += qv * pv->map;
-    out.K_w = gamma / out.loop_factor;
-    out.K_z = kz / out.loop_factor;
-    if (loop != 0.0) {
-      out.notes.push_back(fmt::format("algebraic loop solved: U = (...)/{:.12g}", out.loop_factor));
-    }
+    out.K_w = gamma;
+    out.K_z = qz * pz->map;
+    if (wave) out.K_z += qv * pv->map;
     return out;
   }
 

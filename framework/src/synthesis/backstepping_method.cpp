@@ -72,7 +72,6 @@ class BacksteppingRecord final : public DesignRecord {
     StoreGains(sink, d_.K, d_.L, d_.L_w, d_.achieved_eigs_K, d_.achieved_eigs_L);
     sink.Eigenvalues("target_pde_eigenvalues", d_.law.target_pde_eigenvalues);
     sink.Real("normalized_length", d_.law.D);
-    sink.Real("loop_factor", d_.law.loop_factor);
     if (d_.law.law == BacksteppingLaw::kString) sink.Real("string_damping", d_.law.string_damping);
     sink.Text("gain_method_K", d_.gain_method_K);
     sink.Text("gain_method_L", d_.gain_method_L);

@@ -101,8 +101,9 @@ void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* 
 
 }  // namespace
 
-DiscreteSystem WithInputFilter(const DiscreteSystem& plain) {
-  // Remark 3.8: [ż; ẋ_u] = [[A, B], [0, −I]] [z; x_u] + [0; I] v, output C z (+ D x_u).
+DiscreteSystem WithInputFilter(const DiscreteSystem& plain, double pole) {
+  // Remark 3.8 (there p = 1): [ż; ẋ_u] = [[A, B], [0, −p I]] [z; x_u] + [0; p I] v, output
+  // C z (+ D x_u). The factor p on v keeps the filter's DC gain 1 for every pole.
   const Eigen::Index n = plain.A.rows();
   const Eigen::Index m = plain.B.cols();
   const auto copy_into = [](const SparseMatrix& from, Eigen::Index row, Eigen::Index col,
@@ -121,8 +122,8 @@ DiscreteSystem WithInputFilter(const DiscreteSystem& plain) {
   copy_into(plain.D, 0, n, &c);  // the feedthrough D u becomes D x_u
   copy_into(plain.gram, 0, 0, &gram);
   for (Eigen::Index j = 0; j < m; ++j) {
-    a.emplace_back(n + j, n + j, -1.0);
-    b.emplace_back(n + j, j, 1.0);
+    a.emplace_back(n + j, n + j, -pole);
+    b.emplace_back(n + j, j, pole);
     gram.emplace_back(n + j, n + j, 1.0);
   }
   filtered.A.resize(n + m, n + m);
@@ -138,7 +139,8 @@ DiscreteSystem WithInputFilter(const DiscreteSystem& plain) {
   return filtered;
 }
 
-DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const PdeRequirements& needs)
+DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const PdeRequirements& needs,
+                     const InputFilter& filter)
     : model_(model), info_(model.Info()) {
   if (std::find(info_.roles.begin(), info_.roles.end(), role) == info_.roles.end()) {
     std::string supported;
@@ -148,14 +150,27 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
   }
   resolution_ = resolution > 0 ? resolution : info_.default_resolution;
   moved_modes_ = model.UnstableModes();
-  filtered_ = needs.filter_non_admissible_input && role == Role::kActuator && !info_.input_admissible;
+  const bool filterable = needs.filter_non_admissible_input && role == Role::kActuator;
+  filtered_ = filterable && (filter.mode == InputFilter::Mode::kPole ||
+                             (filter.mode == InputFilter::Mode::kAuto && !info_.input_admissible));
+  filter_pole_ = filter.mode == InputFilter::Mode::kPole ? filter.pole : 1.0;
+  if (filterable && filter.mode == InputFilter::Mode::kOff && !info_.input_admissible) {
+    notes_.push_back(fmt::format(
+        "design.input_filter: off in front of a non-admissible input ({}): outside Theorems 3.4 / 3.7, "
+        "which Remark 3.8's filter brings it into; only the verification of the discrete loop vouches "
+        "for this design", info_.description));
+  }
+  if (!filterable && filter.mode == InputFilter::Mode::kPole) {
+    notes_.push_back(role == Role::kSensor
+                         ? "design.input_filter is ignored: a sensor cascade's PDE input is the plant's output"
+                         : "design.input_filter is ignored: this design method acts on the PDE's input directly");
+  }
   inputs_ = static_cast<int>(info_.input_names.size());
   outputs_ = static_cast<int>(info_.output_names.size());
-  stable_abscissa_ = info_.stable_part_abscissa;
-  if (filtered_) stable_abscissa_ = std::max(stable_abscissa_, -1.0);  // filter pole at −1
   // Transport lines and absorbing strings have an empty spectrum (abscissa −∞), but G grows like
   // e^{−s ℓ/c} to the left: keep the contour of the Riesz–Dunford integral near σ(E1) anyway.
-  stable_abscissa_ = std::max(stable_abscissa_, -4.0);
+  unfiltered_abscissa_ = std::max(info_.stable_part_abscissa, -4.0);
+  stable_abscissa_ = filtered_ ? std::max(unfiltered_abscissa_, -filter_pole_) : unfiltered_abscissa_;
   if (needs.exponentially_stable_part && !(stable_abscissa_ < 0)) {
     throw DesignError(fmt::format(
         "the PDE ({}) is not exponentially stable once its unstable modes are moved out "
@@ -183,7 +198,7 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
   }
 
   DiscreteSystem plain = model.Discretize(resolution_);
-  discrete_ = filtered_ ? WithInputFilter(plain) : std::move(plain);
+  discrete_ = filtered_ ? WithInputFilter(plain, filter_pole_) : std::move(plain);
 
   const Eigen::Index n = discrete_.A.rows();
   const Eigen::Index k = static_cast<Eigen::Index>(moved_modes_.size());
@@ -237,13 +252,18 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
 }
 
 Eigen::MatrixXcd DesignPde::Transfer(Complex s) const {
+  Eigen::MatrixXcd g = UnfilteredTransfer(s);
+  if (filtered_) g *= filter_pole_ / (s + filter_pole_);
+  return g;
+}
+
+Eigen::MatrixXcd DesignPde::UnfilteredTransfer(Complex s) const {
   Eigen::MatrixXcd g = model_.TransferFunction(s);
   for (const auto& mode : moved_modes_) {
     // G_s(s) = G(s) − Cφ ⟨B, ψ⟩ / (s − λ): the moved mode's contribution removed.
     g -= (mode.output_coupling.cast<Complex>() * mode.input_coupling.cast<Complex>()) /
          (s - mode.eigenvalue);
   }
-  if (filtered_) g /= (s + 1.0);
   return g;
 }
 

@@ -1,6 +1,7 @@
 #include "pdeode/synthesis/design.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <chrono>
 
@@ -39,6 +40,10 @@ DesignResult Design(const CascadeProblem& problem, const DesignPde& pde,
                       "Remark 3.8 filter state, not the law's output, is the PDE's input");
   }
   DesignResult result = method.design(problem, pde, logger);
+  for (const auto& note : pde.notes()) {
+    logger->warn("{}", note);
+    result.warnings.push_back(note);
+  }
   result.method = method.name;
   result.role = problem.role;
   result.type = problem.design.type;

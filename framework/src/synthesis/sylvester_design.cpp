@@ -176,6 +176,7 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
 
   if (role == Role::kActuator) {
     design.F1 = (split.t_inv * plant.F).topRows(n1);
+    if (pde.filtered()) design.filter_pole = pde.filter_pole();
     design.J1 = (split.t_inv * plant.J).topRows(n1);
     design.G1 = (plant.G * split.t).leftCols(n1);
     // 2. ΠB1 from G alone (Lemma 3.3, eq. act:Pisum, as a Riesz–Dunford integral).
@@ -183,6 +184,11 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
       design.projection = numerics::ProjectedInputFromTransfer(split.e1, design.F1, g_stable,
                                                               pde.stable_abscissa());
       design.PiB = design.projection.value;
+      if (pde.filtered()) {
+        const auto g_plain = [&pde](Complex s) { return pde.UnfilteredTransfer(s); };
+        design.PiB_unfiltered =
+            numerics::ProjectedInputFromTransfer(split.e1, design.F1, g_plain, pde.unfiltered_abscissa()).value;
+      }
     } else {
       design.PiB = Eigen::MatrixXd::Zero(0, pde.inputs());
     }

@@ -26,8 +26,16 @@ class SylvesterRecord final : public DesignRecord {
     text += fmt::format("  sigma(E1)          {}\n", FormatList(d.split.eigenvalues1, kDigits));
     text += fmt::format("  PBH margins        {}\n", FormatMatrix(d.margins.margins.transpose(), kDigits));
     if (actuator) {
-      text += fmt::format("  PiB1 (exact)       {}   (contour error estimate {:.1e})\n",
-                          FormatMatrix(d.PiB, kDigits), d.projection.error_estimate);
+      if (d.filter_pole > 0) {
+        text += fmt::format("  input filter       x_u' = p (v - x_u), p = {:g} (Remark 3.8): the design sees G(s) p/(s + p)\n",
+                            d.filter_pole);
+        text += fmt::format("  PiB1 (exact, filtered)  {}   (contour error estimate {:.1e})\n",
+                            FormatMatrix(d.PiB, kDigits), d.projection.error_estimate);
+        text += fmt::format("  PiB1 of the PDE alone   {}\n", FormatMatrix(d.PiB_unfiltered, kDigits));
+      } else {
+        text += fmt::format("  PiB1 (exact)       {}   (contour error estimate {:.1e})\n",
+                            FormatMatrix(d.PiB, kDigits), d.projection.error_estimate);
+      }
       text += fmt::format("  Pi_h B_h (N = {})  {}   (Sylvester residual {:.1e})\n", d.resolution,
                           FormatMatrix(d.PiB_h, kDigits), d.pi_residual);
       text += fmt::format("  K ({})   {}\n", d.gain_method_K, FormatMatrix(d.K, kDigits));
@@ -56,6 +64,10 @@ class SylvesterRecord final : public DesignRecord {
     if (d.role == Role::kActuator) {
       sink.Matrix("PiB", d.PiB);
       sink.Matrix("PiB_h", d.PiB_h);
+      if (d.filter_pole > 0) {
+        sink.Real("input_filter_pole", d.filter_pole);
+        sink.Matrix("PiB_unfiltered", d.PiB_unfiltered);
+      }
       sink.Matrix("K_w", d.K_w);
       sink.Matrix("K_z", d.K_z);
     } else {
@@ -80,7 +92,7 @@ std::string SylvesterLaw(const SylvesterDesign& design, const DesignPde& pde) {
   std::string law = design.role == Role::kSensor         ? "Theorem 4.4 observer"
                     : design.type == DesignType::kOutput ? "Theorem 3.7 output feedback"
                                                          : "Theorem 3.4 state feedback";
-  if (pde.filtered()) law += " with the Remark 3.8 input filter";
+  if (pde.filtered()) law += fmt::format(" with the Remark 3.8 input filter p/(s + p), p = {:g}", pde.filter_pole());
   if (!pde.moved_modes().empty()) law += fmt::format(" ({} PDE mode(s) moved into the ODE)", pde.moved_modes().size());
   return law;
 }
@@ -106,7 +118,11 @@ DesignResult DesignWithSylvester(const CascadeProblem& problem, const DesignPde&
     } else {
       result.realization = StateFeedbackRealization(design.K_w, design.K_z, result.law);
     }
-    if (pde.filtered()) promise.targets.push_back({Complex(-1.0, 0.0), "the Remark 3.8 input filter pole"});
+    if (pde.filtered()) {
+      for (int j = 0; j < pde.inputs(); ++j) {
+        promise.targets.push_back({Complex(-pde.filter_pole(), 0.0), "the Remark 3.8 input filter pole -p"});
+      }
+    }
   } else {
     promise.Add(design.achieved_eigs_L, "sigma(E1 + L (C1Pi + J1)) (the requested observer poles)");
     promise.Add(design.split.eigenvalues2, "sigma(E2) (the plant's stable modes, kept)");

@@ -69,6 +69,12 @@ SparseMatrix DecisiveMatrix(const simulation::ClosedLoop& loop);
 /// for the verification and for compare's spectra, so the two cannot disagree.
 double DecisiveShift(double promised_abscissa);
 
+/// The spectral abscissa of another loop built from the same design (a perturbed plant or PDE),
+/// computed exactly like `nominal`'s: the same decisive matrix, eigenvalue count, shift and dense
+/// limit, so a run's, a comparison's and a margin search's abscissae never disagree by method.
+/// @throws NumericalError when the spectrum cannot be computed.
+double LoopAbscissaLike(const simulation::ClosedLoop& loop, const Verification& nominal);
+
 /// @throws NumericalError when the spectrum cannot be computed.
 Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::DesignPromise& promise,
                         const synthesis::DesignPde& pde, const VerificationOptions& options = {});

@@ -76,6 +76,16 @@ struct BacksteppingSection {
 };
 
 /// `design:`
+/// `design.input_filter` — the first-order filter x_u' = p (v − x_u) of Remark 3.8 in front of an
+/// actuator PDE's input (the paper's filter is p = 1): `auto` inserts it, with p = 1, exactly when
+/// the plugin declares the input not admissible; `off` never; a number p > 0 always. Applies to
+/// the Sylvester designs (backstepping acts on the input directly).
+struct InputFilter {
+  enum class Mode { kAuto, kOff, kPole };
+  Mode mode{Mode::kAuto};
+  double pole{1.0};
+};
+
 struct DesignSection {
   MethodName method{"sylvester", {}};
   DesignType type{DesignType::kState};
@@ -84,8 +94,10 @@ struct DesignSection {
   double margin_tolerance{1e-8};  ///< a PBH margin below this (relative) refuses the design
   double margin_warning{1e-3};    ///< below this it warns
   BacksteppingSection backstepping;
+  InputFilter input_filter;
   InputLocation at;
   InputLocation type_at;
+  InputLocation input_filter_at;
 };
 
 /// The most output times a run stores (t_end / dt_output): a bound on the rows of a run file.

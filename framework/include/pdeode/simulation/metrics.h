@@ -1,42 +1,59 @@
 #pragma once
 /// @file
-/// Run metrics accumulated while the trajectory streams (memory independent of the horizon):
-///  - decay_rate: σ of the least-squares fit log‖w(t)‖ ≈ a − σ t over the second half of the
-///    horizon (samples below 1e-12‖w(0)‖ are round-off and are left out);
+/// Run metrics of the tracked signal (the plant state w, or for observers the estimation error
+/// e = w − ŵ), collected while the trajectory streams. One vocabulary for the run file's
+/// `/metrics`, the batch summary and the comparison table (docs/metrics.md):
+///  - decay_rate_spectrum: −max Re λ of the simulated discrete closed loop (set by the run from
+///    the verification, or from the perturbed loop's spectrum); NaN for open-loop runs;
+///  - decay_rate_fit: σ of the least-squares fit log‖w(t)‖ ≈ a − σ t over the fit window
+///    [fit_start, fit_end]: the second half of the interval on which ‖w‖ stays above the floor
+///    (100 × the integrator's atol and 1e-12 ‖w(0)‖; below it the trajectory is integration
+///    noise, not dynamics). Negative for a growing signal; NaN when the window has fewer than
+///    two output times;
 ///  - control_energy ∫|u|² dt (trapezoid on the output grid), peak_control max|u|;
-///  - settling_time: the last output time with ‖w‖ ≥ 1% of ‖w(0)‖ (0 if never);
-///  - final_norm ‖w(t_end)‖.
-/// For observers the tracked signal is the estimation error e = w − ŵ instead of w.
+///  - time_to_1pct: the last output time with ‖w‖ ≥ 1 % of ‖w(0)‖, NaN ("not reached") when
+///    ‖w(t_end)‖ is still above 1 %, 0 when ‖w‖ starts below it;
+///  - final_norm ‖w(t_end)‖, initial_norm ‖w(0)‖.
 
 #include <Eigen/Dense>
 
 #include <limits>
+#include <vector>
 
 namespace pdeode::simulation {
 
 struct RunMetrics {
-  double decay_rate{std::numeric_limits<double>::quiet_NaN()};
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double decay_rate_spectrum{kNaN};
+  double decay_rate_fit{kNaN};
+  double fit_start{kNaN};
+  double fit_end{kNaN};
   double control_energy{0.0};
   double peak_control{0.0};
-  double settling_time{0.0};
+  double time_to_1pct{kNaN};
   double final_norm{0.0};
   double initial_norm{0.0};
 };
 
 class MetricsAccumulator {
  public:
-  explicit MetricsAccumulator(double t_end) : t_fit_start_(0.5 * t_end) {}
+  /// `absolute_tolerance`: the integrator's atol; the fit ignores ‖w‖ below 100 × it.
+  explicit MetricsAccumulator(double absolute_tolerance) : absolute_tolerance_(absolute_tolerance) {}
   void Add(double t, double signal_norm, const Eigen::VectorXd& control);
   RunMetrics Result() const;
 
  private:
-  double t_fit_start_;
+  double absolute_tolerance_;
   bool first_{true};
   double last_t_{0.0};
   double last_u2_{0.0};
   RunMetrics metrics_;
-  // Sums of the least-squares fit of log‖w‖ against t.
-  double n_{0}, st_{0}, sy_{0}, stt_{0}, sty_{0};
+  /// (t, ‖w‖) up to the first output time below the floor: one pair per output row, far less
+  /// than the row itself (the output size is bounded before the run starts).
+  std::vector<std::pair<double, double>> above_floor_;
+  bool fell_below_floor_{false};
+  double last_time_above_1pct_{0.0};
+  bool above_1pct_at_end_{false};
 };
 
 }  // namespace pdeode::simulation

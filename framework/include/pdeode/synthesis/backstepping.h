@@ -47,9 +47,9 @@
 /// DISCRETE LEVEL. ∫ kernel(y) u(y) dy becomes a row vector on the plugin's state: trapezoid
 /// weights on the plugin nodes times the kernel at the nodes, mapped through the profile map
 /// ("z", or "displacement" / "velocity"). The input node x = ℓ is not a state; its trapezoid term
-/// multiplies U itself (docs/backstepping.md §7): transport and string solve the algebraic loop,
-///     U = (...)/(1 − (h/2s) kernel(0)),
-/// heat has kernel Sh(0) = 0 there (no loop). The string's σ(0) U̇ endpoint term (U̇ is not in the
+/// would multiply U itself, and is extrapolated linearly from the two state nodes before it
+/// (docs/backstepping.md §7): second order, no algebraic loop, K_w = γ(D) exactly (heat has
+/// kernel Sh(0) = 0 there, nothing to move). The string's σ(0) U̇ endpoint term (U̇ is not in the
 /// state) uses u_t(x_{N−1}) = U̇ + O(h), which keeps the law second order; dropping it (docs/backstepping.md §7)
 /// gave O(h) eigenvalue errors of 0.2 at N = 200. Before the law is assembled, the discrete view
 /// is checked to have a Dirichlet input node that is not a state and y = u(0) (or u(0) = 0 for
@@ -93,8 +93,7 @@ struct BacksteppingDesign {
   Eigen::MatrixXd K_z;         ///< m × N (actuator)
   Eigen::MatrixXd L_w;         ///< n × p (sensor): host sign, see the file comment
   Eigen::MatrixXd Pi2L;        ///< N × p (sensor)
-  double loop_factor{1.0};     ///< 1 − (endpoint quadrature term); K_w, K_z are divided by it
-  /// Continuous ODE gain before the loop division: γ(D) (actuator) or the ODE injection (sensor).
+  /// The continuous ODE gain: γ(D) (actuator, equal to K_w) or the ODE injection (sensor).
   Eigen::MatrixXd continuous_ode_gain;
   Eigen::VectorXcd target_eigenvalues;      ///< σ(E + F K) or σ(E − L G)
   Eigen::VectorXcd target_pde_eigenvalues;  ///< the first few eigenvalues of the target PDE

@@ -41,14 +41,25 @@ class DesignPde {
  public:
   /// @throws InputError if the plugin does not support `role`; DesignError if `needs` asks for an
   ///         exponentially stable part and the PDE is not, once its unstable modes are moved.
-  DesignPde(const PdeModel& model, Role role, int resolution, const PdeRequirements& needs = {});
+  /// `filter`: the scenario's design.input_filter; it applies only when `needs` asks for the
+  /// filter and the role is an actuator (`auto`: when the input is not admissible).
+  DesignPde(const PdeModel& model, Role role, int resolution, const PdeRequirements& needs = {},
+            const InputFilter& filter = {});
 
-  /// G_s(s): the stable part's transfer function, divided by (s + 1) when filtered.
+  /// G_s(s): the stable part's transfer function, times p / (s + p) when filtered.
   Eigen::MatrixXcd Transfer(Complex s) const;
-  /// The growth bound the contour must stay right of (< 0).
+  /// The stable part's transfer function without the filter (the PDE's own).
+  Eigen::MatrixXcd UnfilteredTransfer(Complex s) const;
+  /// The growth bound the contour must stay right of (< 0), with the filter pole when filtered.
   double stable_abscissa() const { return stable_abscissa_; }
+  /// The same bound for UnfilteredTransfer.
+  double unfiltered_abscissa() const { return unfiltered_abscissa_; }
   const std::vector<UnstableMode>& moved_modes() const { return moved_modes_; }
   bool filtered() const { return filtered_; }
+  double filter_pole() const { return filter_pole_; }  ///< p of x_u' = p (v − x_u) when filtered
+  /// Why the design runs outside the paper's hypotheses, if it does (e.g. the filter turned off
+  /// in front of a non-admissible input): shown as design warnings.
+  const std::vector<std::string>& notes() const { return notes_; }
   int inputs() const { return inputs_; }    ///< m (of the PDE as designed for)
   int outputs() const { return outputs_; }  ///< q
   int resolution() const { return resolution_; }  ///< N given to Discretize
@@ -68,17 +79,21 @@ class DesignPde {
   ModelInfo info_;
   std::vector<UnstableMode> moved_modes_;
   bool filtered_{false};
+  double filter_pole_{1.0};
+  std::vector<std::string> notes_;
   int inputs_{0};
   int outputs_{0};
   int resolution_{0};
   double stable_abscissa_{-1.0};
+  double unfiltered_abscissa_{-1.0};
   DiscreteSystem discrete_;
   Eigen::MatrixXd mode_right_, mode_left_;
   Eigen::VectorXd discrete_mode_eigenvalues_;
 };
 
-/// The discrete system with the Remark 3.8 input filter in front: state [z; x_u], input v.
-DiscreteSystem WithInputFilter(const DiscreteSystem& plain);
+/// The discrete system with the Remark 3.8 input filter x_u' = p (v − x_u) in front: state
+/// [z; x_u], input v.
+DiscreteSystem WithInputFilter(const DiscreteSystem& plain, double pole);
 
 /// The bound plant with the PDE's unstable modes moved in (sizes were checked by BindPlant).
 AugmentedPlant AugmentPlant(const PlantMatrices& plant, const DesignPde& pde, Role role);

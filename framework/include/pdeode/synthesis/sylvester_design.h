@@ -39,7 +39,11 @@ struct SylvesterDesign {
   Eigen::MatrixXd F1, G1, J1;      ///< split-coordinate blocks used by the design
 
   // Exact view (from the transfer function alone).
-  Eigen::MatrixXd PiB;             ///< ΠB1 (n1 × m), actuator, without J1
+  Eigen::MatrixXd PiB;             ///< ΠB1 (n1 × m), actuator, without J1; of the filtered PDE when filtered
+  /// With the Remark 3.8 filter: the PDE's own ΠB1 (its transfer function without the filter),
+  /// reported beside PiB; empty otherwise.
+  Eigen::MatrixXd PiB_unfiltered;
+  double filter_pole{0.0};         ///< p of the input filter p / (s + p); 0 without a filter
   Eigen::MatrixXd CPi;             ///< C1Π (p × n1), sensor, without J1
   numerics::ContourProjection projection;
   numerics::PbhMarginResult margins;
