@@ -72,11 +72,38 @@ struct ModelInfo {
 /// is computed by the framework from A_h (left and right eigenvectors), so the plugin states
 /// only the exact data.
 /// Example 5.1: λ = 0, φ = ψ = 1, C φ = φ(0) = 1, ⟨B, ψ⟩ = ψ(1) = 1.
+///
+/// A complex-conjugate pair λ, λ̄ (λ = eigenvalue + i·frequency, frequency > 0) is one entry:
+/// the couplings are those of λ, complex (real parts in `output_coupling` / `input_coupling`,
+/// imaginary parts in the `_imag` fields), so that the residue of G at λ is Cφ⟨B, ψ⟩ and that at
+/// λ̄ its conjugate. Only the product is fixed: any scaling of φ (e.g. C φ = 1 for one output)
+/// with ⟨B, ψ⟩ = residue / Cφ is valid. The framework moves the pair into the ODE in real form
+/// (docs/pipeline.md): two states ξ = (2 Re ζ, −2 Im ζ) with ξ' = [[a, b], [−b, a]] ξ +
+/// [2 Re⟨B, ψ⟩; −2 Im⟨B, ψ⟩] u and output contribution [Re Cφ, Im Cφ] ξ (λ = a + i b).
 struct UnstableMode {
-  double eigenvalue{0.0};             ///< real (complex pairs are not yet supported)
-  Eigen::VectorXd output_coupling;    ///< C φ, q entries
-  Eigen::RowVectorXd input_coupling;  ///< ⟨B, ψ⟩, m entries
+  double eigenvalue{0.0};             ///< Re λ (≥ 0)
+  double frequency{0.0};              ///< Im λ ≥ 0; > 0: the entry stands for the pair λ, λ̄
+  Eigen::VectorXd output_coupling;    ///< (Re) C φ, q entries
+  Eigen::RowVectorXd input_coupling;  ///< (Re) ⟨B, ψ⟩, m entries
+  Eigen::VectorXd output_coupling_imag;    ///< Im C φ, q entries (pairs; empty or zero otherwise)
+  Eigen::RowVectorXd input_coupling_imag;  ///< Im ⟨B, ψ⟩, m entries (pairs; empty or zero otherwise)
   std::string description;            ///< e.g. "φ0 = 1 (Neumann-Neumann constant mode)"
+
+  bool pair() const { return frequency > 0.0; }
+  /// 1 for a real mode, 2 for a pair: the ODE states the entry adds.
+  int states() const { return pair() ? 2 : 1; }
+  Complex lambda() const { return {eigenvalue, frequency}; }
+  /// C φ and ⟨B, ψ⟩ as complex vectors (imaginary parts zero for a real mode).
+  Eigen::VectorXcd OutputCoupling() const {
+    Eigen::VectorXcd c = output_coupling.cast<Complex>();
+    if (output_coupling_imag.size() == c.size()) c.imag() = output_coupling_imag;
+    return c;
+  }
+  Eigen::RowVectorXcd InputCoupling() const {
+    Eigen::RowVectorXcd b = input_coupling.cast<Complex>();
+    if (input_coupling_imag.size() == b.size()) b.imag() = input_coupling_imag;
+    return b;
+  }
 };
 
 /// A physical field reconstructed from the discrete state: values = map · state.
