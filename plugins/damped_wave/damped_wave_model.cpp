@@ -87,7 +87,10 @@ const ParameterSchema& DampedWaveSchema() {
     ParameterSchema s;
     s.AddReal("length", 1.0, "m", "length ℓ of the string (0, ℓ); the ODE sits at x = 0", Range::Above(0.0));
     s.AddReal("speed", 1.0, "m/s", "wave speed c in z_tt = c² z_xx − d z_t", Range::Above(0.0));
-    s.AddReal("damping", 0.0, "1/s", "viscous damping d ≥ 0 in z_tt = c² z_xx − d z_t", Range::AtLeast(0.0));
+    s.AddReal("damping", 0.0, "1/s",
+              "viscous damping d in z_tt = c² z_xx + β z_xxt − d z_t; d < 0 (negative damping, a "
+              "galloping cable) needs kelvin_voigt β > 0",
+              Range::Any());
     s.AddChoice("left_boundary", "damped", {"free", "fixed", "damped"},
                 "condition at x = 0: free z_x = 0, fixed z = 0, damped z_x = k z_t");
     s.AddReal("boundary_damping", 1.0, "s/m",
@@ -101,6 +104,11 @@ const ParameterSchema& DampedWaveSchema() {
               "ν ≥ 0: grid-mode damping β z_xxt, β = ν c h²/ℓ (O(h²) on smooth modes); 0 = plain "
               "central differences",
               Range::AtLeast(0.0));
+    s.AddReal("kelvin_voigt", 0.0, "m²/s",
+              "β ≥ 0: physical Kelvin–Voigt damping β z_xxt (added to the numerical one); β > 0 "
+              "needs left_boundary = fixed and input = neumann, which is then the force "
+              "c² z_x(ℓ) + β z_xt(ℓ) = c² u",
+              Range::AtLeast(0.0));
     return s;
   }();
   return schema;
@@ -113,6 +121,7 @@ DampedWaveConfig ConfigFromParameters(const ParameterSet& parameters) {
   config.damping = parameters.GetReal("damping");
   config.boundary_damping = parameters.GetReal("boundary_damping");
   config.numerical_viscosity = parameters.GetReal("numerical_viscosity");
+  config.kelvin_voigt = parameters.GetReal("kelvin_voigt");
   const std::string& left = parameters.GetString("left_boundary");
   if (left == "free") {
     config.left_boundary = LeftBoundary::kFree;
@@ -159,10 +168,16 @@ DampedWaveModel::DampedWaveModel(const DampedWaveConfig& config) : config_(confi
   PDEODE_THROW_UNLESS(std::isfinite(config.speed) && config.speed > 0.0,
                       "damped_wave: parameter 'speed' = {:g} is invalid; expected c > 0",
                       config.speed);
-  PDEODE_THROW_UNLESS(std::isfinite(config.damping) && config.damping >= 0.0,
-                      "damped_wave: parameter 'damping' = {:g} is invalid; expected d >= 0 "
-                      "(d < 0 would pump energy into the string)",
-                      config.damping);
+  PDEODE_THROW_UNLESS(std::isfinite(config.kelvin_voigt) && config.kelvin_voigt >= 0.0,
+                      "damped_wave: parameter 'kelvin_voigt' = {:g} is invalid; expected "
+                      "beta >= 0",
+                      config.kelvin_voigt);
+  PDEODE_THROW_UNLESS(std::isfinite(config.damping) &&
+                          (config.damping >= 0.0 || config.kelvin_voigt > 0.0),
+                      "damped_wave: parameter 'damping' = {:g} is invalid with kelvin_voigt = "
+                      "{:g}; expected d >= 0, or d < 0 with kelvin_voigt > 0 (without it every "
+                      "mode grows: Re lambda = -d/2 > 0)",
+                      config.damping, config.kelvin_voigt);
   PDEODE_THROW_UNLESS(std::isfinite(config.numerical_viscosity) &&
                           config.numerical_viscosity >= 0.0,
                       "damped_wave: parameter 'numerical_viscosity' = {:g} is invalid; expected "
@@ -190,13 +205,36 @@ DampedWaveModel::DampedWaveModel(const DampedWaveConfig& config) : config_(confi
       "has the rigid-body eigenvalue 0 (a Jordan block for d = 0) and no energy norm; use input "
       "= dirichlet, or left_boundary = damped (whose rigid mode is reported as unstable)",
       left);
+  // β > 0: the damped end has no closed-form spectrum, and a Dirichlet input would enter the
+  // Kelvin–Voigt stencil of node N−1 through u̇, which the input does not provide.
+  PDEODE_THROW_UNLESS(
+      config.kelvin_voigt == 0.0 || (config.left_boundary != LeftBoundary::kDamped &&
+                                     config.input == InputKind::kNeumann),
+      "damped_wave: kelvin_voigt = {:g} > 0 with left_boundary = {} and input = {} is not "
+      "supported: it needs left_boundary = fixed and input = neumann (the force c^2 z_x(l) + "
+      "beta z_xt(l) = c^2 u; a dirichlet input would need du/dt, a damped end has no closed "
+      "form)",
+      config.kelvin_voigt, left,
+      config.input == InputKind::kDirichlet ? "dirichlet" : "neumann");
+  for (int n = 0; n < UnstableModeCount(); ++n) {
+    const ModalQuadratic mode = Mode(n);
+    PDEODE_THROW_UNLESS(
+        std::abs(mode.discriminant) > 1e-12 * (mode.damping * mode.damping + mode.stiffness),
+        "damped_wave: damping = {:g} with kelvin_voigt = {:g} gives the unstable mode kappa = "
+        "{:g} a double eigenvalue lambda = {:g} (a Jordan block, (d + beta kappa^2)^2 = "
+        "4 c^2 kappa^2), which cannot be moved into the ODE; change damping or kelvin_voigt",
+        config.damping, config.kelvin_voigt, mode.kappa, -mode.damping / 2.0);
+  }
   stable_part_abscissa_ = StablePartAbscissa();  // may need a numerical eigenvalue search
 }
 
 DampedWaveModel::Evaluation DampedWaveModel::Evaluate(Complex s) const {
-  const double c = config_.speed, d = config_.damping, k = config_.boundary_damping;
-  const Complex q = (s * s + d * s) / (c * c);
-  const Complex dq = (2.0 * s + d) / (c * c);
+  const double c2 = config_.speed * config_.speed, d = config_.damping;
+  const double k = config_.boundary_damping, beta = config_.kelvin_voigt;
+  // (s² + d s) ẑ = (c² + β s) ẑ_xx: q = (s² + d s)/(c² + β s).
+  const Complex modulus = c2 + beta * s;
+  const Complex q = (s * s + d * s) / modulus;
+  const Complex dq = (2.0 * s + d - beta * q) / modulus;
   const EntirePair p = EvaluatePair(q, config_.length);
   // φ solves the condition at x = 0; values φ(ℓ), φ'(ℓ), φ(0), φ'(0) and their s-derivatives.
   Complex phi_l, dphi_l, phi_x_l, dphi_x_l, phi_0 = 1.0, phi_x_0 = 0.0, dphi_x_0 = 0.0;
@@ -229,8 +267,11 @@ DampedWaveModel::Evaluation DampedWaveModel::Evaluate(Complex s) const {
     e.denominator = phi_l;
     e.d_denominator = dphi_l;
   } else {
+    // The force condition (c² + β s) ẑ_x(ℓ) = c² û.
     e.denominator = phi_x_l;
     e.d_denominator = dphi_x_l;
+    e.factor = c2 / modulus;
+    e.d_factor = -beta * e.factor / modulus;
   }
   switch (config_.output) {
     case OutputKind::kDisplacement:
@@ -251,18 +292,59 @@ DampedWaveModel::Evaluation DampedWaveModel::Evaluate(Complex s) const {
 
 Complex DampedWaveModel::Characteristic(Complex s) const { return Evaluate(s).denominator; }
 
+DampedWaveModel::ModalQuadratic DampedWaveModel::Mode(int n) const {
+  const bool integer_modes = config_.left_boundary == LeftBoundary::kFixed &&
+                             config_.input == InputKind::kDirichlet;
+  ModalQuadratic mode;
+  mode.kappa = (integer_modes ? n + 1.0 : n + 0.5) * kPi / config_.length;
+  const double kappa2 = mode.kappa * mode.kappa;
+  mode.damping = config_.damping + config_.kelvin_voigt * kappa2;
+  mode.stiffness = config_.speed * config_.speed * kappa2;
+  mode.discriminant = mode.damping * mode.damping - 4.0 * mode.stiffness;
+  const double b = mode.damping, p = mode.stiffness;
+  if (mode.discriminant < 0.0) {
+    mode.upper = Complex(-b / 2.0, std::sqrt(-mode.discriminant) / 2.0);
+    mode.lower = std::conj(mode.upper);
+  } else {
+    // Real roots without cancellation: the far one, then p/far (for large κ: −βκ², −c²/β).
+    const double far = -(b + std::copysign(std::sqrt(mode.discriminant), b)) / 2.0;
+    const double near = far == 0.0 ? 0.0 : p / far;
+    mode.upper = std::max(far, near);
+    mode.lower = std::min(far, near);
+  }
+  return mode;
+}
+
+int DampedWaveModel::KelvinVoigtModeCount() const {
+  // Complex roots have Re = −b/2, decreasing in κ, left of −c²/β once b > 2c²/β (κ_b); the
+  // real roots of large κ tend to −c²/β, from below for d ≤ 0 (then p/b ≥ c²/β). Twice the
+  // larger of κ_b and the κ_r where the roots turn real (βκ² − 2cκ + d = 0) covers both.
+  const double c = config_.speed, d = config_.damping, beta = config_.kelvin_voigt;
+  const double kappa_b = std::sqrt(std::max(0.0, (2.0 * c * c / beta - d) / beta));
+  const double kappa_r = (c + std::sqrt(std::max(0.0, c * c - beta * d))) / beta;
+  const double kappa_cap = 2.0 * std::max({kappa_b, kappa_r, kPi / config_.length});
+  return static_cast<int>(std::ceil(kappa_cap * config_.length / kPi)) + 1;
+}
+
+int DampedWaveModel::UnstableModeCount() const {
+  if (config_.kelvin_voigt == 0.0 || config_.left_boundary == LeftBoundary::kDamped) return 0;
+  int n = 0;
+  while (Mode(n).damping <= 0.0) ++n;  // b = d + βκ² grows with n
+  return n;
+}
+
 Eigen::MatrixXcd DampedWaveModel::TransferFunction(Complex s) const {
   const Evaluation e = Evaluate(s);
   Eigen::MatrixXcd g(1, 1);
-  g(0, 0) = e.numerator / e.denominator;
+  g(0, 0) = e.factor * e.numerator / e.denominator;
   return g;
 }
 
 Eigen::MatrixXcd DampedWaveModel::TransferFunctionDerivative(Complex s) const {
   const Evaluation e = Evaluate(s);
   Eigen::MatrixXcd dg(1, 1);
-  dg(0, 0) = (e.d_numerator * e.denominator - e.numerator * e.d_denominator) /
-             (e.denominator * e.denominator);
+  dg(0, 0) = (e.d_factor * e.numerator + e.factor * e.d_numerator) / e.denominator -
+             e.factor * e.numerator * e.d_denominator / (e.denominator * e.denominator);
   return dg;
 }
 
@@ -272,14 +354,18 @@ std::vector<Complex> DampedWaveModel::KnownEigenvalues(int count) const {
   const double k = config_.boundary_damping;
   std::vector<Complex> values;
   if (config_.left_boundary != LeftBoundary::kDamped) {
-    // s² + d s + c²κ² = 0 for the wave numbers κ of the two homogeneous end conditions.
-    const bool integer_modes = config_.left_boundary == LeftBoundary::kFixed &&
-                               config_.input == InputKind::kDirichlet;
-    for (int n = 0; n < count; ++n) {
-      const double kappa = (integer_modes ? n + 1.0 : n + 0.5) * kPi / l;
-      const Complex root = std::sqrt(Complex(d * d / 4.0 - c * c * kappa * kappa, 0.0));
-      values.push_back(-d / 2.0 + root);
-      values.push_back(-d / 2.0 - root);
+    // λ² + (d + βκ²) λ + c²κ² = 0 for the wave numbers κ of the two homogeneous end
+    // conditions. With β > 0 the eigenvalues accumulate at −c²/β: only those right of it are
+    // listed (an order by decreasing real part has no next element past the accumulation).
+    const double beta = config_.kelvin_voigt;
+    const double accumulation =
+        beta > 0.0 ? -c * c / beta : -std::numeric_limits<double>::infinity();
+    const int modes = beta > 0.0 ? std::max(count, KelvinVoigtModeCount()) : count;
+    for (int n = 0; n < modes; ++n) {
+      const ModalQuadratic mode = Mode(n);
+      for (Complex root : {mode.upper, mode.lower}) {
+        if (root.real() > accumulation) values.push_back(root);
+      }
     }
   } else if (d == 0.0) {
     const double ck = c * k;
@@ -333,8 +419,16 @@ std::vector<Complex> DampedWaveModel::NumericalEigenvalues(int count) const {
 double DampedWaveModel::StablePartAbscissa() const {
   const double c = config_.speed, d = config_.damping, l = config_.length;
   const double ck = c * config_.boundary_damping;
-  if (config_.left_boundary != LeftBoundary::kDamped) {
+  if (config_.left_boundary != LeftBoundary::kDamped && config_.kelvin_voigt == 0.0) {
     return KnownEigenvalues(1).front().real();  // the slowest mode (κ smallest, + root)
+  }
+  if (config_.left_boundary != LeftBoundary::kDamped) {
+    // The rightmost eigenvalue of the modes not reported unstable, and the accumulation point.
+    double abscissa = -c * c / config_.kelvin_voigt;
+    for (int n = UnstableModeCount(); n < KelvinVoigtModeCount(); ++n) {
+      abscissa = std::max(abscissa, Mode(n).upper.real());
+    }
+    return abscissa;
   }
   // The damped end: never report less than the margin c/(2ℓ). Near ck = 1 the boundary damps
   // arbitrarily fast (ck = 1: σ(A) = ∅, nilpotent), which no grid reproduces (the grid modes of
@@ -360,6 +454,7 @@ double DampedWaveModel::SpectralAbscissaOfDampedEnd(double c, double d, double l
 }
 
 std::vector<UnstableMode> DampedWaveModel::UnstableModes() const {
+  if (config_.kelvin_voigt > 0.0) return KelvinVoigtUnstableModes();
   if (!(config_.left_boundary == LeftBoundary::kDamped && config_.input == InputKind::kNeumann)) {
     // Free/fixed ends with d = 0 have infinitely many eigenvalues on the imaginary axis; they
     // cannot be moved into the ODE (stable_part_abscissa = 0 says so).
@@ -380,6 +475,40 @@ std::vector<UnstableMode> DampedWaveModel::UnstableModes() const {
   return {mode};
 }
 
+std::vector<UnstableMode> DampedWaveModel::KelvinVoigtUnstableModes() const {
+  // Fixed end, Neumann input, slope output: φ = (sin κx, λ sin κx)/κ, so C φ = φ_x(0) = 1 and
+  // ⟨B, ψ⟩ is the residue of G at the simple pole λ: factor(λ) N(λ)/D'(λ). A pair (b² < 4p) is
+  // one entry for λ with Im λ > 0; two real roots (b ≤ −2√p) are two real entries.
+  std::vector<UnstableMode> modes;
+  for (int n = 0; n < UnstableModeCount(); ++n) {
+    const ModalQuadratic mode = Mode(n);
+    const bool pair = mode.discriminant < 0.0;
+    std::vector<Complex> roots = {mode.upper};
+    if (!pair) roots.push_back(mode.lower);
+    for (Complex lambda : roots) {
+      const Evaluation e = Evaluate(lambda);
+      const Complex residue = e.factor * e.numerator / e.d_denominator;
+      UnstableMode unstable;
+      unstable.eigenvalue = lambda.real();
+      unstable.frequency = pair ? lambda.imag() : 0.0;
+      unstable.output_coupling = Eigen::VectorXd::Ones(1);
+      unstable.input_coupling = Eigen::RowVectorXd::Constant(1, residue.real());
+      if (pair) {
+        unstable.output_coupling_imag = Eigen::VectorXd::Zero(1);
+        unstable.input_coupling_imag = Eigen::RowVectorXd::Constant(1, residue.imag());
+      }
+      unstable.description = fmt::format(
+          "lambda = {:.6g}{} (n = {}, kappa = (n + 1/2) pi/l = {:.6g}): d + beta kappa^2 = {:.6g} "
+          "<= 0 (galloping); phi = (sin kappa x, lambda sin kappa x)/kappa, C phi = 1, <B, psi> "
+          "= residue of G",
+          lambda.real(), pair ? fmt::format(" +- {:.6g}i", lambda.imag()) : std::string(), n,
+          mode.kappa, mode.damping);
+      modes.push_back(std::move(unstable));
+    }
+  }
+  return modes;
+}
+
 ModelInfo DampedWaveModel::Info() const {
   ModelInfo info;
   info.roles = {Role::kActuator, Role::kSensor};
@@ -390,7 +519,9 @@ ModelInfo DampedWaveModel::Info() const {
     case OutputKind::kVelocity: info.output_names = {"z_t(0)"}; break;
     case OutputKind::kSlope: info.output_names = {"z_x(0)"}; break;
   }
-  info.stiffness = StiffnessClass::kHyperbolic;
+  // The physical Kelvin–Voigt term has eigenvalues ≈ −βκ² up to −4β/h²: stiff.
+  info.stiffness =
+      config_.kelvin_voigt > 0.0 ? StiffnessClass::kParabolic : StiffnessClass::kHyperbolic;
   info.default_resolution = 200;
   info.declared_order = 2.0;
   info.stable_part_abscissa = stable_part_abscissa_;
@@ -405,13 +536,20 @@ ModelInfo DampedWaveModel::Info() const {
       left = fmt::format("z_x(0) = {:g} z_t(0)", config_.boundary_damping);
       break;
   }
-  const bool undamped = config_.left_boundary != LeftBoundary::kDamped && config_.damping == 0.0;
+  const bool undamped = config_.left_boundary != LeftBoundary::kDamped &&
+                        config_.damping == 0.0 && config_.kelvin_voigt == 0.0;
+  const bool kelvin_voigt = config_.kelvin_voigt > 0.0;
   info.description = fmt::format(
-      "damped wave z_tt = {:g}^2 z_xx - {:g} z_t on (0, {:g}), {} ({}), input {} at x = {:g}, "
+      "damped wave z_tt = {:g}^2 z_xx{} - {:g} z_t on (0, {:g}), {} ({}), input {} at x = {:g}, "
       "output "
       "{}{}",
-      config_.speed, config_.damping, config_.length, left, Name(config_.left_boundary),
-      config_.input == InputKind::kDirichlet ? "(dirichlet) z = u" : "(neumann) z_x = u",
+      config_.speed,
+      kelvin_voigt ? fmt::format(" + {:g} z_xxt", config_.kelvin_voigt) : std::string(),
+      config_.damping, config_.length, left, Name(config_.left_boundary),
+      config_.input == InputKind::kDirichlet ? "(dirichlet) z = u"
+      : kelvin_voigt ? fmt::format("(neumann) {:g}^2 z_x + {:g} z_xt = {:g}^2 u", config_.speed,
+                                   config_.kelvin_voigt, config_.speed)
+                     : std::string("(neumann) z_x = u"),
       config_.length,
       info.output_names[0],
       undamped ? "; spectrum on the imaginary axis: NOT exponentially stable (a Sylvester "
@@ -433,7 +571,8 @@ DiscreteSystem DampedWaveModel::Discretize(int resolution) const {
   const int j0 = fixed ? 1 : 0;
   const int j1 = dirichlet ? big_n - 1 : big_n;
   const int n = j1 - j0 + 1;  // displacement states = velocity states
-  const double beta = config_.numerical_viscosity * c * h * h / l;  // Kelvin–Voigt β
+  // Kelvin–Voigt β: the numerical β_num = ν c h²/ℓ plus the physical one.
+  const double beta = config_.numerical_viscosity * c * h * h / l + config_.kelvin_voigt;
 
   auto is_state = [&](int j) { return j >= j0 && j <= j1; };
   auto zi = [&](int j) { return j - j0; };

@@ -36,6 +36,19 @@ DampedWaveConfig KrsticString() {
   return config;
 }
 
+// z_tt = z_xx + 0.02 z_xxt + 0.6 z_t on (0, 1), z(0) = 0, z_x(1) + 0.02 z_xt(1) = u, y = z_x(0):
+// two unstable pairs (κ = π/2, 3π/2). Its reference numbers come from
+// tests/plugins/galloping_cable_reference.py (scipy shooting, numpy.roots, contour integrals).
+DampedWaveConfig GallopingCable() {
+  DampedWaveConfig config;
+  config.left_boundary = LeftBoundary::kFixed;
+  config.input = InputKind::kNeumann;
+  config.output = OutputKind::kSlope;
+  config.kelvin_voigt = 0.02;
+  config.damping = -0.6;
+  return config;
+}
+
 // (sI − A_h)^{-1} rhs by a sparse LU.
 Eigen::MatrixXcd Resolve(const SparseMatrix& a, Complex s, const Eigen::MatrixXcd& rhs) {
   ComplexSparse shifted = -a.cast<Complex>();
@@ -70,10 +83,10 @@ std::string Label(const DampedWaveConfig& c) {
   const char* input[] = {"dirichlet", "neumann"};
   const char* output[] = {"displacement", "velocity", "slope"};
   char buffer[160];
-  std::snprintf(buffer, sizeof buffer, "%s(k=%g)/%s/%s d=%g c=%g l=%g nu=%g",
+  std::snprintf(buffer, sizeof buffer, "%s(k=%g)/%s/%s d=%g c=%g l=%g nu=%g beta=%g",
                 left[static_cast<int>(c.left_boundary)], c.boundary_damping,
                 input[static_cast<int>(c.input)], output[static_cast<int>(c.output)], c.damping,
-                c.speed, c.length, c.numerical_viscosity);
+                c.speed, c.length, c.numerical_viscosity, c.kelvin_voigt);
   return buffer;
 }
 
@@ -101,6 +114,10 @@ std::vector<DampedWaveConfig> SupportedConfigurations() {
   DampedWaveConfig c2 = KrsticString();
   c2.damping = 0.8, c2.output = OutputKind::kVelocity, c2.length = 0.7;
   configs.push_back(c2);
+  // A stable Kelvin–Voigt string (the only β > 0 combination: fixed, Neumann, slope).
+  DampedWaveConfig c3 = GallopingCable();
+  c3.damping = 0.3, c3.kelvin_voigt = 0.05, c3.speed = 1.2, c3.length = 0.9;
+  configs.push_back(c3);
   return configs;
 }
 
@@ -177,7 +194,9 @@ TEST(DampedWaveClosedForm, OtherCombinationsAgainstIndependentFormulas) {
 }
 
 TEST(DampedWaveClosedForm, DerivativeAndSeriesBranch) {
-  for (const DampedWaveConfig& config : SupportedConfigurations()) {
+  std::vector<DampedWaveConfig> configs = SupportedConfigurations();
+  configs.push_back(GallopingCable());
+  for (const DampedWaveConfig& config : configs) {
     const DampedWaveModel model(config);
     // Both sides of the series/closed-form switch |q| ℓ² = 0.5 and far away from it.
     for (Complex s : {Complex(0.05, 0.02), Complex(0.0, 0.69), Complex(0.0, 0.72),
@@ -190,8 +209,9 @@ TEST(DampedWaveClosedForm, DerivativeAndSeriesBranch) {
           << Label(config) << " s = " << s;
     }
     // Continuity across the switch of the entire functions.
-    const double l = config.length, c = config.speed, d = config.damping;
-    // Real s with q ℓ² = 0.5 exactly: s² + d s = 0.5 c²/ℓ².
+    const double l = config.length, c = config.speed, beta = config.kelvin_voigt;
+    // Real s with q ℓ² = 0.5 exactly: s² + d s = 0.5 (c² + β s)/ℓ², i.e. s² + d' s = 0.5 c²/ℓ².
+    const double d = config.damping - 0.5 * beta / (l * l);
     const double s0 = (-d + std::sqrt(d * d + 2.0 * c * c / (l * l))) / 2.0;
     const Complex below = model.TransferFunction(s0 * (1 - 1e-9))(0, 0);
     const Complex above = model.TransferFunction(s0 * (1 + 1e-9))(0, 0);
@@ -501,6 +521,211 @@ TEST(DampedWaveSylvester, Example52DiscretePiConverges) {
   EXPECT_GE(profile_order, 1.7);
   EXPECT_GE(output_order, 1.7);
   EXPECT_LT(output_errors.back(), 1e-4);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Kelvin–Voigt damping: the galloping cable (GallopingCable()). Expected values are printed by
+// tests/plugins/galloping_cable_reference.py, which shares no code path with the model:
+//  - G(s): shooting on (c² + βs) ẑ'' = (s² + ds) ẑ with DOP853 at rtol 1e-13; it agrees with
+//    numpy's cosh formula to 5e-15, so 1e-12 is three orders above the reference's error;
+//  - eigenvalues: numpy.roots of the modal quadratic (relative error ~1e-15): 1e-12;
+//  - residues: trapezoid contour integrals of the shooting G (r = 0.5 with 64 points and
+//    r = 0.4 with 96 points differ by 5e-16): 1e-12.
+
+void ExpectInputError(const std::map<std::string, std::string>& values, const std::string& key);
+
+struct ReferenceValue {
+  Complex s, g;
+};
+const std::vector<ReferenceValue> kGallopingTransfer = {
+    {{1.0, 0.0}, {8.152470863347331e-01, 0.0}},
+    {{0.5, 3.0}, {-9.590800721099261e-01, 1.607582207761859e-02}},
+    {{0.0, 1.0}, {1.586565924809483e+00, 6.997339045794733e-01}},
+    {{2.0, 0.5}, {3.241149133360178e-01, -1.641873931121160e-01}},
+    {{-0.3, 2.0}, {-9.249735049714839e-01, 1.003021634468454e+00}},
+};
+// Upper roots of n = 0, 1 (unstable) and n = 2 (the rightmost stable mode).
+const std::vector<Complex> kGallopingEigenvalues = {
+    {2.753259889972766e-01, 1.546478806856082e+00},
+    {7.793390097548943e-02, 4.711744497479655e+00},
+    {-3.168502750680848e-01, 7.847587744651078e+00},
+};
+const std::vector<Complex> kGallopingResidues = {{0.0, -1.015724444351264e+00},
+                                                 {0.0, 1.000136782226931e+00}};
+
+TEST(DampedWaveKelvinVoigt, TransferFunctionAgainstShooting) {
+  const DampedWaveModel model(GallopingCable());
+  for (const ReferenceValue& reference : kGallopingTransfer) {
+    EXPECT_NEAR(std::abs(model.TransferFunction(reference.s)(0, 0) - reference.g), 0.0, 1e-12)
+        << reference.s;
+  }
+}
+
+TEST(DampedWaveKelvinVoigt, EigenvaluesAndStablePartAbscissa) {
+  const DampedWaveModel model(GallopingCable());
+  const std::vector<Complex> values = model.KnownEigenvalues(6);
+  ASSERT_EQ(values.size(), 6u);
+  for (size_t n = 0; n < kGallopingEigenvalues.size(); ++n) {
+    EXPECT_NEAR(std::abs(values[2 * n] - kGallopingEigenvalues[n]), 0.0, 1e-12) << n;
+    EXPECT_NEAR(std::abs(values[2 * n + 1] - std::conj(kGallopingEigenvalues[n])), 0.0, 1e-12);
+  }
+  // The listed eigenvalues stop at the accumulation point −c²/β = −50, and are zeros of D.
+  const std::vector<Complex> all = model.KnownEigenvalues(100000);
+  EXPECT_GT(all.size(), 6u);
+  EXPECT_LT(all.size(), 100000u);
+  for (Complex lambda : all) {
+    EXPECT_GT(lambda.real(), -50.0);
+    EXPECT_LT(std::abs(model.Characteristic(lambda)), 1e-9 * (1 + std::abs(lambda))) << lambda;
+  }
+  EXPECT_NEAR(model.Info().stable_part_abscissa, kGallopingEigenvalues[2].real(), 1e-12);
+  // Strongly damped: the accumulation point is the bound (c = 1, β = 0.5, d = 0: the modes
+  // have Re ≤ −βκ²/2 ≈ −0.62 for κ = π/2 until they turn real, then tend to −2 from below;
+  // the rightmost real one is below −2, so the abscissa is max(−0.617, …) = −0.617).
+  DampedWaveConfig stiff = GallopingCable();
+  stiff.damping = 0.0;
+  stiff.kelvin_voigt = 0.5;
+  const DampedWaveModel stiff_model(stiff);
+  EXPECT_TRUE(stiff_model.UnstableModes().empty());
+  const double b0 = 0.5 * kPi * kPi / 4.0;  // κ = π/2: b² = 1.52 < 4κ² = 9.87, a pair
+  EXPECT_NEAR(stiff_model.Info().stable_part_abscissa, -b0 / 2.0, 1e-12);
+  DampedWaveConfig very_stiff = stiff;
+  // β = 5: every mode is overdamped, λ₊ = p/λ₋ with |λ₋| ≤ b = βκ², so λ₊ ≤ −c²/β = −0.2:
+  // the accumulation point itself is the bound.
+  very_stiff.kelvin_voigt = 5.0;
+  EXPECT_DOUBLE_EQ(DampedWaveModel(very_stiff).Info().stable_part_abscissa, -0.2);
+}
+
+TEST(DampedWaveKelvinVoigt, UnstablePairsWithCouplings) {
+  const DampedWaveModel model(GallopingCable());
+  const std::vector<UnstableMode> modes = model.UnstableModes();
+  ASSERT_EQ(modes.size(), 2u);
+  for (size_t n = 0; n < modes.size(); ++n) {
+    const UnstableMode& mode = modes[n];
+    EXPECT_TRUE(mode.pair());
+    EXPECT_NEAR(mode.eigenvalue, kGallopingEigenvalues[n].real(), 1e-12);
+    EXPECT_NEAR(mode.frequency, kGallopingEigenvalues[n].imag(), 1e-12);
+    ASSERT_EQ(mode.OutputCoupling().size(), 1);
+    ASSERT_EQ(mode.InputCoupling().size(), 1);
+    EXPECT_EQ(mode.OutputCoupling()(0), Complex(1.0));  // C φ = 1
+    EXPECT_NEAR(std::abs(mode.InputCoupling()(0) - kGallopingResidues[n]), 0.0, 1e-12) << n;
+    EXPECT_FALSE(mode.description.empty());
+    EXPECT_EQ(mode.description.find('\n'), std::string::npos);
+  }
+  // Two real unstable roots (b = d + βκ² ≤ −2cκ for κ = π/2): two real entries.
+  DampedWaveConfig real_roots = GallopingCable();
+  // d = −3.5: b_n = d + 0.02 κ_n² = −3.45, −3.06, −2.27, −1.08, +0.50 for n = 0..4, and
+  // b₀² = 11.9 > 4κ₀² = 9.87: two real roots for n = 0, pairs for n = 1, 2, 3.
+  real_roots.damping = -3.5;
+  const std::vector<UnstableMode> real_modes = DampedWaveModel(real_roots).UnstableModes();
+  ASSERT_EQ(real_modes.size(), 5u);
+  const double b0 = -3.5 + 0.02 * kPi * kPi / 4.0, p0 = kPi * kPi / 4.0;
+  EXPECT_FALSE(real_modes[0].pair());
+  EXPECT_FALSE(real_modes[1].pair());
+  for (size_t i = 2; i < real_modes.size(); ++i) EXPECT_TRUE(real_modes[i].pair());
+  EXPECT_NEAR(real_modes[0].eigenvalue, (-b0 + std::sqrt(b0 * b0 - 4 * p0)) / 2.0, 1e-12);
+  EXPECT_NEAR(real_modes[1].eigenvalue, (-b0 - std::sqrt(b0 * b0 - 4 * p0)) / 2.0, 1e-12);
+  for (size_t i = 0; i < real_modes.size(); ++i) {
+    // Residue against (s − λ) G(s) at a small distance from the pole, independent of D'(λ).
+    const Complex lambda = real_modes[i].lambda();
+    const Complex offset(1e-7, 1e-7);
+    const Complex residue =
+        offset * DampedWaveModel(real_roots).TransferFunction(lambda + offset)(0, 0);
+    const Complex product = real_modes[i].OutputCoupling()(0) * real_modes[i].InputCoupling()(0);
+    EXPECT_NEAR(std::abs(residue - product), 0.0, 1e-5 * std::abs(product)) << i;
+  }
+}
+
+TEST(DampedWaveKelvinVoigt, DiscreteTransferFunctionConvergesAtSecondOrder) {
+  const DampedWaveModel model(GallopingCable());
+  double minimum = 1e9;
+  for (Complex s : kTestPoints) {
+    const Complex exact = model.TransferFunction(s)(0, 0);
+    std::vector<double> errors;
+    for (int n : kResolutions) {
+      errors.push_back(std::abs(DiscreteTransfer(model.Discretize(n), s) - exact));
+    }
+    const double order = ObservedOrder(kResolutions, errors);
+    std::printf("[galloping] s=%g%+gi |G_h-G| N=50..400: %.2e %.2e %.2e %.2e order %.2f\n",
+                s.real(), s.imag(), errors[0], errors[1], errors[2], errors[3], order);
+    minimum = std::min(minimum, order);
+    EXPECT_LT(errors.back(), 1e-3) << s;
+  }
+  EXPECT_GE(minimum, 1.7);
+}
+
+TEST(DampedWaveKelvinVoigt, DiscreteSpectrumHasTheUnstablePairs) {
+  const DampedWaveModel model(GallopingCable());
+  std::vector<int> resolutions = {50, 100, 200};
+  std::vector<double> errors;
+  for (int n : resolutions) {
+    const Eigen::VectorXcd discrete = Eigen::MatrixXd(model.Discretize(n).A).eigenvalues();
+    int unstable = 0;
+    for (int i = 0; i < discrete.size(); ++i) unstable += discrete(i).real() > 0.0 ? 1 : 0;
+    EXPECT_EQ(unstable, 4) << n;  // the two pairs, nothing else
+    double worst = 0;
+    for (size_t m = 0; m < 2; ++m) {
+      for (Complex lambda : {kGallopingEigenvalues[m], std::conj(kGallopingEigenvalues[m])}) {
+        double nearest = 1e300;
+        for (int i = 0; i < discrete.size(); ++i) {
+          nearest = std::min(nearest, std::abs(discrete(i) - lambda));
+        }
+        worst = std::max(worst, nearest);
+      }
+    }
+    errors.push_back(worst);
+  }
+  const double order = ObservedOrder(resolutions, errors);
+  std::printf("[galloping] unstable pairs of A_h, N=50,100,200: %.2e %.2e %.2e order %.2f\n",
+              errors[0], errors[1], errors[2], order);
+  EXPECT_GE(order, 1.7);
+  EXPECT_LT(errors.back(), 1e-3);
+}
+
+TEST(DampedWaveKelvinVoigt, InfoIsParabolic) {
+  const ModelInfo info = DampedWaveModel(GallopingCable()).Info();
+  EXPECT_EQ(info.stiffness, StiffnessClass::kParabolic);
+  EXPECT_TRUE(info.input_admissible);
+  EXPECT_NE(info.description.find("0.02 z_xxt"), std::string::npos) << info.description;
+  EXPECT_EQ(DampedWaveModel(KrsticString()).Info().stiffness, StiffnessClass::kHyperbolic);
+}
+
+TEST(DampedWaveKelvinVoigt, UnsupportedCombinationsAreInputErrors) {
+  const std::map<std::string, std::string> galloping = {{"left_boundary", "fixed"},
+                                                        {"input", "neumann"},
+                                                        {"output", "slope"},
+                                                        {"kelvin_voigt", "0.02"},
+                                                        {"damping", "-0.6"}};
+  {  // the galloping cable itself is accepted through the schema
+    std::map<std::string, RawParameter> raw;
+    for (const auto& [k, v] : galloping) raw[k] = RawParameter{v, "scenario.yaml:7:3"};
+    const DampedWaveConfig config = ConfigFromParameters(
+        ValidateParameters(DampedWaveSchema(), raw, "damped_wave", "pde.parameters"));
+    EXPECT_DOUBLE_EQ(config.kelvin_voigt, 0.02);
+    EXPECT_DOUBLE_EQ(config.damping, -0.6);
+    EXPECT_NO_THROW(DampedWaveModel{config});
+  }
+  auto with = [&](std::map<std::string, std::string> changes) {
+    std::map<std::string, std::string> values = galloping;
+    for (const auto& [k, v] : changes) values[k] = v;
+    return values;
+  };
+  ExpectInputError(with({{"kelvin_voigt", "-0.1"}}), "kelvin_voigt");
+  // d < 0 without β: every mode grows.
+  ExpectInputError(with({{"kelvin_voigt", "0"}}), "damping");
+  // β > 0 with a Dirichlet input or a damped end.
+  ExpectInputError(with({{"input", "dirichlet"}}), "input = dirichlet");
+  ExpectInputError(with({{"left_boundary", "damped"}, {"damping", "0.1"}}),
+                   "left_boundary = damped");
+  // A double unstable root for κ = π/2: d + βκ² = −2cκ, a Jordan block.
+  DampedWaveConfig jordan = GallopingCable();
+  jordan.damping = -kPi - 0.02 * kPi * kPi / 4.0;
+  try {
+    DampedWaveModel model(jordan);
+    FAIL() << "double eigenvalue accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("Jordan"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("kelvin_voigt"), std::string::npos);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
