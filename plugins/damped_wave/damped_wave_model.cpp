@@ -101,8 +101,8 @@ const ParameterSchema& DampedWaveSchema() {
     s.AddChoice("output", "displacement", {"displacement", "velocity", "slope"},
                 "output at x = 0: z(0), z_t(0) or z_x(0)");
     s.AddReal("numerical_viscosity", 0.5, "",
-              "ν ≥ 0: grid-mode damping β z_xxt, β = ν c h²/ℓ (O(h²) on smooth modes); 0 = plain "
-              "central differences",
+              "ν ≥ 0: numerical grid-mode damping β_num z_xxt, β_num = ν c h²/ℓ (O(h²) on smooth "
+              "modes; added to kelvin_voigt); 0 = plain central differences",
               Range::AtLeast(0.0));
     s.AddReal("kelvin_voigt", 0.0, "m²/s",
               "β ≥ 0: physical Kelvin–Voigt damping β z_xxt (added to the numerical one); β > 0 "
@@ -539,22 +539,28 @@ ModelInfo DampedWaveModel::Info() const {
   const bool undamped = config_.left_boundary != LeftBoundary::kDamped &&
                         config_.damping == 0.0 && config_.kelvin_voigt == 0.0;
   const bool kelvin_voigt = config_.kelvin_voigt > 0.0;
-  info.description = fmt::format(
-      "damped wave z_tt = {:g}^2 z_xx{} - {:g} z_t on (0, {:g}), {} ({}), input {} at x = {:g}, "
-      "output "
-      "{}{}",
-      config_.speed,
-      kelvin_voigt ? fmt::format(" + {:g} z_xxt", config_.kelvin_voigt) : std::string(),
-      config_.damping, config_.length, left, Name(config_.left_boundary),
-      config_.input == InputKind::kDirichlet ? "(dirichlet) z = u"
+  const std::string kelvin_voigt_term =
+      kelvin_voigt ? fmt::format(" + {:g} z_xxt", config_.kelvin_voigt) : std::string();
+  const std::string input =
+      config_.input == InputKind::kDirichlet ? std::string("(dirichlet) z = u")
       : kelvin_voigt ? fmt::format("(neumann) {:g}^2 z_x + {:g} z_xt = {:g}^2 u", config_.speed,
                                    config_.kelvin_voigt, config_.speed)
-                     : std::string("(neumann) z_x = u"),
-      config_.length,
-      info.output_names[0],
-      undamped ? "; spectrum on the imaginary axis: NOT exponentially stable (a Sylvester "
-                 "design needs the damping of a design first)"
-               : "");
+                     : std::string("(neumann) z_x = u");
+  const int unstable_modes = UnstableModeCount();
+  std::string remark;
+  if (undamped) {
+    remark = "; spectrum on the imaginary axis: NOT exponentially stable (a Sylvester design "
+             "needs the damping of a design first)";
+  } else if (unstable_modes > 0) {
+    remark = fmt::format("; the {} lowest modes are unstable (d + beta kappa^2 <= 0: galloping)",
+                         unstable_modes);
+  }
+  info.description = fmt::format(
+      "damped wave z_tt = {:g}^2 z_xx{} {} {:g} z_t on (0, {:g}), {} ({}), input {} at x = {:g}, "
+      "output {}{}",
+      config_.speed, kelvin_voigt_term, config_.damping < 0.0 ? "+" : "-",
+      std::abs(config_.damping), config_.length, left, Name(config_.left_boundary), input,
+      config_.length, info.output_names[0], remark);
   return info;
 }
 

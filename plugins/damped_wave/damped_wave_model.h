@@ -49,7 +49,7 @@
 ///   decay is arbitrarily fast (ck = 1, d = 0: σ(A) = ∅, reported as −c/(2ℓ)), which no grid
 ///   reproduces (the grid modes of A_h decay at ≈ −c/ℓ for the default ν), and −∞ would break
 ///   the design contour.
-/// Stability: free/fixed ends with d = 0 have σ(A) on the imaginary axis: NOT exponentially
+/// Stability: free/fixed ends with d = β = 0 have σ(A) on the imaginary axis: NOT exponentially
 ///   stable (Info().stable_part_abscissa = 0; a Sylvester design needs the damping of a design,
 ///   e.g. Krstic's z_x(0) = k z_t(0)). Damped end + Neumann input: the rigid mode λ = 0 is
 ///   reported by UnstableModes() (φ = (1, 0)); the rest is stable. β > 0: every mode with
@@ -68,15 +68,16 @@
 ///   node N−1; a fixed end sets z_0 = 0.
 ///   Grid-mode damping (docs/backstepping.md §7): the central scheme keeps grid-scale modes with group
 ///   velocity → 0 that never reach the damped boundary (Re λ ≈ −1e-6 for Example 5.2). We add a
-///   Kelvin–Voigt term β z_xxt with β = ν c h²/ℓ, assembled as the dissipative graph Laplacian
-///   −(β/h) Σ (v_{j+1} − v_j)² over the edges whose two velocities are known (a Dirichlet node's
-///   velocity u̇ is not available, so that edge is left out). It changes smooth modes by O(h²)
-///   and damps grid modes (θ = κh ≈ π) at the O(1) rate ≈ (2νc/ℓ) sin²(θ/2). ν = 0 gives the plain
-///   central scheme. The physical β adds to it: the same graph Laplacian with β + ν c h²/ℓ. Over
-///   the edge (N−1, N) with the mass h/2 of node N and the term (2c²/h) u it is the force
-///   condition c² z_x(ℓ) + β z_xt(ℓ) = c² u (the reason β > 0 needs the Neumann input).
+///   Kelvin–Voigt term β_num z_xxt with β_num = ν c h²/ℓ, assembled as the dissipative graph
+///   Laplacian −(β_num/h) Σ (v_{j+1} − v_j)² over the edges whose two velocities are known (a
+///   Dirichlet node's velocity u̇ is not available, so that edge is left out). It changes smooth
+///   modes by O(h²) and damps grid modes (θ = κh ≈ π) at the O(1) rate ≈ (2νc/ℓ) sin²(θ/2).
+///   ν = 0 gives the plain central scheme. The physical β adds to it: the same graph Laplacian
+///   with β_total = β + β_num (ν = 0 keeps the physical damping). Over the edge (N−1, N), with
+///   the mass h/2 of node N and the term (2c²/h) u, it is the force condition
+///   c² z_x(ℓ) + β z_xt(ℓ) = c² u (the reason β > 0 needs the Neumann input).
 /// States     [z_{j0..j1}, v_{j0..j1}] (block order), j0 = 1 for a fixed end else 0, j1 = N − 1 for
-///            a Dirichlet input else N. A_h = [[0, I], [−M⁻¹K, −d I − M⁻¹(βL + boundary)]]:
+///            a Dirichlet input else N. A_h = [[0, I], [−M⁻¹K, −d I − M⁻¹(β_total L + boundary)]]:
 ///            tridiagonal blocks, ≤ 4 nonzeros per row.
 /// C_h        z_0 | v_0 | slope: fixed (4 z_1 − z_2)/(2h), damped k v_0.
 /// Gram       blockdiag(K (+ (c²/ℓ) e_0e_0ᵀ for damped–Neumann), M): positive definite.
@@ -109,7 +110,7 @@ struct DampedWaveConfig {
   double boundary_damping{1.0};  ///< k > 0 in z_x(0) = k z_t(0) (damped end only)
   InputKind input{InputKind::kDirichlet};
   OutputKind output{OutputKind::kDisplacement};
-  double numerical_viscosity{0.5};  ///< ν ≥ 0: Kelvin–Voigt β = ν c h²/ℓ in the discretization
+  double numerical_viscosity{0.5};  ///< ν ≥ 0: numerical β_num = ν c h²/ℓ (discretization only)
   double kelvin_voigt{0.0};  ///< physical β ≥ 0 in β z_xxt (fixed end, Neumann input only)
 };
 

@@ -1,7 +1,8 @@
 // Tests of the damped_wave model: closed-form G against independent values, eigenvalues against
 // closed forms and A_h, G_h(s) → G(s) with measured orders for every supported configuration,
-// grid-mode damping, energy consistency, the discrete Sylvester solution of Example 5.2 and
-// bad parameters.
+// grid-mode damping, energy consistency, the discrete Sylvester solution of Example 5.2, the
+// Kelvin–Voigt galloping cable (unstable pairs, against galloping_cable_reference.py) and bad
+// parameters.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -530,7 +531,7 @@ TEST(DampedWaveSylvester, Example52DiscretePiConverges) {
 //    numpy's cosh formula to 5e-15, so 1e-12 is three orders above the reference's error;
 //  - eigenvalues: numpy.roots of the modal quadratic (relative error ~1e-15): 1e-12;
 //  - residues: trapezoid contour integrals of the shooting G (r = 0.5 with 64 points and
-//    r = 0.4 with 96 points differ by 5e-16): 1e-12.
+//    r = 0.4 with 96 points differ by 5e-16; their real parts, ~1e-16, are zero): 1e-12.
 
 void ExpectInputError(const std::map<std::string, std::string>& values, const std::string& key);
 
@@ -685,7 +686,10 @@ TEST(DampedWaveKelvinVoigt, InfoIsParabolic) {
   const ModelInfo info = DampedWaveModel(GallopingCable()).Info();
   EXPECT_EQ(info.stiffness, StiffnessClass::kParabolic);
   EXPECT_TRUE(info.input_admissible);
-  EXPECT_NE(info.description.find("0.02 z_xxt"), std::string::npos) << info.description;
+  EXPECT_NE(info.description.find("z_xx + 0.02 z_xxt + 0.6 z_t"), std::string::npos)
+      << info.description;
+  EXPECT_NE(info.description.find("2 lowest modes are unstable"), std::string::npos)
+      << info.description;
   EXPECT_EQ(DampedWaveModel(KrsticString()).Info().stiffness, StiffnessClass::kHyperbolic);
 }
 

@@ -6,7 +6,8 @@
     c = 1, l = 1, beta = 0.02, d = -0.6.
 
 Nothing here reuses the C++ formulas (entire functions of q, Evaluate()):
-  - eigenvalues: numpy.roots of the modal quadratic l^2 + (d + beta k^2) l + c^2 k^2, k = (n + 1/2) pi / l;
+  - eigenvalues: numpy.roots of the modal quadratic lam^2 + (d + beta k^2) lam + c^2 k^2,
+    k = (n + 1/2) pi / l;
   - G(s): shooting on the boundary-value problem in x of the Laplace-transformed PDE,
       (c^2 + beta s) z'' = (s^2 + d s) z,  z(0) = 0,  (c^2 + beta s) z'(l) = c^2,
     with scipy.integrate.solve_ivp (DOP853, complex values split into real/imag parts);
@@ -60,7 +61,11 @@ def main():
     print("G(s) by shooting:")
     for s in [1.0, 0.5 + 3.0j, 1.0j, 2.0 + 0.5j, -0.3 + 2.0j]:
         g = transfer(s)
-        print(f"  s = {s!r:>12}: G = {g.real:.15e} {g.imag:+.15e}i")
+        # Accuracy of the shooting only: the closed form c^2/((c^2 + beta s) cosh(mu l)).
+        mu = np.sqrt((s * s + D * s) / (C * C + BETA * s))
+        closed = C * C / ((C * C + BETA * s) * np.cosh(mu * L))
+        print(f"  s = {s!r:>12}: G = {g.real:.15e} {g.imag:+.15e}i"
+              f"   (|G - closed form| = {abs(g - closed):.1e})")
 
     print("eigenvalues (numpy.roots), n = 0..3:")
     for n in range(4):
