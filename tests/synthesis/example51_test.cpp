@@ -83,7 +83,7 @@ TEST(Example51, MovedModeGivesThePapersAugmentedPlant) {
   EXPECT_LT((design.split.t - Eigen::MatrixXd::Identity(3, 3)).norm(), 1e-14);
   // The discrete constant mode: A_h has the eigenvalue 0 exactly (conservative scheme).
   ASSERT_EQ(setup.pde->discrete_mode_eigenvalues().size(), 1);
-  EXPECT_NEAR(setup.pde->discrete_mode_eigenvalues()(0), 0.0, 1e-10);
+  EXPECT_NEAR(std::abs(setup.pde->discrete_mode_eigenvalues()(0)), 0.0, 1e-10);
 }
 
 TEST(Example51, ExactPiBKandL) {

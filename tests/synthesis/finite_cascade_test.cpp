@@ -219,7 +219,7 @@ TEST(FiniteCascade, MovedModeOfAFiniteSystemGivesTheExactClosedLoop) {
   std::printf("[moved] |PiB - closed form| = %.2e\n", (design.PiB - pib).norm());
   EXPECT_LT((design.PiB - pib).norm(), 1e-10);
   // The discrete mode vectors are exact (inverse iteration on a 2 × 2).
-  EXPECT_NEAR(setup.pde->discrete_mode_eigenvalues()(0), 0.5, 1e-12);
+  EXPECT_NEAR(std::abs(setup.pde->discrete_mode_eigenvalues()(0) - 0.5), 0.0, 1e-12);
   EXPECT_LT((design.PiB_h - pib).norm(), 1e-10);
   EXPECT_LT(SetDistance(design.achieved_eigs_K, Values({-1.0, -2.0, -3.0})), 1e-9);
   // The real loop (2-state plant, 2-state "PDE" including its unstable mode): {−1, −2, −3, −2}.
@@ -240,6 +240,63 @@ TEST(FiniteCascade, MovedModeOfAFiniteSystemGivesTheExactClosedLoop) {
 }
 
 // --- Remark 3.10 / 4.8: J makes an otherwise unreachable / invisible mode usable ---------------
+
+TEST(FiniteCascade, ComplexPairMovedInRealFormGivesTheExactClosedLoop) {
+  // The pair 0.3 ± 1.2i of the test system (linear_plugin.cpp, variant oscillating) moved into
+  // the ODE in real form (UnstableMode): ξ' = [[0.3, 1.2], [−1.2, 0.3]] ξ + [2 Re β; −2 Im β] u,
+  // output [Re Cφ, Im Cφ] ξ, with Cφ = 1 + 1/(λ + 2), β = 1/2. The system is finite, so the
+  // design is exact and the real loop's spectrum must be the placed poles ∪ σ(stable part) = {−2}.
+  const Cascade setup = Prepare(Linear("oscillating", "actuator", R"(  E: [[0, 1], [-1, 0]]
+  F: [0, 1]
+  G: [[1, 0]]
+)", R"(  type: state
+  controller:
+    poles: [-1, -1.5, -2.5, -3]
+)"));
+  const auto design = Design(setup);
+  const std::complex<double> lambda(0.3, 1.2), c_phi = 1.0 + 1.0 / (lambda + 2.0);
+  Eigen::MatrixXd e(4, 4), j(4, 1);
+  e << 0, 1, 0, 0, -1, 0, c_phi.real(), c_phi.imag(), 0, 0, 0.3, 1.2, 0, 0, -1.2, 0.3;
+  j << 0, 0, 1.0, 0.0;
+  EXPECT_LT((design.plant.E - e).norm(), 1e-14) << design.plant.E;
+  EXPECT_LT((design.plant.J - j).norm(), 1e-14) << design.plant.J;
+  ASSERT_EQ(setup.pde->moved_states(), 2);
+  // The discrete eigenvalues of the moved block: the pair itself (inverse iteration on a 3 × 3).
+  EXPECT_LT(std::abs(setup.pde->discrete_mode_eigenvalues()(0) - lambda), 1e-12);
+  EXPECT_LT(std::abs(setup.pde->discrete_mode_eigenvalues()(1) - std::conj(lambda)), 1e-12);
+  // ΠB1 two ways: the contour integral of G_s(s) = G(s) − Cφβ/(s − λ) − conj/(s − λ̄) (exact
+  // view) and the discrete Sylvester equation on (I − V Uᵀ) z_h (discrete view); the system is
+  // finite, so they agree to round-off only if the pair was removed from both consistently.
+  EXPECT_LT((design.PiB_h - design.PiB).norm(), 1e-10 * design.PiB.norm());
+  const Dense pde = DenseOf(setup);
+  EXPECT_LT(SetDistance(design.achieved_eigs_K, Values({-1.0, -1.5, -2.5, -3.0})), 1e-9);
+  const Eigen::VectorXcd loop = Eigenvalues(ActuatorLoop(setup.scenario.plant, pde, design));
+  const double distance = SetDistance(loop, Values({-1.0, -1.5, -2.5, -3.0, -2.0}));
+  std::printf("[pair] full-loop eigenvalue error %.2e\n", distance);
+  EXPECT_LT(distance, 1e-8);
+}
+
+TEST(FiniteCascade, ComplexPairSensorObserverErrorDecaysAtThePlacedPoles) {
+  // The same system as a sensor: the estimation error of Theorem 4.4 with the pair moved into
+  // the ODE has σ = placed observer poles ∪ {−2} (the stable part of the PDE copy).
+  const Cascade setup = Prepare(Linear("oscillating", "sensor", R"(  E: [[0, 1], [-1, 0]]
+  F: [0, 1]
+  G: [[1, 0]]
+)", R"(  type: observer
+  observer:
+    poles: [-1, -1.5, -2.5, -3]
+)"));
+  const auto design = Design(setup);
+  EXPECT_LT(SetDistance(design.achieved_eigs_L, Values({-1.0, -1.5, -2.5, -3.0})), 1e-9);
+  ASSERT_EQ(design.plant.E.rows(), 4);
+  // Sensor real form: E ← [[E, 0], [[2 Re β; −2 Im β] G, Λ]], J ← [J, [Re Cφ, Im Cφ]].
+  const std::complex<double> lambda(0.3, 1.2), c_phi = 1.0 + 1.0 / (lambda + 2.0);
+  EXPECT_NEAR(design.plant.E(2, 0), 1.0, 1e-14);
+  EXPECT_NEAR(design.plant.E(3, 0), 0.0, 1e-14);
+  EXPECT_NEAR(design.plant.E(2, 3), 1.2, 1e-14);
+  EXPECT_NEAR(design.plant.J(0, 2), c_phi.real(), 1e-14);
+  EXPECT_NEAR(design.plant.J(0, 3), c_phi.imag(), 1e-14);
+}
 
 TEST(FiniteCascade, DirectInputJReachesAModeThePdeCannot) {
   // E = diag(1, 2), F = e1: the PDE cannot reach mode 2 (see refusal_test.cpp), but J = e2 can.

@@ -9,6 +9,10 @@
 //                  C = [[1, 0, 0], [0, 1, 1]]                               (2 inputs, 2 outputs)
 //   unstable       A = [[0.5, 0], [1, -2]], B = [1; 1], C = [1, 1]: the eigenvalue 0.5 is reported
 //                  by UnstableModes() (φ = [2.5, 1], ψ = [0.4, 0], Cφ = 3.5, ⟨B, ψ⟩ = 0.4)
+//   oscillating    A = [[0.3, 1.2, 0], [-1.2, 0.3, 0], [1, 0, -2]], B = [1; 0; 1], C = [1, 0, 1]: the
+//                  pair λ = 0.3 ± 1.2i is reported by UnstableModes() as one entry. At λ = 0.3 + 1.2i:
+//                  φ = [1, i, 1/(λ + 2)] (A φ = λ φ), ψ-row y = [1/2, −i/2, 0] (yᵀ A = λ yᵀ, yᵀ φ = 1),
+//                  so C φ = 1 + 1/(λ + 2) and ⟨B, ψ⟩ = yᵀ B = 1/2; σ of the stable part: {−2}
 //   actuator_only  as jordan, but Info().roles = {actuator}
 #include <Eigen/Dense>
 
@@ -46,6 +50,24 @@ LinearData MakeData(const std::string& variant) {
     mode.output_coupling = Eigen::VectorXd::Constant(1, 3.5);   // C φ, φ = [2.5, 1]
     mode.input_coupling = Eigen::RowVectorXd::Constant(1, 0.4);  // ψᵀ B, ψ = [0.4, 0]
     mode.description = "the eigenvalue 0.5 of the test system";
+    data.modes.push_back(mode);
+  } else if (variant == "oscillating") {
+    data.a.resize(3, 3);
+    data.a << 0.3, 1.2, 0, -1.2, 0.3, 0, 1, 0, -2;
+    data.b.resize(3, 1);
+    data.b << 1, 0, 1;
+    data.c.resize(1, 3);
+    data.c << 1, 0, 1;
+    const pdeode::Complex lambda(0.3, 1.2);
+    const pdeode::Complex c_phi = 1.0 + 1.0 / (lambda + 2.0);
+    pdeode::UnstableMode mode;
+    mode.eigenvalue = lambda.real();
+    mode.frequency = lambda.imag();
+    mode.output_coupling = Eigen::VectorXd::Constant(1, c_phi.real());
+    mode.output_coupling_imag = Eigen::VectorXd::Constant(1, c_phi.imag());
+    mode.input_coupling = Eigen::RowVectorXd::Constant(1, 0.5);
+    mode.input_coupling_imag = Eigen::RowVectorXd::Zero(1);
+    mode.description = "the pair 0.3 +- 1.2i of the test system";
     data.modes.push_back(mode);
   } else {
     data.a.resize(2, 2);
@@ -115,7 +137,7 @@ class LinearModel final : public pdeode::PdeModel {
 class LinearPlugin final : public pdeode::PdePlugin {
  public:
   LinearPlugin() {
-    schema_.AddChoice("variant", "jordan", {"jordan", "mimo", "unstable", "actuator_only"},
+    schema_.AddChoice("variant", "jordan", {"jordan", "mimo", "unstable", "oscillating", "actuator_only"},
                       "which finite-dimensional test system");
   }
   std::string Description() const override {

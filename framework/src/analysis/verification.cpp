@@ -24,16 +24,16 @@ double Scale(double value) { return std::max(1e-3, std::abs(value)); }
 /// modes (nearest to their discrete eigenvalues) taken out.
 double DiscretePdeAbscissa(const synthesis::DesignPde& pde, const VerificationOptions& options) {
   const SparseMatrix& a = pde.discrete().A;
-  const Eigen::VectorXd& moved = pde.discrete_mode_eigenvalues();
+  const Eigen::VectorXcd& moved = pde.discrete_mode_eigenvalues();
   double shift = 1.0;
-  for (Eigen::Index j = 0; j < moved.size(); ++j) shift = std::max(shift, moved(j) + 1.0);
+  for (Eigen::Index j = 0; j < moved.size(); ++j) shift = std::max(shift, moved(j).real() + 1.0);
   Eigen::VectorXcd values = DecisiveEigenvalues(a, moved.size() + 6, shift, options.dense_limit);
   std::vector<bool> removed(static_cast<std::size_t>(values.size()), false);
   for (Eigen::Index j = 0; j < moved.size(); ++j) {
     double best = std::numeric_limits<double>::infinity();
     Eigen::Index at = -1;
     for (Eigen::Index i = 0; i < values.size(); ++i) {
-      const double d = std::abs(values(i) - Complex(moved(j), 0.0));
+      const double d = std::abs(values(i) - moved(j));
       if (!removed[static_cast<std::size_t>(i)] && d < best) best = d, at = i;
     }
     if (at >= 0) removed[static_cast<std::size_t>(at)] = true;
@@ -84,24 +84,30 @@ std::vector<std::string> LikelyCauses(const synthesis::DesignPde& pde, const syn
   const auto& discrete = pde.discrete();
   for (std::size_t j = 0; j < modes.size(); ++j) {
     const auto& mode = modes[j];
-    const Eigen::Index col = static_cast<Eigen::Index>(j);
-    const Eigen::RowVectorXd projected = pde.mode_left().col(col).transpose() * discrete.B;
-    const double scale = std::max(mode.input_coupling.norm(), projected.norm());
-    const double mismatch = (projected - mode.input_coupling).norm() / std::max(scale, 1e-300);
+    const Eigen::Index at = pde.mode_offset(j), size = mode.states();
+    // A pair is compared in the real form of UnstableMode: [2 Re<B, psi>; -2 Im<B, psi>].
+    const Eigen::MatrixXd expected = pde.moved_input_coupling().middleRows(at, size);
+    const Eigen::MatrixXd projected = pde.mode_left().middleCols(at, size).transpose() * discrete.B;
+    const double scale = std::max(expected.norm(), projected.norm());
+    const double mismatch = (projected - expected).norm() / std::max(scale, 1e-300);
+    const auto values = [](const Eigen::MatrixXd& m) {
+      const Eigen::MatrixXd rows = m.transpose();  // row by row
+      return fmt::format("{:.6g}", fmt::join(rows.data(), rows.data() + rows.size(), ", "));
+    };
+    const std::string lambda = mode.pair() ? fmt::format("{:g} +- {:g}i", mode.eigenvalue, mode.frequency)
+                                           : fmt::format("{:g}", mode.eigenvalue);
     if (mismatch > tolerance) {
       causes.push_back(fmt::format(
-          "the plugin's unstable-mode input coupling <B, psi> = {} of the mode at {:g} disagrees with "
+          "the plugin's unstable-mode input coupling <B, psi> = {}{} of the mode at {} disagrees with "
           "the discrete eigenvector projection U^T B_h = {} (relative difference {:.2g}): check "
           "UnstableModes() (psi must be normalised by <phi, psi> = 1 in the plugin's inner product)",
-          fmt::format("{:.6g}", fmt::join(mode.input_coupling.data(), mode.input_coupling.data() + mode.input_coupling.size(), ", ")),
-          mode.eigenvalue,
-          fmt::format("{:.6g}", fmt::join(projected.data(), projected.data() + projected.size(), ", ")), mismatch));
+          values(expected), mode.pair() ? " (real form)" : "", lambda, values(projected), mismatch));
     }
-    const double lambda_h = pde.discrete_mode_eigenvalues()(col);
-    if (std::abs(lambda_h - mode.eigenvalue) > tolerance * Scale(mode.eigenvalue)) {
-      causes.push_back(fmt::format("the plugin's unstable eigenvalue {:g} differs from the discrete one "
-                                   "{:g}: check UnstableModes() against Discretize()",
-                                   mode.eigenvalue, lambda_h));
+    const Complex lambda_h = pde.discrete_mode_eigenvalues()(at);
+    if (std::abs(lambda_h - mode.lambda()) > tolerance * Scale(std::abs(mode.lambda()))) {
+      causes.push_back(fmt::format("the plugin's unstable eigenvalue {} differs from the discrete one "
+                                   "{:g}{:+g}i: check UnstableModes() against Discretize()",
+                                   lambda, lambda_h.real(), lambda_h.imag()));
     }
   }
   return causes;

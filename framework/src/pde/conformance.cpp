@@ -158,7 +158,8 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     for (auto& line : UnstableModeViolations(info, modes)) Fail(&report, line);
   });
   std::vector<Complex> known;
-  const int known_count = options.eigenvalue_count + static_cast<int>(modes.size());
+  int known_count = options.eigenvalue_count;
+  for (const auto& mode : modes) known_count += mode.states();
   Attempt(&report, "KnownEigenvalues", [&] {
     known = model.KnownEigenvalues(known_count);
     for (auto& line : KnownEigenvalueViolations(known, known_count)) Fail(&report, line);
@@ -260,7 +261,8 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     }
     const double fine = check.errors.back();
     const bool unstable_mode = std::any_of(modes.begin(), modes.end(), [&](const UnstableMode& mode) {
-      return std::abs(mode.eigenvalue - lambda) <= 1e-9 * std::max(1.0, std::abs(lambda));
+      const double tolerance = 1e-9 * std::max(1.0, std::abs(lambda));
+      return std::abs(mode.lambda() - lambda) <= tolerance || std::abs(std::conj(mode.lambda()) - lambda) <= tolerance;
     });
     if (!unstable_mode && lambda.real() > leading_real) {  // the leading eigenvalue of the stable part
       leading_real = lambda.real();
@@ -285,25 +287,29 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   for (const auto& mode : modes) {
     UnstableModeCheck check;
     check.eigenvalue = mode.eigenvalue;
-    const Eigen::MatrixXd claimed = mode.output_coupling * mode.input_coupling;  // Cφ⟨B, ψ⟩
+    check.frequency = mode.frequency;
+    const Complex lambda = mode.lambda();
+    const std::string where = mode.pair() ? fmt::format("{:g} +- {:g}i", mode.eigenvalue, mode.frequency)
+                                          : fmt::format("{:g}", mode.eigenvalue);
+    const Eigen::MatrixXcd claimed = mode.OutputCoupling() * mode.InputCoupling();  // Cφ⟨B, ψ⟩
     Attempt(&report, "unstable mode residue", [&] {
       double gap = std::numeric_limits<double>::infinity();
-      for (const Complex other : known) {
-        const double distance = std::abs(other - mode.eigenvalue);
-        if (distance > 1e-9 * std::max(1.0, std::abs(mode.eigenvalue))) gap = std::min(gap, distance);
-      }
+      const auto closer = [&](Complex other) {
+        const double distance = std::abs(other - lambda);
+        if (distance > 1e-9 * std::max(1.0, std::abs(lambda))) gap = std::min(gap, distance);
+      };
+      for (const Complex other : known) closer(other);
       for (const auto& other : modes) {
-        const double distance = std::abs(other.eigenvalue - mode.eigenvalue);
-        if (distance > 0.0) gap = std::min(gap, distance);
+        closer(other.lambda());
+        closer(std::conj(other.lambda()));
       }
-      const double radius = std::isfinite(gap) ? 0.25 * gap : 0.1 * std::max(1.0, std::abs(mode.eigenvalue));
+      const double radius = std::isfinite(gap) ? 0.25 * gap : 0.1 * std::max(1.0, std::abs(lambda));
       double integrand = 0.0;
-      const Eigen::MatrixXcd residue = Residue(model, mode.eigenvalue, radius, &integrand);
-      const Eigen::MatrixXcd claimed_c = claimed.cast<Complex>();
+      const Eigen::MatrixXcd residue = Residue(model, lambda, radius, &integrand);
       // Relative to the claim, or to the integrand's size where the claim is 0 (Cφ = 0: an output
       // that does not see the mode).
       const double size = std::max({claimed.cwiseAbs().maxCoeff(), integrand, 1e-300});
-      check.residue_error = (residue - claimed_c).cwiseAbs().maxCoeff() / size;
+      check.residue_error = (residue - claimed).cwiseAbs().maxCoeff() / size;
     });
     bool converging = true;
     Attempt(&report, "unstable mode projection", [&] {
@@ -312,11 +318,14 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
         const synthesis::DesignPde pde(model, role, resolution, synthesis::PdeRequirements{false, false});
         const auto& modes_h = pde.moved_modes();
         const auto it = std::find_if(modes_h.begin(), modes_h.end(),
-                                     [&](const UnstableMode& m) { return m.eigenvalue == mode.eigenvalue; });
-        const Eigen::Index j = it - modes_h.begin();
-        const Eigen::RowVectorXd coupling_h = pde.mode_left().col(j).transpose() * pde.discrete().B;
-        const double size = std::max(mode.input_coupling.cwiseAbs().maxCoeff(), 1.0);
-        check.coupling_errors.push_back((coupling_h - mode.input_coupling).cwiseAbs().maxCoeff() / size);
+                                     [&](const UnstableMode& m) { return m.lambda() == lambda; });
+        const std::size_t j = static_cast<std::size_t>(it - modes_h.begin());
+        // In the real form of UnstableMode (a pair: [2 Re<B, psi>; -2 Im<B, psi>]).
+        const Eigen::MatrixXd expected = pde.moved_input_coupling().middleRows(pde.mode_offset(j), mode.states());
+        const Eigen::MatrixXd coupling_h =
+            pde.mode_left().middleCols(pde.mode_offset(j), mode.states()).transpose() * pde.discrete().B;
+        const double size = std::max(expected.cwiseAbs().maxCoeff(), 1.0);
+        check.coupling_errors.push_back((coupling_h - expected).cwiseAbs().maxCoeff() / size);
       }
       const double order = ObservedOrder(check.coupling_errors, report.resolutions, 1e-8);
       converging = order >= info.declared_order - slack;
@@ -325,16 +334,16 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     check.passed = residue_ok && converging && !check.coupling_errors.empty();
     if (!residue_ok) {
       Fail(&report, fmt::format(
-          "unstable mode {:g}: the residue of G there differs from C phi <B, psi> by {:.3e} "
+          "unstable mode {}: the residue of G there differs from C phi <B, psi> by {:.3e} "
           "(relative); check the couplings, and that psi is normalised by <phi, psi> = 1 in the "
-          "inner product of gram", mode.eigenvalue, check.residue_error));
+          "inner product of gram", where, check.residue_error));
     }
     if (!check.coupling_errors.empty() && !converging) {
       Fail(&report, fmt::format(
-          "unstable mode {:g}: the discrete input coupling psi_h^T B_h of A_h's eigenvectors (scaled "
+          "unstable mode {}: the discrete input coupling psi_h^T B_h of A_h's eigenvectors (scaled "
           "so that C_h phi_h = C phi) does not converge to the plugin's <B, psi> at the declared "
           "order (relative errors {:.3e} -> {:.3e})",
-          mode.eigenvalue, check.coupling_errors.front(), check.coupling_errors.back()));
+          where, check.coupling_errors.front(), check.coupling_errors.back()));
     }
     report.unstable_modes.push_back(check);
   }
@@ -343,10 +352,13 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   Eigen::VectorXcd spectrum = spectra.back();
   std::vector<bool> removed(static_cast<std::size_t>(spectrum.size()), false);
   for (const auto& mode : modes) {
-    Eigen::Index where = 0;
-    nearest(spectrum, mode.eigenvalue, &where);
-    removed[static_cast<std::size_t>(where)] = true;
-    spectrum(where) = Complex(std::numeric_limits<double>::infinity(), 0);  // not matched twice
+    for (const Complex lambda : {mode.lambda(), std::conj(mode.lambda())}) {
+      Eigen::Index where = 0;
+      nearest(spectrum, lambda, &where);
+      removed[static_cast<std::size_t>(where)] = true;
+      spectrum(where) = Complex(std::numeric_limits<double>::infinity(), 0);  // not matched twice
+      if (!mode.pair()) break;
+    }
   }
   double max_real = -std::numeric_limits<double>::infinity();
   double radius = 0.0;
@@ -401,8 +413,10 @@ std::string ConformanceReport::ToText() const {
     }
   }
   for (const auto& check : unstable_modes) {
-    text += fmt::format("  unstable mode {:g}: residue of G vs C phi <B, psi>: {:.3e}; discrete <B, psi>:",
-                        check.eigenvalue, check.residue_error);
+    text += fmt::format("  unstable mode {}: residue of G vs C phi <B, psi>: {:.3e}; discrete <B, psi>:",
+                        check.frequency > 0 ? fmt::format("{:g} +- {:g}i", check.eigenvalue, check.frequency)
+                                            : fmt::format("{:g}", check.eigenvalue),
+                        check.residue_error);
     for (double e : check.coupling_errors) text += fmt::format(" {:.3e}", e);
     text += check.passed ? "  ok\n" : "  FAIL\n";
   }
@@ -475,8 +489,8 @@ std::string ConformanceReport::ToJson() const {
   json += "], \"unstable_modes\": [";
   for (std::size_t i = 0; i < unstable_modes.size(); ++i) {
     const auto& check = unstable_modes[i];
-    json += fmt::format("{}{{\"eigenvalue\": {}, \"residue_error\": {}, \"coupling_errors\": [",
-                        i ? ", " : "", number(check.eigenvalue), number(check.residue_error));
+    json += fmt::format("{}{{\"eigenvalue\": {}, \"frequency\": {}, \"residue_error\": {}, \"coupling_errors\": [",
+                        i ? ", " : "", number(check.eigenvalue), number(check.frequency), number(check.residue_error));
     for (std::size_t j = 0; j < check.coupling_errors.size(); ++j) {
       json += (j ? ", " : "") + number(check.coupling_errors[j]);
     }

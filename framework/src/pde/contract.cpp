@@ -198,9 +198,15 @@ std::vector<std::string> UnstableModeViolations(const ModelInfo& info,
   const Eigen::Index m = static_cast<Eigen::Index>(info.input_names.size());
   const Eigen::Index q = static_cast<Eigen::Index>(info.output_names.size());
   for (const auto& mode : modes) {
-    const std::string call = fmt::format("UnstableModes(): the mode at {:g}", mode.eigenvalue);
+    const std::string call = mode.frequency != 0.0
+                                 ? fmt::format("UnstableModes(): the mode at {:g} +- {:g}i", mode.eigenvalue, mode.frequency)
+                                 : fmt::format("UnstableModes(): the mode at {:g}", mode.eigenvalue);
     if (!std::isfinite(mode.eigenvalue) || mode.eigenvalue < 0.0) {
       violations.push_back(call + " is not a finite eigenvalue with Re >= 0");
+    }
+    if (!std::isfinite(mode.frequency) || mode.frequency < 0.0) {
+      violations.push_back(call + ": frequency (Im of the eigenvalue) must be finite and >= 0 (a pair is given by "
+                                  "its member with Im > 0)");
     }
     const auto values = [](const auto& v) {
       std::string text;
@@ -214,6 +220,17 @@ std::vector<std::string> UnstableModeViolations(const ModelInfo& info,
     if (mode.input_coupling.size() != m || !mode.input_coupling.allFinite()) {
       violations.push_back(fmt::format("{} has the input coupling <B, psi> = {}, expected {} finite entries", call,
                                        values(mode.input_coupling), m));
+    }
+    // Imaginary parts: empty (zero) or of the same size as the real parts.
+    if ((mode.output_coupling_imag.size() != 0 && mode.output_coupling_imag.size() != q) ||
+        !mode.output_coupling_imag.allFinite()) {
+      violations.push_back(fmt::format("{} has Im C phi = {}, expected none or {} finite entries", call,
+                                       values(mode.output_coupling_imag), q));
+    }
+    if ((mode.input_coupling_imag.size() != 0 && mode.input_coupling_imag.size() != m) ||
+        !mode.input_coupling_imag.allFinite()) {
+      violations.push_back(fmt::format("{} has Im <B, psi> = {}, expected none or {} finite entries", call,
+                                       values(mode.input_coupling_imag), m));
     }
   }
   return violations;

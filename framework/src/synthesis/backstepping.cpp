@@ -276,7 +276,10 @@ void RefuseUnstableModes(const PdeModel& model) {
   const auto modes = model.UnstableModes();
   if (modes.empty()) return;
   std::string values;
-  for (const auto& mode : modes) values += fmt::format("{}{:g}", values.empty() ? "" : ", ", mode.eigenvalue);
+  for (const auto& mode : modes) {
+    values += fmt::format("{}{:g}", values.empty() ? "" : ", ", mode.eigenvalue);
+    if (mode.pair()) values += fmt::format(" +- {:g}i", mode.frequency);
+  }
   throw DesignError(fmt::format(
       "backstepping: the PDE has eigenvalues with Re >= 0 ({}); the laws of docs/backstepping.md act on a stable "
       "PDE with a Dirichlet input (e.g. the paper's Example 5.1, a Neumann input on a rod with the "

@@ -14,14 +14,22 @@ namespace pdeode::synthesis {
 
 namespace {
 
+using ComplexSparse = Eigen::SparseMatrix<Complex>;
+
+std::string FormatComplex(Complex z) {
+  if (z.imag() == 0.0) return fmt::format("{:g}", z.real());
+  return fmt::format("{:g} {} {:g}i", z.real(), z.imag() < 0 ? "-" : "+", std::abs(z.imag()));
+}
+
+
 /// [[A − σI, border_col], [border_rowᵀ, 0]]: nonsingular at a simple eigenvalue σ of A as long
 /// as the borders are not orthogonal to its left and right eigenvectors, so it stays well
 /// conditioned where A − σI itself is singular (the Neumann rod's constant mode, or any grid
-/// fine enough that a small shift drowns in ‖A_h‖).
-SparseMatrix BorderedShift(const SparseMatrix& a, double sigma, const Eigen::VectorXd& border_col,
-                           const Eigen::VectorXd& border_row) {
+/// fine enough that a small shift drowns in ‖A_h‖). Complex, for the pairs of modes.
+ComplexSparse BorderedShift(const SparseMatrix& a, Complex sigma, const Eigen::VectorXcd& border_col,
+                            const Eigen::VectorXcd& border_row) {
   const Eigen::Index n = a.rows();
-  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<Eigen::Triplet<Complex>> entries;
   entries.reserve(static_cast<std::size_t>(a.nonZeros() + 3 * n));
   for (int col = 0; col < a.outerSize(); ++col) {
     for (SparseMatrix::InnerIterator it(a, col); it; ++it) entries.emplace_back(it.row(), it.col(), it.value());
@@ -31,21 +39,22 @@ SparseMatrix BorderedShift(const SparseMatrix& a, double sigma, const Eigen::Vec
     entries.emplace_back(i, n, border_col(i));
     entries.emplace_back(n, i, border_row(i));
   }
-  SparseMatrix bordered(n + 1, n + 1);
+  ComplexSparse bordered(n + 1, n + 1);
   bordered.setFromTriplets(entries.begin(), entries.end());
   bordered.makeCompressed();
   return bordered;
 }
 
-/// Right and left eigenvectors of the sparse A_h at the eigenvalue nearest to `lambda`: inverse
-/// iteration through the bordered matrix (x solves (A − σI) x ∥ l, rᵀ x = 1), first at the fixed
-/// shift σ = λ (so it settles on the discrete eigenvalue nearest the plugin's, not on a larger
-/// one the start vector happens to favour), then with the two-sided Rayleigh quotient as the
-/// shift. The start vector is a fixed non-symmetric profile, so no mode is orthogonal to it by
-/// symmetry.
+/// Right and left eigenvectors of the sparse A_h at the eigenvalue nearest to `lambda` (A r =
+/// λ_h r, yᵀ A = λ_h yᵀ, yᵀ r = 1; transposes, not adjoints): inverse iteration through the
+/// bordered matrix (x solves (A − σI) x ∥ l, rᵀ x = 1), first at the fixed shift σ = λ (so it
+/// settles on the discrete eigenvalue nearest the plugin's, not on a larger one the start vector
+/// happens to favour), then with the two-sided Rayleigh quotient as the shift. The start vector
+/// is a fixed non-symmetric profile, so no mode is orthogonal to it by symmetry. A real λ keeps
+/// every iterate real.
 /// @throws NumericalError when the bordered matrix is singular or the iteration stalls.
-void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* right,
-                         Eigen::VectorXd* left, double* discrete_lambda) {
+void DiscreteModeVectors(const SparseMatrix& a, Complex lambda, Eigen::VectorXcd* right, Eigen::VectorXcd* left,
+                         Complex* discrete_lambda) {
   const Eigen::Index n = a.rows();
   const SparseMatrix a_t = SparseMatrix(a.transpose());
   double a_norm = 0;  // ‖A‖_1, the scale of the residual test
@@ -54,49 +63,74 @@ void DiscreteModeVectors(const SparseMatrix& a, double lambda, Eigen::VectorXd* 
     for (SparseMatrix::InnerIterator it(a, col); it; ++it) sum += std::abs(it.value());
     a_norm = std::max(a_norm, sum);
   }
-  Eigen::VectorXd r(n);
+  Eigen::VectorXcd r(n);
   for (Eigen::Index i = 0; i < n; ++i) r(i) = 1.0 + 0.5 * std::sin(0.7 * static_cast<double>(i) + 0.3);
   r.normalize();
-  Eigen::VectorXd l = r;
+  Eigen::VectorXcd l = r;
   constexpr int kFixedShiftIterations = 6;
-  double sigma = lambda;
-  double estimate = lambda;
+  Complex sigma = lambda;
+  Complex estimate = lambda;
   double residual = std::numeric_limits<double>::infinity();
   for (int iteration = 0; iteration < 40; ++iteration) {
-    Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu(BorderedShift(a, sigma, l, r));
-    Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_t(BorderedShift(a_t, sigma, r, l));
+    Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu(BorderedShift(a, sigma, l, r));
+    Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu_t(BorderedShift(a_t, sigma, r, l));
     if (lu.info() != Eigen::Success || lu_t.info() != Eigen::Success) {
       throw NumericalError(fmt::format(
-          "moving the unstable PDE mode at {:g} into the ODE: the bordered eigenvector system of "
-          "the discretised PDE ({} states) is singular near {:g}; the discrete spectrum has a "
+          "moving the unstable PDE mode at {} into the ODE: the bordered eigenvector system of "
+          "the discretised PDE ({} states) is singular near {}; the discrete spectrum has a "
           "multiple or clustered eigenvalue there (try another pde.resolution)",
-          lambda, n, sigma));
+          FormatComplex(lambda), n, FormatComplex(sigma)));
     }
-    Eigen::VectorXd unit = Eigen::VectorXd::Zero(n + 1);
+    Eigen::VectorXcd unit = Eigen::VectorXcd::Zero(n + 1);
     unit(n) = 1.0;
-    const Eigen::VectorXd x = lu.solve(unit).head(n);
-    const Eigen::VectorXd y = lu_t.solve(unit).head(n);
+    const Eigen::VectorXcd x = lu.solve(unit).head(n);
+    const Eigen::VectorXcd y = lu_t.solve(unit).head(n);
     if (!x.allFinite() || !y.allFinite() || x.norm() == 0.0 || y.norm() == 0.0) break;
     r = x.normalized();
     l = y.normalized();
-    const double overlap = l.dot(r);
+    const Complex overlap = l.transpose() * r;
     if (std::abs(overlap) < 1e-12) break;
-    estimate = l.dot(a * r) / overlap;
+    estimate = Complex(l.transpose() * (a * r)) / overlap;
     residual = (a * r - estimate * r).norm();
     if (residual <= 1e-13 * std::max(1.0, a_norm)) break;
     if (iteration + 1 >= kFixedShiftIterations) sigma = estimate;
   }
-  const double scale = l.dot(r);
+  const Complex scale = l.transpose() * r;
   if (!(residual <= 1e-8 * std::max(1.0, a_norm)) || std::abs(scale) < 1e-12) {
     throw NumericalError(fmt::format(
-        "moving the unstable PDE mode at {:g} into the ODE: no discrete eigenvector of the "
+        "moving the unstable PDE mode at {} into the ODE: no discrete eigenvector of the "
         "discretised PDE ({} states) was found near it (residual {:.1e} relative to ||A_h|| = "
         "{:.1e}); check the plugin's UnstableModes() against its Discretize(), or try another "
-        "pde.resolution", lambda, n, residual, a_norm));
+        "pde.resolution", FormatComplex(lambda), n, residual, a_norm));
   }
   *right = r;
   *left = l / scale;
   *discrete_lambda = estimate;
+}
+
+/// One moved mode in real form (UnstableMode): Λ (1 × 1 or 2 × 2), output and input couplings.
+struct RealModeBlock {
+  Eigen::MatrixXd generator, output, input;
+};
+
+RealModeBlock RealForm(const UnstableMode& mode) {
+  RealModeBlock block;
+  if (!mode.pair()) {
+    block.generator = Eigen::MatrixXd::Constant(1, 1, mode.eigenvalue);
+    block.output = mode.output_coupling;
+    block.input = mode.input_coupling;
+    return block;
+  }
+  const double a = mode.eigenvalue, b = mode.frequency;
+  const Eigen::VectorXcd c = mode.OutputCoupling();
+  const Eigen::RowVectorXcd beta = mode.InputCoupling();
+  block.generator.resize(2, 2);
+  block.generator << a, b, -b, a;
+  block.output.resize(c.size(), 2);
+  block.output << c.real(), c.imag();
+  block.input.resize(2, beta.size());
+  block.input << 2.0 * beta.real(), -2.0 * beta.imag();
+  return block;
 }
 
 }  // namespace
@@ -183,14 +217,16 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
                       "is not supported");
   }
   for (const auto& mode : moved_modes_) {
+    const auto sized = [](Eigen::Index size, Eigen::Index expected) { return size == 0 || size == expected; };
     if (mode.output_coupling.size() != outputs_ || mode.input_coupling.size() != inputs_ ||
-        !std::isfinite(mode.eigenvalue) || !mode.output_coupling.allFinite() ||
-        !mode.input_coupling.allFinite()) {
+        !sized(mode.output_coupling_imag.size(), outputs_) || !sized(mode.input_coupling_imag.size(), inputs_) ||
+        !std::isfinite(mode.eigenvalue) || !std::isfinite(mode.frequency) || mode.frequency < 0.0 ||
+        !mode.OutputCoupling().allFinite() || !mode.InputCoupling().allFinite()) {
       throw PluginError(fmt::format(
-          "plugin contract: UnstableModes() of the PDE ({}) returned the mode at {:g} with output "
-          "coupling [{:g}] and input coupling [{:g}] (expected {} and {} finite entries); for extreme "
+          "plugin contract: UnstableModes() of the PDE ({}) returned the mode at {} with output "
+          "coupling [{}] and input coupling [{}] (expected {} and {} finite entries); for extreme "
           "parameters the plugin should refuse them instead",
-          info_.description, mode.eigenvalue, fmt::join(mode.output_coupling.data(),
+          info_.description, FormatComplex(mode.lambda()), fmt::join(mode.output_coupling.data(),
                                                          mode.output_coupling.data() + mode.output_coupling.size(), ", "),
           fmt::join(mode.input_coupling.data(), mode.input_coupling.data() + mode.input_coupling.size(), ", "),
           outputs_, inputs_));
@@ -200,54 +236,81 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
   DiscreteSystem plain = model.Discretize(resolution_);
   discrete_ = filtered_ ? WithInputFilter(plain, filter_pole_) : std::move(plain);
 
+  // The real form of the moved modes, and A_h's invariant subspaces at them in the same form.
+  Eigen::Index k = 0;
+  for (const auto& mode : moved_modes_) {
+    mode_offsets_.push_back(k);
+    k += mode.states();
+  }
   const Eigen::Index n = discrete_.A.rows();
-  const Eigen::Index k = static_cast<Eigen::Index>(moved_modes_.size());
+  moved_generator_ = Eigen::MatrixXd::Zero(k, k);
+  moved_output_coupling_ = Eigen::MatrixXd::Zero(outputs_, k);
+  moved_input_coupling_ = Eigen::MatrixXd::Zero(k, inputs_);
   mode_right_.resize(n, k);
   mode_left_.resize(n, k);
   discrete_mode_eigenvalues_.resize(k);
-  for (Eigen::Index j = 0; j < k; ++j) {
-    Eigen::VectorXd right, left;
-    double lambda_h = 0;
-    const auto& mode = moved_modes_[static_cast<std::size_t>(j)];
-    DiscreteModeVectors(discrete_.A, mode.eigenvalue, &right, &left, &lambda_h);
-    for (Eigen::Index i = 0; i < j; ++i) {
-      const double cosine = std::abs(mode_right_.col(i).normalized().dot(right.normalized()));
+  std::vector<Eigen::VectorXcd> found;  // the complex right eigenvectors, for the duplicate test
+  for (std::size_t j = 0; j < moved_modes_.size(); ++j) {
+    const auto& mode = moved_modes_[j];
+    const Eigen::Index at = mode_offsets_[j], size = mode.states();
+    const RealModeBlock block = RealForm(mode);
+    moved_generator_.block(at, at, size, size) = block.generator;
+    moved_output_coupling_.middleCols(at, size) = block.output;
+    moved_input_coupling_.middleRows(at, size) = block.input;
+
+    Eigen::VectorXcd right, left;
+    Complex lambda_h;
+    DiscreteModeVectors(discrete_.A, mode.lambda(), &right, &left, &lambda_h);
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      const double cosine = std::abs(Complex(found[i].normalized().adjoint() * right.normalized()));
       if (cosine > 1.0 - 1e-6) {
         throw NumericalError(fmt::format(
-            "moving the unstable PDE modes into the ODE: the plugin's modes at {:g} and {:g} both "
-            "lead to the discrete eigenvalue {:g} ({} states); the discrete spectrum has no "
-            "eigenvalue near {:g} (check UnstableModes() against Discretize(), or pde.resolution)",
-            moved_modes_[static_cast<std::size_t>(i)].eigenvalue, mode.eigenvalue, lambda_h, n,
-            mode.eigenvalue));
+            "moving the unstable PDE modes into the ODE: the plugin's modes at {} and {} both "
+            "lead to the discrete eigenvalue {} ({} states); the discrete spectrum has no "
+            "eigenvalue near {} (check UnstableModes() against Discretize(), or pde.resolution)",
+            FormatComplex(moved_modes_[i].lambda()), FormatComplex(mode.lambda()), FormatComplex(lambda_h), n,
+            FormatComplex(mode.lambda())));
       }
     }
-    // Scale the discrete eigenvector like the plugin's φ, so that ζ_h = Uᵀ z_h is the same
-    // coordinate as the ζ of the augmented plant: match C_h r to Cφ (least squares over the
-    // outputs), or, for a mode the output does not see, Uᵀ B_h to ⟨B, ψ⟩.
-    const Eigen::VectorXd c_r = discrete_.C * right;
-    double scale = 1.0;
-    if (mode.output_coupling.norm() > 1e-12 && c_r.norm() > 1e-300) {
-      scale = c_r.dot(mode.output_coupling) / c_r.squaredNorm();
+    found.push_back(right);
+    // Scale the discrete eigenvector like the plugin's φ, so that the ODE coordinates of the
+    // augmented plant are the same functionals of z_h: match C_h r to Cφ (least squares over the
+    // outputs), or, for a mode the output does not see, yᵀ B_h to ⟨B, ψ⟩.
+    const Eigen::VectorXcd c_phi = mode.OutputCoupling();
+    const Eigen::RowVectorXcd b_psi = mode.InputCoupling();
+    const Eigen::VectorXcd c_r = discrete_.C.cast<Complex>() * right;
+    Complex scale = 1.0;
+    if (c_phi.norm() > 1e-12 && c_r.norm() > 1e-300) {
+      scale = Complex(c_r.adjoint() * c_phi) / c_r.squaredNorm();
     } else {
-      const Eigen::RowVectorXd l_b = left.transpose() * discrete_.B;
-      if (!(l_b.norm() > 1e-300) || !(mode.input_coupling.squaredNorm() > 0.0)) {
+      const Eigen::RowVectorXcd l_b = left.transpose() * discrete_.B.cast<Complex>();
+      if (!(l_b.norm() > 1e-300) || !(b_psi.squaredNorm() > 0.0)) {
         throw DesignError(fmt::format(
-            "the unstable PDE mode at {:g} is neither seen by the PDE's output nor driven by its "
-            "input (discrete view at {} states): no design can stabilise it", mode.eigenvalue, n));
+            "the unstable PDE mode at {} is neither seen by the PDE's output nor driven by its "
+            "input (discrete view at {} states): no design can stabilise it", FormatComplex(mode.lambda()), n));
       }
-      scale = l_b.dot(mode.input_coupling) / mode.input_coupling.squaredNorm();
+      scale = Complex(b_psi.conjugate() * l_b.transpose()) / b_psi.squaredNorm();
     }
-    if (!std::isfinite(scale) || scale == 0.0) {
+    if (!std::isfinite(std::abs(scale)) || scale == 0.0) {
       throw NumericalError(fmt::format(
-          "moving the unstable PDE mode at {:g} into the ODE: its discrete eigenvector cannot be "
-          "scaled like the plugin's eigenfunction at {} states (scale {:g}); try another "
-          "pde.resolution", mode.eigenvalue, n, scale));
+          "moving the unstable PDE mode at {} into the ODE: its discrete eigenvector cannot be "
+          "scaled like the plugin's eigenfunction at {} states (scale {}); try another "
+          "pde.resolution", FormatComplex(mode.lambda()), n, FormatComplex(scale)));
     }
     right *= scale;
     left /= scale;
-    mode_right_.col(j) = right;
-    mode_left_.col(j) = left;
-    discrete_mode_eigenvalues_(j) = lambda_h;
+    if (mode.pair()) {
+      mode_right_.col(at) = right.real();
+      mode_right_.col(at + 1) = right.imag();
+      mode_left_.col(at) = 2.0 * left.real();
+      mode_left_.col(at + 1) = -2.0 * left.imag();
+      discrete_mode_eigenvalues_(at) = lambda_h;
+      discrete_mode_eigenvalues_(at + 1) = std::conj(lambda_h);
+    } else {
+      mode_right_.col(at) = right.real();
+      mode_left_.col(at) = left.real();
+      discrete_mode_eigenvalues_(at) = lambda_h.real();
+    }
   }
 }
 
@@ -260,9 +323,11 @@ Eigen::MatrixXcd DesignPde::Transfer(Complex s) const {
 Eigen::MatrixXcd DesignPde::UnfilteredTransfer(Complex s) const {
   Eigen::MatrixXcd g = model_.TransferFunction(s);
   for (const auto& mode : moved_modes_) {
-    // G_s(s) = G(s) − Cφ ⟨B, ψ⟩ / (s − λ): the moved mode's contribution removed.
-    g -= (mode.output_coupling.cast<Complex>() * mode.input_coupling.cast<Complex>()) /
-         (s - mode.eigenvalue);
+    // G_s(s) = G(s) − Cφ ⟨B, ψ⟩ / (s − λ) (and the conjugate term for a pair): the moved
+    // mode's contribution removed.
+    const Eigen::MatrixXcd residue = mode.OutputCoupling() * mode.InputCoupling();
+    g -= residue / (s - mode.lambda());
+    if (mode.pair()) g -= residue.conjugate() / (s - std::conj(mode.lambda()));
   }
   return g;
 }
@@ -273,15 +338,10 @@ AugmentedPlant AugmentPlant(const PlantMatrices& plant, const DesignPde& pde, Ro
   const Eigen::Index q = pde.outputs();
   AugmentedPlant result;
   result.original_states = n;
-  const auto& modes = pde.moved_modes();
-  const Eigen::Index k = static_cast<Eigen::Index>(modes.size());
-  Eigen::MatrixXd coupling_out(q, k), coupling_in(k, m);
-  Eigen::VectorXd lambdas(k);
-  for (Eigen::Index j = 0; j < k; ++j) {
-    coupling_out.col(j) = modes[static_cast<std::size_t>(j)].output_coupling;
-    coupling_in.row(j) = modes[static_cast<std::size_t>(j)].input_coupling;
-    lambdas(j) = modes[static_cast<std::size_t>(j)].eigenvalue;
-  }
+  const Eigen::Index k = pde.moved_states();
+  const Eigen::MatrixXd& coupling_out = pde.moved_output_coupling();
+  const Eigen::MatrixXd& coupling_in = pde.moved_input_coupling();
+  const Eigen::MatrixXd& lambdas = pde.moved_generator();
   const Eigen::MatrixXd& e = plant.E;
   const Eigen::MatrixXd& f = plant.F;
   const Eigen::MatrixXd& g = plant.G;
@@ -291,12 +351,12 @@ AugmentedPlant AugmentPlant(const PlantMatrices& plant, const DesignPde& pde, Ro
   if (role == Role::kActuator) {
     // ẇ = Ew + F C z + J u, y = G w + H C z; the PDE has m inputs and q outputs.
     const Eigen::Index p = g.rows();
-    // Moving mode ζ (ζ̇ = λζ + ⟨B,ψ⟩u, C z = Cφ ζ + C z_s): E ← [[E, F Cφ], [0, Λ]],
+    // Moving modes ζ (ζ̇ = Λζ + ⟨B,ψ⟩u, C z = Cφ ζ + C z_s, in real form): E ← [[E, F Cφ], [0, Λ]],
     // F ← [F; 0], J ← [J; ⟨B,ψ⟩], G ← [G, H Cφ].
     result.E = Eigen::MatrixXd::Zero(n + k, n + k);
     result.E.topLeftCorner(n, n) = e;
     result.E.topRightCorner(n, k) = f * coupling_out;
-    result.E.bottomRightCorner(k, k) = lambdas.asDiagonal();
+    result.E.bottomRightCorner(k, k) = lambdas;
     result.F = Eigen::MatrixXd::Zero(n + k, q);
     result.F.topRows(n) = f;
     result.J = Eigen::MatrixXd::Zero(n + k, m);
@@ -314,7 +374,7 @@ AugmentedPlant AugmentPlant(const PlantMatrices& plant, const DesignPde& pde, Ro
     result.E = Eigen::MatrixXd::Zero(n + k, n + k);
     result.E.topLeftCorner(n, n) = e;
     result.E.bottomLeftCorner(k, n) = coupling_in * g;
-    result.E.bottomRightCorner(k, k) = lambdas.asDiagonal();
+    result.E.bottomRightCorner(k, k) = lambdas;
     result.F = Eigen::MatrixXd::Zero(n + k, mu);
     result.F.topRows(n) = f;
     result.F.bottomRows(k) = coupling_in * h;

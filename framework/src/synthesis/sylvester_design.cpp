@@ -170,7 +170,7 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
   const auto& discrete = pde.discrete();
   design.resolution = pde.resolution();
   design.state_size = discrete.state_size();
-  const Eigen::Index k_modes = static_cast<Eigen::Index>(pde.moved_modes().size());
+  const Eigen::Index k_modes = pde.moved_states();
 
   const auto g_stable = [&pde](Complex s) { return pde.Transfer(s); };
 

@@ -93,7 +93,7 @@ std::string SylvesterLaw(const SylvesterDesign& design, const DesignPde& pde) {
                     : design.type == DesignType::kOutput ? "Theorem 3.7 output feedback"
                                                          : "Theorem 3.4 state feedback";
   if (pde.filtered()) law += fmt::format(" with the Remark 3.8 input filter p/(s + p), p = {:g}", pde.filter_pole());
-  if (!pde.moved_modes().empty()) law += fmt::format(" ({} PDE mode(s) moved into the ODE)", pde.moved_modes().size());
+  if (pde.moved_states() > 0) law += fmt::format(" ({} PDE mode(s) moved into the ODE)", pde.moved_states());
   return law;
 }
 

@@ -70,6 +70,7 @@ struct EigenvalueCheck {
 
 struct UnstableModeCheck {
   double eigenvalue{0.0};
+  double frequency{0.0};      ///< Im λ of a pair (its member with Im > 0), else 0
   double residue_error{0.0};  ///< |res G − Cφ⟨B, ψ⟩| / max(|Cφ⟨B, ψ⟩|, ρ max|G| on the circle)
   std::vector<double> coupling_errors;  ///< |ψ_hᵀ B_h − ⟨B, ψ⟩| / max(|⟨B, ψ⟩|, 1) per resolution
   bool passed{false};

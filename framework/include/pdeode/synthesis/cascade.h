@@ -64,13 +64,26 @@ class DesignPde {
   int outputs() const { return outputs_; }  ///< q
   int resolution() const { return resolution_; }  ///< N given to Discretize
 
+  /// The moved modes in real form, k = Σ states() coordinates (1 per real mode, 2 per pair, in
+  /// the order of moved_modes(); see UnstableMode): ζ' = Λ ζ + (input coupling) u, the PDE
+  /// output gains (output coupling) ζ.
+  Eigen::Index moved_states() const { return moved_generator_.rows(); }
+  /// The first coordinate of moved_modes()[j].
+  Eigen::Index mode_offset(std::size_t j) const { return mode_offsets_[j]; }
+  const Eigen::MatrixXd& moved_generator() const { return moved_generator_; }             ///< Λ, k × k
+  const Eigen::MatrixXd& moved_output_coupling() const { return moved_output_coupling_; }  ///< q × k
+  const Eigen::MatrixXd& moved_input_coupling() const { return moved_input_coupling_; }    ///< k × m
+
   /// The discrete view used by the design and the simulation: the plugin's, plus the filter
   /// state (last m states) when filtered. Unstable modes stay in it; `mode_right` (N × k) and
-  /// `mode_left` (N × k) are A_h's right and left eigenvectors at them, mode_leftᵀ mode_right = I.
+  /// `mode_left` (N × k) span A_h's right and left invariant subspaces at them in the same real
+  /// form (a pair: [Re r, Im r] and [2 Re y, −2 Im y] for A_h r = λ_h r, yᵀ A_h = λ_h yᵀ,
+  /// yᵀ r = 1), mode_leftᵀ mode_right = I, scaled so that C_h mode_right matches the plugin's C φ.
   const DiscreteSystem& discrete() const { return discrete_; }
   const Eigen::MatrixXd& mode_right() const { return mode_right_; }
   const Eigen::MatrixXd& mode_left() const { return mode_left_; }
-  const Eigen::VectorXd& discrete_mode_eigenvalues() const { return discrete_mode_eigenvalues_; }
+  /// σ(mode_leftᵀ A_h mode_right): one per moved coordinate (a pair gives λ_h and its conjugate).
+  const Eigen::VectorXcd& discrete_mode_eigenvalues() const { return discrete_mode_eigenvalues_; }
   const PdeModel& model() const { return model_; }
   const ModelInfo& info() const { return info_; }
 
@@ -87,8 +100,10 @@ class DesignPde {
   double stable_abscissa_{-1.0};
   double unfiltered_abscissa_{-1.0};
   DiscreteSystem discrete_;
+  std::vector<Eigen::Index> mode_offsets_;
+  Eigen::MatrixXd moved_generator_, moved_output_coupling_, moved_input_coupling_;
   Eigen::MatrixXd mode_right_, mode_left_;
-  Eigen::VectorXd discrete_mode_eigenvalues_;
+  Eigen::VectorXcd discrete_mode_eigenvalues_;
 };
 
 /// The discrete system with the Remark 3.8 input filter x_u' = p (v − x_u) in front: state
