@@ -137,3 +137,15 @@ foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port)
     PASS_REGULAR_EXPRESSION "configurations: [0-9]+ passed, 0 failed"
     TIMEOUT 600)
 endforeach()
+
+# The galloping cable (damped_wave with Kelvin–Voigt damping and d < 0, scenarios/galloping_cable.yaml):
+# its two complex unstable pairs are checked by their residue and by the framework's discrete
+# real-form projection, around that configuration (the --each above cannot reach it: it needs
+# two choices changed at once).
+add_test(NAME conformance.each.galloping_cable
+  COMMAND $<TARGET_FILE:pdeode_cli> plugin-check damped_wave --each -N 50 -N 100 -N 200
+          --set kelvin_voigt=0.02 --set damping=-0.6 --set left_boundary=fixed --set input=neumann
+          --set output=slope)
+set_tests_properties(conformance.each.galloping_cable PROPERTIES
+  PASS_REGULAR_EXPRESSION "configurations: [0-9]+ passed, 0 failed, 0 not supported"
+  TIMEOUT 600)

@@ -15,6 +15,8 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <complex>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -164,6 +166,50 @@ TEST(Verification, SensorRodWithAnUnstableModeIsObservedAndSimulated) {
   const double rate = std::log(error.row(middle).norm() / error.row(last).norm()) / (t(last) - t(middle));
   std::printf("[verification] sensor rod: error decay rate over [%g, %g]: %.6f\n", t(middle), t(last), rate);
   EXPECT_NEAR(rate, 0.5, 0.05);
+}
+
+TEST(Verification, GallopingCableMovesTwoComplexPairsAndDecays) {
+  // scenarios/galloping_cable.yaml: the Kelvin–Voigt cable with d < 0 has the unstable pairs
+  // λ² + (d + βκ²) λ + κ² = 0, κ = π/2, 3π/2 (numpy.roots in
+  // tests/plugins/galloping_cable_reference.py): 0.2753259889972766 ± 1.546478806856082i and
+  // 0.07793390097548943 ± 4.711744497479655i. They are moved into the ODE (4 real states), the
+  // discrete loop has the placed poles at second order, and the run decays.
+  const std::string file = std::string(PDEODE_SOURCE_DIR) + "/scenarios/galloping_cable.yaml";
+  const std::complex<double> exact[] = {{0.2753259889972766, 1.546478806856082},
+                                        {0.07793390097548943, 4.711744497479655}};
+  std::vector<double> worst;
+  for (const int n : {100, 200}) {
+    const Scenario scenario = LoadScenario(file, {"pde.resolution=" + std::to_string(n)});
+    const auto prepared = Prepare(scenario);
+    const auto& modes = prepared.pde->moved_modes();
+    ASSERT_EQ(modes.size(), 2u);
+    ASSERT_EQ(prepared.pde->moved_states(), 4);
+    for (std::size_t j = 0; j < 2; ++j) {
+      EXPECT_TRUE(modes[j].pair());
+      EXPECT_LT(std::abs(modes[j].lambda() - exact[j]), 1e-12) << j;
+      // The discrete eigenvalue the framework projected on: O(h²) from the exact one (the
+      // plugin's own test measures order 2.00; at N = 100, h² ≈ 1e-4 times an O(1) constant).
+      const std::complex<double> discrete = prepared.pde->discrete_mode_eigenvalues()(prepared.pde->mode_offset(j));
+      EXPECT_LT(std::abs(discrete - exact[j]), 2e-3 * (100.0 / n) * (100.0 / n)) << "N = " << n << ", mode " << j;
+    }
+    ASSERT_TRUE(prepared.verification);
+    EXPECT_EQ(prepared.verification->verdict, "ok") << prepared.verification->Summary();
+    // The slowest eigenvalue is the cable's third mode, left in place: −0.3168502750680848
+    // exactly (the reference script), O(h²) off on the grid.
+    EXPECT_NEAR(prepared.verification->spectral_abscissa, -0.3168502750680848, 2e-3);
+    double distance = 0.0;
+    for (const auto& target : prepared.verification->targets) distance = std::max(distance, target.distance);
+    worst.push_back(distance);
+  }
+  std::printf("[verification] galloping cable: worst placed-pole distance %.2e (N=100), %.2e (N=200)\n",
+              worst[0], worst[1]);
+  EXPECT_LT(worst[1], 0.35 * worst[0]);  // second order: a ratio of 4 up to round-off
+  const ScratchDir scratch;
+  const auto run_file = scratch / "galloping.h5";
+  simulation::testing::RunOk(file, run_file, {"pde.resolution=100"});
+  const H5File h5(run_file, H5File::Mode::kReadOnly);
+  const Eigen::MatrixXd w = h5.ReadMatrix("/trajectory/w");
+  EXPECT_LT(w.row(w.rows() - 1).norm(), 1e-3 * w.row(0).norm());
 }
 
 std::vector<std::string> RodArgs(const std::string& command, const std::vector<std::string>& extra) {
