@@ -218,11 +218,15 @@ DampedWaveModel::DampedWaveModel(const DampedWaveConfig& config) : config_(confi
       config.input == InputKind::kDirichlet ? "dirichlet" : "neumann");
   for (int n = 0; n < UnstableModeCount(); ++n) {
     const ModalQuadratic mode = Mode(n);
+    // A nearly double root is refused too: its two eigenvectors are almost parallel, so the pair's
+    // real form (or the two real modes) is ill-conditioned, and a grid splits it at O(h), not
+    // O(h²). 1e-6 relative in the discriminant is a gap of 1e-3 |λ| between the two roots.
     PDEODE_THROW_UNLESS(
-        std::abs(mode.discriminant) > 1e-12 * (mode.damping * mode.damping + mode.stiffness),
+        std::abs(mode.discriminant) > 1e-6 * (mode.damping * mode.damping + mode.stiffness),
         "damped_wave: damping = {:g} with kelvin_voigt = {:g} gives the unstable mode kappa = "
-        "{:g} a double eigenvalue lambda = {:g} (a Jordan block, (d + beta kappa^2)^2 = "
-        "4 c^2 kappa^2), which cannot be moved into the ODE; change damping or kelvin_voigt",
+        "{:g} a (nearly) double eigenvalue near lambda = {:g} ((d + beta kappa^2)^2 = "
+        "4 c^2 kappa^2 within 1e-6: a Jordan block or almost one), which cannot be moved into "
+        "the ODE reliably; change damping or kelvin_voigt",
         config.damping, config.kelvin_voigt, mode.kappa, -mode.damping / 2.0);
   }
   stable_part_abscissa_ = StablePartAbscissa();  // may need a numerical eigenvalue search

@@ -62,11 +62,18 @@ TEST(RunMetrics, OnePercentReachedIsTheLastTimeAboveIt) {
   EXPECT_NEAR(m.time_to_1pct, 4.60, 1e-12);
 }
 
-TEST(RunMetrics, ZeroSignalHasNoFitAndSettlesAtOnce) {
+TEST(RunMetrics, ZeroSignalHasNoFitAndNoOnePercentLevel) {
   const RunMetrics m = Feed([](double) { return 0.0; }, 5.0);
   EXPECT_TRUE(std::isnan(m.decay_rate_fit));
   EXPECT_TRUE(std::isnan(m.fit_start));
-  EXPECT_EQ(m.time_to_1pct, 0.0);
+  EXPECT_TRUE(std::isnan(m.time_to_1pct));
+}
+
+TEST(RunMetrics, BlownUpRunHasNotReachedOnePercent) {
+  // The norm decays below 1 % and then the integration blows up to NaN: not "reached".
+  const RunMetrics m = Feed([](double t) { return t < 8.0 ? std::exp(-t) : std::nan(""); }, 10.0);
+  EXPECT_TRUE(std::isnan(m.time_to_1pct));
+  EXPECT_NEAR(m.decay_rate_fit, 1.0, 1e-12);  // the fit stops at the first non-finite norm
 }
 
 TEST(RunMetrics, ControlEnergyIsTheTrapezoidOfTheSquaredInput) {

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <string>
 
+#include "pdeode/simulation/run.h"
 #include "synthesis_test_util.h"
 
 namespace pdeode::synthesis::testing {
@@ -244,7 +245,7 @@ TEST(FiniteCascade, MovedModeOfAFiniteSystemGivesTheExactClosedLoop) {
 TEST(FiniteCascade, ComplexPairMovedInRealFormGivesTheExactClosedLoop) {
   // The pair 0.3 ± 1.2i of the test system (linear_plugin.cpp, variant oscillating) moved into
   // the ODE in real form (UnstableMode): ξ' = [[0.3, 1.2], [−1.2, 0.3]] ξ + [2 Re β; −2 Im β] u,
-  // output [Re Cφ, Im Cφ] ξ, with Cφ = 1 + 1/(λ + 2), β = 1/2. The system is finite, so the
+  // output [Re Cφ, Im Cφ] ξ, with Cφ = (1 + i)(1 + 1/(λ + 2)), β = (1 − i)/4. The system is finite, so the
   // design is exact and the real loop's spectrum must be the placed poles ∪ σ(stable part) = {−2}.
   const Cascade setup = Prepare(Linear("oscillating", "actuator", R"(  E: [[0, 1], [-1, 0]]
   F: [0, 1]
@@ -254,10 +255,10 @@ TEST(FiniteCascade, ComplexPairMovedInRealFormGivesTheExactClosedLoop) {
     poles: [-1, -1.5, -2.5, -3]
 )"));
   const auto design = Design(setup);
-  const std::complex<double> lambda(0.3, 1.2), c_phi = 1.0 + 1.0 / (lambda + 2.0);
+  const std::complex<double> lambda(0.3, 1.2), c_phi = std::complex<double>(1, 1) * (1.0 + 1.0 / (lambda + 2.0));
   Eigen::MatrixXd e(4, 4), j(4, 1);
   e << 0, 1, 0, 0, -1, 0, c_phi.real(), c_phi.imag(), 0, 0, 0.3, 1.2, 0, 0, -1.2, 0.3;
-  j << 0, 0, 1.0, 0.0;
+  j << 0, 0, 0.5, 0.5;  // [2 Re β; −2 Im β], β = (1 − i)/4
   EXPECT_LT((design.plant.E - e).norm(), 1e-14) << design.plant.E;
   EXPECT_LT((design.plant.J - j).norm(), 1e-14) << design.plant.J;
   ASSERT_EQ(setup.pde->moved_states(), 2);
@@ -278,7 +279,9 @@ TEST(FiniteCascade, ComplexPairMovedInRealFormGivesTheExactClosedLoop) {
 
 TEST(FiniteCascade, ComplexPairSensorObserverErrorDecaysAtThePlacedPoles) {
   // The same system as a sensor: the estimation error of Theorem 4.4 with the pair moved into
-  // the ODE has σ = placed observer poles ∪ {−2} (the stable part of the PDE copy).
+  // the ODE. The observer is a copy of the whole discrete cascade (2 + 3 states), and its error
+  // matrix, built by the host and verified (dense eigenvalues), must have σ = the placed
+  // observer poles ∪ {−2} (the stable part of the PDE copy), exactly: the system is finite.
   const Cascade setup = Prepare(Linear("oscillating", "sensor", R"(  E: [[0, 1], [-1, 0]]
   F: [0, 1]
   G: [[1, 0]]
@@ -288,14 +291,19 @@ TEST(FiniteCascade, ComplexPairSensorObserverErrorDecaysAtThePlacedPoles) {
 )"));
   const auto design = Design(setup);
   EXPECT_LT(SetDistance(design.achieved_eigs_L, Values({-1.0, -1.5, -2.5, -3.0})), 1e-9);
-  ASSERT_EQ(design.plant.E.rows(), 4);
   // Sensor real form: E ← [[E, 0], [[2 Re β; −2 Im β] G, Λ]], J ← [J, [Re Cφ, Im Cφ]].
-  const std::complex<double> lambda(0.3, 1.2), c_phi = 1.0 + 1.0 / (lambda + 2.0);
-  EXPECT_NEAR(design.plant.E(2, 0), 1.0, 1e-14);
-  EXPECT_NEAR(design.plant.E(3, 0), 0.0, 1e-14);
-  EXPECT_NEAR(design.plant.E(2, 3), 1.2, 1e-14);
+  const std::complex<double> lambda(0.3, 1.2), c_phi = std::complex<double>(1, 1) * (1.0 + 1.0 / (lambda + 2.0));
+  ASSERT_EQ(design.plant.E.rows(), 4);
+  EXPECT_NEAR(design.plant.E(2, 0), 0.5, 1e-14);
+  EXPECT_NEAR(design.plant.E(3, 0), 0.5, 1e-14);
   EXPECT_NEAR(design.plant.J(0, 2), c_phi.real(), 1e-14);
   EXPECT_NEAR(design.plant.J(0, 3), c_phi.imag(), 1e-14);
+  const auto prepared = simulation::PrepareDesign(setup.scenario, Registry(), GetLogger("pdeode.synthesis_test"));
+  ASSERT_TRUE(prepared.verification);
+  EXPECT_EQ(prepared.verification->verdict, "ok") << prepared.verification->Summary();
+  const double distance = SetDistance(prepared.verification->eigenvalues, Values({-1.0, -1.5, -2.5, -3.0, -2.0}));
+  std::printf("[pair sensor] observer error spectrum error %.2e\n", distance);
+  EXPECT_LT(distance, 1e-8);
 }
 
 TEST(FiniteCascade, DirectInputJReachesAModeThePdeCannot) {

@@ -11,8 +11,10 @@
 //                  by UnstableModes() (φ = [2.5, 1], ψ = [0.4, 0], Cφ = 3.5, ⟨B, ψ⟩ = 0.4)
 //   oscillating    A = [[0.3, 1.2, 0], [-1.2, 0.3, 0], [1, 0, -2]], B = [1; 0; 1], C = [1, 0, 1]: the
 //                  pair λ = 0.3 ± 1.2i is reported by UnstableModes() as one entry. At λ = 0.3 + 1.2i:
-//                  φ = [1, i, 1/(λ + 2)] (A φ = λ φ), ψ-row y = [1/2, −i/2, 0] (yᵀ A = λ yᵀ, yᵀ φ = 1),
-//                  so C φ = 1 + 1/(λ + 2) and ⟨B, ψ⟩ = yᵀ B = 1/2; σ of the stable part: {−2}
+//                  φ = (1 + i) [1, i, 1/(λ + 2)] (A φ = λ φ), ψ-row y = [1/2, −i/2, 0] / (1 + i)
+//                  (yᵀ A = λ yᵀ, yᵀ φ = 1), so C φ = (1 + i)(1 + 1/(λ + 2)) and ⟨B, ψ⟩ = yᵀ B =
+//                  (1 − i)/4: both complex, so the real form's signs are exercised; σ of the
+//                  stable part: {−2}
 //   actuator_only  as jordan, but Info().roles = {actuator}
 #include <Eigen/Dense>
 
@@ -59,14 +61,15 @@ LinearData MakeData(const std::string& variant) {
     data.c.resize(1, 3);
     data.c << 1, 0, 1;
     const pdeode::Complex lambda(0.3, 1.2);
-    const pdeode::Complex c_phi = 1.0 + 1.0 / (lambda + 2.0);
+    const pdeode::Complex c_phi = pdeode::Complex(1.0, 1.0) * (1.0 + 1.0 / (lambda + 2.0));
+    const pdeode::Complex b_psi = 0.5 / pdeode::Complex(1.0, 1.0);
     pdeode::UnstableMode mode;
     mode.eigenvalue = lambda.real();
     mode.frequency = lambda.imag();
     mode.output_coupling = Eigen::VectorXd::Constant(1, c_phi.real());
     mode.output_coupling_imag = Eigen::VectorXd::Constant(1, c_phi.imag());
-    mode.input_coupling = Eigen::RowVectorXd::Constant(1, 0.5);
-    mode.input_coupling_imag = Eigen::RowVectorXd::Zero(1);
+    mode.input_coupling = Eigen::RowVectorXd::Constant(1, b_psi.real());
+    mode.input_coupling_imag = Eigen::RowVectorXd::Constant(1, b_psi.imag());
     mode.description = "the pair 0.3 +- 1.2i of the test system";
     data.modes.push_back(mode);
   } else {

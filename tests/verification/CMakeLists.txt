@@ -17,3 +17,10 @@ target_compile_definitions(verification_test PRIVATE
   PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"
   PDEODE_SIM_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/simulation/fixtures")
 add_dependencies(verification_test lumped_mass_rod diffusion pdeode_cli)
+
+# The sensor rod with its eigenvalue 0, run by `pdeode run`, against a closed-form modal solution
+# (numpy + h5py from Debian: the interpreter the plot scripts use, /usr/bin/python3).
+add_test(NAME verification.sensor_rod_modal_reference
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sensor_rod_modal_reference.py $<TARGET_FILE:pdeode_cli>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/sensor_rod.yaml ${CMAKE_CURRENT_BINARY_DIR}/sensor_rod_modal)
+set_tests_properties(verification.sensor_rod_modal_reference PROPERTIES TIMEOUT 300)

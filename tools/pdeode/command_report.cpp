@@ -82,7 +82,7 @@ CommandAction AddReportCommand(CLI::App& app, HostContext& /*context*/) {
       ->required();
   auto* x = command->add_option("--x", options->x,
                                 "swept key path for the horizontal axis, e.g. pde.parameters.length");
-  auto* y = command->add_option("--y", options->y, "metric for the vertical axis, e.g. decay_rate");
+  auto* y = command->add_option("--y", options->y, "metric for the vertical axis, e.g. decay_rate_spectrum (docs/metrics.md)");
   x->needs(y);
   y->needs(x);
   command->add_option("-o,--output", options->output, "PNG to write (default DIR/<metric>_vs_<key>.png)");

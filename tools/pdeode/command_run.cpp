@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -111,10 +112,20 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     std::printf("%-28s %.3f s design, %.3f s simulation\n", "time", result.design_seconds, result.simulation_seconds);
     const char* tracked = observer ? "|w - w_hat|" : "|w|";
     std::printf("%-28s %.6g -> %.6g\n", fmt::format("{} at t = 0 -> t_end", tracked).c_str(), m.initial_norm, m.final_norm);
-    std::printf("%-28s %.6g\n", "decay rate, spectrum", m.decay_rate_spectrum);
+    if (std::isnan(m.decay_rate_spectrum)) {
+      std::printf("%-28s n/a (open loop: no design to verify)\n", "decay rate, spectrum");
+    } else {
+      std::printf("%-28s %.6g\n", "decay rate, spectrum", m.decay_rate_spectrum);
+    }
+    const double floor = std::max(100.0 * scenario.simulation.atol, 1e-12 * m.initial_norm);
     if (std::isnan(m.decay_rate_fit)) {
-      std::printf("%-28s n/a (%s is above the integration floor at fewer than two output times)\n", "decay rate, fit",
-                  tracked);
+      std::printf("%-28s n/a (%s)\n", "decay rate, fit",
+                  m.initial_norm <= floor
+                      ? fmt::format("{} at t = 0 is at or below the integration floor 100 atol = {:.3g}; lower "
+                                    "simulation.atol", tracked, floor).c_str()
+                      : fmt::format("fewer than two output times in the second half of the interval where {} "
+                                    "stays above 100 atol = {:.3g}; lower simulation.atol or dt_output",
+                                    tracked, floor).c_str());
     } else {
       std::printf("%-28s %.6g (fit of log%s over t in [%.4g, %.4g])\n", "decay rate, fit", m.decay_rate_fit, tracked,
                   m.fit_start, m.fit_end);

@@ -172,7 +172,6 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
     const Verification& verification = *prepared->verification;
     const Eigen::VectorXcd& eigenvalues = verification.eigenvalues;
     result.verdict = verification.verdict;
-    result.spectral_abscissa = verification.spectral_abscissa;
     // The table's spectrum is that of the simulated (perhaps perturbed) loop, like its trajectory.
     result.spectral_abscissa = -result.metrics.decay_rate_spectrum;
     if (with_margin && scenario.pde.role == Role::kSensor) {

@@ -70,6 +70,10 @@ std::string Judge(const PlannedRun& run, const BatchPlan& plan, bool force, bool
       break;
   }
   if (force) return "forced";
+  // Written before the metrics vocabulary of docs/metrics.md: its summary columns would differ.
+  const bool current_metrics = std::any_of(record.metrics.begin(), record.metrics.end(),
+                                           [](const auto& metric) { return metric.first == "decay_rate_spectrum"; });
+  if (!current_metrics) return "stale";
   // Kept from a run without --strict, it would not have completed with it.
   if (strict && record.verification == "missed") return "missed verification";
   try {

@@ -198,7 +198,7 @@ std::vector<std::string> UnstableModeViolations(const ModelInfo& info,
   const Eigen::Index m = static_cast<Eigen::Index>(info.input_names.size());
   const Eigen::Index q = static_cast<Eigen::Index>(info.output_names.size());
   for (const auto& mode : modes) {
-    const std::string call = mode.frequency != 0.0
+    const std::string call = mode.pair()
                                  ? fmt::format("UnstableModes(): the mode at {:g} +- {:g}i", mode.eigenvalue, mode.frequency)
                                  : fmt::format("UnstableModes(): the mode at {:g}", mode.eigenvalue);
     if (!std::isfinite(mode.eigenvalue) || mode.eigenvalue < 0.0) {
@@ -231,6 +231,11 @@ std::vector<std::string> UnstableModeViolations(const ModelInfo& info,
         !mode.input_coupling_imag.allFinite()) {
       violations.push_back(fmt::format("{} has Im <B, psi> = {}, expected none or {} finite entries", call,
                                        values(mode.input_coupling_imag), m));
+    }
+    if (!mode.pair() && ((mode.output_coupling_imag.size() > 0 && !mode.output_coupling_imag.isZero(0.0)) ||
+                         (mode.input_coupling_imag.size() > 0 && !mode.input_coupling_imag.isZero(0.0)))) {
+      violations.push_back(call + " is real (frequency 0) but has nonzero imaginary couplings; a real mode has real "
+                                  "C phi and <B, psi>, a complex pair needs frequency > 0");
     }
   }
   return violations;

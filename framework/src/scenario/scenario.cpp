@@ -197,6 +197,9 @@ DesignSection ReadDesign(const ScenarioNode& node) {
         filter->Fail(fmt::format("expected auto, off, or the filter pole p > 0, got '{}'", text));
       }
       if (!(pole > 0.0)) filter->Fail(fmt::format("expected a filter pole p > 0 (x_u' = p (v - x_u)), got {:g}", pole));
+      // Far beyond any PDE rate the filter is a stiff copy of its input: −p would dominate ‖A_h‖
+      // and the loop's eigenvalue problem without changing the design (p → ∞ is `off`).
+      if (pole > 1e6) filter->Fail(fmt::format("a filter pole p = {:g} > 1e6 is no filter at all; use off", pole));
       design.input_filter = {InputFilter::Mode::kPole, pole};
     }
   }

@@ -16,7 +16,8 @@ void MetricsAccumulator::Add(double t, double signal_norm, const Eigen::VectorXd
   last_t_ = t;
   last_u2_ = u2;
   metrics_.peak_control = std::max(metrics_.peak_control, control.size() ? control.cwiseAbs().maxCoeff() : 0.0);
-  above_1pct_at_end_ = signal_norm >= 0.01 * metrics_.initial_norm && signal_norm > 0;
+  // A non-finite norm (a blown-up run) is "not reached", never "reached".
+  above_1pct_at_end_ = !std::isfinite(signal_norm) || (signal_norm >= 0.01 * metrics_.initial_norm && signal_norm > 0);
   if (above_1pct_at_end_) last_time_above_1pct_ = t;
   metrics_.final_norm = signal_norm;
   const double floor = std::max(100.0 * absolute_tolerance_, 1e-12 * metrics_.initial_norm);
@@ -29,7 +30,9 @@ void MetricsAccumulator::Add(double t, double signal_norm, const Eigen::VectorXd
 
 RunMetrics MetricsAccumulator::Result() const {
   RunMetrics result = metrics_;
-  if (!first_) result.time_to_1pct = above_1pct_at_end_ ? RunMetrics::kNaN : last_time_above_1pct_;
+  // ‖s(0)‖ = 0 (or not finite): 1 % of it means nothing, the time stays NaN.
+  const bool defined = !first_ && metrics_.initial_norm > 0 && std::isfinite(metrics_.initial_norm);
+  if (defined) result.time_to_1pct = above_1pct_at_end_ ? RunMetrics::kNaN : last_time_above_1pct_;
   if (above_floor_.size() < 2) return result;
   // The second half of the interval above the floor: the first half holds the transient.
   const double start = 0.5 * (above_floor_.front().first + above_floor_.back().first);

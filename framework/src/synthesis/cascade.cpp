@@ -213,8 +213,11 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
         info_.description, info_.stable_part_abscissa));
   }
   if (filtered_ && !moved_modes_.empty()) {
-    throw DesignError("a PDE with unstable modes and a non-admissible input (Remark 3.8 filter) "
-                      "is not supported");
+    throw DesignError(filter.mode == InputFilter::Mode::kPole
+                          ? "design.input_filter: a filter in front of a PDE with unstable modes is not supported "
+                            "(the moved modes would be driven through the filter); use auto or off"
+                          : "a PDE with unstable modes and a non-admissible input (Remark 3.8 filter) "
+                            "is not supported");
   }
   for (const auto& mode : moved_modes_) {
     const auto sized = [](Eigen::Index size, Eigen::Index expected) { return size == 0 || size == expected; };
@@ -262,7 +265,9 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
     Complex lambda_h;
     DiscreteModeVectors(discrete_.A, mode.lambda(), &right, &left, &lambda_h);
     for (std::size_t i = 0; i < found.size(); ++i) {
-      const double cosine = std::abs(Complex(found[i].normalized().adjoint() * right.normalized()));
+      // Against the earlier mode's eigenvector and its conjugate (the other member of a pair).
+      const double cosine = std::max(std::abs(Complex(found[i].normalized().adjoint() * right.normalized())),
+                                     std::abs(Complex(found[i].normalized().transpose() * right.normalized())));
       if (cosine > 1.0 - 1e-6) {
         throw NumericalError(fmt::format(
             "moving the unstable PDE modes into the ODE: the plugin's modes at {} and {} both "
@@ -304,6 +309,19 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
       mode_right_.col(at + 1) = right.imag();
       mode_left_.col(at) = 2.0 * left.real();
       mode_left_.col(at + 1) = -2.0 * left.imag();
+      // Uᵀ V = I needs yᵀ r̄ = 0, i.e. λ_h ≠ λ̄_h: a nearly double pair (or one the grid has
+      // split into two real eigenvalues) has [Re r, Im r] of rank ≈ 1 and no usable projection.
+      const Eigen::MatrixXd identity =
+          mode_left_.middleCols(at, 2).transpose() * mode_right_.middleCols(at, 2);
+      if (!(std::abs(lambda_h.imag()) > 1e-6 * std::abs(lambda_h)) ||
+          !((identity - Eigen::Matrix2d::Identity()).norm() < 1e-8)) {
+        throw NumericalError(fmt::format(
+            "moving the unstable PDE pair at {} into the ODE: its discrete eigenvalue {} at {} "
+            "states is (nearly) real or double (|U^T V - I| = {:.1e}), so the pair has no "
+            "well-conditioned real form; the pair is too close to a double eigenvalue (move the "
+            "plugin's parameters away from it) or the grid is too coarse (raise pde.resolution)",
+            FormatComplex(mode.lambda()), FormatComplex(lambda_h), n, (identity - Eigen::Matrix2d::Identity()).norm()));
+      }
       discrete_mode_eigenvalues_(at) = lambda_h;
       discrete_mode_eigenvalues_(at + 1) = std::conj(lambda_h);
     } else {

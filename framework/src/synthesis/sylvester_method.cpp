@@ -2,6 +2,7 @@
 // and the promise of a SylvesterDesign.
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "pdeode/synthesis/design.h"
 #include "pdeode/synthesis/gain.h"
@@ -119,6 +120,15 @@ DesignResult DesignWithSylvester(const CascadeProblem& problem, const DesignPde&
       result.realization = StateFeedbackRealization(design.K_w, design.K_z, result.law);
     }
     if (pde.filtered()) {
+      const double slowest = design.achieved_eigs_K.size() ? -design.achieved_eigs_K.real().maxCoeff() : 0.0;
+      if (pde.filter_pole() < slowest) {
+        logger->warn("the input filter pole -{:g} lies right of the placed controller poles (slowest -{:g})",
+                     pde.filter_pole(), slowest);
+        result.warnings.push_back(fmt::format(
+            "the input filter pole -{:g} lies right of the placed controller poles (slowest -{:g}): the loop "
+            "decays no faster than e^(-{:g} t); raise design.input_filter", pde.filter_pole(), slowest,
+            pde.filter_pole()));
+      }
       for (int j = 0; j < pde.inputs(); ++j) {
         promise.targets.push_back({Complex(-pde.filter_pole(), 0.0), "the Remark 3.8 input filter pole -p"});
       }

@@ -96,12 +96,12 @@ struct UnstableMode {
   /// C φ and ⟨B, ψ⟩ as complex vectors (imaginary parts zero for a real mode).
   Eigen::VectorXcd OutputCoupling() const {
     Eigen::VectorXcd c = output_coupling.cast<Complex>();
-    if (output_coupling_imag.size() == c.size()) c.imag() = output_coupling_imag;
+    if (pair() && output_coupling_imag.size() == c.size()) c.imag() = output_coupling_imag;
     return c;
   }
   Eigen::RowVectorXcd InputCoupling() const {
     Eigen::RowVectorXcd b = input_coupling.cast<Complex>();
-    if (input_coupling_imag.size() == b.size()) b.imag() = input_coupling_imag;
+    if (pair() && input_coupling_imag.size() == b.size()) b.imag() = input_coupling_imag;
     return b;
   }
 };

@@ -12,7 +12,7 @@
 ///    two output times;
 ///  - control_energy ∫|u|² dt (trapezoid on the output grid), peak_control max|u|;
 ///  - time_to_1pct: the last output time with ‖w‖ ≥ 1 % of ‖w(0)‖, NaN ("not reached") when
-///    ‖w(t_end)‖ is still above 1 %, 0 when ‖w‖ starts below it;
+///    ‖w(t_end)‖ is still above 1 % or not finite, and NaN when ‖w(0)‖ = 0;
 ///  - final_norm ‖w(t_end)‖, initial_norm ‖w(0)‖.
 
 #include <Eigen/Dense>

@@ -58,7 +58,7 @@ struct RunHeader {
 
 /// The scalars of `/metrics` and their attributes.
 struct RunMetricsRecord {
-  std::vector<std::pair<std::string, double>> scalars;  ///< decay_rate, control_energy, ...
+  std::vector<std::pair<std::string, double>> scalars;  ///< decay_rate_spectrum, decay_rate_fit, ... (docs/metrics.md)
   std::string tracked_signal;
   std::vector<std::pair<std::string, std::int64_t>> counts;  ///< steps, rhs_evaluations, ...
   std::vector<std::pair<std::string, double>> seconds;      ///< simulation_seconds, design_seconds
