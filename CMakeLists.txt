@@ -25,7 +25,7 @@ find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)                         # target `yaml-cpp` in 0.7
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)            # FindHDF5: Debian ships no CMake config
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixsparse sunlinsolklu
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixsparse sunlinsolklu
              sunnonlinsolfixedpoint)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)

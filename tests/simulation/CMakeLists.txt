@@ -12,3 +12,6 @@ add_dependencies(simulation_test diffusion damped_wave transport pdeode_cli)
 
 # The run metrics on closed-form signals (docs/metrics.md), no plugins.
 pdeode_add_test(NAME metrics_test SOURCES metrics_test.cpp)
+
+# The explicit integrators (RK4 at its stable step, the adaptive ERK pair) on closed forms.
+pdeode_add_test(NAME integrator_test SOURCES integrator_test.cpp)

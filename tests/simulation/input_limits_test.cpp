@@ -170,9 +170,9 @@ TEST(DiskFull, ARunOntoAFullDiskFailsCleanlyAndNothingClaimsCompleteness) {
   const ScratchDir scratch;
   const TinyDisk disk(scratch / "tiny");
   if (!disk.mounted()) GTEST_SKIP() << "needs root to mount a tmpfs";
-  // Example 5.1 writes about 2.4 MB at N = 400; at N = 560 the disk fills while the file is
-  // closed, at N = 700 while the trajectory is written.
-  for (const char* resolution : {"560", "700"}) {
+  // Example 5.1 writes about 1.9 MB at N = 400 (shuffle + deflate); at N = 700 (3.2 MB) the disk
+  // fills while the file is closed, at N = 900 (4.0 MB) while the trajectory is written.
+  for (const char* resolution : {"700", "900"}) {
     const auto file = scratch / "tiny" / "run.h5";
     fs::remove(file);
     const CliResult result = RunCli({"run", Ex51(), "-o", file.string(), "--set", std::string("pde.resolution=") + resolution});

@@ -92,7 +92,7 @@ TEST(Reproducibility, TwoRunsOfExample51AreBitwiseEqual) {
 }
 
 TEST(Reproducibility, TwoRunsOfExample52AreBitwiseEqual) {
-  // Observer, Adams, with the input sin 5t.
+  // Observer, RK4 at its stable step, with the input sin 5t.
   ExpectIdenticalRuns(Ex52(), {"pde.resolution=50", "simulation.t_end=2"});
 }
 
@@ -165,6 +165,36 @@ TEST(BadScenario, NegativeEndTime) {
   ExpectNothingComplete(file);
   ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "simulation.t_end=-5"}, {"simulation.t_end"});
   ExpectNothingComplete(file);
+}
+
+/// The number of HDF5 filters on a dataset (shuffle and deflate: 2).
+int FilterCount(const fs::path& file, const std::string& dataset) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  const hid_t properties = H5Dget_create_plist(d);
+  const int count = H5Pget_nfilters(properties);
+  H5Pclose(properties);
+  H5Dclose(d);
+  H5Fclose(f);
+  return count;
+}
+
+TEST(Storage, UncompressedRunStoresTheSameNumbers) {
+  const ScratchDir scratch;
+  const auto packed = scratch / "packed.h5", plain = scratch / "plain.h5";
+  RunOk(Ex51(), packed, {"pde.resolution=50", "simulation.t_end=5"});
+  RunOk(Ex51(), plain, {"pde.resolution=50", "simulation.t_end=5", "storage.compression=none"});
+  EXPECT_EQ(FilterCount(packed, "/trajectory/z/z"), 2);
+  EXPECT_EQ(FilterCount(plain, "/trajectory/z/z"), 0);
+  const H5File a(packed, H5File::Mode::kReadOnly), b(plain, H5File::Mode::kReadOnly);
+  for (const char* path : {"/trajectory/w", "/trajectory/u", "/trajectory/z/z"}) {
+    const Eigen::MatrixXd x = a.ReadMatrix(path), y = b.ReadMatrix(path);
+    ASSERT_EQ(x.rows(), y.rows()) << path;
+    EXPECT_EQ(std::memcmp(x.data(), y.data(), sizeof(double) * x.size()), 0) << path;  // lossless
+  }
+  ExpectCleanFailure({"run", Ex51(), "-o", (scratch / "bad.h5").string(), "--set", "storage.compression=zip"},
+                     {"storage.compression", "deflate", "none"});
+  ExpectNothingComplete(scratch / "bad.h5");
 }
 
 TEST(BadScenario, PluginMessagesNameTheKeyTheyWereGiven) {

@@ -2,6 +2,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <Spectra/GenEigsRealShiftSolver.h>
+#include <Spectra/GenEigsSolver.h>
+#include <Spectra/MatOp/SparseGenMatProd.h>
 #include <klu.h>
 #include <fmt/format.h>
 
@@ -112,6 +114,21 @@ Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, 
   } catch (const std::invalid_argument& error) {
     throw NumericalError(fmt::format("the closed-loop spectrum ({} states): {} (shift {:g})", n, error.what(), shift));
   }
+}
+
+double SpectralRadius(const SparseMatrix& a) {
+  PDEODE_DEMAND(a.rows() == a.cols());
+  const Eigen::Index n = a.rows();
+  if (n == 0) return 0.0;
+  if (n < 64) return ClosedLoopEigenvalues(a, 64).cwiseAbs().maxCoeff();
+  // Three values: the fastest modes come in conjugate pairs, often nearly double (a wave's two
+  // copies in an observer loop).
+  Spectra::SparseGenMatProd<double> product(a);
+  Spectra::GenEigsSolver<Spectra::SparseGenMatProd<double>> solver(product, 3, std::min<Eigen::Index>(n, 40));
+  solver.init();
+  solver.compute(Spectra::SortRule::LargestMagn, 2000, 1e-4);
+  if (solver.info() != Spectra::CompInfo::Successful) return std::numeric_limits<double>::quiet_NaN();
+  return solver.eigenvalues().cwiseAbs().maxCoeff();
 }
 
 double SpectralAbscissa(const Eigen::VectorXcd& eigenvalues) {

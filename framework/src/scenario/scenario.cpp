@@ -249,9 +249,11 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
     node.Required("rtol").Fail(fmt::format("expected a relative tolerance below 1, got {:g}", simulation.rtol));
   }
   if (auto value = node.Optional("integrator")) {
-    const std::string name = value->AsChoice({"auto", "bdf", "adams"});
+    const std::string name = value->AsChoice({"auto", "bdf", "rk4", "erk", "adams"});
     simulation.integrator = name == "auto"  ? SimulationSection::Integrator::kAuto
                             : name == "bdf" ? SimulationSection::Integrator::kBdf
+                            : name == "rk4" ? SimulationSection::Integrator::kRk4
+                            : name == "erk" ? SimulationSection::Integrator::kErk
                                             : SimulationSection::Integrator::kAdams;
   }
   if (auto value = node.Optional("loop")) {
@@ -328,10 +330,20 @@ CompareSection ReadCompare(const ScenarioNode& node) {
   return compare;
 }
 
+StorageSection ReadStorage(const ScenarioNode& node) {
+  node.ExpectKeys({"compression"});
+  StorageSection storage;
+  if (auto compression = node.Optional("compression")) {
+    storage.compression = compression->AsChoice({"deflate", "none"}) == "none" ? StorageSection::Compression::kNone
+                                                                              : StorageSection::Compression::kDeflate;
+  }
+  return storage;
+}
+
 Scenario ReadScenario(const ScenarioNode& root) {
   if (root.IsNull()) root.Fail("the scenario file is empty");
   root.ExpectKeys({"name", "description", "plant", "pde", "design", "simulation", "perturb",
-                   "compare", "sweep"});
+                   "compare", "storage", "sweep"});
   Scenario scenario;
   scenario.source_name = root.source_name();
   scenario.text = root.source_text();
@@ -364,6 +376,7 @@ Scenario ReadScenario(const ScenarioNode& root) {
   }
   if (auto perturb = root.Optional("perturb")) scenario.perturb = ReadPerturb(*perturb);
   if (auto compare = root.Optional("compare")) scenario.compare = ReadCompare(*compare);
+  if (auto storage = root.Optional("storage")) scenario.storage = ReadStorage(*storage);
   scenario.sweep = root.Optional("sweep");
   return scenario;
 }
@@ -375,6 +388,8 @@ const char* ToString(SimulationSection::Integrator integrator) {
     case SimulationSection::Integrator::kAuto: return "auto";
     case SimulationSection::Integrator::kBdf: return "bdf";
     case SimulationSection::Integrator::kAdams: return "adams";
+    case SimulationSection::Integrator::kErk: return "erk";
+    case SimulationSection::Integrator::kRk4: return "rk4";
   }
   return "?";
 }

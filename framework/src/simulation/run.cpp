@@ -79,9 +79,11 @@ Method ChooseMethod(const Scenario& scenario, StiffnessClass stiffness) {
   switch (scenario.simulation.integrator) {
     case SimulationSection::Integrator::kBdf: return Method::kBdf;
     case SimulationSection::Integrator::kAdams: return Method::kAdams;
+    case SimulationSection::Integrator::kErk: return Method::kErk;
+    case SimulationSection::Integrator::kRk4: return Method::kRk4;
     case SimulationSection::Integrator::kAuto: break;
   }
-  return stiffness == StiffnessClass::kParabolic ? Method::kBdf : Method::kAdams;
+  return stiffness == StiffnessClass::kParabolic ? Method::kBdf : Method::kRk4;
 }
 
 PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
@@ -228,19 +230,40 @@ class TrajectoryRecorder {
   std::vector<std::unique_ptr<H5File::RowAppender>> profiles_;
 };
 
-IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method) {
+/// The scenario's tolerances, and for RK4 the fixed step at 90 % of its stability limit (capped by
+/// simulation.max_step). When ρ(A) cannot be estimated, the adaptive ERK pair takes over.
+IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, const SparseMatrix& a,
+                                      const std::shared_ptr<spdlog::logger>& logger) {
   IntegratorOptions options;
   options.method = method;
   options.rtol = scenario.simulation.rtol;
   options.atol = scenario.simulation.atol;
   options.max_step = scenario.simulation.max_step;
+  if (method == Method::kRk4) {
+    double rho = 0.0;
+    const double dt = scenario.simulation.dt_output;
+    options.fixed_step = StableRk4Step(a, dt, &rho);
+    if (options.fixed_step == 0.0) {
+      logger->warn("rk4: the spectral radius of the closed loop could not be estimated (Arnoldi did not "
+                   "converge); integrating with the adaptive explicit pair (erk) under rtol/atol instead");
+      options.method = Method::kErk;
+    } else {
+      if (options.max_step > 0 && options.fixed_step > options.max_step) {
+        options.fixed_step = dt / std::ceil(dt / options.max_step);
+      }
+      logger->info("rk4: fixed step {:.4g} ({} per output), |h lambda|max = {:.3g} (stable up to {:.4g})",
+                   options.fixed_step, std::llround(dt / options.fixed_step), options.fixed_step * rho,
+                   kRk4StableRadius);
+    }
+  }
   return options;
 }
 
 /// Integrates to t_end, recording every output time; flushes twice a second so a killed run
 /// leaves a readable prefix (and short runs don't pay for recompressing partial chunks).
-IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, const Signals& signals, Method method,
-                          TrajectoryRecorder& recorder, RunFileWriter& file, const RunOptions& options) {
+IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, const Signals& signals,
+                          const IntegratorOptions& integrator_options, TrajectoryRecorder& recorder,
+                          RunFileWriter& file, const RunOptions& options) {
   const double t_end = scenario.simulation.t_end;
   const double dt = scenario.simulation.dt_output;
   const long steps = static_cast<long>(std::llround(t_end / dt));
@@ -248,7 +271,7 @@ IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, cons
   if (loop.B_ex.cols() > 0 && !signals.expressions.empty()) {
     forcing = [&signals](double t, Eigen::VectorXd& out) { signals.Evaluate(t, out); };
   }
-  LinearOdeIntegrator integrator(loop.A, loop.B_ex, forcing, loop.x0, 0.0, IntegratorOptionsOf(scenario, method));
+  LinearOdeIntegrator integrator(loop.A, loop.B_ex, forcing, loop.x0, 0.0, integrator_options);
   recorder.Record(0.0, loop.x0);
   auto last_flush = Clock::now();
   for (long k = 1; k <= steps; ++k) {
@@ -316,8 +339,10 @@ double SimulatedDecayRate(const Scenario& scenario, const PreparedDesign& prepar
                    : -prepared.verification->spectral_abscissa;
 }
 
-RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, Method method) {
-  return RunHeader{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin, ToString(method)};
+RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const IntegratorOptions& integrator) {
+  return RunHeader{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin,
+                   ToString(integrator.method), integrator.method == Method::kRk4 ? integrator.fixed_step : 0.0,
+                   scenario.storage.compression == StorageSection::Compression::kDeflate};
 }
 
 }  // namespace
@@ -352,14 +377,17 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
                              scenario.simulation.disturbance_at)
                : ReadSignals(scenario.simulation.input, loop.B_ex.cols(), "simulation.input",
                              scenario.simulation.input_at);
-  result.method = ChooseMethod(scenario, prepared.pde->info().stiffness);
   result.state_size = loop.A.rows();
   RefuseOversizedOutput(scenario, loop, simulated, options.max_output_bytes);
+  const IntegratorOptions integrator =
+      IntegratorOptionsOf(scenario, ChooseMethod(scenario, prepared.pde->info().stiffness), loop.A, logger);
+  result.method = integrator.method;
+  result.fixed_step = integrator.method == Method::kRk4 ? integrator.fixed_step : 0.0;
 
   // 4. The run file: header, design, verification, grid; then the trajectory and the metrics.
   //    Anything that fails from here on marks the file failed before it is reported.
   {
-  RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, result.method));
+  RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, integrator));
   try {
     if (prepared.design) file.WriteDesign(*prepared.design);
     if (prepared.verification) file.WriteVerification(*prepared.verification);
@@ -367,7 +395,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     file.Flush();
     TrajectoryRecorder recorder(file, loop, simulated, signals, prepared.pde->filtered(), scenario.simulation.atol);
     const auto simulation_start = Clock::now();
-    result.stats = Integrate(scenario, loop, signals, result.method, recorder, file, options);
+    result.stats = Integrate(scenario, loop, signals, integrator, recorder, file, options);
     result.simulation_seconds = Seconds(simulation_start);
     result.output_rows = recorder.rows();
     result.metrics = recorder.Metrics();

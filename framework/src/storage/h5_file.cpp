@@ -283,7 +283,12 @@ H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int widt
   Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows), static_cast<hsize_t>(std::max(width, 1))};
   H5Pset_chunk(properties.get(), 2, chunk);
-  H5Pset_deflate(properties.get(), 1);  // fast: runs are written as they integrate
+  if (file.compress_rows_) {
+    // Shuffle first: the bytes of neighbouring doubles (exponents together) compress better and
+    // faster than the doubles themselves; level 1 because runs are written as they integrate.
+    H5Pset_shuffle(properties.get());
+    H5Pset_deflate(properties.get(), 1);
+  }
   dataset_ = H5Dcreate2(file.file_, path.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
                         properties.get(), H5P_DEFAULT);
   if (dataset_ < 0) file.Fail(path, "cannot create extendible dataset");

@@ -136,6 +136,7 @@ RunFileWriter::RunFileWriter(const std::filesystem::path& file, bool overwrite, 
   std::string overrides;
   for (const auto& assignment : header.overrides) overrides += (overrides.empty() ? "" : "\n") + assignment;
   file_.SetAttribute(run_layout::kRoot, run_layout::kStatus, std::string("running"));
+  file_.SetRowCompression(header.compress);
   try {
     file_.SetAttribute(run_layout::kRoot, "pdeode_version", std::string(kVersion));
     file_.SetAttribute(run_layout::kRoot, "scenario_yaml", header.scenario_yaml);
@@ -143,6 +144,7 @@ RunFileWriter::RunFileWriter(const std::filesystem::path& file, bool overwrite, 
     file_.SetAttribute(run_layout::kRoot, "overrides", overrides);
     file_.SetAttribute(run_layout::kRoot, "plugin", header.plugin);
     if (!header.integrator.empty()) file_.SetAttribute(run_layout::kRoot, "integrator", header.integrator);
+    if (header.integrator_step > 0) file_.SetAttribute(run_layout::kRoot, "integrator_step", header.integrator_step);
   } catch (const std::exception& error) {
     MarkFailed(error.what());  // e.g. a scenario text larger than an HDF5 attribute holds
     throw;

@@ -26,6 +26,11 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
 Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
                                      Eigen::Index dense_limit, std::string* how = nullptr);
 
+/// max |λ| of the sparse A: the largest-magnitude Ritz values of Arnoldi on A (Spectra, matrix–
+/// vector products only, relative residual 1e-4), dense below 64 states. NaN when Arnoldi does not
+/// converge; 0 for an empty matrix.
+double SpectralRadius(const SparseMatrix& a);
+
 /// max Re λ (−∞ for an empty spectrum).
 double SpectralAbscissa(const Eigen::VectorXcd& eigenvalues);
 

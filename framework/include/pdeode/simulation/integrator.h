@@ -1,13 +1,21 @@
 #pragma once
 /// @file
-/// Time integration of a linear system  ẋ = A x + B_ex d(t)  with SUNDIALS 6 (CVODE).
-///  - `kBdf`: variable-order BDF with the KLU sparse direct solver and the exact constant
+/// Time integration of a linear system  ẋ = A x + B_ex d(t)  with SUNDIALS 6.
+///  - `kBdf` (CVODE): variable-order BDF with the KLU sparse direct solver and the exact constant
 ///    Jacobian A (evaluated once; CVODE refactors I − γA only when the step size changes enough);
 ///    for parabolic problems.
-///  - `kAdams`: Adams–Moulton with fixed-point iteration, no Jacobian; for hyperbolic problems,
-///    where BDF's numerical damping would smear the wave.
+///  - `kRk4` (ARKODE ERKStep): the classical fourth-order Runge–Kutta method at a fixed step, for
+///    hyperbolic problems, whose step is bounded by the CFL condition, not by stiffness, and where
+///    BDF's numerical damping would smear the wave. The caller chooses the step (StableRk4Step);
+///    rtol and atol do not apply.
+///  - `kErk` (ARKODE ERKStep): ARKODE's default adaptive explicit pair under rtol/atol. On a wave
+///    the tolerance makes it resolve every discrete mode in time, the unphysical fastest ones too:
+///    about 60 times the steps of `kRk4` on Example 5.2 (docs/integrators.md).
+///  - `kAdams` (CVODE): Adams–Moulton with fixed-point iteration; the hyperbolic choice before
+///    ERK, kept for comparison (its order-12 history costs more per step than the RHS does).
 /// Every SUNDIALS handle is owned RAII; no exception crosses a C callback (it is stored and
-/// rethrown after CVode returns); a solver failure is an IntegrationError with t and the flag.
+/// rethrown after the solver returns); a solver failure is an IntegrationError with t and the flag.
+/// The steppers themselves are in framework/src/simulation (cvode_stepper.cpp, erk_stepper.cpp).
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
@@ -25,7 +33,7 @@ class IntegrationError : public Error {
   using Error::Error;
 };
 
-enum class Method { kBdf, kAdams };
+enum class Method { kBdf, kAdams, kErk, kRk4 };
 const char* ToString(Method method);
 
 struct IntegratorOptions {
@@ -33,6 +41,7 @@ struct IntegratorOptions {
   double rtol{1e-8};
   double atol{1e-10};
   double max_step{0.0};  ///< 0: no limit
+  double fixed_step{0.0};  ///< kRk4: the step (required)
   long max_steps_per_output{1000000};
 };
 
@@ -42,12 +51,25 @@ struct IntegratorStats {
   long jacobian_evaluations{0};
   long linear_setups{0};  ///< factorizations of I − γA (BDF)
   long error_test_failures{0};
-  long nonlinear_iterations{0};
+  long nonlinear_iterations{0};  ///< CVODE only
   double last_step{0.0};
 };
 
 /// d(t): the exogenous signals, or an empty function when there are none.
 using Forcing = std::function<void(double t, Eigen::VectorXd& d)>;
+
+namespace detail {
+class Stepper;
+}
+
+/// The largest |h λ| in the closed left half-plane for which the classical RK4 method is stable:
+/// the stability region's smallest radius there (at arg z ≈ 123°; 2√2 on the imaginary axis).
+inline constexpr double kRk4StableRadius = 2.6156;
+
+/// The fixed RK4 step for ẋ = A x between outputs dt_output apart: 0.9 kRk4StableRadius / ρ(A)
+/// (ρ by Arnoldi, analysis::SpectralRadius), rounded down to divide dt_output, and at most
+/// dt_output. Returns 0 when ρ(A) could not be estimated. `spectral_radius` receives ρ(A).
+double StableRk4Step(const Eigen::SparseMatrix<double>& a, double dt_output, double* spectral_radius = nullptr);
 
 class LinearOdeIntegrator {
  public:
@@ -58,7 +80,7 @@ class LinearOdeIntegrator {
   LinearOdeIntegrator(const LinearOdeIntegrator&) = delete;
   LinearOdeIntegrator& operator=(const LinearOdeIntegrator&) = delete;
 
-  /// Integrates to t_out (CV_NORMAL: interpolated at t_out).
+  /// Integrates to t_out (interpolated at t_out).
   /// @throws IntegrationError naming t and the CVODE flag; rethrows an exception of d(t).
   void AdvanceTo(double t_out);
   Eigen::Map<const Eigen::VectorXd> state() const;
@@ -66,9 +88,9 @@ class LinearOdeIntegrator {
   IntegratorStats Stats() const;
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<detail::Stepper> stepper_;
   double t_{0.0};
+  Eigen::Index size_{0};
 };
 
 }  // namespace pdeode::simulation

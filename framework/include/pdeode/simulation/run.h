@@ -72,6 +72,7 @@ struct RunResult {
   RunMetrics metrics;
   IntegratorStats stats;
   Method method{Method::kBdf};
+  double fixed_step{0.0};  ///< rk4: the step (0: adaptive)
   Eigen::Index state_size{0};
   long output_rows{0};
   double design_seconds{0.0};
@@ -79,7 +80,7 @@ struct RunResult {
 };
 
 /// The integration method for the scenario: its `simulation.integrator`, or from the plugin's
-/// stiffness class when `auto` (parabolic → BDF + KLU, hyperbolic → Adams).
+/// stiffness class when `auto` (parabolic → BDF + KLU, hyperbolic → explicit Runge–Kutta).
 Method ChooseMethod(const Scenario& scenario, StiffnessClass stiffness);
 
 /// @throws InputError before writing anything when the output exists without `force` or the

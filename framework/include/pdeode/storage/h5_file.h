@@ -42,7 +42,12 @@ class H5File {
   bool Exists(const std::string& path) const;
   void Flush();
 
-  /// A dataset of shape (rows × width) that grows by appending rows; chunked and compressed.
+  /// The filter of the row streams created from now on: byte shuffle + deflate level 1 (the
+  /// default), or none.
+  void SetRowCompression(bool compress) { compress_rows_ = compress; }
+
+  /// A dataset of shape (rows × width) that grows by appending rows; chunked, and compressed
+  /// unless SetRowCompression(false).
   /// Rows are buffered up to one chunk (so memory is bounded by the chunk, not the horizon) and
   /// written when the chunk is full or the file is flushed.
   class RowAppender {
@@ -73,6 +78,7 @@ class H5File {
   std::filesystem::path path_;
   std::int64_t file_{-1};
   std::vector<RowAppender*> appenders_;
+  bool compress_rows_{true};
 };
 
 }  // namespace pdeode

@@ -54,6 +54,8 @@ struct RunHeader {
   std::vector<std::string> overrides;  ///< `--set` assignments
   std::string plugin;
   std::string integrator;  ///< empty for a design-only file
+  double integrator_step{0.0};  ///< rk4: its fixed step (0: adaptive)
+  bool compress{true};          ///< the trajectory's filter (storage.compression)
 };
 
 /// The scalars of `/metrics` and their attributes.

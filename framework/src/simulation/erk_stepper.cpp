@@ -1,0 +1,102 @@
+/// ARKODE ERKStep for hyperbolic loops (waves, transport), whose step is limited by the
+/// discretisation's CFL condition, not by stiffness: the classical fourth-order Runge–Kutta
+/// method at a fixed step (`kRk4`), or ARKODE's default adaptive embedded pair (`kErk`).
+#include <arkode/arkode_erkstep.h>
+#include <fmt/format.h>
+
+#include <cstdlib>
+
+#include "stepper.h"
+
+namespace pdeode::simulation::detail {
+namespace {
+
+struct ErkDeleter {
+  void operator()(void* memory) const { ERKStepFree(&memory); }
+};
+
+std::string FlagName(long flag) {
+  char* name = ERKStepGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
+  std::string result = name ? name : fmt::format("flag {}", flag);
+  std::free(name);
+  return result;
+}
+
+class ErkStepper final : public Stepper {
+ public:
+  ErkStepper(LinearRhs rhs, const Eigen::VectorXd& x0, double t0, const IntegratorOptions& options,
+             std::shared_ptr<spdlog::logger> logger)
+      : rhs_(std::move(rhs)), state_(x0), logger_(std::move(logger)), method_(options.method), t_(t0) {
+    erk_.reset(ERKStepCreate(&LinearRhs::Evaluate, t0, state_.y.get(), *state_.context));
+    if (!erk_) throw IntegrationError("ERKStepCreate failed");
+    void* memory = erk_.get();
+    Check(ERKStepSetUserData(memory, &rhs_), "ERKStepSetUserData");
+    Check(ERKStepSetErrHandlerFn(memory, &ErkStepper::ErrorHandler, this), "ERKStepSetErrHandlerFn");
+    Check(ERKStepSStolerances(memory, options.rtol, options.atol), "ERKStepSStolerances");
+    Check(ERKStepSetMaxNumSteps(memory, options.max_steps_per_output), "ERKStepSetMaxNumSteps");
+    if (options.max_step > 0) Check(ERKStepSetMaxStep(memory, options.max_step), "ERKStepSetMaxStep");
+    if (options.method == Method::kRk4) {
+      if (!(options.fixed_step > 0)) throw IntegrationError("rk4 needs a positive fixed step");
+      // Zonneveld's 4(3) pair: its solution weights are the classical RK4's (b5 = 0), so at a fixed
+      // step it is RK4 with one stage spent on an unused error estimate. (A 4-stage RK4 table of
+      // our own ran at 3 RHS evaluations per step under SUNDIALS 6.4.1, reusing a stale stage,
+      // and went unstable at |h λ| = 2.)
+      Check(ERKStepSetTableNum(memory, ARKODE_ZONNEVELD_5_3_4), "ERKStepSetTableNum");
+      Check(ERKStepSetFixedStep(memory, options.fixed_step), "ERKStepSetFixedStep");
+    }
+  }
+
+  double AdvanceTo(double t_out) override {
+    double reached = t_;
+    const int flag = ERKStepEvolve(erk_.get(), t_out, state_.y.get(), &reached, ARK_NORMAL);
+    rhs_.RethrowPending();
+    if (flag < 0) {
+      double step = 0.0;
+      ERKStepGetLastStep(erk_.get(), &step);
+      throw IntegrationError(
+          fmt::format("ARKODE ({}) failed at t = {:.6g} (last step {:.3g}): {}", ToString(method_), reached, step,
+                      FlagName(flag)));
+    }
+    t_ = reached;
+    return reached;
+  }
+
+  const double* state() const override { return N_VGetArrayPointer(state_.y.get()); }
+
+  IntegratorStats Stats() const override {
+    IntegratorStats stats;
+    void* memory = erk_.get();
+    ERKStepGetNumSteps(memory, &stats.steps);
+    ERKStepGetNumRhsEvals(memory, &stats.rhs_evaluations);
+    ERKStepGetNumErrTestFails(memory, &stats.error_test_failures);
+    ERKStepGetLastStep(memory, &stats.last_step);
+    return stats;
+  }
+
+ private:
+  static void ErrorHandler(int code, const char* module, const char* function, char* message, void* user) {
+    // Only log here: throwing through ARKODE's C frames is undefined behaviour.
+    static_cast<ErkStepper*>(user)->logger_->debug("{} {} ({}): {}", module, function, code, message);
+  }
+
+  static void Check(int flag, const char* call) {
+    if (flag < 0) throw IntegrationError(fmt::format("{} failed: {}", call, FlagName(flag)));
+  }
+
+  // Declaration order = reverse destruction order: ARKODE first, the context (in state_) last.
+  LinearRhs rhs_;
+  SerialState state_;
+  std::shared_ptr<spdlog::logger> logger_;
+  Method method_;
+  double t_;
+  std::unique_ptr<void, ErkDeleter> erk_;
+};
+
+}  // namespace
+
+std::unique_ptr<Stepper> MakeErkStepper(LinearRhs rhs, const Eigen::VectorXd& x0, double t0,
+                                        const IntegratorOptions& options, std::shared_ptr<spdlog::logger> logger) {
+  return std::make_unique<ErkStepper>(std::move(rhs), x0, t0, options, std::move(logger));
+}
+
+}  // namespace pdeode::simulation::detail
