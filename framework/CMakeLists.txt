@@ -15,6 +15,7 @@ add_library(pdeode_framework SHARED
   src/plugin/registry.cpp
   src/plugin/checked_model.cpp
   src/scenario/scenario.cpp
+  src/storage/chunk_codec.cpp
   src/storage/design_record.cpp
   src/storage/h5_file.cpp
   src/storage/run_file.cpp
@@ -41,7 +42,7 @@ target_compile_definitions(pdeode_framework
   PRIVATE PDEODE_PLUGIN_SUBDIR="${PDEODE_PLUGIN_SUBDIR}")
 target_link_libraries(pdeode_framework
   PUBLIC Boost::headers Eigen3::Eigen spdlog::spdlog ${CMAKE_DL_LIBS}
-  PRIVATE yaml-cpp PkgConfig::MUPARSER hdf5::hdf5 pdeode_warnings
+  PRIVATE yaml-cpp PkgConfig::MUPARSER hdf5::hdf5 ZLIB::ZLIB Threads::Threads pdeode_warnings
           SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 

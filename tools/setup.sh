@@ -18,6 +18,7 @@ packages=(
   libboost-dev             # Boost.DLL (header-only)
   libspdlog-dev libfmt-dev # logging
   libhdf5-dev              # HDF5 C and C++ API
+  zlib1g-dev               # deflate of run-file chunks on a worker thread
   libyaml-cpp-dev          # scenario files
   libcli11-dev             # command line
   libgtest-dev libgmock-dev

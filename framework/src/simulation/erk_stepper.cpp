@@ -1,6 +1,6 @@
 /// ARKODE ERKStep for hyperbolic loops (waves, transport), whose step is limited by the
 /// discretisation's CFL condition, not by stiffness: the classical fourth-order Runge–Kutta
-/// method at a fixed step (`kRk4`), or ARKODE's default adaptive embedded pair (`kErk`).
+/// method at a fixed step (`kRk4`), or the adaptive Dormand–Prince 5(4) pair (`kErk`).
 #include <arkode/arkode_erkstep.h>
 #include <fmt/format.h>
 
@@ -43,6 +43,10 @@ class ErkStepper final : public Stepper {
       // and went unstable at |h λ| = 2.)
       Check(ERKStepSetTableNum(memory, ARKODE_ZONNEVELD_5_3_4), "ERKStepSetTableNum");
       Check(ERKStepSetFixedStep(memory, options.fixed_step), "ERKStepSetFixedStep");
+    } else {
+      // Dormand–Prince 5(4), scipy's RK45: on Example 5.2 at rtol 1e-8 it takes 30,676 steps
+      // where ARKODE's default fourth-order pair takes 130,505.
+      Check(ERKStepSetTableNum(memory, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
     }
   }
 

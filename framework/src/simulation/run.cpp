@@ -259,8 +259,9 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
   return options;
 }
 
-/// Integrates to t_end, recording every output time; flushes twice a second so a killed run
-/// leaves a readable prefix (and short runs don't pay for recompressing partial chunks).
+/// Integrates to t_end, recording every output time; flushes what is compressed twice a second so
+/// a killed run leaves a readable prefix (and short runs don't pay for recompressing partial
+/// chunks), without waiting for the compression of the rest.
 IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, const Signals& signals,
                           const IntegratorOptions& integrator_options, TrajectoryRecorder& recorder,
                           RunFileWriter& file, const RunOptions& options) {
@@ -279,7 +280,7 @@ IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, cons
     integrator.AdvanceTo(t);
     recorder.Record(t, integrator.state());
     if (Seconds(last_flush) > 0.5) {
-      file.Flush();
+      file.FlushCompleted();
       last_flush = Clock::now();
     }
     if (options.progress) options.progress(t, t_end);

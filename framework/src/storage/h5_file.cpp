@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "chunk_codec.h"
 #include "pdeode/core/error.h"
 #include "pdeode/storage/h5_handle.h"
 
@@ -267,27 +268,38 @@ Eigen::MatrixXd H5File::ReadMatrix(const std::string& path) const {
 }
 
 void H5File::Flush() {
-  for (RowAppender* appender : appenders_) appender->WriteBuffered();
+  for (RowAppender* appender : appenders_) appender->WriteBuffered(true);
+  errno = 0;
+  if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) Fail("/", "cannot flush" + SystemReason());
+}
+
+void H5File::FlushCompleted() {
+  for (RowAppender* appender : appenders_) appender->WriteBuffered(false);
   errno = 0;
   if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) Fail("/", "cannot flush" + SystemReason());
 }
 
 H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int width, int chunk_rows)
-    : file_(file), path_(path), width_(width), chunk_rows_(chunk_rows) {
-  buffer_.resize(static_cast<std::size_t>(chunk_rows) * static_cast<std::size_t>(width));
+    : file_(file),
+      path_(path),
+      width_(width),
+      chunk_rows_(chunk_rows > 0 ? chunk_rows : std::clamp((1 << 17) / std::max(width, 1), 1, 64)),
+      compress_(file.compress_rows_) {
+  buffer_.assign(static_cast<std::size_t>(chunk_rows_) * static_cast<std::size_t>(width), 0.0);
   file.appenders_.push_back(this);
   file.EnsureGroup(Parent(path));
   const hsize_t dims[2] = {0, static_cast<hsize_t>(width)};
   const hsize_t max_dims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(width)};
   Handle space(H5Screate_simple(2, dims, max_dims), H5Sclose);
   Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows), static_cast<hsize_t>(std::max(width, 1))};
+  const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows_), static_cast<hsize_t>(std::max(width, 1))};
   H5Pset_chunk(properties.get(), 2, chunk);
-  if (file.compress_rows_) {
+  if (compress_) {
     // Shuffle first: the bytes of neighbouring doubles (exponents together) compress better and
     // faster than the doubles themselves; level 1 because runs are written as they integrate.
+    // The chunks are encoded by storage_detail::ShuffleDeflate; this pipeline decodes them.
     H5Pset_shuffle(properties.get());
-    H5Pset_deflate(properties.get(), 1);
+    H5Pset_deflate(properties.get(), kDeflateLevel);
   }
   dataset_ = H5Dcreate2(file.file_, path.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
                         properties.get(), H5P_DEFAULT);
@@ -296,10 +308,11 @@ H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int widt
 
 H5File::RowAppender::~RowAppender() {
   try {
-    WriteBuffered();
+    WriteBuffered(true);
   } catch (const std::exception&) {
     // A destructor must not throw; the rows already in the file stay readable.
   }
+  pending_.clear();  // waits for compressions still running
   auto& list = file_.appenders_;
   list.erase(std::remove(list.begin(), list.end(), this), list.end());
   if (dataset_ >= 0) H5Dclose(dataset_);
@@ -308,25 +321,65 @@ H5File::RowAppender::~RowAppender() {
 void H5File::RowAppender::Append(const Eigen::Ref<const Eigen::RowVectorXd>& row) {
   if (row.size() != width_) file_.Fail(path_, fmt::format("row of width {}, expected {}", row.size(), width_));
   std::copy(row.data(), row.data() + width_, buffer_.begin() + static_cast<std::ptrdiff_t>(buffered_) * width_);
-  if (++buffered_ == chunk_rows_) WriteBuffered();
+  if (++buffered_ < chunk_rows_) return;
+  ++full_chunks_;
+  std::vector<double> full(buffer_.size(), 0.0);
+  full.swap(buffer_);
+  buffered_ = 0;
+  Submit(std::move(full), full_chunks_ * chunk_rows_);
+  WriteReady(false);
+  // Bounded memory: when zlib falls behind, the caller waits for the oldest chunk.
+  while (pending_.size() > 2) WriteFront();
 }
 
-void H5File::RowAppender::WriteBuffered() {
-  if (buffered_ == 0) return;
-  const hsize_t new_dims[2] = {static_cast<hsize_t>(rows_ + buffered_), static_cast<hsize_t>(width_)};
-  if (H5Dset_extent(dataset_, new_dims) < 0) file_.Fail(path_, "cannot extend dataset");
-  Handle space(H5Dget_space(dataset_), H5Sclose);
-  const hsize_t start[2] = {static_cast<hsize_t>(rows_), 0};
-  const hsize_t count[2] = {static_cast<hsize_t>(buffered_), static_cast<hsize_t>(width_)};
-  H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
-  Handle memory(H5Screate_simple(2, count, nullptr), H5Sclose);
+void H5File::RowAppender::Submit(std::vector<double> values, std::int64_t rows_after) {
+  const std::int64_t index = (rows_after - 1) / chunk_rows_;
+  if (compress_) {
+    pending_.push_back({index, rows_after, std::async(std::launch::async, [values = std::move(values)] {
+                          return storage_detail::ShuffleDeflate(values, kDeflateLevel);
+                        })});
+  } else {
+    pending_.push_back({index, rows_after, std::async(std::launch::deferred, [values = std::move(values)] {
+                          const auto* bytes = reinterpret_cast<const std::uint8_t*>(values.data());
+                          return std::vector<std::uint8_t>(bytes, bytes + values.size() * sizeof(double));
+                        })});
+  }
+}
+
+void H5File::RowAppender::WriteFront() {
+  PendingChunk chunk = std::move(pending_.front());
+  pending_.pop_front();
+  const std::vector<std::uint8_t> bytes = chunk.bytes.get();  // rethrows a zlib failure
   errno = 0;
-  if (width_ > 0 &&
-      H5Dwrite(dataset_, H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, buffer_.data()) < 0) {
+  if (chunk.rows_after > extent_) {
+    const hsize_t new_dims[2] = {static_cast<hsize_t>(chunk.rows_after), static_cast<hsize_t>(width_)};
+    if (H5Dset_extent(dataset_, new_dims) < 0) file_.Fail(path_, "cannot extend dataset" + SystemReason());
+    extent_ = chunk.rows_after;
+  }
+  if (width_ == 0) return;
+  const hsize_t offset[2] = {static_cast<hsize_t>(chunk.index * chunk_rows_), 0};
+  // Filter mask 0: every filter of the dataset's pipeline was applied.
+  if (H5Dwrite_chunk(dataset_, H5P_DEFAULT, 0, offset, bytes.size(), bytes.data()) < 0) {
     file_.Fail(path_, "cannot append rows" + SystemReason());
   }
-  rows_ += buffered_;
-  buffered_ = 0;
+}
+
+void H5File::RowAppender::WriteReady(bool wait) {
+  while (!pending_.empty() &&
+         (wait || pending_.front().bytes.wait_for(std::chrono::seconds(0)) != std::future_status::timeout)) {
+    WriteFront();
+  }
+}
+
+void H5File::RowAppender::WriteBuffered(bool wait) {
+  // The current chunk so far, padded with zeros: HDF5 stores edge chunks at full size and never
+  // shows the rows beyond the extent. A later full chunk replaces it (the queue is in order).
+  const std::int64_t rows_now = rows();
+  if (wait && buffered_ > 0 && rows_now > partial_rows_) {
+    Submit(buffer_, rows_now);
+    partial_rows_ = rows_now;
+  }
+  WriteReady(wait);
 }
 
 }  // namespace pdeode

@@ -187,6 +187,8 @@ void RunFileWriter::MarkFailed(const std::string& reason) noexcept {
 
 void RunFileWriter::Flush() { file_.Flush(); }
 
+void RunFileWriter::FlushCompleted() { file_.FlushCompleted(); }
+
 void WriteAnalysis(const std::filesystem::path& path, const AnalysisRecord& analysis) {
   H5File file(path, H5File::Mode::kReadWrite);
   const char* group = run_layout::kAnalysis;

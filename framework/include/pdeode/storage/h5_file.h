@@ -9,7 +9,9 @@
 #include <Eigen/Dense>
 
 #include <cstdint>
+#include <deque>
 #include <filesystem>
+#include <future>
 #include <string>
 #include <vector>
 
@@ -40,40 +42,67 @@ class H5File {
   double GetRealAttribute(const std::string& object, const std::string& name) const;
   Eigen::MatrixXd ReadMatrix(const std::string& path) const;
   bool Exists(const std::string& path) const;
+  /// Writes every row appended so far (waiting for their compression) and flushes the file.
   void Flush();
+  /// Writes the full chunks whose compression has finished and flushes: what a kill leaves
+  /// readable, without making the caller wait for zlib. Chunks are written once, full: a
+  /// rewritten chunk frees file space that HDF5 may reuse before the next flush, and a killed
+  /// writer's index would then point at other data.
+  void FlushCompleted();
 
   /// The filter of the row streams created from now on: byte shuffle + deflate level 1 (the
   /// default), or none.
   void SetRowCompression(bool compress) { compress_rows_ = compress; }
 
   /// A dataset of shape (rows × width) that grows by appending rows; chunked, and compressed
-  /// unless SetRowCompression(false).
-  /// Rows are buffered up to one chunk (so memory is bounded by the chunk, not the horizon) and
-  /// written when the chunk is full or the file is flushed.
+  /// unless SetRowCompression(false). Rows are buffered up to one chunk; a full chunk is
+  /// compressed on another thread (shuffle + deflate, exactly HDF5's filters) and written with
+  /// H5Dwrite_chunk when done, so the caller does not wait for zlib. At most two chunks per
+  /// dataset are in flight (memory is bounded by three chunks, not the horizon); HDF5 itself is
+  /// only called from the owner's thread.
   class RowAppender {
    public:
-    RowAppender(H5File& file, const std::string& path, int width, int chunk_rows = 64);
+    /// `chunk_rows` 0: 64 rows, fewer for wide rows so that a chunk holds about 1 MiB (a wide
+    /// profile's chunk then fills within a few outputs, which bounds what a kill loses).
+    RowAppender(H5File& file, const std::string& path, int width, int chunk_rows = 0);
     ~RowAppender();
     RowAppender(const RowAppender&) = delete;
     RowAppender& operator=(const RowAppender&) = delete;
     void Append(const Eigen::Ref<const Eigen::RowVectorXd>& row);
-    std::int64_t rows() const { return rows_ + buffered_; }
-    /// Writes the buffered rows (called by H5File::Flush).
-    void WriteBuffered();
+    std::int64_t rows() const { return full_chunks_ * chunk_rows_ + buffered_; }
+    /// With `wait`: every row appended so far goes into the file (the current chunk padded; it is
+    /// rewritten only if rows follow). Without: the full chunks whose compression has finished.
+    /// (H5File::Flush / FlushCompleted.)
+    void WriteBuffered(bool wait = true);
 
    private:
+    /// One chunk on its way to the file: chunk `index`, whose rows end at `rows_after`.
+    struct PendingChunk {
+      std::int64_t index;
+      std::int64_t rows_after;
+      std::future<std::vector<std::uint8_t>> bytes;
+    };
+    void Submit(std::vector<double> values, std::int64_t rows_after);
+    void WriteFront();
+    void WriteReady(bool wait);
+
     H5File& file_;
     std::string path_;
     std::int64_t dataset_{-1};
     int width_{0};
     int chunk_rows_{0};
-    std::int64_t rows_{0};      ///< rows in the file
-    int buffered_{0};           ///< rows waiting in buffer_
+    bool compress_{true};
+    std::int64_t full_chunks_{0};   ///< chunks filled (submitted or written)
+    std::int64_t extent_{0};        ///< rows of the dataset in the file
+    std::int64_t partial_rows_{0};  ///< rows_after of the last partial chunk submitted
+    int buffered_{0};               ///< rows of the current chunk in buffer_
     std::vector<double> buffer_;
+    std::deque<PendingChunk> pending_;
   };
 
  private:
   friend class RowAppender;
+  static constexpr int kDeflateLevel = 1;
   [[noreturn]] void Fail(const std::string& object, const std::string& what) const;
   std::filesystem::path path_;
   std::int64_t file_{-1};

@@ -93,6 +93,8 @@ class RunFileWriter {
   /// Records the failure and flushes what was written; never throws (it runs while unwinding).
   void MarkFailed(const std::string& reason) noexcept;
   void Flush();
+  /// H5File::FlushCompleted: what is compressed goes to disk; the integrator does not wait.
+  void FlushCompleted();
 
  private:
   H5File file_;
