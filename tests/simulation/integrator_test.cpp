@@ -95,6 +95,42 @@ TEST(Rk4, StableStepKeepsAFastDampedSpectrumBoundedAndALargerOneDoesNot) {
   EXPECT_GT(Integrate(a, x0, 2.0, Rk4(1.1 * 2.0 * std::sqrt(2.0) / omega_max)).norm(), 1e3 * x0.norm());
 }
 
+/// Second-order upwind transport z_t + z_x = 0 on N cells with zero inflow:
+/// A = −(3I − 4S + S²)/(2Δx), S the shift. Triangular: every eigenvalue is −1.5/Δx, but the
+/// symbol −(3 − 4e^{−iθ} + e^{−2iθ})/(2Δx) reaches −4/Δx at θ = π, and RK4 at Courant number
+/// ν = h/Δx needs ν ≲ 0.70 (R(−4ν) ≤ 1).
+Sparse UpwindTransport(int cells) {
+  const double dx = 1.0 / cells;
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int j = 0; j < cells; ++j) {
+    entries.emplace_back(j, j, -3.0 / (2 * dx));
+    if (j >= 1) entries.emplace_back(j, j - 1, 4.0 / (2 * dx));
+    if (j >= 2) entries.emplace_back(j, j - 2, -1.0 / (2 * dx));
+  }
+  Sparse a(cells, cells);
+  a.setFromTriplets(entries.begin(), entries.end());
+  return a;
+}
+
+TEST(Rk4, ProbeCutsTheStepOfANonNormalTransportBelowItsSpectralRadiusBound) {
+  const int cells = 100;
+  const Sparse a = UpwindTransport(cells);
+  const double dt_output = 0.1;
+  const double h = StableRk4Step(a, dt_output);
+  // ν = h / Δx inside RK4's bound for the symbol, and not needlessly small. (Arnoldi's ρ for
+  // this defective matrix lands anywhere in its pseudospectrum; the probe decides.)
+  EXPECT_LE(h * cells, 0.70);
+  EXPECT_GE(h * cells, 0.2);
+  // A smooth pulse halfway across the line: bounded at the chosen step.
+  Eigen::VectorXd x0(cells);
+  for (int j = 0; j < cells; ++j) x0(j) = std::sin(M_PI * (j + 0.5) / cells);
+  EXPECT_LE(Integrate(a, x0, 0.5, Rk4(h)).norm(), x0.norm());
+  // The step from the true spectral radius 1.5/Δx (ν = 0.9 · 2.6156 / 1.5 ≈ 1.57) amplifies the
+  // grid's shortest waves by |R(−4ν)| ≈ 38 a step while they cross: what the probe catches.
+  const double from_rho = 0.9 * kRk4StableRadius / (1.5 * cells);
+  EXPECT_GT(Integrate(a, x0, 0.5, Rk4(from_rho)).norm(), 1e6 * x0.norm());
+}
+
 TEST(Rk4, StepOfAZeroMatrixIsTheOutputInterval) {
   EXPECT_EQ(StableRk4Step(Sparse(3, 3), 0.05), 0.05);
 }

@@ -1,6 +1,8 @@
 // What `pdeode run` leaves behind when things go wrong, and that it is reproducible:
 //  - a run killed with SIGKILL leaves a readable prefix whose status is not `complete`;
-//  - two runs of one scenario write bitwise identical trajectories (BDF+KLU and Adams);
+//  - two runs of one scenario write bitwise identical trajectories (BDF+KLU and RK4);
+//  - RK4 on a non-normal transport line stays bounded (the stability probe of its step);
+//  - storage.compression none and deflate store the same numbers;
 //  - bad scenario sections / outputs give exit code 2, one `pdeode: error:` line naming the
 //    place, and no file that claims completeness (an existing file is left byte-identical).
 
@@ -165,6 +167,29 @@ TEST(BadScenario, NegativeEndTime) {
   ExpectNothingComplete(file);
   ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "simulation.t_end=-5"}, {"simulation.t_end"});
   ExpectNothingComplete(file);
+}
+
+TEST(TransportRk4, AnOpenDelayLineWithAProfileStaysBoundedAndMatchesBdf) {
+  // Second-order upwind transport is non-normal: at N = 50 the step from its spectral radius
+  // (Courant number 1.57, capped to 1.0 by dt_output) blew the profile up to 9e7; the stability
+  // probe cuts it to 0.5. z(x, 0) = x (1 − x) (peak 1/4) leaves the line at speed 1.
+  const ScratchDir scratch;
+  const std::string scenario = std::string(PDEODE_SOURCE_DIR) + "/scenarios/compare_transport_delay.yaml";
+  const std::vector<std::string> sets = {"pde.resolution=50", "simulation.loop=open", "simulation.t_end=5",
+                                         "simulation.initial_profiles.z=x*(1-x)"};
+  auto with = [&](const std::string& integrator) {
+    auto all = sets;
+    all.push_back("simulation.integrator=" + integrator);
+    return all;
+  };
+  RunOk(scenario, scratch / "rk4.h5", with("rk4"));
+  RunOk(scenario, scratch / "bdf.h5", with("bdf"));
+  const H5File a(scratch / "rk4.h5", H5File::Mode::kReadOnly), b(scratch / "bdf.h5", H5File::Mode::kReadOnly);
+  EXPECT_LE(a.GetRealAttribute("/", "integrator_step") * 50, 0.70);  // ν within RK4's bound
+  // The discrete maximum principle of the exact shift, up to the scheme's small overshoot.
+  EXPECT_LE(a.ReadMatrix("/trajectory/z/z").cwiseAbs().maxCoeff(), 0.2501);
+  // Measured: 8e-6 (both integrate the same semi-discrete system).
+  EXPECT_LT((a.ReadMatrix("/trajectory/w") - b.ReadMatrix("/trajectory/w")).cwiseAbs().maxCoeff(), 1e-4);
 }
 
 /// The number of HDF5 filters on a dataset (shuffle and deflate: 2).

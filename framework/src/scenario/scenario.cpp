@@ -248,7 +248,9 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
   if (simulation.rtol >= 1.0) {
     node.Required("rtol").Fail(fmt::format("expected a relative tolerance below 1, got {:g}", simulation.rtol));
   }
+  simulation.integrator_at = node.Locate();
   if (auto value = node.Optional("integrator")) {
+    simulation.integrator_at = value->Locate();
     const std::string name = value->AsChoice({"auto", "bdf", "rk4", "erk", "adams"});
     simulation.integrator = name == "auto"  ? SimulationSection::Integrator::kAuto
                             : name == "bdf" ? SimulationSection::Integrator::kBdf

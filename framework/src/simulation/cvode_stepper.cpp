@@ -1,5 +1,5 @@
 /// CVODE: BDF with KLU and the exact constant Jacobian (parabolic loops), or Adams–Moulton with
-/// fixed-point iteration (kept for comparison; ERK is the default for hyperbolic loops).
+/// fixed-point iteration (kept for comparison; RK4 is the default for hyperbolic loops).
 #include <cvode/cvode.h>
 #include <fmt/format.h>
 #include <sunlinsol/sunlinsol_klu.h>

@@ -2,9 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
 
-#include "pdeode/analysis/spectrum.h"
 #include "pdeode/core/logging.h"
 #include "stepper.h"
 
@@ -71,17 +69,6 @@ SerialState::SerialState(const Eigen::VectorXd& x0) : context(new SUNContext), s
 }
 
 }  // namespace detail
-
-double StableRk4Step(const Eigen::SparseMatrix<double>& a, double dt_output, double* spectral_radius) {
-  const double rho = analysis::SpectralRadius(a);
-  if (spectral_radius != nullptr) *spectral_radius = rho;
-  if (!std::isfinite(rho)) return 0.0;
-  if (rho == 0.0) return dt_output;
-  const double stable = 0.9 * kRk4StableRadius / rho;
-  // Whole steps per output interval: the outputs are RK4 steps, not interpolants.
-  const double per_output = std::ceil(dt_output / stable);
-  return dt_output / per_output;
-}
 
 LinearOdeIntegrator::LinearOdeIntegrator(const Eigen::SparseMatrix<double>& a,
                                          const Eigen::SparseMatrix<double>& b_ex, Forcing forcing,

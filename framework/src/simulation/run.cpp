@@ -241,19 +241,31 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
   options.max_step = scenario.simulation.max_step;
   if (method == Method::kRk4) {
     double rho = 0.0;
+    int reductions = 0;
     const double dt = scenario.simulation.dt_output;
-    options.fixed_step = StableRk4Step(a, dt, &rho);
+    options.fixed_step = StableRk4Step(a, dt, &rho, &reductions);
     if (options.fixed_step == 0.0) {
-      logger->warn("rk4: the spectral radius of the closed loop could not be estimated (Arnoldi did not "
-                   "converge); integrating with the adaptive explicit pair (erk) under rtol/atol instead");
+      logger->warn("rk4: no stable step found (the spectral radius of the closed loop could not be estimated, or "
+                   "the stability probe kept failing); integrating with the adaptive explicit pair (erk) under "
+                   "rtol/atol instead");
       options.method = Method::kErk;
     } else {
       if (options.max_step > 0 && options.fixed_step > options.max_step) {
         options.fixed_step = dt / std::ceil(dt / options.max_step);
       }
+      const double per_output = std::round(dt / options.fixed_step);
+      if (per_output > static_cast<double>(options.max_steps_per_output)) {
+        scenario.simulation.integrator_at.Fail(fmt::format(
+            "rk4 needs {:.3g} steps per output interval (step {:.3g}, |lambda|max {:.3g}), more than the {} "
+            "allowed: choose integrator bdf for this loop, or lower pde.resolution",
+            per_output, options.fixed_step, rho, options.max_steps_per_output));
+      }
+      if (reductions > 0) {
+        logger->info("rk4: the stability probe cut the step {} time(s) by 0.7 below 0.9 * 2.6156 / rho (a "
+                     "non-normal closed loop)", reductions);
+      }
       logger->info("rk4: fixed step {:.4g} ({} per output), |h lambda|max = {:.3g} (stable up to {:.4g})",
-                   options.fixed_step, std::llround(dt / options.fixed_step), options.fixed_step * rho,
-                   kRk4StableRadius);
+                   options.fixed_step, static_cast<long>(per_output), options.fixed_step * rho, kRk4StableRadius);
     }
   }
   return options;

@@ -286,7 +286,6 @@ H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int widt
       chunk_rows_(chunk_rows > 0 ? chunk_rows : std::clamp((1 << 17) / std::max(width, 1), 1, 64)),
       compress_(file.compress_rows_) {
   buffer_.assign(static_cast<std::size_t>(chunk_rows_) * static_cast<std::size_t>(width), 0.0);
-  file.appenders_.push_back(this);
   file.EnsureGroup(Parent(path));
   const hsize_t dims[2] = {0, static_cast<hsize_t>(width)};
   const hsize_t max_dims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(width)};
@@ -304,6 +303,9 @@ H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int widt
   dataset_ = H5Dcreate2(file.file_, path.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
                         properties.get(), H5P_DEFAULT);
   if (dataset_ < 0) file.Fail(path, "cannot create extendible dataset");
+  // Last: a constructor that throws must not leave its address in the file's list.
+  file.appenders_.push_back(this);
+  last_write_ = std::chrono::steady_clock::now();
 }
 
 H5File::RowAppender::~RowAppender() {
@@ -333,6 +335,7 @@ void H5File::RowAppender::Append(const Eigen::Ref<const Eigen::RowVectorXd>& row
 }
 
 void H5File::RowAppender::Submit(std::vector<double> values, std::int64_t rows_after) {
+  if (failed_) return;
   const std::int64_t index = (rows_after - 1) / chunk_rows_;
   if (compress_) {
     pending_.push_back({index, rows_after, std::async(std::launch::async, [values = std::move(values)] {
@@ -349,23 +352,36 @@ void H5File::RowAppender::Submit(std::vector<double> values, std::int64_t rows_a
 void H5File::RowAppender::WriteFront() {
   PendingChunk chunk = std::move(pending_.front());
   pending_.pop_front();
-  const std::vector<std::uint8_t> bytes = chunk.bytes.get();  // rethrows a zlib failure
-  errno = 0;
-  if (chunk.rows_after > extent_) {
-    const hsize_t new_dims[2] = {static_cast<hsize_t>(chunk.rows_after), static_cast<hsize_t>(width_)};
-    if (H5Dset_extent(dataset_, new_dims) < 0) file_.Fail(path_, "cannot extend dataset" + SystemReason());
-    extent_ = chunk.rows_after;
-  }
-  if (width_ == 0) return;
-  const hsize_t offset[2] = {static_cast<hsize_t>(chunk.index * chunk_rows_), 0};
-  // Filter mask 0: every filter of the dataset's pipeline was applied.
-  if (H5Dwrite_chunk(dataset_, H5P_DEFAULT, 0, offset, bytes.size(), bytes.data()) < 0) {
-    file_.Fail(path_, "cannot append rows" + SystemReason());
+  try {
+    const std::vector<std::uint8_t> bytes = chunk.bytes.get();  // rethrows a zlib failure
+    errno = 0;
+    const std::int64_t before = extent_;
+    // The chunk must lie inside the extent when it is written.
+    if (chunk.rows_after > extent_) {
+      const hsize_t new_dims[2] = {static_cast<hsize_t>(chunk.rows_after), static_cast<hsize_t>(width_)};
+      if (H5Dset_extent(dataset_, new_dims) < 0) file_.Fail(path_, "cannot extend dataset" + SystemReason());
+      extent_ = chunk.rows_after;
+    }
+    const hsize_t offset[2] = {static_cast<hsize_t>(chunk.index * chunk_rows_), 0};
+    // Filter mask 0: every filter of the dataset's pipeline was applied.
+    if (width_ > 0 && H5Dwrite_chunk(dataset_, H5P_DEFAULT, 0, offset, bytes.size(), bytes.data()) < 0) {
+      const std::string reason = SystemReason();
+      // Back to the rows that are there: a failed write never leaves rows that read back as zeros.
+      const hsize_t old_dims[2] = {static_cast<hsize_t>(before), static_cast<hsize_t>(width_)};
+      if (H5Dset_extent(dataset_, old_dims) >= 0) extent_ = before;
+      file_.Fail(path_, "cannot append rows" + reason);
+    }
+    last_write_ = std::chrono::steady_clock::now();
+  } catch (...) {
+    // Nothing after a lost chunk is written: the dataset keeps the rows before it.
+    failed_ = true;
+    pending_.clear();
+    throw;
   }
 }
 
 void H5File::RowAppender::WriteReady(bool wait) {
-  while (!pending_.empty() &&
+  while (!failed_ && !pending_.empty() &&
          (wait || pending_.front().bytes.wait_for(std::chrono::seconds(0)) != std::future_status::timeout)) {
     WriteFront();
   }
@@ -374,8 +390,11 @@ void H5File::RowAppender::WriteReady(bool wait) {
 void H5File::RowAppender::WriteBuffered(bool wait) {
   // The current chunk so far, padded with zeros: HDF5 stores edge chunks at full size and never
   // shows the rows beyond the extent. A later full chunk replaces it (the queue is in order).
+  // Without `wait` only a stream that has written nothing for kSlowStream seconds (a slow run:
+  // seconds per output) submits its partial chunk, so a kill loses at most that much of it.
   const std::int64_t rows_now = rows();
-  if (wait && buffered_ > 0 && rows_now > partial_rows_) {
+  const bool slow = std::chrono::steady_clock::now() - last_write_ > std::chrono::seconds(kSlowStreamSeconds);
+  if ((wait || (slow && pending_.empty())) && buffered_ > 0 && rows_now > partial_rows_) {
     Submit(buffer_, rows_now);
     partial_rows_ = rows_now;
   }

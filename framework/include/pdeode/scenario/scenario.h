@@ -118,6 +118,7 @@ struct SimulationSection {
   std::vector<std::string> disturbance;  ///< actuator: added to the control u(t)
   std::map<std::string, std::string> initial_profiles;  ///< profile name → expression in x
   InputLocation input_at, disturbance_at;  ///< `simulation.input`, `simulation.disturbance`
+  InputLocation integrator_at;             ///< `simulation.integrator` (or the section when absent)
 };
 const char* ToString(SimulationSection::Integrator integrator);
 

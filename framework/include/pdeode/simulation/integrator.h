@@ -8,11 +8,11 @@
 ///    hyperbolic problems, whose step is bounded by the CFL condition, not by stiffness, and where
 ///    BDF's numerical damping would smear the wave. The caller chooses the step (StableRk4Step);
 ///    rtol and atol do not apply.
-///  - `kErk` (ARKODE ERKStep): ARKODE's default adaptive explicit pair under rtol/atol. On a wave
+///  - `kErk` (ARKODE ERKStep): the adaptive Dormand–Prince 5(4) pair under rtol/atol. On a wave
 ///    the tolerance makes it resolve every discrete mode in time, the unphysical fastest ones too:
-///    about 60 times the steps of `kRk4` on Example 5.2 (docs/integrators.md).
+///    about 10 times the steps of `kRk4` on Example 5.2 (docs/integrators.md).
 ///  - `kAdams` (CVODE): Adams–Moulton with fixed-point iteration; the hyperbolic choice before
-///    ERK, kept for comparison (its order-12 history costs more per step than the RHS does).
+///    RK4, kept for comparison (its order-12 history costs more per step than the RHS does).
 /// Every SUNDIALS handle is owned RAII; no exception crosses a C callback (it is stored and
 /// rethrown after the solver returns); a solver failure is an IntegrationError with t and the flag.
 /// The steppers themselves are in framework/src/simulation (cvode_stepper.cpp, erk_stepper.cpp).
@@ -67,9 +67,13 @@ class Stepper;
 inline constexpr double kRk4StableRadius = 2.6156;
 
 /// The fixed RK4 step for ẋ = A x between outputs dt_output apart: 0.9 kRk4StableRadius / ρ(A)
-/// (ρ by Arnoldi, analysis::SpectralRadius), rounded down to divide dt_output, and at most
-/// dt_output. Returns 0 when ρ(A) could not be estimated. `spectral_radius` receives ρ(A).
-double StableRk4Step(const Eigen::SparseMatrix<double>& a, double dt_output, double* spectral_radius = nullptr);
+/// (ρ by Arnoldi, analysis::SpectralRadius), reduced by 0.7 while a probe of the discrete
+/// propagator grows faster at that step than at half of it (a non-normal A, such as upwind
+/// transport, is unstable below 2.6156 / ρ), then rounded down to divide dt_output, and at most
+/// dt_output. Returns 0 when ρ(A) could not be estimated or the probe never passes.
+/// `spectral_radius` receives ρ(A), `probe_reductions` how often the probe cut the step.
+double StableRk4Step(const Eigen::SparseMatrix<double>& a, double dt_output, double* spectral_radius = nullptr,
+                     int* probe_reductions = nullptr);
 
 class LinearOdeIntegrator {
  public:

@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <filesystem>
@@ -45,9 +46,10 @@ class H5File {
   /// Writes every row appended so far (waiting for their compression) and flushes the file.
   void Flush();
   /// Writes the full chunks whose compression has finished and flushes: what a kill leaves
-  /// readable, without making the caller wait for zlib. Chunks are written once, full: a
-  /// rewritten chunk frees file space that HDF5 may reuse before the next flush, and a killed
-  /// writer's index would then point at other data.
+  /// readable, without making the caller wait for zlib. Partial chunks are written only by
+  /// Flush(), or by a stream that wrote nothing for 5 s: every rewrite of a chunk frees file
+  /// space that HDF5 may reuse before the next flush, and a killed writer's index could then
+  /// point at other data, so rewrites are kept rare.
   void FlushCompleted();
 
   /// The filter of the row streams created from now on: byte shuffle + deflate level 1 (the
@@ -59,7 +61,7 @@ class H5File {
   /// compressed on another thread (shuffle + deflate, exactly HDF5's filters) and written with
   /// H5Dwrite_chunk when done, so the caller does not wait for zlib. At most two chunks per
   /// dataset are in flight (memory is bounded by three chunks, not the horizon); HDF5 itself is
-  /// only called from the owner's thread.
+  /// only called from the owner's thread. After a failed chunk nothing more is written.
   class RowAppender {
    public:
     /// `chunk_rows` 0: 64 rows, fewer for wide rows so that a chunk holds about 1 MiB (a wide
@@ -98,6 +100,9 @@ class H5File {
     int buffered_{0};               ///< rows of the current chunk in buffer_
     std::vector<double> buffer_;
     std::deque<PendingChunk> pending_;
+    bool failed_{false};
+    std::chrono::steady_clock::time_point last_write_;
+    static constexpr int kSlowStreamSeconds = 5;
   };
 
  private:
