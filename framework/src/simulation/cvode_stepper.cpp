@@ -6,8 +6,6 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include <cstdlib>
-
 #include "stepper.h"
 
 namespace pdeode::simulation::detail {
@@ -26,12 +24,7 @@ struct CvodeDeleter {
   void operator()(void* memory) const { CVodeFree(&memory); }
 };
 
-std::string FlagName(long flag) {
-  char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
-  std::string result = name ? name : fmt::format("flag {}", flag);
-  std::free(name);
-  return result;
-}
+std::string FlagName(long flag) { return SundialsFlagName(&CVodeGetReturnFlagName, flag); }
 
 class CvodeStepper final : public Stepper {
  public:

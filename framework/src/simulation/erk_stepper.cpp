@@ -4,8 +4,6 @@
 #include <arkode/arkode_erkstep.h>
 #include <fmt/format.h>
 
-#include <cstdlib>
-
 #include "stepper.h"
 
 namespace pdeode::simulation::detail {
@@ -15,12 +13,7 @@ struct ErkDeleter {
   void operator()(void* memory) const { ERKStepFree(&memory); }
 };
 
-std::string FlagName(long flag) {
-  char* name = ERKStepGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
-  std::string result = name ? name : fmt::format("flag {}", flag);
-  std::free(name);
-  return result;
-}
+std::string FlagName(long flag) { return SundialsFlagName(&ERKStepGetReturnFlagName, flag); }
 
 class ErkStepper final : public Stepper {
  public:

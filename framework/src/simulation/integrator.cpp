@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
+
 
 #include "pdeode/core/logging.h"
 #include "stepper.h"
@@ -19,6 +21,13 @@ const char* ToString(Method method) {
 }
 
 namespace detail {
+
+std::string SundialsFlagName(char* (*name_of)(long), long flag) {
+  char* name = name_of(flag);
+  std::string result = name ? name : fmt::format("flag {}", flag);
+  std::free(name);
+  return result;
+}
 
 LinearRhs::LinearRhs(const Eigen::SparseMatrix<double>& a_in, const Eigen::SparseMatrix<double>& b_ex_in,
                      Forcing forcing_in)

@@ -9,6 +9,7 @@
 
 #include <exception>
 #include <memory>
+#include <string>
 
 #include "pdeode/simulation/integrator.h"
 
@@ -23,6 +24,9 @@ struct ContextDeleter {
 struct VectorDeleter {
   void operator()(_generic_N_Vector* v) const { N_VDestroy(v); }
 };
+
+/// The name of a solver's return flag from its GetReturnFlagName function (which mallocs it).
+std::string SundialsFlagName(char* (*name_of)(long), long flag);
 
 /// ẋ = A x + B_ex d(t). An exception of d(t) is kept in `pending` (it must not cross SUNDIALS'
 /// C frames) and rethrown by the stepper after the solver call returns.
