@@ -50,6 +50,11 @@ def main():
         if "z" in trajectory and len(trajectory["z"]) > 0:
             profile_name = sorted(trajectory["z"].keys())[0]
             profile = trajectory["z"][profile_name][:]
+            # storage.profiles.every = k: profile row i is output row i k (a killed run's
+            # datasets may also differ in length by a chunk).
+            t_profile = t[:: int(trajectory["z"][profile_name].attrs.get("every", 1))]
+            rows = min(t_profile.size, profile.shape[0])
+            t_profile, profile = t_profile[:rows], profile[:rows]
         x = run["grid/x"][:] if "grid/x" in run else None
         title = read_text_attribute(run, "scenario_file", args.file)
 
@@ -78,8 +83,8 @@ def main():
     ax.grid(alpha=0.3)
 
     ax = axes[1, 1]
-    if profile is not None and x is not None and profile.shape[1] == x.size:
-        image = ax.pcolormesh(x, t, profile, shading="auto", cmap="RdBu_r")
+    if profile is not None and x is not None and profile.shape[1] == x.size and profile.shape[0] > 1:
+        image = ax.pcolormesh(x, t_profile, profile, shading="auto", cmap="RdBu_r")
         fig.colorbar(image, ax=ax)
         ax.set_title(f"PDE profile {profile_name}(x, t)")
         ax.set_xlabel("x")

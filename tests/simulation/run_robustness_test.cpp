@@ -222,6 +222,71 @@ TEST(Storage, UncompressedRunStoresTheSameNumbers) {
   ExpectNothingComplete(scratch / "bad.h5");
 }
 
+/// Rows 0, k, 2k, ... and columns `columns` of a full trajectory.
+Eigen::MatrixXd EveryKthRow(const Eigen::MatrixXd& full, int k, const std::vector<int>& columns) {
+  Eigen::MatrixXd picked((full.rows() + k - 1) / k, static_cast<Eigen::Index>(columns.size()));
+  for (Eigen::Index i = 0; i < picked.rows(); ++i) {
+    for (std::size_t j = 0; j < columns.size(); ++j) picked(i, static_cast<Eigen::Index>(j)) = full(i * k, columns[j]);
+  }
+  return picked;
+}
+
+TEST(Storage, DecimatedProfilesAreTheFullRunsRowsAtTheChosenNodes) {
+  // The damped wave (two profiles) at N = 50: 51 nodes. nodes = 8 asks for stride ⌈50/7⌉ = 8:
+  // nodes 0, 8, ..., 48 and the last one, 50. every = 3 keeps output rows 0, 3, 6, ...
+  const ScratchDir scratch;
+  const auto full = scratch / "full.h5", thin = scratch / "thin.h5", none = scratch / "none.h5";
+  const std::vector<std::string> sets{"pde.resolution=50", "simulation.t_end=2"};
+  RunOk(Ex52(), full, sets);
+  auto thin_sets = sets;
+  thin_sets.insert(thin_sets.end(), {"storage.profiles.every=3", "storage.profiles.nodes=8"});
+  RunOk(Ex52(), thin, thin_sets);
+  const std::vector<int> expected_nodes{0, 8, 16, 24, 32, 40, 48, 50};
+  const H5File a(full, H5File::Mode::kReadOnly), b(thin, H5File::Mode::kReadOnly);
+  const Eigen::MatrixXd index = b.ReadMatrix("/grid/node_index");
+  ASSERT_EQ(index.size(), 8);
+  for (int j = 0; j < 8; ++j) EXPECT_EQ(index(j), expected_nodes[static_cast<std::size_t>(j)]);
+  EXPECT_EQ(b.GetRealAttribute("/grid", "plugin_nodes"), 51.0);
+  const Eigen::MatrixXd x_full = a.ReadMatrix("/grid/x"), x_thin = b.ReadMatrix("/grid/x");
+  ASSERT_EQ(x_full.size(), 51);
+  for (int j = 0; j < 8; ++j) EXPECT_EQ(x_thin(j), x_full(expected_nodes[static_cast<std::size_t>(j)]));
+  for (const char* profile : {"/trajectory/z/displacement", "/trajectory/z/velocity"}) {
+    const Eigen::MatrixXd stored = b.ReadMatrix(profile);
+    const Eigen::MatrixXd expected = EveryKthRow(a.ReadMatrix(profile), 3, expected_nodes);
+    ASSERT_EQ(stored.rows(), expected.rows()) << profile;
+    ASSERT_EQ(stored.cols(), 8) << profile;
+    EXPECT_EQ((stored - expected).cwiseAbs().maxCoeff(), 0.0) << profile;  // same run, fewer values
+    EXPECT_EQ(b.GetRealAttribute(profile, "every"), 3.0);
+  }
+  for (const char* signal : {"/trajectory/t", "/trajectory/w", "/trajectory/y"}) {
+    EXPECT_EQ((a.ReadMatrix(signal) - b.ReadMatrix(signal)).cwiseAbs().maxCoeff(), 0.0) << signal;
+  }
+  auto none_sets = sets;
+  none_sets.push_back("storage.profiles.nodes=none");
+  RunOk(Ex52(), none, none_sets);
+  const H5File c(none, H5File::Mode::kReadOnly);
+  EXPECT_FALSE(c.Exists("/trajectory/z/displacement"));
+  EXPECT_FALSE(c.Exists("/grid/node_index"));
+  EXPECT_EQ(c.ReadMatrix("/grid/x").size(), 51);
+  EXPECT_EQ((a.ReadMatrix("/trajectory/w") - c.ReadMatrix("/trajectory/w")).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Storage, BadProfileChoicesNameTheirKey) {
+  const ScratchDir scratch;
+  const auto file = scratch / "bad.h5";
+  for (const std::string& set : {"storage.profiles.every=0", "storage.profiles.every=1.5"}) {
+    ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", set}, {"storage.profiles.every"});
+    ExpectNothingComplete(file);
+  }
+  for (const std::string& set : {"storage.profiles.nodes=1", "storage.profiles.nodes=some", "storage.profiles.nodes=-4"}) {
+    ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", set},
+                       {"storage.profiles.nodes", "all, none, or a node count"});
+    ExpectNothingComplete(file);
+  }
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "storage.profiles.stride=2"},
+                     {"storage.profiles", "stride"});
+}
+
 TEST(BadScenario, PluginMessagesNameTheKeyTheyWereGiven) {
   // The plugin's own checks (beyond the schema) name perturb.parameters for the simulated PDE.
   const ScratchDir scratch;

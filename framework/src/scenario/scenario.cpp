@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 
 #include "pdeode/core/error.h"
 #include "pdeode/core/expression.h"
@@ -333,11 +334,33 @@ CompareSection ReadCompare(const ScenarioNode& node) {
 }
 
 StorageSection ReadStorage(const ScenarioNode& node) {
-  node.ExpectKeys({"compression"});
+  node.ExpectKeys({"compression", "profiles"});
   StorageSection storage;
   if (auto compression = node.Optional("compression")) {
     storage.compression = compression->AsChoice({"deflate", "none"}) == "none" ? StorageSection::Compression::kNone
                                                                               : StorageSection::Compression::kDeflate;
+  }
+  if (auto profiles = node.Optional("profiles")) {
+    profiles->ExpectKeys({"every", "nodes"});
+    if (auto every = profiles->Optional("every")) {
+      storage.profile_every = every->AsInteger();
+      if (storage.profile_every < 1) every->Fail("expected a positive whole number of output rows");
+    }
+    if (auto nodes = profiles->Optional("nodes")) {
+      const std::string text = nodes->AsString();
+      if (text == "all") {
+        storage.profile_nodes = StorageSection::kAllNodes;
+      } else if (text == "none") {
+        storage.profile_nodes = StorageSection::kNoNodes;
+      } else {
+        const bool whole = !text.empty() && text.size() < 19 &&
+                           std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+        storage.profile_nodes = whole ? nodes->AsInteger() : 0;
+        if (storage.profile_nodes < 2) {
+          nodes->Fail(fmt::format("expected all, none, or a node count of at least 2, got '{}'", text));
+        }
+      }
+    }
   }
   return storage;
 }

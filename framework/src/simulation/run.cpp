@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "pdeode/analysis/verification.h"
 #include "pdeode/core/error.h"
@@ -164,20 +166,50 @@ ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& 
 
 namespace {
 
+/// The plugin's nodes the profiles are stored at (storage.profiles.nodes): all of them, none, or
+/// every s-th with s = ⌈(M − 1)/(c − 1)⌉ and always the last node, so both ends are kept.
+std::vector<std::int64_t> StoredProfileNodes(Eigen::Index nodes, long long spec) {
+  std::vector<std::int64_t> stored;
+  if (spec == StorageSection::kNoNodes || nodes == 0) return stored;
+  const std::int64_t last = static_cast<std::int64_t>(nodes) - 1;
+  const std::int64_t stride =
+      spec == StorageSection::kAllNodes || spec >= nodes ? 1 : (last + spec - 2) / (spec - 1);
+  for (std::int64_t i = 0; i <= last; i += stride) stored.push_back(i);
+  if (stored.back() != last) stored.push_back(last);
+  return stored;
+}
+
+/// The rows `stored` of a profile map: the stored profile is this matrix times the PDE state.
+SparseMatrix SelectRows(const SparseMatrix& map, const std::vector<std::int64_t>& stored) {
+  SparseMatrix selection(static_cast<Eigen::Index>(stored.size()), map.rows());
+  std::vector<Eigen::Triplet<double>> ones;
+  ones.reserve(stored.size());
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    ones.emplace_back(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(stored[i]), 1.0);
+  }
+  selection.setFromTriplets(ones.begin(), ones.end());
+  return selection * map;
+}
+
 /// The row streams of one run file and what each output time writes into them.
 class TrajectoryRecorder {
  public:
   TrajectoryRecorder(RunFileWriter& file, const ClosedLoop& loop, const DiscreteSystem& simulated,
-                     const Signals& signals, bool filtered, double absolute_tolerance)
-      : loop_(loop), simulated_(simulated), signals_(signals), metrics_(absolute_tolerance), d_(loop.B_ex.cols()) {
+                     const Signals& signals, bool filtered, double absolute_tolerance,
+                     const StorageSection& storage, const std::vector<std::int64_t>& stored_nodes)
+      : loop_(loop), signals_(signals), metrics_(absolute_tolerance), d_(loop.B_ex.cols()),
+        profile_every_(storage.profile_every) {
     const bool actuator = loop.role == Role::kActuator;
     const Eigen::Index n = loop.plant_states;
     t_ = file.Trajectory("t", 1);
     w_ = file.Trajectory("w", static_cast<int>(n));
     u_ = file.Trajectory("u", static_cast<int>(loop.U.rows()));
     y_ = file.Trajectory("y", static_cast<int>(loop.Y.rows()));
-    for (const auto& profile : simulated.profiles) {
-      profiles_.push_back(file.Trajectory("z/" + profile.name, static_cast<int>(profile.map.rows())));
+    if (!stored_nodes.empty()) {
+      for (const auto& profile : simulated.profiles) {
+        profile_maps_.push_back(SelectRows(profile.map, stored_nodes));
+        profiles_.push_back(file.Profile(profile.name, static_cast<int>(stored_nodes.size()), profile_every_));
+      }
     }
     // With the Remark 3.8 filter the PDE's boundary input is the filter state x_u (the last m
     // PDE states); the law's output v is its input. /trajectory/u and the metrics report the
@@ -202,9 +234,12 @@ class TrajectoryRecorder {
     u_->Append(u.transpose());
     if (filter_) filter_->Append(law.transpose());
     y_->Append((loop_.Y * x + loop_.Y_ex * d_).transpose());
-    for (std::size_t i = 0; i < simulated_.profiles.size(); ++i) {
-      profiles_[i]->Append((simulated_.profiles[i].map * x.segment(z.offset, z.size)).transpose());
+    if (row_ % profile_every_ == 0) {
+      for (std::size_t i = 0; i < profiles_.size(); ++i) {
+        profiles_[i]->Append((profile_maps_[i] * x.segment(z.offset, z.size)).transpose());
+      }
     }
+    ++row_;
     double tracked = x.head(n).norm();
     if (controller_) controller_->Append(x.segment(loop_.controller.offset, loop_.controller.size).transpose());
     if (error_) {
@@ -222,11 +257,13 @@ class TrajectoryRecorder {
 
  private:
   const ClosedLoop& loop_;
-  const DiscreteSystem& simulated_;
   const Signals& signals_;
   MetricsAccumulator metrics_;
   Eigen::VectorXd d_;
+  long long profile_every_;
+  long long row_{0};
   std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, controller_, w_hat_, error_;
+  std::vector<SparseMatrix> profile_maps_;  ///< the stored rows of each profile map
   std::vector<std::unique_ptr<H5File::RowAppender>> profiles_;
 };
 
@@ -320,26 +357,30 @@ RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error) {
   return record;
 }
 
-/// The values one output row stores: t, w, u, y, every profile, and the controller's or observer's
-/// states (a bound: the filter input and the estimation error are counted too).
-double ValuesPerRow(const ClosedLoop& loop, const DiscreteSystem& simulated) {
+/// The values one output row stores: t, w, u, y, the stored profile values (averaged over
+/// storage.profiles.every rows), and the controller's or observer's states (a bound: the filter
+/// input and the estimation error are counted too).
+double ValuesPerRow(const Scenario& scenario, const ClosedLoop& loop, const DiscreteSystem& simulated,
+                    std::size_t stored_nodes) {
   double values = 1.0 + 3.0 * static_cast<double>(loop.plant_states) + 2.0 * static_cast<double>(loop.U.rows()) +
                   static_cast<double>(loop.Y.rows()) + static_cast<double>(loop.controller.size);
-  for (const auto& profile : simulated.profiles) values += static_cast<double>(profile.map.rows());
+  values += static_cast<double>(simulated.profiles.size() * stored_nodes) /
+            static_cast<double>(scenario.storage.profile_every);
   return values;
 }
 
 /// @throws InputError at simulation.dt_output when the trajectory would exceed `limit` bytes.
 void RefuseOversizedOutput(const Scenario& scenario, const ClosedLoop& loop, const DiscreteSystem& simulated,
-                           double limit) {
+                           std::size_t stored_nodes, double limit) {
   const double rows = std::floor(scenario.simulation.t_end / scenario.simulation.dt_output) + 1.0;
-  const double bytes = 8.0 * rows * ValuesPerRow(loop, simulated);
+  const double per_row = ValuesPerRow(scenario, loop, simulated, stored_nodes);
+  const double bytes = 8.0 * rows * per_row;
   if (bytes > limit) {
     throw InputError(fmt::format(
         "simulation.dt_output: the run would store {:.0f} output rows of {:.0f} values, {:.3g} GB before "
-        "compression (limit {:.3g} GB): raise dt_output, shorten t_end, lower pde.resolution, or raise the "
-        "limit (pdeode run --max-output-gb)",
-        rows, ValuesPerRow(loop, simulated), bytes / 1e9, limit / 1e9));
+        "compression (limit {:.3g} GB): raise dt_output, shorten t_end, lower pde.resolution, store fewer "
+        "profiles (storage.profiles.every, storage.profiles.nodes), or raise the limit (pdeode run --max-output-gb)",
+        rows, per_row, bytes / 1e9, limit / 1e9));
   }
 }
 
@@ -391,7 +432,10 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
                : ReadSignals(scenario.simulation.input, loop.B_ex.cols(), "simulation.input",
                              scenario.simulation.input_at);
   result.state_size = loop.A.rows();
-  RefuseOversizedOutput(scenario, loop, simulated, options.max_output_bytes);
+  const std::vector<std::int64_t> stored_nodes =
+      simulated.profiles.empty() ? std::vector<std::int64_t>{}
+                                 : StoredProfileNodes(simulated.nodes.size(), scenario.storage.profile_nodes);
+  RefuseOversizedOutput(scenario, loop, simulated, stored_nodes.size(), options.max_output_bytes);
   const IntegratorOptions integrator =
       IntegratorOptionsOf(scenario, ChooseMethod(scenario, prepared.pde->info().stiffness), loop.A, logger);
   result.method = integrator.method;
@@ -404,9 +448,10 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   try {
     if (prepared.design) file.WriteDesign(*prepared.design);
     if (prepared.verification) file.WriteVerification(*prepared.verification);
-    file.WriteGrid(simulated.nodes);
+    file.WriteGrid(simulated.nodes, stored_nodes);
     file.Flush();
-    TrajectoryRecorder recorder(file, loop, simulated, signals, prepared.pde->filtered(), scenario.simulation.atol);
+    TrajectoryRecorder recorder(file, loop, simulated, signals, prepared.pde->filtered(), scenario.simulation.atol,
+                                scenario.storage, stored_nodes);
     const auto simulation_start = Clock::now();
     result.stats = Integrate(scenario, loop, signals, integrator, recorder, file, options);
     result.simulation_seconds = Seconds(simulation_start);

@@ -156,6 +156,19 @@ void H5File::WriteVector(const std::string& path, const Eigen::VectorXd& vector)
   }
 }
 
+void H5File::WriteIndexVector(const std::string& path, const std::vector<std::int64_t>& indices) {
+  EnsureGroup(Parent(path));
+  const hsize_t dims[1] = {static_cast<hsize_t>(indices.size())};
+  Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+  Handle dataset(H5Dcreate2(file_, path.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose);
+  if (!dataset.valid()) Fail(path, "cannot create dataset");
+  if (!indices.empty() &&
+      H5Dwrite(dataset.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, indices.data()) < 0) {
+    Fail(path, "cannot write dataset");
+  }
+}
+
 void H5File::WriteComplexVector(const std::string& path, const Eigen::VectorXcd& vector) {
   Eigen::MatrixXd pairs(vector.size(), 2);
   pairs.col(0) = vector.real();

@@ -157,7 +157,24 @@ void RunFileWriter::WriteVerification(const analysis::Verification& verification
   WriteVerificationGroup(file_, verification);
 }
 
-void RunFileWriter::WriteGrid(const Eigen::VectorXd& nodes) { file_.WriteVector(run_layout::kGridX, nodes); }
+void RunFileWriter::WriteGrid(const Eigen::VectorXd& nodes, const std::vector<std::int64_t>& stored) {
+  if (stored.empty()) {
+    file_.WriteVector(run_layout::kGridX, nodes);
+  } else {
+    Eigen::VectorXd x(static_cast<Eigen::Index>(stored.size()));
+    for (std::size_t i = 0; i < stored.size(); ++i) x(static_cast<Eigen::Index>(i)) = nodes(stored[i]);
+    file_.WriteVector(run_layout::kGridX, x);
+    file_.WriteIndexVector(run_layout::kGridNodeIndex, stored);
+  }
+  file_.SetAttribute(run_layout::kGrid, "plugin_nodes", static_cast<std::int64_t>(nodes.size()));
+}
+
+std::unique_ptr<H5File::RowAppender> RunFileWriter::Profile(const std::string& name, int columns,
+                                                            std::int64_t every) {
+  auto stream = Trajectory("z/" + name, columns);
+  file_.SetAttribute(run_layout::Trajectory("z/" + name), "every", every);
+  return stream;
+}
 
 std::unique_ptr<H5File::RowAppender> RunFileWriter::Trajectory(const std::string& name, int columns) {
   return std::make_unique<H5File::RowAppender>(file_, run_layout::Trajectory(name), columns);

@@ -135,6 +135,13 @@ struct StorageSection {
   /// alone on Example 5.1's profiles); `none`: uncompressed, the fastest to write.
   enum class Compression { kDeflate, kNone };
   Compression compression{Compression::kDeflate};
+  /// `profiles.every`: the PDE profiles are stored at every k-th output row (t, w, u, y at all).
+  long long profile_every{1};
+  /// `profiles.nodes`: `all` (0), `none` (−1), or a count c ≥ 2: every s-th node with
+  /// s = ⌈(M − 1)/(c − 1)⌉ of the plugin's M nodes, and always the last one.
+  long long profile_nodes{0};
+  static constexpr long long kAllNodes = 0;
+  static constexpr long long kNoNodes = -1;
 };
 
 /// `compare:` — what `pdeode compare` runs and how it measures robustness.

@@ -32,6 +32,7 @@ class H5File {
   void EnsureGroup(const std::string& group);
   void WriteMatrix(const std::string& path, const Eigen::MatrixXd& matrix);
   void WriteVector(const std::string& path, const Eigen::VectorXd& vector);
+  void WriteIndexVector(const std::string& path, const std::vector<std::int64_t>& indices);  ///< int64
   void WriteComplexVector(const std::string& path, const Eigen::VectorXcd& vector);
   void WriteScalar(const std::string& path, double value);
   /// Attributes on an existing object ("/" for the file).

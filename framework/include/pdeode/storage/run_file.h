@@ -35,7 +35,9 @@ struct DesignResult;
 namespace run_layout {
 inline constexpr const char* kRoot = "/";
 inline constexpr const char* kStatus = "status";
+inline constexpr const char* kGrid = "/grid";
 inline constexpr const char* kGridX = "/grid/x";
+inline constexpr const char* kGridNodeIndex = "/grid/node_index";
 inline constexpr const char* kTrajectory = "/trajectory";
 inline constexpr const char* kMetrics = "/metrics";
 inline constexpr const char* kDesign = "/design";
@@ -85,9 +87,13 @@ class RunFileWriter {
   RunFileWriter(const std::filesystem::path& file, bool overwrite, const RunHeader& header);
   void WriteDesign(const synthesis::DesignResult& design);
   void WriteVerification(const analysis::Verification& verification);
-  void WriteGrid(const Eigen::VectorXd& nodes);
+  /// `/grid/x` = the stored profile nodes `nodes(stored)` (all `nodes` when no profile is stored),
+  /// `/grid/node_index` = `stored` (indices into the plugin's nodes), attribute `plugin_nodes`.
+  void WriteGrid(const Eigen::VectorXd& nodes, const std::vector<std::int64_t>& stored);
   /// A row stream `/trajectory/<name>` of `columns` values per output time.
   std::unique_ptr<H5File::RowAppender> Trajectory(const std::string& name, int columns);
+  /// A profile stream `/trajectory/z/<name>`: one row every `every` output rows (attribute `every`).
+  std::unique_ptr<H5File::RowAppender> Profile(const std::string& name, int columns, std::int64_t every);
   void WriteMetrics(const RunMetricsRecord& metrics);
   void MarkComplete();
   /// Records the failure and flushes what was written; never throws (it runs while unwinding).
