@@ -27,6 +27,7 @@ find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)            # FindHDF5: Debian ships no CMake config
 find_package(ZLIB REQUIRED)                             # run files' chunks compressed off the integrator's thread
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)                # every --json output
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixsparse sunlinsolklu
              sunnonlinsolfixedpoint)
 find_package(PkgConfig REQUIRED)

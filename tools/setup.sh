@@ -23,6 +23,7 @@ packages=(
   libcli11-dev             # command line
   libgtest-dev libgmock-dev
   libmuparser-dev          # expressions in scenario files
+  nlohmann-json3-dev       # --json output
   libspectra-dev           # sparse eigenvalues
   libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-h5py python3-matplotlib

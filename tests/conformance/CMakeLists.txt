@@ -117,7 +117,7 @@ pdeode_add_plugin(NAME lumped_mass_rod_correct
   OUTPUT_DIRECTORY ${PDEODE_FLAWED_PLUGIN_DIR})
 list(APPEND PDEODE_FLAWED_PLUGINS lumped_mass_rod_correct)
 
-pdeode_add_test(NAME flawed_plugin_test SOURCES flawed_plugin_test.cpp LIBS hdf5::hdf5)
+pdeode_add_test(NAME flawed_plugin_test SOURCES flawed_plugin_test.cpp LIBS hdf5::hdf5 nlohmann_json::nlohmann_json)
 target_compile_definitions(flawed_plugin_test PRIVATE
   PDEODE_FLAWED_PLUGIN_DIR="${PDEODE_FLAWED_PLUGIN_DIR}"
   PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"

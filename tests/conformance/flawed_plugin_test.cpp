@@ -5,10 +5,16 @@
 // (a wrongly sized B_h, a non-finite G(s), a non-symmetric Gram matrix) must be refused by the
 // host in every command with exit 2 and a message naming the plugin and the method.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
 
 #include <string>
 #include <vector>
 
+#include "pdeode/pde/conformance.h"
 #include "pdeode/testing/conformance_suite.h"
 #include "tests/simulation/sim_test_util.h"
 
@@ -103,6 +109,45 @@ TEST(FlawedPluginCheck, TextOutputGivesEveryReason) {
 
   const CliResult first_order = PluginCheck("first_order", {"--each"});
   EXPECT_EQ(first_order.exit_code, 0) << first_order.out;
+}
+
+TEST(FlawedPluginCheck, JsonOutputParsesAndCarriesTheSameChecks) {
+  // The JSON a script reads must be valid JSON with the same verdict and reasons as the text.
+  const CliResult mass = PluginCheck("mass_in_g", {"--json"});
+  EXPECT_EQ(mass.exit_code, 1) << mass.out << mass.err;
+  const nlohmann::json report = nlohmann::json::parse(mass.out);
+  EXPECT_EQ(report.at("plugin"), "lumped_mass_rod_mass_in_g");
+  EXPECT_FALSE(report.at("passed").get<bool>());
+  ASSERT_FALSE(report.at("failures").empty());
+  EXPECT_EQ(report.at("failures")[0].get<std::string>().rfind("G_h(s) at s = ", 0), 0u) << mass.out;
+  ASSERT_FALSE(report.at("transfer").empty());
+  EXPECT_EQ(report.at("transfer")[0].at("errors").size(), report.at("resolutions").size());
+
+  const CliResult correct = PluginCheck("correct", {"--json", "--each"});  // one object per line
+  EXPECT_EQ(correct.exit_code, 0) << correct.out << correct.err;
+  std::istringstream lines(correct.out);
+  int objects = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty()) continue;
+    const nlohmann::json each = nlohmann::json::parse(line);
+    EXPECT_TRUE(each.at("passed").get<bool>()) << line;
+    ++objects;
+  }
+  EXPECT_GT(objects, 1);
+}
+
+TEST(ConformanceJson, MessagesWithQuotesNewlinesAndControlsStayOneValidValue) {
+  pdeode::ConformanceReport report;
+  report.plugin = "odd\"name";
+  report.failures = {"line one\nline two \"quoted\" back\\slash \t tab \x01", "\xff not UTF-8"};
+  report.declared_order = std::numeric_limits<double>::quiet_NaN();
+  const std::string text = report.ToJson();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;  // one line
+  const nlohmann::json parsed = nlohmann::json::parse(text);
+  EXPECT_EQ(parsed.at("plugin"), "odd\"name");
+  EXPECT_EQ(parsed.at("failures")[0], report.failures[0]);
+  EXPECT_TRUE(parsed.at("declared_order").is_null());
+  EXPECT_EQ(parsed.at("failures")[1].get<std::string>().substr(0, 3), "\xEF\xBF\xBD");  // U+FFFD
 }
 
 TEST(FlawedPluginCheck, EachFindsTheDefectThatHidesAtTheDefaults) {

@@ -1,5 +1,7 @@
 #include "pdeode/pde/conformance.h"
 
+#include <nlohmann/json.hpp>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseLU>
 #include <fmt/format.h>
@@ -434,77 +436,55 @@ std::string ConformanceReport::ToText() const {
 }
 
 std::string ConformanceReport::ToJson() const {
-  const auto number = [](double x) {
-    return std::isfinite(x) ? fmt::format("{:.17g}", x) : std::string("null");
+  using json = nlohmann::ordered_json;  // keys in the order written: plugin and verdict first
+  // JSON has no NaN or infinity: a value that does not exist (an exact eigenvalue's order) is null.
+  const auto number = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  const auto numbers = [&](const std::vector<double>& values) {
+    json list = json::array();
+    for (const double x : values) list.push_back(number(x));
+    return list;
   };
-  const auto escape = [](const std::string& s) {  // RFC 8259: quote, backslash, controls
-    std::string out;
-    for (const char c : s) {
-      if (c == '"' || c == '\\') {
-        out += '\\';
-        out += c;
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        out += fmt::format("\\u{:04x}", static_cast<int>(c));
-      } else {
-        out += c;
-      }
-    }
-    return out;
-  };
-  std::string json = fmt::format("{{\"plugin\": \"{}\", \"passed\": {}, \"declared_order\": {}, "
-                                 "\"order_slack\": {}, \"resolutions\": [",
-                                 escape(plugin), passed() ? "true" : "false",
-                                 number(declared_order), number(order_slack));
-  for (std::size_t i = 0; i < resolutions.size(); ++i) {
-    json += (i ? ", " : "") + std::to_string(resolutions[i]);
+  const auto complex = [&](Complex z) { return json::array({number(z.real()), number(z.imag())}); };
+  json report = {{"plugin", plugin},
+                 {"description", description},
+                 {"passed", passed()},
+                 {"declared_order", number(declared_order)},
+                 {"order_slack", number(order_slack)},
+                 {"resolutions", resolutions},
+                 {"transfer", json::array()},
+                 {"eigenvalues", json::array()},
+                 {"derivative", json::array()},
+                 {"unstable_modes", json::array()},
+                 {"max_real_part", number(max_real_part)},
+                 {"stable_part_abscissa", number(stable_part_abscissa)},
+                 {"spectrum_passed", spectrum_passed},
+                 {"contract_error", contract_error},
+                 {"failures", failures}};
+  for (const auto& check : transfer) {
+    report["transfer"].push_back({{"s", complex(check.s)},
+                                  {"errors", numbers(check.errors)},
+                                  {"observed_order", number(check.observed_order)},
+                                  {"passed", check.passed}});
   }
-  json += "], \"transfer\": [";
-  for (std::size_t i = 0; i < transfer.size(); ++i) {
-    const auto& check = transfer[i];
-    json += fmt::format("{}{{\"s\": [{}, {}], \"errors\": [", i ? ", " : "", number(check.s.real()),
-                        number(check.s.imag()));
-    for (std::size_t j = 0; j < check.errors.size(); ++j) {
-      json += (j ? ", " : "") + number(check.errors[j]);
-    }
-    json += fmt::format("], \"observed_order\": {}, \"passed\": {}}}", number(check.observed_order),
-                        check.passed ? "true" : "false");
+  for (const auto& check : eigenvalues) {
+    report["eigenvalues"].push_back({{"exact", complex(check.exact)},
+                                     {"errors", numbers(check.errors)},
+                                     {"observed_order", number(check.observed_order)},
+                                     {"passed", check.passed}});
   }
-  json += "], \"eigenvalues\": [";
-  for (std::size_t i = 0; i < eigenvalues.size(); ++i) {
-    const auto& check = eigenvalues[i];
-    json += fmt::format("{}{{\"exact\": [{}, {}], \"errors\": [", i ? ", " : "",
-                        number(check.exact.real()), number(check.exact.imag()));
-    for (std::size_t j = 0; j < check.errors.size(); ++j) {
-      json += (j ? ", " : "") + number(check.errors[j]);
-    }
-    json += fmt::format("], \"observed_order\": {}, \"passed\": {}}}", number(check.observed_order),
-                        check.passed ? "true" : "false");
+  for (const auto& check : derivative) {
+    report["derivative"].push_back(
+        {{"s", complex(check.s)}, {"error", number(check.error)}, {"passed", check.passed}});
   }
-  json += "], \"derivative\": [";
-  for (std::size_t i = 0; i < derivative.size(); ++i) {
-    json += fmt::format("{}{{\"s\": [{}, {}], \"error\": {}, \"passed\": {}}}", i ? ", " : "",
-                        number(derivative[i].s.real()), number(derivative[i].s.imag()),
-                        number(derivative[i].error), derivative[i].passed ? "true" : "false");
+  for (const auto& check : unstable_modes) {
+    report["unstable_modes"].push_back({{"eigenvalue", number(check.eigenvalue)},
+                                        {"frequency", number(check.frequency)},
+                                        {"residue_error", number(check.residue_error)},
+                                        {"coupling_errors", numbers(check.coupling_errors)},
+                                        {"passed", check.passed}});
   }
-  json += "], \"unstable_modes\": [";
-  for (std::size_t i = 0; i < unstable_modes.size(); ++i) {
-    const auto& check = unstable_modes[i];
-    json += fmt::format("{}{{\"eigenvalue\": {}, \"frequency\": {}, \"residue_error\": {}, \"coupling_errors\": [",
-                        i ? ", " : "", number(check.eigenvalue), number(check.frequency), number(check.residue_error));
-    for (std::size_t j = 0; j < check.coupling_errors.size(); ++j) {
-      json += (j ? ", " : "") + number(check.coupling_errors[j]);
-    }
-    json += fmt::format("], \"passed\": {}}}", check.passed ? "true" : "false");
-  }
-  json += fmt::format("], \"max_real_part\": {}, \"stable_part_abscissa\": {}, "
-                      "\"spectrum_passed\": {}, \"failures\": [",
-                      number(max_real_part), number(stable_part_abscissa),
-                      spectrum_passed ? "true" : "false");
-  for (std::size_t i = 0; i < failures.size(); ++i) {
-    json += fmt::format("{}\"{}\"", i ? ", " : "", escape(failures[i]));
-  }
-  json += "]}\n";
-  return json;
+  // A plugin's message is not necessarily UTF-8: invalid bytes become U+FFFD, never an exception.
+  return report.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace pdeode
