@@ -12,6 +12,7 @@ add_executable(pdeode_cli
   pdeode/batch_local.cpp
   pdeode/batch_mpi.cpp
   pdeode/batch_progress.cpp
+  pdeode/json_summary.cpp
 )
 # Relative paths from the host's folder to the library and data folders: the same in the build
 # tree and in any prefix (top-level CMakeLists.txt), so nothing absolute is compiled in.
@@ -20,7 +21,7 @@ file(RELATIVE_PATH pdeode_data_from_bin ${PDEODE_RUNTIME_BUILD_DIR} ${PDEODE_DAT
 set_target_properties(pdeode_cli PROPERTIES OUTPUT_NAME pdeode
                       INSTALL_RPATH "$ORIGIN/${pdeode_lib_from_bin}"
                       RUNTIME_OUTPUT_DIRECTORY ${PDEODE_RUNTIME_BUILD_DIR})
-target_link_libraries(pdeode_cli PRIVATE pdeode_framework CLI11::CLI11 pdeode_warnings)
+target_link_libraries(pdeode_cli PRIVATE pdeode_framework CLI11::CLI11 nlohmann_json::nlohmann_json pdeode_warnings)
 # `mpirun -n P pdeode batch` (tools/pdeode/batch_mpi.h); without MPI the rest still builds.
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)

@@ -1,10 +1,11 @@
 # End-to-end and simulation tests of `pdeode run` (framework/src/simulation): the paper's
 # Examples 5.1 / 5.2 against an independent modal reference and the seed values, killed runs,
-# reproducibility, bad scenario sections, the perturb and open-loop modes. The tests drive the
+# reproducibility, bad scenario sections, the perturb and open-loop modes, the --json summaries. The tests drive the
 # real command-line tool (PDEODE_CLI) and read its HDF5 files back with pdeode's H5File.
 pdeode_add_test(NAME simulation_test
   SOURCES example51_run_test.cpp example52_run_test.cpp run_robustness_test.cpp input_limits_test.cpp
-  LIBS hdf5::hdf5)
+          json_output_test.cpp
+  LIBS hdf5::hdf5 nlohmann_json::nlohmann_json)
 target_compile_definitions(simulation_test PRIVATE
   PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"
   PDEODE_SIM_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")

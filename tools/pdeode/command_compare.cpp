@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "json_summary.h"
 #include "plot_script.h"
 #include "pdeode/analysis/compare.h"
 #include "pdeode/synthesis/design.h"
@@ -25,6 +26,7 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
     bool no_margin{false};
     bool no_plot{false};
     bool force{false};
+    bool json{false};
   };
   auto options = std::make_shared<Options>();
   auto* command = app.add_subcommand(
@@ -45,6 +47,7 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
   command->add_flag("--no-margin", options->no_margin, "skip the robustness-margin search");
   command->add_flag("--no-plot", options->no_plot, "do not draw the PNGs");
   command->add_flag("--force", options->force, "overwrite existing outputs");
+  command->add_flag("--json", options->json, "print the comparison as one JSON object (docs/json-output.md)");
   return [&context, options]() {
     analysis::CompareOptions compare;
     compare.overrides = options->overrides;
@@ -72,8 +75,12 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
     compare.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
     const auto comparison =
         analysis::CompareDesigns(options->scenario, context.Registry(), compare, GetLogger("pdeode.compare"));
-    std::fputs(analysis::FormatComparisonMarkdown(comparison).c_str(), stdout);
-    std::printf("\nwrote %s and %s\n", comparison.markdown.c_str(), comparison.csv.c_str());
+    if (options->json) {
+      std::fputs(ComparisonJson(comparison).c_str(), stdout);
+    } else {
+      std::fputs(analysis::FormatComparisonMarkdown(comparison).c_str(), stdout);
+      std::printf("\nwrote %s and %s\n", comparison.markdown.c_str(), comparison.csv.c_str());
+    }
     std::vector<std::string> files;
     for (const auto& design : comparison.designs) {
       if (!design.file.empty()) files.push_back(design.file.string());
@@ -81,7 +88,7 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
     if (!options->no_plot && !files.empty()) {
       files.push_back("-o");
       files.push_back((compare.output_dir / comparison.scenario_name).string());
-      RunPlotScript(PlotScriptPath("PDEODE_PLOT_COMPARE_SCRIPT", "plot_compare.py"), files);
+      RunPlotScript(PlotScriptPath("PDEODE_PLOT_COMPARE_SCRIPT", "plot_compare.py"), files, options->json);
     }
     int complete = 0;
     for (const auto& design : comparison.designs) complete += design.complete() ? 1 : 0;

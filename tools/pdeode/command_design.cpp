@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "json_summary.h"
 #include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
 #include "pdeode/scenario/scenario.h"
@@ -24,6 +25,7 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
     std::string output;
     bool force{false};
     bool strict{false};
+    bool json{false};
     std::vector<std::string> overrides;
   };
   auto options = std::make_shared<Options>();
@@ -35,6 +37,7 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
                     "refuse (exit 2) a design whose closed loop misses the eigenvalues it promised");
   command->add_option("--set", options->overrides,
                       "override a scenario value, e.g. --set design.method=backstepping (repeatable)");
+  command->add_flag("--json", options->json, "print the design as one JSON object (docs/json-output.md)");
   return [&context, options]() {
     const Scenario scenario = LoadScenario(options->scenario, options->overrides);
     if (!options->output.empty() && std::filesystem::exists(options->output) && !options->force) {
@@ -45,10 +48,15 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
       throw InputError(fmt::format("{}: simulation.loop is 'open': there is no design to make", scenario.source_name));
     }
     const auto& design = *prepared.design;
-    std::fputs(synthesis::FormatDesignSummary(design).c_str(), stdout);
-    if (prepared.verification) {
-      std::printf("  verification: %s\n", prepared.verification->Summary().c_str());
-      for (const auto& finding : prepared.verification->findings) std::printf("    %s\n", finding.c_str());
+    if (options->json) {
+      std::fputs(DesignJson(scenario, design, prepared.verification ? &*prepared.verification : nullptr).c_str(),
+                 stdout);
+    } else {
+      std::fputs(synthesis::FormatDesignSummary(design).c_str(), stdout);
+      if (prepared.verification) {
+        std::printf("  verification: %s\n", prepared.verification->Summary().c_str());
+        for (const auto& finding : prepared.verification->findings) std::printf("    %s\n", finding.c_str());
+      }
     }
     std::fflush(stdout);
     simulation::ReportVerification(prepared, options->strict, GetLogger("pdeode.design"));
@@ -58,7 +66,7 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
       file.WriteDesign(design);
       if (prepared.verification) file.WriteVerification(*prepared.verification);
       file.MarkComplete();
-      std::printf("wrote %s\n", options->output.c_str());
+      std::fprintf(options->json ? stderr : stdout, "wrote %s\n", options->output.c_str());
     }
     return 0;
   };

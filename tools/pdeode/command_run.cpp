@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "json_summary.h"
 #include "pdeode/core/logging.h"
 #include "pdeode/simulation/run.h"
 
@@ -65,6 +66,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     bool force{false};
     bool strict{false};
     double max_output_gb{4.0};
+    bool json{false};
   };
   auto options = std::make_shared<Options>();
   auto* command = app.add_subcommand("run", "design, simulate and store one scenario run (HDF5)");
@@ -79,6 +81,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
       ->capture_default_str();
   command->add_flag("--strict", options->strict,
                     "refuse (exit 2, nothing written) a design whose closed loop misses the eigenvalues it promised");
+  command->add_flag("--json", options->json, "print the summary as one JSON object (docs/json-output.md)");
   return [&context, options]() {
     const Scenario scenario = LoadScenario(options->scenario, options->overrides);
     simulation::RunOptions run;
@@ -95,6 +98,10 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     run.progress = [&progress](double t, double t_end) { progress(t, t_end); };
     std::fprintf(stderr, "pdeode run %s -> %s\n", options->scenario.c_str(), run.output.c_str());
     const auto result = simulation::RunScenario(scenario, context.Registry(), run, GetLogger("pdeode.run"));
+    if (options->json) {
+      std::fputs(RunJson(scenario, run.output, result).c_str(), stdout);
+      return 0;
+    }
     const auto& m = result.metrics;
     const bool observer = scenario.pde.role == Role::kSensor;
     std::printf("\n%-28s %s\n", "run", scenario.name.empty() ? scenario.source_name.c_str() : scenario.name.c_str());

@@ -19,8 +19,9 @@ std::string Python() {
   return "/usr/bin/python3";
 }
 
-/// Runs `argv` and returns its exit status (127 when it cannot be started).
-int Spawn(const std::vector<std::string>& argv_text) {
+/// Runs `argv` and returns its exit status (127 when it cannot be started); `quiet_stdout`: the
+/// child's standard output goes to standard error (stdout carries a JSON summary).
+int Spawn(const std::vector<std::string>& argv_text, bool quiet_stdout) {
   std::vector<std::string> copy = argv_text;
   std::vector<char*> argv;
   for (auto& arg : copy) argv.push_back(arg.data());
@@ -29,6 +30,7 @@ int Spawn(const std::vector<std::string>& argv_text) {
   const pid_t pid = fork();
   if (pid < 0) return 127;
   if (pid == 0) {
+    if (quiet_stdout) dup2(STDERR_FILENO, STDOUT_FILENO);
     execv(argv[0], argv.data());
     _exit(127);
   }
@@ -61,10 +63,10 @@ std::string ShellCommand(const std::vector<std::string>& argv) {
   return text;
 }
 
-bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments) {
+bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments, bool quiet_stdout) {
   std::vector<std::string> argv{Python(), script};
   argv.insert(argv.end(), arguments.begin(), arguments.end());
-  const int status = Spawn(argv);
+  const int status = Spawn(argv, quiet_stdout);
   if (status == 0) return true;
   std::fprintf(stderr,
                "pdeode: warning: the plot was not drawn (exit status %d; needs python3-h5py and "

@@ -15,7 +15,8 @@ std::string PlotScriptPath(const char* environment_variable, const char* script)
 
 /// Runs `$PDEODE_PYTHON` (default /usr/bin/python3, not whatever is first on PATH) on `script`
 /// with `arguments`. Returns true on success; otherwise prints a warning with the command line.
-bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments);
+bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments,
+                   bool quiet_stdout = false);
 
 /// `argv` as one shell-quoted line (for messages).
 std::string ShellCommand(const std::vector<std::string>& argv);

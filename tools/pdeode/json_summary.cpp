@@ -1,0 +1,184 @@
+#include "json_summary.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdint>
+
+namespace pdeode::cli {
+
+namespace {
+
+using Json = nlohmann::ordered_json;  // keys in the order of the text summaries
+
+/// JSON has no NaN or infinity.
+Json Number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+Json Complexes(const Eigen::VectorXcd& values) {
+  Json list = Json::array();
+  for (const auto& z : values) list.push_back(Json::array({Number(z.real()), Number(z.imag())}));
+  return list;
+}
+
+/// Above this many values a matrix is described by its shape only: the run file has it.
+constexpr Eigen::Index kLargestListed = 10000;
+
+/// The method's record as JSON members: matrices as lists of rows, eigenvalues as [re, im].
+class JsonRecordSink final : public synthesis::RecordSink {
+ public:
+  explicit JsonRecordSink(Json& object) : object_(object) {}
+  void Matrix(const std::string& name, const Eigen::MatrixXd& value) override {
+    if (value.size() > kLargestListed) {
+      object_[name] = Json{{"rows", value.rows()}, {"cols", value.cols()}, {"omitted", "too large; see /design"}};
+      return;
+    }
+    Json rows = Json::array();
+    for (Eigen::Index i = 0; i < value.rows(); ++i) {
+      Json row = Json::array();
+      for (Eigen::Index j = 0; j < value.cols(); ++j) row.push_back(Number(value(i, j)));
+      rows.push_back(std::move(row));
+    }
+    object_[name] = std::move(rows);
+  }
+  void Vector(const std::string& name, const Eigen::VectorXd& value) override {
+    if (value.size() > kLargestListed) {
+      object_[name] = Json{{"size", value.size()}, {"omitted", "too large; see /design"}};
+      return;
+    }
+    Json list = Json::array();
+    for (const double x : value) list.push_back(Number(x));
+    object_[name] = std::move(list);
+  }
+  void Eigenvalues(const std::string& name, const Eigen::VectorXcd& value) override {
+    object_[name] = Complexes(value);
+  }
+  void Text(const std::string& name, const std::string& value) override { object_[name] = value; }
+  void Real(const std::string& name, double value) override { object_[name] = Number(value); }
+  void Integer(const std::string& name, std::int64_t value) override { object_[name] = value; }
+
+ private:
+  Json& object_;
+};
+
+Json VerificationJson(const analysis::Verification& verification) {
+  Json targets = Json::array();
+  for (const auto& check : verification.targets) {
+    targets.push_back({{"target", Json::array({Number(check.target.real()), Number(check.target.imag())})},
+                       {"what", check.what},
+                       {"nearest", Json::array({Number(check.nearest.real()), Number(check.nearest.imag())})},
+                       {"distance", Number(check.distance)},
+                       {"met", check.met}});
+  }
+  return {{"verdict", verification.verdict},
+          {"spectral_abscissa", Number(verification.spectral_abscissa)},
+          {"promised_abscissa", Number(verification.promised_abscissa)},
+          {"pde_abscissa", Number(verification.pde_abscissa)},
+          {"pde_part", verification.pde_what},
+          {"tolerance", Number(verification.tolerance)},
+          {"spectrum_method", verification.spectrum_method},
+          {"targets", std::move(targets)},
+          {"findings", verification.findings}};
+}
+
+Json MetricsJson(const simulation::RunMetrics& m) {
+  return {{"decay_rate_spectrum", Number(m.decay_rate_spectrum)},
+          {"decay_rate_fit", Number(m.decay_rate_fit)},
+          {"fit_start", Number(m.fit_start)},
+          {"fit_end", Number(m.fit_end)},
+          {"control_energy", Number(m.control_energy)},
+          {"peak_control", Number(m.peak_control)},
+          {"time_to_1pct", Number(m.time_to_1pct)},
+          {"final_norm", Number(m.final_norm)},
+          {"initial_norm", Number(m.initial_norm)}};
+}
+
+std::string NameOf(const Scenario& scenario) { return scenario.name.empty() ? scenario.source_name : scenario.name; }
+
+/// One line; a plugin's or the user's text that is not UTF-8 gets U+FFFD instead of an exception.
+std::string Dump(const Json& object) { return object.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n"; }
+
+}  // namespace
+
+std::string DesignJson(const Scenario& scenario, const synthesis::DesignResult& design,
+                       const analysis::Verification* verification) {
+  Json record = Json::object();
+  if (design.record) {
+    JsonRecordSink sink(record);
+    design.record->Store(sink);
+  }
+  Json object = {{"scenario", NameOf(scenario)},
+                 {"scenario_file", scenario.source_name},
+                 {"plugin", scenario.pde.plugin},
+                 {"method", design.method},
+                 {"law", design.law},
+                 {"type", ToString(design.type)},
+                 {"role", ToString(design.role)},
+                 {"resolution", design.resolution},
+                 {"design_seconds", Number(design.design_seconds)},
+                 {"warnings", design.warnings},
+                 {"record", std::move(record)}};
+  object["verification"] = verification ? VerificationJson(*verification) : Json(nullptr);
+  return Dump(object);
+}
+
+std::string RunJson(const Scenario& scenario, const std::filesystem::path& file, const simulation::RunResult& result) {
+  Json object = {{"scenario", NameOf(scenario)},
+                 {"scenario_file", scenario.source_name},
+                 {"file", file.string()},
+                 {"plugin", scenario.pde.plugin},
+                 {"design_method", result.design_method.empty() ? Json(nullptr) : Json(result.design_method)},
+                 {"law", result.law.empty() ? Json(nullptr) : Json(result.law)}};
+  object["verification"] = result.verification ? VerificationJson(*result.verification) : Json(nullptr);
+  object["integrator"] = {{"method", ToString(result.method)},
+                          {"fixed_step", result.fixed_step > 0 ? Number(result.fixed_step) : Json(nullptr)},
+                          {"states", result.state_size},
+                          {"steps", result.stats.steps},
+                          {"rhs_evaluations", result.stats.rhs_evaluations},
+                          {"linear_setups", result.stats.linear_setups}};
+  object["output_rows"] = result.output_rows;
+  object["design_seconds"] = Number(result.design_seconds);
+  object["simulation_seconds"] = Number(result.simulation_seconds);
+  object["tracked_signal"] = scenario.pde.role == Role::kSensor ? "error = w - w_hat" : "w";
+  object["metrics"] = MetricsJson(result.metrics);
+  return Dump(object);
+}
+
+std::string ComparisonJson(const analysis::Comparison& comparison) {
+  Json designs = Json::array();
+  for (const auto& column : comparison.designs) {
+    Json design = {{"method", column.method},
+                   {"status", column.status},
+                   {"law", column.law},
+                   {"file", column.file.empty() ? Json(nullptr) : Json(column.file.string())}};
+    if (column.complete()) {
+      design["states"] = column.states;
+      design["verification"] = column.verdict;
+      design["spectral_abscissa"] = Number(column.spectral_abscissa);
+      design["metrics"] = MetricsJson(column.metrics);
+      design["design_seconds"] = Number(column.design_seconds);
+      design["simulation_seconds"] = Number(column.simulation_seconds);
+    }
+    if (column.margin) {
+      design["margin"] = {{"margin", Number(column.margin->margin())},
+                          {"plus", Number(column.margin->plus)},
+                          {"minus", Number(column.margin->minus)},
+                          {"plus_capped", column.margin->plus_capped},
+                          {"minus_capped", column.margin->minus_capped},
+                          {"evaluations", column.margin->evaluations}};
+    } else {
+      design["margin"] = nullptr;
+    }
+    designs.push_back(std::move(design));
+  }
+  const Json object = {{"scenario", comparison.scenario_name},
+                       {"scenario_file", comparison.scenario_file},
+                       {"role", ToString(comparison.role)},
+                       {"tracked_signal", comparison.tracked_signal},
+                       {"margin_parameter", comparison.margin_parameter},
+                       {"table_markdown", comparison.markdown.string()},
+                       {"table_csv", comparison.csv.string()},
+                       {"designs", std::move(designs)}};
+  return Dump(object);
+}
+
+}  // namespace pdeode::cli
