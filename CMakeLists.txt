@@ -24,7 +24,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)                         # target `yaml-cpp` in 0.7
 find_package(CLI11 REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C CXX)            # FindHDF5: Debian ships no CMake config
+find_package(HDF5 REQUIRED COMPONENTS C CXX HL)         # FindHDF5: Debian ships no CMake config; HL: dimension scales
 find_package(ZLIB REQUIRED)                             # run files' chunks compressed off the integrator's thread
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)                # every --json output

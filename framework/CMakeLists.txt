@@ -42,7 +42,7 @@ target_compile_definitions(pdeode_framework
   PRIVATE PDEODE_PLUGIN_SUBDIR="${PDEODE_PLUGIN_SUBDIR}")
 target_link_libraries(pdeode_framework
   PUBLIC Boost::headers Eigen3::Eigen spdlog::spdlog ${CMAKE_DL_LIBS}
-  PRIVATE yaml-cpp PkgConfig::MUPARSER hdf5::hdf5 ZLIB::ZLIB Threads::Threads nlohmann_json::nlohmann_json pdeode_warnings
+  PRIVATE yaml-cpp PkgConfig::MUPARSER hdf5::hdf5 hdf5::hdf5_hl ZLIB::ZLIB Threads::Threads nlohmann_json::nlohmann_json pdeode_warnings
           SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 

@@ -41,14 +41,16 @@ def main():
             sys.exit(f"plot.py: error: {args.file}: no /trajectory group (a design-only file?)")
         status = read_text_attribute(run, "status", "?")
         trajectory = run["trajectory"]
-        t = trajectory["t"][:, 0]
+        t = trajectory["t"][:].reshape(-1)  # layout 2: 1-D; layout 1: (T, 1)
         observer = "error" in trajectory
         tracked = trajectory["error"][:] if observer else trajectory["w"][:]
         label = "e" if observer else "w"
         signal_name, signal = ("y", trajectory["y"][:]) if observer else ("u", trajectory["u"][:])
         profile_name, profile = None, None
-        if "z" in trajectory and len(trajectory["z"]) > 0:
-            profile_name = sorted(trajectory["z"].keys())[0]
+        # Layout 2 keeps the profiles' axes t and x beside them in the z group.
+        names = sorted(set(trajectory["z"].keys()) - {"t", "x"}) if "z" in trajectory else []
+        if names:
+            profile_name = names[0]
             profile = trajectory["z"][profile_name][:]
             # storage.profiles.every = k: profile row i is output row i k (a killed run's
             # datasets may also differ in length by a chunk).

@@ -40,7 +40,7 @@ def read_run(path):
         return {
             "label": label,
             "status": text_attribute(run, "status", "?"),
-            "t": trajectory["t"][:, 0],
+            "t": trajectory["t"][:].reshape(-1),
             "norm": np.linalg.norm(tracked, axis=1),
             "signal": signal,
             "observer": observer,

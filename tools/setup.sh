@@ -17,7 +17,7 @@ packages=(
   libsuitesparse-dev       # KLU itself (shift-invert spectra of large closed loops)
   libboost-dev             # Boost.DLL (header-only)
   libspdlog-dev libfmt-dev # logging
-  libhdf5-dev              # HDF5 C and C++ API
+  libhdf5-dev              # HDF5 C and C++ API, hdf5_hl dimension scales
   zlib1g-dev               # deflate of run-file chunks on a worker thread
   libyaml-cpp-dev          # scenario files
   libcli11-dev             # command line
@@ -27,6 +27,7 @@ packages=(
   libspectra-dev           # sparse eigenvalues
   libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-h5py python3-matplotlib
+  python3-xarray python3-h5netcdf  # run files opened as xarray Datasets (a test does)
 )
 
 missing=()

@@ -16,3 +16,10 @@ pdeode_add_test(NAME metrics_test SOURCES metrics_test.cpp)
 
 # The explicit integrators (RK4 at its stable step, the adaptive ERK pair) on closed forms.
 pdeode_add_test(NAME integrator_test SOURCES integrator_test.cpp)
+
+# Run files open in xarray (h5netcdf) with coordinates t and x, with units, long names and
+# variable-length strings (docs/hdf5-layout.md), for every kind of trajectory dataset.
+add_test(NAME simulation.xarray_run_files
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/xarray_run_files_check.py $<TARGET_FILE:pdeode_cli>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/xarray_run_files)
+set_tests_properties(simulation.xarray_run_files PROPERTIES TIMEOUT 300)

@@ -274,11 +274,11 @@ TEST(Storage, DecimatedProfilesAreTheFullRunsRowsAtTheChosenNodes) {
 TEST(Storage, BadProfileChoicesNameTheirKey) {
   const ScratchDir scratch;
   const auto file = scratch / "bad.h5";
-  for (const std::string& set : {"storage.profiles.every=0", "storage.profiles.every=1.5"}) {
+  for (const char* set : {"storage.profiles.every=0", "storage.profiles.every=1.5"}) {
     ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", set}, {"storage.profiles.every"});
     ExpectNothingComplete(file);
   }
-  for (const std::string& set : {"storage.profiles.nodes=1", "storage.profiles.nodes=some", "storage.profiles.nodes=-4"}) {
+  for (const char* set : {"storage.profiles.nodes=1", "storage.profiles.nodes=some", "storage.profiles.nodes=-4"}) {
     ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", set},
                        {"storage.profiles.nodes", "all, none, or a node count"});
     ExpectNothingComplete(file);

@@ -122,7 +122,7 @@ def reference(args):
     x0[:2] = traj["w"][0]
     rhs = (lambda t, x: m @ x) if forcing is None else (lambda t, x: m @ x + forcing * np.sin(5.0 * t))
     jac = {"jac": m.tocsc()} if args.method == "BDF" else {}
-    t_out, t_built = traj["t"][:, 0], time.perf_counter()
+    t_out, t_built = traj["t"][:].reshape(-1), time.perf_counter()
     sol = solve_ivp(rhs, (t_out[0], t_out[-1]), x0, method=args.method, t_eval=t_out, rtol=1e-8,
                     atol=1e-10, **jac)
     print(json.dumps(dict(ok=bool(sol.success), nfev=int(sol.nfev), nlu=int(sol.nlu),
@@ -196,7 +196,7 @@ def bench(key, args, folder):
     print("reference      pdeode's discrete closed loop rebuilt in scipy.sparse (plugin finite "
           "differences + /design gains; %d states, %d nonzeros), solve_ivp rtol 1e-8 atol 1e-10 to "
           "t = %g; timed: the whole `python3 %s --reference %s` process"
-          % (m.shape[0], m.nnz, traj["t"][-1, 0], os.path.relpath(__file__, ROOT), model))
+          % (m.shape[0], m.nnz, traj["t"][:].reshape(-1)[-1], os.path.relpath(__file__, ROOT), model))
     for method in case["methods"]:
         fresh = (model, method) not in REFERENCES
         if fresh:

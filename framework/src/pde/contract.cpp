@@ -151,6 +151,14 @@ std::vector<std::string> DiscreteViolations(const ModelInfo& info, const Discret
   std::vector<std::string> names;
   for (const auto& profile : system.profiles) {
     if (profile.name.empty()) violations.push_back(method + ": a profile map has no name");
+    // The run file stores profiles beside their axes /trajectory/z/t and /trajectory/z/x, as
+    // HDF5 dataset names (no '/').
+    if (profile.name == "t" || profile.name == "x" || profile.name.find('/') != std::string::npos ||
+        profile.name == "." || profile.name == "..") {
+      violations.push_back(fmt::format("{}: profile name '{}' is reserved or not a dataset name (not t, x, "
+                                       "'.', '..' or containing '/')",
+                                       method, profile.name));
+    }
     if (profile.map.rows() != system.nodes.size() || profile.map.cols() != n) {
       violations.push_back(fmt::format("{}: profile '{}' maps with a {} matrix, expected {} ({} nodes, {})",
                                        method, profile.name, ShapeText(profile.map.rows(), profile.map.cols()),

@@ -201,11 +201,15 @@ class TrajectoryRecorder {
         profile_every_(storage.profile_every) {
     const bool actuator = loop.role == Role::kActuator;
     const Eigen::Index n = loop.plant_states;
-    t_ = file.Trajectory("t", 1);
-    w_ = file.Trajectory("w", static_cast<int>(n));
-    u_ = file.Trajectory("u", static_cast<int>(loop.U.rows()));
-    y_ = file.Trajectory("y", static_cast<int>(loop.Y.rows()));
-    if (!stored_nodes.empty()) {
+    const int m = static_cast<int>(loop.U.rows());
+    t_ = file.TimeAxis();
+    w_ = file.Trajectory("w", static_cast<int>(n), "state", "plant state w");
+    u_ = file.Trajectory("u", m, "input", "boundary input of the PDE u");
+    y_ = file.Trajectory("y", static_cast<int>(loop.Y.rows()), "output", "measured output y");
+    if (!stored_nodes.empty() && !simulated.profiles.empty()) {
+      Eigen::VectorXd x(static_cast<Eigen::Index>(stored_nodes.size()));
+      for (std::size_t i = 0; i < stored_nodes.size(); ++i) x(static_cast<Eigen::Index>(i)) = simulated.nodes(stored_nodes[i]);
+      profile_t_ = file.ProfileAxes(x, profile_every_);
       for (const auto& profile : simulated.profiles) {
         profile_maps_.push_back(SelectRows(profile.map, stored_nodes));
         profiles_.push_back(file.Profile(profile.name, static_cast<int>(stored_nodes.size()), profile_every_));
@@ -214,11 +218,14 @@ class TrajectoryRecorder {
     // With the Remark 3.8 filter the PDE's boundary input is the filter state x_u (the last m
     // PDE states); the law's output v is its input. /trajectory/u and the metrics report the
     // signal the PDE receives, so filtered and unfiltered designs are compared on the same signal.
-    if (filtered && actuator) filter_ = file.Trajectory("filter_input", static_cast<int>(loop.U.rows()));
-    if (loop.has_observer && actuator) controller_ = file.Trajectory("controller", static_cast<int>(loop.controller.size));
+    if (filtered && actuator) filter_ = file.Trajectory("filter_input", m, "input", "output v of the control law (input of the Remark 3.8 filter)");
+    if (loop.has_observer && actuator) {
+      controller_ = file.Trajectory("controller", static_cast<int>(loop.controller.size), "controller_state",
+                                    "state of the output-feedback controller");
+    }
     if (loop.has_observer && !actuator) {
-      w_hat_ = file.Trajectory("w_hat", static_cast<int>(n));
-      error_ = file.Trajectory("error", static_cast<int>(n));
+      w_hat_ = file.Trajectory("w_hat", static_cast<int>(n), "state", "observer estimate w_hat");
+      error_ = file.Trajectory("error", static_cast<int>(n), "state", "estimation error w - w_hat");
     }
   }
 
@@ -234,7 +241,8 @@ class TrajectoryRecorder {
     u_->Append(u.transpose());
     if (filter_) filter_->Append(law.transpose());
     y_->Append((loop_.Y * x + loop_.Y_ex * d_).transpose());
-    if (row_ % profile_every_ == 0) {
+    if (row_ % profile_every_ == 0 && profile_t_) {
+      profile_t_->Append(Eigen::RowVectorXd::Constant(1, t));
       for (std::size_t i = 0; i < profiles_.size(); ++i) {
         profiles_[i]->Append((profile_maps_[i] * x.segment(z.offset, z.size)).transpose());
       }
@@ -262,7 +270,7 @@ class TrajectoryRecorder {
   Eigen::VectorXd d_;
   long long profile_every_;
   long long row_{0};
-  std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, controller_, w_hat_, error_;
+  std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, controller_, w_hat_, error_, profile_t_;
   std::vector<SparseMatrix> profile_maps_;  ///< the stored rows of each profile map
   std::vector<std::unique_ptr<H5File::RowAppender>> profiles_;
 };

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 #include <hdf5.h>
+#include <hdf5_hl.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -188,6 +189,19 @@ void H5File::WriteScalar(const std::string& path, double value) {
   }
 }
 
+void H5File::MakeDimensionScale(const std::string& path, const std::string& name) {
+  Handle dataset(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid() || H5DSset_scale(dataset.get(), name.c_str()) < 0) Fail(path, "cannot make a dimension scale");
+}
+
+void H5File::AttachDimensionScale(const std::string& dataset, const std::string& scale, unsigned axis) {
+  Handle data(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  Handle coordinate(H5Dopen2(file_, scale.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!data.valid() || !coordinate.valid() || H5DSattach_scale(data.get(), coordinate.get(), axis) < 0) {
+    Fail(dataset, fmt::format("cannot attach the dimension scale {} to axis {}", scale, axis));
+  }
+}
+
 namespace {
 /// Opens `object` for attributes and removes an existing attribute `name` (so setters overwrite).
 hid_t OpenForAttribute(hid_t file, const std::string& object, const std::string& name) {
@@ -200,16 +214,17 @@ hid_t OpenForAttribute(hid_t file, const std::string& object, const std::string&
 void H5File::SetAttribute(const std::string& object, const std::string& name, const std::string& value) {
   Handle target(OpenForAttribute(file_, object, name), H5Oclose);
   if (!target.valid()) Fail(object, "cannot open object for attribute " + name);
+  // Variable-length UTF-8: what h5py, xarray and netCDF read as a str (fixed-length strings come
+  // back as bytes), and what the batch index uses too.
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type.get(), value.empty() ? 1 : value.size());
+  H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle attribute(H5Acreate2(target.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT,
                               H5P_DEFAULT),
                    H5Aclose);
-  const char empty = '\0';
-  if (!attribute.valid() ||
-      H5Awrite(attribute.get(), type.get(), value.empty() ? &empty : value.data()) < 0) {
+  const char* text = value.c_str();
+  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), &text) < 0) {
     Fail(object, "cannot write attribute " + name);
   }
 }
@@ -243,14 +258,31 @@ std::string H5File::GetStringAttribute(const std::string& object, const std::str
                    H5Aclose);
   if (!attribute.valid()) Fail(object, "no attribute " + name);
   Handle type(H5Aget_type(attribute.get()), H5Tclose);
-  const std::size_t size = H5Tget_size(type.get());
-  std::string value(size, '\0');
-  Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(memory.get(), size);
-  H5Tset_cset(memory.get(), H5Tget_cset(type.get()));  // HDF5 does not convert UTF-8 to ASCII
-  if (H5Aread(attribute.get(), memory.get(), value.data()) < 0) Fail(object, "cannot read attribute " + name);
-  while (!value.empty() && value.back() == '\0') value.pop_back();
+  std::string value;
+  if (!ReadStringAttribute(attribute.get(), type.get(), &value)) Fail(object, "cannot read attribute " + name);
   return value;
+}
+
+bool ReadStringAttribute(hid_t attribute, hid_t type, std::string* value) {
+  if (H5Tget_class(type) != H5T_STRING) return false;
+  Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_cset(memory.get(), H5Tget_cset(type));  // HDF5 does not convert UTF-8 to ASCII
+  if (H5Tis_variable_str(type) > 0) {  // layout 2 and the batch index
+    H5Tset_size(memory.get(), H5T_VARIABLE);
+    char* text = nullptr;
+    if (H5Aread(attribute, memory.get(), &text) < 0) return false;
+    *value = text != nullptr ? text : "";
+    Handle space(H5Aget_space(attribute), H5Sclose);
+    H5Dvlen_reclaim(memory.get(), space.get(), H5P_DEFAULT, &text);
+    return true;
+  }
+  const std::size_t size = H5Tget_size(type);  // layout 1: fixed length
+  std::string fixed(size, '\0');
+  H5Tset_size(memory.get(), size);
+  if (H5Aread(attribute, memory.get(), fixed.data()) < 0) return false;
+  while (!fixed.empty() && fixed.back() == '\0') fixed.pop_back();
+  *value = fixed;
+  return true;
 }
 
 double H5File::GetRealAttribute(const std::string& object, const std::string& name) const {
@@ -292,20 +324,23 @@ void H5File::FlushCompleted() {
   if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) Fail("/", "cannot flush" + SystemReason());
 }
 
-H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int width, int chunk_rows)
+H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int width, int chunk_rows,
+                                 bool one_dimensional)
     : file_(file),
       path_(path),
       width_(width),
+      rank_(one_dimensional ? 1 : 2),
       chunk_rows_(chunk_rows > 0 ? chunk_rows : std::clamp((1 << 17) / std::max(width, 1), 1, 64)),
       compress_(file.compress_rows_) {
+  if (one_dimensional && width != 1) file.Fail(path, "a one-dimensional row stream has width 1");
   buffer_.assign(static_cast<std::size_t>(chunk_rows_) * static_cast<std::size_t>(width), 0.0);
   file.EnsureGroup(Parent(path));
   const hsize_t dims[2] = {0, static_cast<hsize_t>(width)};
   const hsize_t max_dims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(width)};
-  Handle space(H5Screate_simple(2, dims, max_dims), H5Sclose);
+  Handle space(H5Screate_simple(rank_, dims, max_dims), H5Sclose);
   Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows_), static_cast<hsize_t>(std::max(width, 1))};
-  H5Pset_chunk(properties.get(), 2, chunk);
+  H5Pset_chunk(properties.get(), rank_, chunk);
   if (compress_) {
     // Shuffle first: the bytes of neighbouring doubles (exponents together) compress better and
     // faster than the doubles themselves; level 1 because runs are written as they integrate.
@@ -369,7 +404,7 @@ void H5File::RowAppender::WriteFront() {
     const std::vector<std::uint8_t> bytes = chunk.bytes.get();  // rethrows a zlib failure
     errno = 0;
     const std::int64_t before = extent_;
-    // The chunk must lie inside the extent when it is written.
+    // The chunk must lie inside the extent when it is written (dims beyond rank_ are ignored).
     if (chunk.rows_after > extent_) {
       const hsize_t new_dims[2] = {static_cast<hsize_t>(chunk.rows_after), static_cast<hsize_t>(width_)};
       if (H5Dset_extent(dataset_, new_dims) < 0) file_.Fail(path_, "cannot extend dataset" + SystemReason());

@@ -18,19 +18,15 @@ namespace {
 // H5File has no group listing, so the few C calls a batch needs beyond it live here.
 using Id = H5Handle;
 
-/// A (fixed-length) string attribute of the object `object`, or `fallback` when it is absent or
-/// not a string.
+/// A string attribute (variable- or fixed-length) of the object `object`, or `fallback` when it
+/// is absent or not a string.
 std::string StringAttribute(hid_t file, const char* object, const char* name, const std::string& fallback = "") {
   if (H5Aexists_by_name(file, object, name, H5P_DEFAULT) <= 0) return fallback;
   Id attribute(H5Aopen_by_name(file, object, name, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (!attribute.valid()) return fallback;
   Id type(H5Aget_type(attribute.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0) return fallback;
-  std::string value(H5Tget_size(type.get()), '\0');
-  Id memory(H5Tcopy(type.get()), H5Tclose);  // same size and character set as in the file
-  if (H5Aread(attribute.get(), memory.get(), value.data()) < 0) return fallback;
-  while (!value.empty() && value.back() == '\0') value.pop_back();
-  return value;
+  std::string value;
+  return ReadStringAttribute(attribute.get(), type.get(), &value) ? value : fallback;
 }
 
 std::string RootString(hid_t file, const char* name) { return StringAttribute(file, run_layout::kRoot, name); }
@@ -40,19 +36,19 @@ herr_t CollectDatasetName(hid_t, const char* name, const H5L_info_t*, void* data
   return 0;
 }
 
-/// Reads the last row of a 2-D dataset ("" when it reads): the last chunk written is the one a
-/// full disk loses.
+/// Reads the last row of a 1-D or 2-D dataset ("" when it reads): the last chunk written is the
+/// one a full disk loses. (Integer index coordinates are read as doubles; HDF5 converts.)
 std::string LastRowUnreadable(hid_t dataset, const std::string& path) {
   Id space(H5Dget_space(dataset), H5Sclose);
-  hsize_t dims[2] = {0, 0};
-  if (!space.valid() || H5Sget_simple_extent_ndims(space.get()) != 2 ||
-      H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0) {
+  hsize_t dims[2] = {0, 1};
+  const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+  if ((rank != 1 && rank != 2) || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0) {
     return path + " has no readable extent";
   }
   if (dims[0] == 0 || dims[1] == 0) return "";
   const hsize_t start[2] = {dims[0] - 1, 0};
   const hsize_t count[2] = {1, dims[1]};
-  Id memory(H5Screate_simple(2, count, nullptr), H5Sclose);
+  Id memory(H5Screate_simple(rank, count, nullptr), H5Sclose);
   std::vector<double> row(dims[1]);
   if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
       H5Dread(dataset, H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, row.data()) < 0) {
@@ -139,6 +135,7 @@ RunFileWriter::RunFileWriter(const std::filesystem::path& file, bool overwrite, 
   file_.SetRowCompression(header.compress);
   try {
     file_.SetAttribute(run_layout::kRoot, "pdeode_version", std::string(kVersion));
+    file_.SetAttribute(run_layout::kRoot, "layout_version", run_layout::kLayoutVersion);
     file_.SetAttribute(run_layout::kRoot, "scenario_yaml", header.scenario_yaml);
     file_.SetAttribute(run_layout::kRoot, "scenario_file", header.scenario_file);
     file_.SetAttribute(run_layout::kRoot, "overrides", overrides);
@@ -169,15 +166,62 @@ void RunFileWriter::WriteGrid(const Eigen::VectorXd& nodes, const std::vector<st
   file_.SetAttribute(run_layout::kGrid, "plugin_nodes", static_cast<std::int64_t>(nodes.size()));
 }
 
-std::unique_ptr<H5File::RowAppender> RunFileWriter::Profile(const std::string& name, int columns,
-                                                            std::int64_t every) {
-  auto stream = Trajectory("z/" + name, columns);
-  file_.SetAttribute(run_layout::Trajectory("z/" + name), "every", every);
+namespace {
+/// pdeode's models are nondimensional: every quantity has the CF unit "1".
+constexpr const char* kUnits = "1";
+
+void Describe(H5File& file, const std::string& path, const std::string& long_name) {
+  file.SetAttribute(path, "units", std::string(kUnits));
+  file.SetAttribute(path, "long_name", long_name);
+}
+}  // namespace
+
+std::unique_ptr<H5File::RowAppender> RunFileWriter::TimeAxis() {
+  const std::string path = run_layout::Trajectory("t");
+  auto stream = std::make_unique<H5File::RowAppender>(file_, path, 1, 0, /*one_dimensional=*/true);
+  file_.MakeDimensionScale(path, "t");
+  Describe(file_, path, "time");
   return stream;
 }
 
-std::unique_ptr<H5File::RowAppender> RunFileWriter::Trajectory(const std::string& name, int columns) {
-  return std::make_unique<H5File::RowAppender>(file_, run_layout::Trajectory(name), columns);
+std::unique_ptr<H5File::RowAppender> RunFileWriter::Trajectory(const std::string& name, int columns,
+                                                               const std::string& index,
+                                                               const std::string& long_name) {
+  const std::string path = run_layout::Trajectory(name), axis = run_layout::Trajectory(index);
+  auto stream = std::make_unique<H5File::RowAppender>(file_, path, columns);
+  if (!file_.Exists(axis)) {
+    std::vector<std::int64_t> indices(static_cast<std::size_t>(columns));
+    for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<std::int64_t>(i);
+    file_.WriteIndexVector(axis, indices);
+    file_.MakeDimensionScale(axis, index);
+    file_.SetAttribute(axis, "long_name", index + " index (from 0)");
+  }
+  file_.AttachDimensionScale(path, run_layout::Trajectory("t"), 0);
+  file_.AttachDimensionScale(path, axis, 1);
+  Describe(file_, path, long_name);
+  return stream;
+}
+
+std::unique_ptr<H5File::RowAppender> RunFileWriter::ProfileAxes(const Eigen::VectorXd& nodes, std::int64_t every) {
+  const std::string t = run_layout::Trajectory("z/t"), x = run_layout::Trajectory("z/x");
+  auto stream = std::make_unique<H5File::RowAppender>(file_, t, 1, 0, /*one_dimensional=*/true);
+  file_.MakeDimensionScale(t, "t");
+  Describe(file_, t, every == 1 ? "time" : fmt::format("time of output rows 0, k, 2k, ... (k = {})", every));
+  file_.WriteVector(x, nodes);
+  file_.MakeDimensionScale(x, "x");
+  Describe(file_, x, "position along the PDE domain");
+  return stream;
+}
+
+std::unique_ptr<H5File::RowAppender> RunFileWriter::Profile(const std::string& name, int columns,
+                                                            std::int64_t every) {
+  const std::string path = run_layout::Trajectory("z/" + name);
+  auto stream = std::make_unique<H5File::RowAppender>(file_, path, columns);
+  file_.AttachDimensionScale(path, run_layout::Trajectory("z/t"), 0);
+  file_.AttachDimensionScale(path, run_layout::Trajectory("z/x"), 1);
+  file_.SetAttribute(path, "every", every);
+  Describe(file_, path, "PDE profile " + name + "(x, t)");
+  return stream;
 }
 
 void RunFileWriter::WriteMetrics(const RunMetricsRecord& metrics) {
@@ -300,6 +344,7 @@ void WriteFailureRecord(const std::filesystem::path& file, const std::string& sc
   H5File h5(file, H5File::Mode::kTruncate);
   h5.SetAttribute("/", "status", "failed: " + message);
   h5.SetAttribute("/", "pdeode_version", std::string(kVersion));
+  h5.SetAttribute("/", "layout_version", run_layout::kLayoutVersion);
   h5.SetAttribute("/", "scenario_yaml", scenario_yaml);
   h5.SetAttribute("/", "scenario_file", scenario_file);
   h5.SetAttribute("/", "overrides", joined);
@@ -313,11 +358,12 @@ void MarkFailed(const std::filesystem::path& file, const std::string& message) {
   const std::string status = "failed: " + message;
   if (H5Aexists(h5.get(), "status") > 0) H5Adelete(h5.get(), "status");
   Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type.get(), status.size());
+  H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);  // as H5File writes its strings
   Id space(H5Screate(H5S_SCALAR), H5Sclose);
   Id attribute(H5Acreate2(h5.get(), "status", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), status.data()) < 0) {
+  const char* text = status.c_str();
+  if (!attribute.valid() || H5Awrite(attribute.get(), type.get(), &text) < 0) {
     throw IoError(fmt::format("{}: /: cannot write attribute status", file.string()));
   }
 }

@@ -35,6 +35,10 @@ class H5File {
   void WriteIndexVector(const std::string& path, const std::vector<std::int64_t>& indices);  ///< int64
   void WriteComplexVector(const std::string& path, const Eigen::VectorXcd& vector);
   void WriteScalar(const std::string& path, double value);
+  /// Makes the 1-D dataset `path` a dimension scale named `name` (a netCDF coordinate variable).
+  void MakeDimensionScale(const std::string& path, const std::string& name);
+  /// Attaches the scale `scale` to axis `axis` of `dataset` (xarray then shows it as a coordinate).
+  void AttachDimensionScale(const std::string& dataset, const std::string& scale, unsigned axis);
   /// Attributes on an existing object ("/" for the file).
   void SetAttribute(const std::string& object, const std::string& name, const std::string& value);
   void SetAttribute(const std::string& object, const std::string& name, double value);
@@ -67,7 +71,8 @@ class H5File {
    public:
     /// `chunk_rows` 0: 64 rows, fewer for wide rows so that a chunk holds about 1 MiB (a wide
     /// profile's chunk then fills within a few outputs, which bounds what a kill loses).
-    RowAppender(H5File& file, const std::string& path, int width, int chunk_rows = 0);
+    /// `one_dimensional` (width 1): a dataset of shape (rows), e.g. the time axis.
+    RowAppender(H5File& file, const std::string& path, int width, int chunk_rows = 0, bool one_dimensional = false);
     ~RowAppender();
     RowAppender(const RowAppender&) = delete;
     RowAppender& operator=(const RowAppender&) = delete;
@@ -93,6 +98,7 @@ class H5File {
     std::string path_;
     std::int64_t dataset_{-1};
     int width_{0};
+    int rank_{2};
     int chunk_rows_{0};
     bool compress_{true};
     std::int64_t full_chunks_{0};   ///< chunks filled (submitted or written)

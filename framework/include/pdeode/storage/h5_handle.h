@@ -2,9 +2,12 @@
 /// @file
 /// Closes an HDF5 identifier with the right function (H5Fclose, H5Dclose, ...) when it goes out
 /// of scope: the one RAII wrapper of the C API for H5File and for the few batch-index calls
-/// H5File does not offer (group listings, string tables).
+/// H5File does not offer (group listings, string tables); and the one reader of string
+/// attributes for both.
 
 #include <hdf5.h>
+
+#include <string>
 
 namespace pdeode {
 
@@ -24,5 +27,9 @@ class H5Handle {
   hid_t id_;
   Closer closer_;
 };
+
+/// Reads a string attribute of type `type`, variable-length (what pdeode writes) or fixed-length
+/// (run files of layout 1), into `value`. False when it is not a string or does not read.
+bool ReadStringAttribute(hid_t attribute, hid_t type, std::string* value);
 
 }  // namespace pdeode

@@ -43,6 +43,9 @@ inline constexpr const char* kMetrics = "/metrics";
 inline constexpr const char* kDesign = "/design";
 inline constexpr const char* kVerification = "/verification";
 inline constexpr const char* kAnalysis = "/analysis";
+/// Root attribute `layout_version`: 2 since t is 1-D, the trajectories carry dimension scales
+/// and every string is variable-length UTF-8 (docs/hdf5-layout.md).
+inline constexpr std::int64_t kLayoutVersion = 2;
 /// `/trajectory/<name>`.
 std::string Trajectory(const std::string& name);
 /// `/metrics/<name>`.
@@ -90,9 +93,17 @@ class RunFileWriter {
   /// `/grid/x` = the stored profile nodes `nodes(stored)` (all `nodes` when no profile is stored),
   /// `/grid/node_index` = `stored` (indices into the plugin's nodes), attribute `plugin_nodes`.
   void WriteGrid(const Eigen::VectorXd& nodes, const std::vector<std::int64_t>& stored);
-  /// A row stream `/trajectory/<name>` of `columns` values per output time.
-  std::unique_ptr<H5File::RowAppender> Trajectory(const std::string& name, int columns);
-  /// A profile stream `/trajectory/z/<name>`: one row every `every` output rows (attribute `every`).
+  /// The output times `/trajectory/t`: 1-D, the dimension scale `t` of every trajectory.
+  std::unique_ptr<H5File::RowAppender> TimeAxis();
+  /// A row stream `/trajectory/<name>` of `columns` values per output time, with `units` and
+  /// `long_name`; axis 0 is `t`, axis 1 the integer coordinate `/trajectory/<index>` (0, 1, ...:
+  /// created by the first stream that names it). TimeAxis() first.
+  std::unique_ptr<H5File::RowAppender> Trajectory(const std::string& name, int columns, const std::string& index,
+                                                  const std::string& long_name);
+  /// The profiles' own axes: `/trajectory/z/t` (the output times of the stored rows, every
+  /// `every`-th: appended by the caller) and `/trajectory/z/x` = `nodes`, both dimension scales.
+  std::unique_ptr<H5File::RowAppender> ProfileAxes(const Eigen::VectorXd& nodes, std::int64_t every);
+  /// A profile stream `/trajectory/z/<name>` on the axes (z/t, z/x); attribute `every`.
   std::unique_ptr<H5File::RowAppender> Profile(const std::string& name, int columns, std::int64_t every);
   void WriteMetrics(const RunMetricsRecord& metrics);
   void MarkComplete();
