@@ -1,9 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# pdeode_add_test(NAME <name> SOURCES <file>... [LIBS <lib>...])
+# pdeode_add_test(NAME <name> SOURCES <file>... [LIBS <lib>...] [COST <c>])
+# COST: ctest starts tests of higher cost first; a test that takes minutes then runs beside the
+# others instead of alone at the end of `ctest -j` (a fresh build has no timings to go by).
 function(pdeode_add_test)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;COST" "SOURCES;LIBS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE pdeode_framework pdeode_warnings GTest::gtest
                         GTest::gmock GTest::gtest_main ${ARG_LIBS})
@@ -12,7 +14,11 @@ function(pdeode_add_test)
     PDEODE_TEST_PLUGIN_DIR="${PDEODE_PLUGIN_BUILD_DIR}"
     PDEODE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     PDEODE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60)
+  if(ARG_COST)
+    gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60 PROPERTIES COST ${ARG_COST})
+  else()
+    gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_subdirectory(core)

@@ -135,7 +135,8 @@ foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port)
     COMMAND $<TARGET_FILE:pdeode_cli> plugin-check ${plugin} --each ${each_resolutions_${plugin}})
   set_tests_properties(conformance.each.${plugin} PROPERTIES
     PASS_REGULAR_EXPRESSION "configurations: [0-9]+ passed, 0 failed"
-    TIMEOUT 600)
+    TIMEOUT 600
+    COST 500)  # among the longest: started first (tests/CMakeLists.txt, pdeode_add_test)
 endforeach()
 
 # The galloping cable (damped_wave with Kelvin–Voigt damping and d < 0, scenarios/galloping_cable.yaml):

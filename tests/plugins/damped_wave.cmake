@@ -2,4 +2,4 @@
 # grid-mode damping, the discrete Sylvester solution of Example 5.2, bad input).
 pdeode_add_test(NAME damped_wave_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/damped_wave_test.cpp
-          ${PROJECT_SOURCE_DIR}/plugins/damped_wave/damped_wave_model.cpp)
+          $<TARGET_OBJECTS:damped_wave_model>)

@@ -2,5 +2,5 @@
 # convergence orders, eigenvalues, unstable modes, the variable-coefficient solve, bad input.
 pdeode_add_test(NAME diffusion_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/diffusion_test.cpp
-          ${PROJECT_SOURCE_DIR}/plugins/diffusion/diffusion_model.cpp)
+          $<TARGET_OBJECTS:diffusion_model>)
 target_include_directories(diffusion_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
