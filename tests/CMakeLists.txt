@@ -7,6 +7,9 @@ include(GoogleTest)
 function(pdeode_add_test)
   cmake_parse_arguments(ARG "" "NAME;COST" "SOURCES;LIBS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
+  # One translation unit per test executable: each test file parses GoogleTest, Eigen and the
+  # framework headers once instead of once per file (the ASan build's largest cost).
+  set_target_properties(${ARG_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(${ARG_NAME} PRIVATE pdeode_framework pdeode_warnings GTest::gtest
                         GTest::gmock GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${ARG_NAME} PRIVATE ${PROJECT_SOURCE_DIR})

@@ -17,7 +17,7 @@
 namespace pdeode::simulation::testing {
 namespace {
 
-constexpr double kDt = 0.05;  // simulation.dt_output of the scenario file
+constexpr double kDt51 = 0.05;  // simulation.dt_output of the scenario file
 
 /// How the rod differs from the designed-for one: generator rate · A, input operator gain · B.
 struct Rod {
@@ -132,7 +132,7 @@ double ModalDeviation(const RunFile& run, const fs::path& file, Rod plant, Rod c
   std::printf("ex51 %s: modal spectral abscissa %.6f\n", label, SpectralAbscissa(a));
   double worst = 0.0;
   for (std::size_t i = 0; i < kTimes.size(); ++i) {
-    const Eigen::Vector2d w = run.w.row(RowAt(run, kTimes[i], kDt)).transpose();
+    const Eigen::Vector2d w = run.w.row(RowAt(run, kTimes[i], kDt51)).transpose();
     const double error = (w - reference[i]).norm() / w0;
     const double truncation = (coarse[i] - reference[i]).norm() / w0;
     std::printf("ex51 %s t=%2d: |w| = %.6e  modal %.6e  |w - w_modal| = %.2e |w(0)|, "
@@ -157,7 +157,7 @@ TEST(Example51Run, DecaysAndMatchesAnIndependentModalComputation) {
   ASSERT_EQ(run.w.cols(), 2);
 
   // The claim of the paper (the paper's values, recomputed): |w(20)| below 1% of |w(0)|.
-  const double w0 = run.w.row(0).norm(), w20 = run.w.row(RowAt(run, 20.0, kDt)).norm();
+  const double w0 = run.w.row(0).norm(), w20 = run.w.row(RowAt(run, 20.0, kDt51)).norm();
   std::printf("ex51 N=100: |w(0)| = %.6g, |w(20)| = %.6g (ratio %.3g)\n", w0, w20, w20 / w0);
   EXPECT_NEAR(w0, std::sqrt(2.0), 1e-15);
   EXPECT_LT(w20, 0.01 * w0);
@@ -189,7 +189,7 @@ TEST(Example51Run, OpenLoopDoesNotDecay) {
   RunOk(Ex51(), file, {"simulation.loop=open", "pde.resolution=50"});
   const RunFile run = ReadRun(file);
   ASSERT_EQ(run.status, "complete");
-  const double w0 = run.w.row(0).norm(), w20 = run.w.row(RowAt(run, 20.0, kDt)).norm();
+  const double w0 = run.w.row(0).norm(), w20 = run.w.row(RowAt(run, 20.0, kDt51)).norm();
   std::printf("ex51 open loop: |w(0)| = %.9g, |w(20)| = %.9g\n", w0, w20);
   EXPECT_GT(w20, 0.5 * w0);
   // The oscillator conserves |w|; 1e-5 is CVODE's rtol 1e-8 accumulated over ~3 periods, generously.
@@ -204,8 +204,8 @@ RunFile PerturbedRun(const ScratchDir& scratch, const std::string& set, const ch
   RunFile run = ReadRun(file);
   EXPECT_EQ(run.status, "complete");
   const double w0 = run.w.row(0).norm();
-  const double ratio10 = run.w.row(RowAt(run, 10.0, kDt)).norm() / w0;
-  const double ratio20 = run.w.row(RowAt(run, 20.0, kDt)).norm() / w0;
+  const double ratio10 = run.w.row(RowAt(run, 10.0, kDt51)).norm() / w0;
+  const double ratio20 = run.w.row(RowAt(run, 20.0, kDt51)).norm() / w0;
   std::printf("ex51 %s: |w(10)|/|w(0)| = %.4g, |w(20)|/|w(0)| = %.4g\n", label, ratio10, ratio20);
   // Decay, not only boundedness: the second half of the horizon shrinks |w| by more than 2 (the
   // Theorem's loops below have spectral abscissae −0.17 and −0.34: factors 5 and 30 over 10 s).

@@ -14,7 +14,7 @@
 namespace pdeode::simulation::testing {
 namespace {
 
-constexpr double kDt = 0.02;  // simulation.dt_output of the scenario file
+constexpr double kDt52 = 0.02;  // simulation.dt_output of the scenario file
 
 TEST(Example52Run, ObserverErrorMatchesTheReference) {
   const ScratchDir scratch;
@@ -30,9 +30,9 @@ TEST(Example52Run, ObserverErrorMatchesTheReference) {
   ASSERT_EQ(error.rows(), run.t.size());
   // /trajectory/error is w − ŵ, as documented.
   EXPECT_LT((error - (w - w_hat)).cwiseAbs().maxCoeff(), 1e-12);
-  const double e0 = error.row(RowAt(run, 0.0, kDt)).norm();
-  const double e5 = error.row(RowAt(run, 5.0, kDt)).norm();
-  const double e10 = error.row(RowAt(run, 10.0, kDt)).norm();
+  const double e0 = error.row(RowAt(run, 0.0, kDt52)).norm();
+  const double e5 = error.row(RowAt(run, 5.0, kDt52)).norm();
+  const double e10 = error.row(RowAt(run, 10.0, kDt52)).norm();
   std::printf("ex52: |w - w_hat| = %.6g (t=0), %.6g (t=5), %.6g (t=10)\n", e0, e5, e10);
   // t = 0: ŵ(0) = 0, so the error is |w(0)| = |[−1, 2]| = √5 exactly.
   EXPECT_NEAR(e0, std::sqrt(5.0), 1e-12);
@@ -56,7 +56,7 @@ std::pair<double, double> DelayError(const RunFile& run, const Eigen::MatrixXd& 
   for (Eigen::Index i = 0; i < run.t.size(); ++i) {
     const double t = run.t(i);
     if (t < 1.2) continue;
-    const double s = (t - 1.0) / kDt;
+    const double s = (t - 1.0) / kDt52;
     const auto k = static_cast<Eigen::Index>(std::floor(s));
     const double delayed = w(k, 0) + (s - k) * (w(std::min(k + 1, w.rows() - 1), 0) - w(k, 0));
     const double e = std::abs(y(i, 0) - delayed);
@@ -84,7 +84,7 @@ TEST(Example52Run, Rk4AtItsStableStepKeepsTheErrorHistoryAndTheDelay) {
   const RunFile run = ReadRun(rk4);
   const Eigen::MatrixXd ea = a.ReadMatrix("/trajectory/error"), eb = b.ReadMatrix("/trajectory/error");
   for (const double t : {5.0, 10.0}) {
-    const double x = ea.row(RowAt(run, t, kDt)).norm(), reference = eb.row(RowAt(run, t, kDt)).norm();
+    const double x = ea.row(RowAt(run, t, kDt52)).norm(), reference = eb.row(RowAt(run, t, kDt52)).norm();
     // Measured: relative differences 1.1e-5 (t = 5) and 1.3e-5 (t = 10); the issue asks 2 digits.
     EXPECT_NEAR(x / reference, 1.0, 1e-3) << "t = " << t;
   }

@@ -20,12 +20,6 @@
 namespace pdeode::synthesis::testing {
 namespace {
 
-std::string Linear(const std::string& variant, const std::string& role, const std::string& plant,
-                   const std::string& design) {
-  return "plant:\n" + plant + "pde:\n  plugin: synth_linear\n  role: " + role +
-         "\n  parameters:\n    variant: " + variant + "\ndesign:\n  method: sylvester\n" + design;
-}
-
 struct Dense {
   Eigen::MatrixXd a, b, c;
 };

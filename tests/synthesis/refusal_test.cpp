@@ -15,12 +15,6 @@
 namespace pdeode::synthesis::testing {
 namespace {
 
-std::string Linear(const std::string& variant, const std::string& role, const std::string& plant,
-                   const std::string& design) {
-  return "plant:\n" + plant + "pde:\n  plugin: synth_linear\n  role: " + role +
-         "\n  parameters:\n    variant: " + variant + "\ndesign:\n  method: sylvester\n" + design;
-}
-
 // Example 5.1 with a replaceable plant / design (diffusion, actuator, N = 50: the refusals happen
 // before or independently of the discrete solve, and N only costs time here).
 std::string Ex51(const std::string& plant, const std::string& design) {

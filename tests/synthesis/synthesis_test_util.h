@@ -180,4 +180,11 @@ std::string ExpectThrowWith(Call&& call, const std::vector<std::string>& fragmen
   return {};
 }
 
+/// A scenario of the synth_linear test plugin (variant `variant`) with `plant` and `design` sections.
+inline std::string Linear(const std::string& variant, const std::string& role, const std::string& plant,
+                          const std::string& design) {
+  return "plant:\n" + plant + "pde:\n  plugin: synth_linear\n  role: " + role +
+         "\n  parameters:\n    variant: " + variant + "\ndesign:\n  method: sylvester\n" + design;
+}
+
 }  // namespace pdeode::synthesis::testing
