@@ -207,9 +207,7 @@ class TrajectoryRecorder {
     u_ = file.Trajectory("u", m, "input", "boundary input of the PDE u");
     y_ = file.Trajectory("y", static_cast<int>(loop.Y.rows()), "output", "measured output y");
     if (!stored_nodes.empty() && !simulated.profiles.empty()) {
-      Eigen::VectorXd x(static_cast<Eigen::Index>(stored_nodes.size()));
-      for (std::size_t i = 0; i < stored_nodes.size(); ++i) x(static_cast<Eigen::Index>(i)) = simulated.nodes(stored_nodes[i]);
-      profile_t_ = file.ProfileAxes(x, profile_every_);
+      profile_t_ = file.ProfileAxes(simulated.nodes(stored_nodes), profile_every_);
       for (const auto& profile : simulated.profiles) {
         profile_maps_.push_back(SelectRows(profile.map, stored_nodes));
         profiles_.push_back(file.Profile(profile.name, static_cast<int>(stored_nodes.size()), profile_every_));

@@ -158,9 +158,7 @@ void RunFileWriter::WriteGrid(const Eigen::VectorXd& nodes, const std::vector<st
   if (stored.empty()) {
     file_.WriteVector(run_layout::kGridX, nodes);
   } else {
-    Eigen::VectorXd x(static_cast<Eigen::Index>(stored.size()));
-    for (std::size_t i = 0; i < stored.size(); ++i) x(static_cast<Eigen::Index>(i)) = nodes(stored[i]);
-    file_.WriteVector(run_layout::kGridX, x);
+    file_.WriteVector(run_layout::kGridX, nodes(stored));
     file_.WriteIndexVector(run_layout::kGridNodeIndex, stored);
   }
   file_.SetAttribute(run_layout::kGrid, "plugin_nodes", static_cast<std::int64_t>(nodes.size()));
