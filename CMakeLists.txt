@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PDEODE_BUILD_TESTS "Build the test suite" ON)
 option(PDEODE_BUILD_BENCHMARKS "Build the benchmarks under tools/bench" ON)
+option(PDEODE_BUILD_PYTHON "Build the Python module pdeode (pybind11)" ON)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -61,6 +62,10 @@ add_subdirectory(framework)
 include(PdeodePlugin)
 add_subdirectory(plugins)
 add_subdirectory(tools)
+set(PDEODE_PYTHON_MODULE OFF)
+if(PDEODE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PDEODE_BUILD_TESTS)
   enable_testing()

@@ -37,6 +37,9 @@ add_subdirectory(compare)
 add_subdirectory(batch)
 add_subdirectory(verification)
 add_subdirectory(fuzz)
+if(PDEODE_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 
 # Every citation of the paper uses the paper's own numbering (tests/docs/paper_numbering_check.py).
 find_package(Python3 COMPONENTS Interpreter)

@@ -27,7 +27,9 @@ packages=(
   libspectra-dev           # sparse eigenvalues
   libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-h5py python3-matplotlib
-  python3-xarray python3-h5netcdf  # run files opened as xarray Datasets (a test does)
+  python3-xarray python3-h5netcdf  # run files opened as xarray Datasets (pdeode.open_run)
+  pybind11-dev python3-dev  # the Python module pdeode (python/)
+  python3-pytest python3-scipy     # its tests, and independent reference computations
 )
 
 missing=()

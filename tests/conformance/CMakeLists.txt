@@ -90,6 +90,8 @@ add_test(NAME conformance.install.relocatable
     "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     "-DSHARED_LINKER_FLAGS=${CMAKE_SHARED_LINKER_FLAGS}"
     "-DMODULE_LINKER_FLAGS=${CMAKE_MODULE_LINKER_FLAGS}"
+    -DPYTHON=${PDEODE_PYTHON_EXECUTABLE}
+    -DPYTHON_PACKAGE_DIR=${PDEODE_PYTHON_PACKAGE_INSTALL_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_use.cmake)
 set_tests_properties(conformance.install.relocatable PROPERTIES
   TIMEOUT 300)  # a first run compiles the plugin and its GoogleTest suite; later runs relink

@@ -16,11 +16,14 @@
 #  5. the installed host's plugin-check passes for the external plugin;
 #  6. the installed host runs the Example 5.1 scenario and writes its run file;
 #  7. `pdeode report --x --y` starts the plot script from <prefix>/share/pdeode (PDEODE_PYTHON is
-#     set to `echo`, which prints the command instead of drawing).
+#     set to `echo`, which prints the command instead of drawing);
+#  8. with PYTHON_PACKAGE_DIR (the build has the Python module): `import pdeode` from
+#     <prefix>/PYTHON_PACKAGE_DIR designs Example 5.1 with the prefix's plugins and prints K.
 #
 # Variables: BUILD_DIR SOURCE_ROOT WORK_DIR LIBDIR BINDIR DATADIR INCLUDEDIR SCAN_BINARIES and
 #            those of build_external_plugin.cmake: GENERATOR BUILD_TYPE CXX_COMPILER CXX_FLAGS
-#            EXE_LINKER_FLAGS SHARED_LINKER_FLAGS MODULE_LINKER_FLAGS
+#            EXE_LINKER_FLAGS SHARED_LINKER_FLAGS MODULE_LINKER_FLAGS; optional PYTHON and
+#            PYTHON_PACKAGE_DIR (relative to the prefix)
 foreach(required BUILD_DIR SOURCE_ROOT WORK_DIR LIBDIR BINDIR DATADIR INCLUDEDIR)
   if(NOT DEFINED ${required} OR "${${required}}" STREQUAL "")
     message(FATAL_ERROR "install_and_use.cmake: -D${required}=... is required")
@@ -211,6 +214,26 @@ run_step("pdeode report --x k --y m" ${pdeode} report ${WORK_DIR}/report --x k -
 unset(ENV{PDEODE_PYTHON})
 if(NOT output MATCHES "${prefix_pattern}/${DATADIR}/pdeode/plot_report\\.py ")
   fail("pdeode report did not start ${real_prefix}/${DATADIR}/pdeode/plot_report.py:\n${output}")
+endif()
+
+# ---- 8. the Python module from the prefix ------------------------------------------------------
+if(PYTHON_PACKAGE_DIR)
+  set(ENV{PYTHONPATH} ${prefix}/${PYTHON_PACKAGE_DIR})
+  # One statement per line: a `;` would split the argument into a CMake list.
+  string(CONCAT program "import pdeode\nd = pdeode.design('${SOURCE_ROOT}/scenarios/natarajan_ex51.yaml')\n"
+              "print(pdeode.__file__)\nprint(pdeode.plugins()[0].file)\n"
+              "print('K =', ' '.join(f'{k:.6f}' for k in d.K.ravel()))\n")
+  run_step("python3: import pdeode, design Example 5.1" ${PYTHON} -c "${program}")
+  unset(ENV{PYTHONPATH})
+  if(NOT output MATCHES "${prefix_pattern}/${PYTHON_PACKAGE_DIR}/pdeode/__init__\\.py")
+    fail("import pdeode did not load the package from the prefix:\n${output}")
+  endif()
+  if(NOT output MATCHES "\n${prefix_pattern}/${LIBDIR}/pdeode/plugins/")
+    fail("the installed Python module loaded plugins from outside the prefix:\n${output}")
+  endif()
+  if(NOT output MATCHES "K = 2\\.522576 -1\\.360868 -3\\.272576")
+    fail("the installed Python module did not print Example 5.1's K = [2.522576, -1.360868, -3.272576]:\n${output}")
+  endif()
 endif()
 
 string(TIMESTAMP finished "%s")

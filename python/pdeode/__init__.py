@@ -1,0 +1,292 @@
+"""pdeode from Python: PDE-ODE cascades, their Sylvester and backstepping designs, closed-loop runs.
+
+    import pdeode
+    d = pdeode.design("scenarios/natarajan_ex51.yaml")     # the paper's Example 5.1
+    d.K                                   # numpy array, 1 x 3: [2.522576, -1.360868, -3.272576]
+    run = pdeode.run("scenarios/natarajan_ex51.yaml")      # xarray.Dataset: w, u, y, z on t, x
+    loop = pdeode.closed_loop(d)          # sparse (A, B, C, D) of the discretised closed loop
+    rod = pdeode.model("diffusion", input_type="flux").discretize(100)   # scipy.sparse A, B, C, D
+
+The same pipeline as the `pdeode` command (scenario -> design -> verification -> run file), the
+same errors (pdeode.InputError is a ValueError and carries the command line's one-line message).
+The whole API is documented in docs/python.md.
+"""
+from dataclasses import dataclass, field
+import os
+import tempfile
+
+import numpy as np
+
+from . import _pdeode
+from ._convert import is_path, override_list, parameter_texts
+from ._pdeode import (DesignError, Error, InputError, IntegrationError, IoError, NumericalError, PluginError,
+                      Scenario, __version__, set_log_level)
+from ._runfile import open_run
+
+__all__ = [
+    "Design", "DesignError", "ClosedLoop", "Discretization", "Error", "InputError", "IntegrationError", "IoError",
+    "Model", "NumericalError", "Plugin", "PluginError", "Scenario", "Verification", "__version__", "closed_loop",
+    "design", "load_scenario", "model", "open_run", "plugins", "run", "set_log_level",
+]
+
+
+# ----------------------------------------------------------------------------------------------
+# Plugins and scenarios
+
+
+@dataclass(frozen=True)
+class Plugin:
+    """A plugin found on the search path (as `pdeode plugins --verbose` lists it)."""
+    name: str
+    version: str
+    file: str
+    description: str
+    parameters: list  # [{name, allowed, default, unit, doc}, ...]
+
+
+def plugins():
+    """The PDE plugins found: the built-in folder next to libpdeode, then PDEODE_PLUGIN_PATH."""
+    return [Plugin(name=p["name"], version=p["version"], file=str(p["file"]), description=p["description"],
+                   parameters=p["parameters"]) for p in _pdeode._plugins()]
+
+
+def load_scenario(source, overrides=None):
+    """A checked scenario from a YAML file, a dict (the YAML's structure) or another Scenario.
+
+    overrides: {"key.path": value} or ["key.path=value", ...], applied as `--set` is, e.g.
+    {"pde.resolution": 400, "design.controller.poles": [-1, -2, -3]}.
+    Raises pdeode.InputError (a ValueError) naming the file, line and key of what is wrong.
+    """
+    assignments = override_list(overrides)
+    if isinstance(source, Scenario):
+        return _pdeode._load_scenario_text(source.text, source.source, list(source.overrides) + assignments)
+    if isinstance(source, dict):
+        import json
+        # JSON is YAML; indented, so an error's line number points at one key.
+        return _pdeode._load_scenario_text(json.dumps(source, indent=2), "<dict>", assignments)
+    if is_path(source):
+        return _pdeode._load_scenario_file(os.fspath(source), assignments)
+    raise TypeError(f"load_scenario: expected a path, a dict or a pdeode.Scenario, not {type(source).__name__}")
+
+
+def _scenario(source, overrides):
+    if isinstance(source, Scenario) and not overrides:
+        return source
+    return load_scenario(source, overrides)
+
+
+# ----------------------------------------------------------------------------------------------
+# Designs
+
+
+@dataclass(frozen=True)
+class Verification:
+    """The design checked on the loop it drives (docs/pipeline.md)."""
+    verdict: str                 # "ok" or "missed"
+    summary: str
+    eigenvalues: np.ndarray      # the decisive eigenvalues computed (complex)
+    spectral_abscissa: float
+    promised_abscissa: float
+    pde_abscissa: float
+    pde_part: str
+    tolerance: float
+    spectrum_method: str
+    targets: list                # [{target, what, nearest, distance, met}, ...]
+    findings: list
+
+    @property
+    def ok(self):
+        return self.verdict == "ok"
+
+    def __repr__(self):
+        return f"<pdeode.Verification {self.summary}>"
+
+
+def _verification(values):
+    return None if values is None else Verification(**values)
+
+
+class Design:
+    """One design of a scenario and its verification.
+
+    Attributes: method, law, type, role, resolution, design_seconds, warnings, verification, and
+    every entry of the method's record under its /design name (docs/hdf5-layout.md), e.g. for the
+    Sylvester design K, L, PiB (actuator) or CPi (sensor), E1, eig_E1, margin, achieved_eigs_K;
+    `record` holds them all as a dict. Matrices are numpy arrays, eigenvalues complex arrays.
+    """
+
+    def __init__(self, scenario, handle):
+        self.scenario = scenario
+        self._handle = handle
+        info = _pdeode._design_info(handle)
+        self.method = info["method"]
+        self.law = info["law"]
+        self.type = info["type"]
+        self.role = info["role"]
+        self.resolution = info["resolution"]
+        self.design_seconds = info["design_seconds"]
+        self.warnings = list(info["warnings"])
+        self.summary = info["summary"]
+        self.verification = _verification(info["verification"])
+        self.record = dict(_pdeode._design_record(handle))
+
+    def __getattr__(self, name):
+        record = self.__dict__.get("record", {})
+        if name in record:
+            return record[name]
+        raise AttributeError(f"pdeode.Design has no attribute or record entry {name!r} "
+                             f"(the record has: {', '.join(record) or 'nothing'})")
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | set(self.record))
+
+    def __repr__(self):
+        return f"<pdeode.Design {self.method}: {self.law}>"
+
+    def __str__(self):
+        verdict = f"  verification: {self.verification.summary}\n" if self.verification else ""
+        return self.summary + verdict
+
+
+def design(scenario, overrides=None, strict=False):
+    """The design of `scenario` (a path, dict or Scenario) by its `design.method`.
+
+    strict=True raises pdeode.DesignError when the verification finds that the closed loop misses
+    the eigenvalues the design promised (as `pdeode design --strict`); otherwise a miss is a
+    warning on stderr and `Design.verification.ok` is False.
+    """
+    loaded = _scenario(scenario, overrides)
+    return Design(loaded, _pdeode._design(loaded, strict))
+
+
+# ----------------------------------------------------------------------------------------------
+# Runs
+
+
+def run(scenario, output=None, overrides=None, force=False, strict=False, max_output_gb=4.0):
+    """Designs, verifies and integrates the closed loop; returns the run as an xarray.Dataset.
+
+    scenario: a path, dict, Scenario, or a Design (its design is reused, not made again).
+    output: the HDF5 run file to keep (None: a temporary file, deleted after reading it back);
+    an existing file is refused unless force=True. The summary (integrator statistics,
+    verification, metrics, timings) is `dataset.attrs["summary"]`.
+    """
+    prepared = None
+    if isinstance(scenario, Design):
+        if overrides:
+            raise InputError("run: overrides cannot change a finished design; pass the scenario instead")
+        prepared, loaded = scenario._handle, scenario.scenario
+    else:
+        loaded = _scenario(scenario, overrides)
+    max_bytes = float(max_output_gb) * 1e9
+    if output is None:
+        with tempfile.TemporaryDirectory(prefix="pdeode-") as folder:
+            path = os.path.join(folder, "run.h5")
+            summary = _pdeode._run(loaded, path, False, strict, max_bytes, prepared)
+            dataset = open_run(path)
+    else:
+        summary = _pdeode._run(loaded, os.fspath(output), force, strict, max_bytes, prepared)
+        dataset = open_run(output)
+    summary["verification"] = _verification(summary["verification"])
+    dataset.attrs["summary"] = summary
+    return dataset
+
+
+# ----------------------------------------------------------------------------------------------
+# Linear systems: the closed loop and the PDE's discrete view
+
+
+@dataclass(frozen=True)
+class ClosedLoop:
+    """The discretised closed loop x' = A x + B d(t), y = C x + D d(t) (scipy.sparse matrices).
+
+    d is the exogenous input: the disturbance added to the control (actuator) or the plant input
+    (sensor). `blocks` maps each part of the state (w, z, controller_w, w_hat, ...) to its slice;
+    `control` = (U, U_ex): the control (actuator) or plant input (sensor) u = U x + U_ex d.
+    For python-control: control.ss(*loop.dense()).
+    """
+    A: object
+    B: object
+    C: object
+    D: object
+    U: object
+    U_ex: object
+    x0: np.ndarray
+    blocks: dict
+    role: str
+    plant_states: int
+    error_map: object = None
+
+    def dense(self):
+        """(A, B, C, D) as dense numpy arrays."""
+        return tuple(m.toarray() for m in (self.A, self.B, self.C, self.D))
+
+    def eigenvalues(self):
+        """All eigenvalues of A (dense; for small loops)."""
+        return np.linalg.eigvals(self.A.toarray())
+
+
+def closed_loop(scenario, overrides=None):
+    """The discretised closed loop of a scenario (a path, dict, Scenario) or of a Design.
+
+    It is the loop `pdeode run` integrates: the plant with the perturbed PDE where the scenario
+    has a `perturb:` section, closed by the design's controller or observer (open loop: the cascade).
+    """
+    if isinstance(scenario, Design):
+        loaded, handle = scenario.scenario, scenario._handle
+    else:
+        loaded, handle = _scenario(scenario, overrides), None
+    loop = _pdeode._closed_loop(loaded, handle)
+    blocks = {name: slice(offset, offset + size) for name, offset, size in loop.pop("blocks")}
+    return ClosedLoop(blocks=blocks, **loop)
+
+
+@dataclass(frozen=True)
+class Discretization:
+    """A PDE model's discrete view: z' = A z + B u, y = C z + D u (scipy.sparse), `nodes` the
+    profile points, `gram` the state-space inner product, `profiles` {name: nodes x n map}."""
+    A: object
+    B: object
+    C: object
+    D: object
+    nodes: np.ndarray
+    gram: object
+    profiles: dict = field(default_factory=dict)
+
+
+class Model:
+    """One configured PDE of a plugin (its parameters checked against the plugin's schema)."""
+
+    def __init__(self, plugin, parameters):
+        self.plugin = plugin
+        self.parameters = dict(parameters)
+        self._handle = _pdeode._model(plugin, parameter_texts(parameters))
+        self.info = _pdeode._model_info(self._handle)
+
+    def transfer_function(self, s):
+        """G(s), a q x m complex numpy array (the exact, not the discretised, transfer function)."""
+        return _pdeode._transfer_function(self._handle, complex(s))
+
+    def eigenvalues(self, count):
+        """The first `count` eigenvalues of the PDE's generator by decreasing real part, where the
+        plugin knows them in closed form (an empty array otherwise)."""
+        return _pdeode._known_eigenvalues(self._handle, int(count))
+
+    def discretize(self, resolution=None):
+        """The discrete view at `resolution` (default: the plugin's)."""
+        if resolution is None:
+            resolution = self.info["default_resolution"]
+        if isinstance(resolution, bool) or int(resolution) != resolution:
+            raise InputError(f"discretize: resolution {resolution!r}: expected an integer in [2, 1e7]")
+        return Discretization(**_pdeode._discretize(self._handle, int(resolution)))
+
+    def __repr__(self):
+        return f"<pdeode.Model {self.plugin} {self.parameters}>"
+
+
+def model(plugin, parameters=None, **named):
+    """A PDE model of `plugin`, e.g. pdeode.model("diffusion", input_type="flux", a=0.5).
+    Raises pdeode.InputError naming the parameter for an unknown name or a value out of range."""
+    values = dict(parameters or {})
+    values.update(named)
+    return Model(plugin, values)

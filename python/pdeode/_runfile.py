@@ -1,0 +1,60 @@
+"""Run files (docs/hdf5-layout.md, layout 2) as xarray Datasets."""
+import h5py
+import numpy as np
+import xarray as xr
+
+
+def _read_scalars(group):
+    return {key: group[key][()].item() for key in group if group[key].shape == ()}
+
+
+def _string(value):
+    return value.decode() if isinstance(value, bytes) else value
+
+
+def open_run(path):
+    """The run file at `path` as an xarray.Dataset, loaded into memory (the file is closed).
+
+    Coordinates: t (the output times), x (the stored profile nodes), the integer indices
+    state / input / output / controller_state, and t_profile when the profiles are stored at
+    every k-th output only (storage.profiles.every = k > 1).
+    Variables: w, u, y (and w_hat, error, controller, filter_input where the run has them) on
+    (t, ...); each PDE profile (z, or displacement and velocity, ...) on (t or t_profile, x).
+    Attributes: the file's root attributes (status, scenario_yaml, plugin, integrator, ...),
+    `metrics` (a dict of /metrics) and `verification` (the verdict) where present.
+    """
+    path = str(path)
+    with h5py.File(path, "r") as raw:
+        layout = int(raw.attrs.get("layout_version", 1))
+        if layout < 2:
+            raise ValueError(f"{path}: run-file layout {layout}; pdeode.open_run reads layout 2 and later "
+                             "(run the scenario again with this pdeode)")
+        if "trajectory" not in raw:
+            raise ValueError(f"{path}: no /trajectory group (a design-only file from `pdeode design -o`?)")
+        attributes = {key: _string(value) for key, value in raw.attrs.items()}
+        metrics = _read_scalars(raw["metrics"]) if "metrics" in raw else None
+        verdict = _string(raw["verification"].attrs["verdict"]) if "verification" in raw else None
+        has_profiles = "z" in raw["trajectory"] and "t" in raw["trajectory/z"]
+        if has_profiles:
+            profile_times = raw["trajectory/z/t"][:]
+            times = raw["trajectory/t"][:]
+    trajectory = xr.open_dataset(path, engine="h5netcdf", group="trajectory").load()
+    trajectory.close()
+    parts = [trajectory]
+    if has_profiles:
+        profiles = xr.open_dataset(path, engine="h5netcdf", group="trajectory/z").load()
+        profiles.close()
+        if not (profile_times.shape == times.shape and np.array_equal(profile_times, times)):
+            profiles = profiles.rename({"t": "t_profile"})
+        clashes = [name for name in profiles.data_vars if name in trajectory.variables]
+        profiles = profiles.rename({name: "profile_" + name for name in clashes})
+        parts.append(profiles)
+    # "override" keeps each variable's own attributes (units, long_name); the dataset's are the file's.
+    dataset = xr.merge(parts, combine_attrs="override")
+    dataset.attrs.clear()
+    dataset.attrs.update(attributes)
+    if metrics is not None:
+        dataset.attrs["metrics"] = metrics
+    if verdict is not None:
+        dataset.attrs["verification"] = verdict
+    return dataset

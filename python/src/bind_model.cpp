@@ -1,0 +1,129 @@
+// pdeode._pdeode: the plugins found, and one configured PDE model with its exact view (G(s),
+// known eigenvalues) and its discrete view (sparse A, B, C, D at a resolution).
+
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "bindings.h"
+#include "pdeode/core/error.h"
+
+namespace pdeode::python {
+
+namespace {
+
+/// A model and the name it was created under.
+struct ModelHandle {
+  std::string plugin;
+  std::shared_ptr<const PdeModel> model;
+};
+
+py::dict SchemaEntry(const ParameterSpec& spec) {
+  py::dict entry;
+  entry["name"] = spec.name;
+  entry["allowed"] = spec.AllowedText();
+  entry["default"] = spec.DefaultText();
+  entry["unit"] = spec.unit;
+  entry["doc"] = spec.doc;
+  return entry;
+}
+
+}  // namespace
+
+void BindModel(py::module_& module) {
+  module.def("_plugins", []() {
+    std::vector<PluginListing> listings;
+    {
+      py::gil_scoped_release unlocked;
+      const std::lock_guard<std::mutex> lock(FrameworkLock());
+      listings = Registry().List();
+    }
+    py::list out;
+    for (const auto& listing : listings) {
+      py::dict plugin;
+      plugin["name"] = listing.name;
+      plugin["version"] = listing.version;
+      plugin["file"] = listing.file;
+      plugin["description"] = listing.description;
+      py::list parameters;
+      if (listing.schema) {
+        for (const auto& spec : listing.schema->specs()) parameters.append(SchemaEntry(spec));
+      }
+      plugin["parameters"] = parameters;
+      out.append(plugin);
+    }
+    return out;
+  });
+
+  py::class_<ModelHandle>(module, "_Model");
+
+  module.def(
+      "_model",
+      [](const std::string& plugin, const std::map<std::string, std::string>& parameters) {
+        std::map<std::string, RawParameter> raw;
+        for (const auto& [name, text] : parameters) raw[name] = RawParameter{text, "parameters"};
+        py::gil_scoped_release unlocked;
+        const std::lock_guard<std::mutex> lock(FrameworkLock());
+        return ModelHandle{plugin, std::shared_ptr<const PdeModel>(Registry().CreateModel(plugin, raw, "parameters"))};
+      },
+      py::arg("plugin"), py::arg("parameters"));
+
+  module.def("_model_info", [](const ModelHandle& handle) {
+    const ModelInfo info = handle.model->Info();
+    py::list roles;
+    for (const Role role : info.roles) roles.append(std::string(ToString(role)));
+    py::dict out;
+    out["plugin"] = handle.plugin;
+    out["roles"] = roles;
+    out["input_names"] = info.input_names;
+    out["output_names"] = info.output_names;
+    out["stiffness"] = std::string(ToString(info.stiffness));
+    out["default_resolution"] = info.default_resolution;
+    out["declared_order"] = info.declared_order;
+    out["stable_part_abscissa"] = info.stable_part_abscissa;
+    return out;
+  });
+
+  module.def(
+      "_transfer_function",
+      [](const ModelHandle& handle, Complex s) -> Eigen::MatrixXcd { return handle.model->TransferFunction(s); },
+      py::arg("model"), py::arg("s"));
+
+  module.def(
+      "_known_eigenvalues",
+      [](const ModelHandle& handle, int count) {
+        const auto values = handle.model->KnownEigenvalues(count);
+        return Eigen::VectorXcd(Eigen::Map<const Eigen::VectorXcd>(values.data(), static_cast<Eigen::Index>(values.size())));
+      },
+      py::arg("model"), py::arg("count"));
+
+  module.def(
+      "_discretize",
+      [](const ModelHandle& handle, long long resolution) {
+        // The bound of a scenario's pde.resolution (scenario/scenario.cpp).
+        if (resolution < 2 || resolution > 10000000) {
+          throw InputError("discretize: resolution " + std::to_string(resolution) +
+                           ": expected an integer in [2, 1e7]");
+        }
+        DiscreteSystem system;
+        {
+          py::gil_scoped_release unlocked;
+          system = handle.model->Discretize(static_cast<int>(resolution));
+        }
+        py::dict profiles;
+        for (const auto& profile : system.profiles) profiles[profile.name.c_str()] = profile.map;
+        py::dict out;
+        out["A"] = system.A;
+        out["B"] = system.B;
+        out["C"] = system.C;
+        out["D"] = system.D;
+        out["nodes"] = system.nodes;
+        out["gram"] = system.gram;
+        out["profiles"] = profiles;
+        return out;
+      },
+      py::arg("model"), py::arg("resolution"));
+}
+
+}  // namespace pdeode::python

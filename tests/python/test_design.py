@@ -1,0 +1,99 @@
+"""pdeode.design against numbers computed here independently of pdeode (numpy/scipy, closed forms).
+
+Example 5.1 (actuator, Theorem 3.7): after the rod's eigenvalue 0 is moved into the ODE,
+E1 = [[0,1,0],[-1,0,1],[0,0,0]], F1 = [0,1,0]', J1 = [0,0,1]', and the stable part of the rod has
+G_s(s) = 1/(sqrt(s) sinh sqrt(s)) - 1/s (G_s(0) = -1/6 by its Laurent series). With E1 = V diag(l) V^-1,
+Pi B1 = V diag(G_s(l_i)) V^-1 F1. K then places sigma(E1 + (Pi B1 + J1) K) at {-0.5, -1, -1.5}:
+single input, so the gain is unique and scipy's place_poles must give the same one.
+
+Example 5.2 (sensor, Theorem 4.4): C Pi = [cos 1, -sin 1] (the string is a unit delay, G = e^-s);
+L places sigma(E + L C Pi) at {-1, -2}.
+"""
+import numpy as np
+import pytest
+import scipy.signal
+
+import pdeode
+
+
+def stable_rod(s):
+    if s == 0:
+        return -1.0 / 6.0
+    root = np.sqrt(complex(s))
+    return 1.0 / (root * np.sinh(root)) - 1.0 / s
+
+
+E1 = np.array([[0.0, 1, 0], [-1, 0, 1], [0, 0, 0]])
+F1 = np.array([0.0, 1, 0])
+J1 = np.array([0.0, 0, 1])
+
+
+def independent_pib():
+    eigenvalues, vectors = np.linalg.eig(E1)
+    pib = vectors @ np.diag([stable_rod(l) for l in eigenvalues]) @ np.linalg.solve(vectors, F1)
+    return pib.real
+
+
+def test_example51_matches_independent_design(scenario):
+    d = pdeode.design(scenario("natarajan_ex51"))
+    pib = independent_pib()
+    # The exact Pi B1 comes from the contour projection (its error estimate is ~1e-17).
+    np.testing.assert_allclose(d.PiB.ravel(), pib, atol=1e-12)
+    k = -scipy.signal.place_poles(E1, (pib + J1).reshape(3, 1), [-0.5, -1.0, -1.5]).gain_matrix
+    np.testing.assert_allclose(d.K, k, rtol=1e-10)
+    # The paper's L is exact: sigma(E + L G) = {-0.5, -1, -1.5} with G = [1, 0, 0].
+    np.testing.assert_allclose(d.L.ravel(), [-3.0, -1.75, -0.75], atol=1e-12)
+    closed = np.linalg.eigvals(E1 + d.L @ np.array([[1.0, 0, 0]]))
+    np.testing.assert_allclose(np.sort(closed.real), [-1.5, -1.0, -0.5], atol=1e-12)
+    assert d.method == "sylvester"
+    assert d.type == "output" and d.role == "actuator"
+    assert d.resolution == 200
+    assert d.verification.ok
+    assert d.verification.promised_abscissa == pytest.approx(-0.5)
+    # numpy types: complex eigenvalue arrays, real matrices
+    assert d.achieved_eigs_K.dtype == np.complex128
+    np.testing.assert_allclose(np.sort(d.achieved_eigs_K.real), [-1.5, -1.0, -0.5], atol=1e-9)
+    assert "K" in d.record and "K" in dir(d)
+
+
+def test_example52_sensor_design(scenario):
+    d = pdeode.design(scenario("natarajan_ex52"))
+    cpi = np.array([np.cos(1.0), -np.sin(1.0)])
+    np.testing.assert_allclose(d.CPi.ravel(), cpi, atol=1e-10)
+    e = np.array([[0.0, 1], [-1, 0]])
+    l = -scipy.signal.place_poles(e.T, cpi.reshape(2, 1), [-1.0, -2.0]).gain_matrix.T
+    np.testing.assert_allclose(d.L, l, rtol=1e-8)
+    assert d.role == "sensor" and d.type == "observer"
+
+
+def test_overrides_and_record_names(scenario):
+    d = pdeode.design(scenario("natarajan_ex51"), overrides={"pde.resolution": 50,
+                                                             "design.controller.poles": [-1, -2, -3]})
+    assert d.resolution == 50
+    assert d.scenario.overrides == ["pde.resolution=50", "design.controller.poles=[-1, -2, -3]"]
+    np.testing.assert_allclose(np.sort(np.linalg.eigvals(E1 + (independent_pib() + J1).reshape(3, 1) @ d.K).real),
+                               [-3, -2, -1], atol=1e-9)
+    with pytest.raises(AttributeError, match="record entry 'no_such'"):
+        d.no_such
+
+
+def test_backstepping_design(scenario):
+    d = pdeode.design(scenario("compare_heat_dirichlet"), overrides={"design.method": "backstepping"})
+    assert d.method == "backstepping"
+    assert d.verification.ok
+    assert d.K.shape[0] == 1
+
+
+def test_strict_refuses_a_missed_promise(scenario):
+    # Repeated poles: the Schur placement is accurate, but a triple pole of a non-normal loop is
+    # ill-conditioned, and the discrete loop's eigenvalues scatter ~2e-2 around it.
+    repeated = {"design.controller.poles": [-1, -1, -1], "design.observer.poles": [-1, -1, -1]}
+    loose = pdeode.design(scenario("natarajan_ex51"), overrides=repeated)
+    assert not loose.verification.ok and loose.verification.findings
+    with pytest.raises(pdeode.DesignError, match="verification"):
+        pdeode.design(scenario("natarajan_ex51"), overrides=repeated, strict=True)
+
+
+def test_open_loop_has_no_design(scenario):
+    with pytest.raises(pdeode.InputError, match="open"):
+        pdeode.design(scenario("natarajan_ex51"), overrides={"simulation.loop": "open"})

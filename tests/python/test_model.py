@@ -1,0 +1,87 @@
+"""pdeode.plugins and pdeode.model: the PDE's exact and discrete views from Python.
+
+The diffusion rod z_t = z_xx on (0, 1), z_x(0) = 0, z_x(1) = u, y = z(0) has, in closed form,
+G(s) = 1 / (sqrt(s) sinh sqrt(s)) and the eigenvalues -(k pi)^2, k = 0, 1, ...  The exported
+sparse matrices are checked against both with scipy alone: G_h(s) = C (sI - A)^-1 B + D converges
+to G(s) at the declared order 2, and sigma(A_h) approaches the closed-form eigenvalues.
+"""
+import os
+
+import numpy as np
+import pytest
+import scipy.sparse
+import scipy.sparse.linalg
+
+import pdeode
+
+ROD = {"input_type": "flux", "free_end_bc": "neumann", "output_type": "value"}
+
+
+def exact_rod(s):
+    root = np.sqrt(complex(s))
+    return 1.0 / (root * np.sinh(root))
+
+
+def discrete_transfer(system, s):
+    n = system.A.shape[0]
+    resolvent = scipy.sparse.linalg.spsolve((s * scipy.sparse.identity(n, format="csc") - system.A).tocsc(),
+                                            system.B.toarray().astype(complex))
+    return (system.C @ resolvent.reshape(n, -1) + system.D.toarray())[0, 0]
+
+
+def test_plugins_lists_the_built_in_ones():
+    found = {p.name: p for p in pdeode.plugins()}
+    for name in ("diffusion", "transport", "damped_wave", "heat_two_port"):
+        assert name in found, name
+        assert os.path.isfile(found[name].file)
+        assert found[name].version
+    names = [entry["name"] for entry in found["diffusion"].parameters]
+    assert "input_type" in names and "a" in names
+
+
+def test_exact_view_is_the_closed_form():
+    rod = pdeode.model("diffusion", ROD)
+    for s in (1.0, 2.0 + 3.0j, -0.5 + 4.0j):
+        assert rod.transfer_function(s)[0, 0] == pytest.approx(exact_rod(s), rel=1e-12)
+    expected = -(np.pi * np.arange(5)) ** 2
+    np.testing.assert_allclose(rod.eigenvalues(5).real, expected, rtol=1e-12, atol=1e-12)
+    assert rod.info["input_names"] == ["z_x(1)"] and rod.info["output_names"] == ["z(0)"]
+    assert rod.info["stable_part_abscissa"] == pytest.approx(-np.pi ** 2)
+
+
+def test_discrete_view_converges_at_order_two():
+    rod = pdeode.model("diffusion", **ROD)
+    s = 1.0 + 2.0j
+    errors = []
+    for n in (40, 80, 160):
+        system = rod.discretize(n)
+        assert scipy.sparse.issparse(system.A) and system.A.shape[0] == system.A.shape[1]
+        errors.append(abs(discrete_transfer(system, s) - exact_rod(s)))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all((orders > 1.8) & (orders < 2.2)), orders
+
+
+def test_discrete_spectrum_gram_and_profiles():
+    system = pdeode.model("diffusion", **ROD).discretize(100)
+    eigenvalues = np.sort(np.linalg.eigvals(system.A.toarray()).real)[::-1][:4]
+    # Second-order differences: |lambda_h - lambda| ~ lambda (k pi h)^2 / 12, below 1e-3 relative here.
+    np.testing.assert_allclose(eigenvalues, -(np.pi * np.arange(4)) ** 2, rtol=1e-3, atol=1e-10)
+    gram = system.gram.toarray()
+    np.testing.assert_allclose(gram, gram.T, atol=0)
+    assert np.linalg.eigvalsh(gram).min() > 0
+    z = system.profiles["z"]
+    assert z.shape == (system.nodes.size, system.A.shape[0])
+    assert system.nodes[0] == 0.0 and system.nodes[-1] == pytest.approx(1.0)
+
+
+def test_model_errors_are_input_errors():
+    with pytest.raises(pdeode.InputError, match="parameters.a"):
+        pdeode.model("diffusion", a=-1)
+    with pytest.raises(pdeode.InputError, match="input_type"):
+        pdeode.model("diffusion", input_type="sideways")
+    with pytest.raises(pdeode.InputError, match="unknown plugin 'no_such_plugin'"):
+        pdeode.model("no_such_plugin")
+    rod = pdeode.model("diffusion")
+    for bad in (1, 0, -5, 2.5, 10**8):
+        with pytest.raises(pdeode.InputError, match="resolution"):
+            rod.discretize(bad)

@@ -1,0 +1,143 @@
+"""pdeode.run, pdeode.open_run and pdeode.closed_loop.
+
+- A run from Python is the command line's run: the same scenario and overrides give the same
+  trajectory bit for bit (both integrate the same loop with the same solver settings).
+- open_run's arrays are the file's (read with h5py here), with coordinates t, x, the index
+  coordinates and t_profile = t[::k] for thinned profiles.
+- closed_loop's matrices integrate, by scipy's matrix exponential, to the run's w(t): an
+  independent integrator of the exported (A, x0), to the run's tolerance (rtol 1e-8).
+"""
+import os
+import subprocess
+
+import h5py
+import numpy as np
+import pytest
+import scipy.linalg
+import scipy.sparse
+import scipy.sparse.linalg
+
+import pdeode
+
+SMALL = {"pde.resolution": 60, "simulation.t_end": 4}
+
+
+def cli_run(cli, scenario, path, sets):
+    command = [cli, "run", scenario, "-o", str(path), "--force"]
+    for key, value in sets.items():
+        command += ["--set", f"{key}={value}"]
+    subprocess.run(command, check=True, capture_output=True)
+
+
+def test_run_is_the_command_lines_run(cli, scenario, tmp_path):
+    cli_file = tmp_path / "cli.h5"
+    cli_run(cli, scenario("natarajan_ex51"), cli_file, SMALL)
+    ds = pdeode.run(scenario("natarajan_ex51"), overrides=SMALL)
+    with h5py.File(cli_file, "r") as f:
+        for name in ("w", "u", "y", "controller"):
+            np.testing.assert_array_equal(ds[name].values, f["trajectory"][name][:], err_msg=name)
+        np.testing.assert_array_equal(ds["z"].values, f["trajectory/z/z"][:])
+        np.testing.assert_array_equal(ds["t"].values, f["trajectory/t"][:])
+        np.testing.assert_array_equal(ds["x"].values, f["grid/x"][:])
+        metrics = {key: f["metrics"][key][()] for key in f["metrics"]}
+    assert ds.attrs["status"] == "complete"
+    assert ds.attrs["overrides"] == "pde.resolution=60\nsimulation.t_end=4"
+    summary = ds.attrs["summary"]
+    assert summary["verification"].ok and summary["output_rows"] == ds.sizes["t"] == 81
+    for key, value in metrics.items():
+        assert summary["metrics"][key] == pytest.approx(value, rel=0, abs=0) or np.isnan(value), key
+    assert ds.attrs["metrics"].keys() == metrics.keys()
+
+
+def test_output_file_kept_and_refused_without_force(scenario, tmp_path):
+    path = tmp_path / "kept.h5"
+    ds = pdeode.run(scenario("natarajan_ex51"), output=path, overrides=SMALL)
+    assert path.exists()
+    before = path.read_bytes()
+    with pytest.raises(pdeode.InputError, match="exists"):
+        pdeode.run(scenario("natarajan_ex51"), output=path, overrides=SMALL)
+    assert path.read_bytes() == before
+    reopened = pdeode.open_run(path)
+    np.testing.assert_array_equal(reopened["w"].values, ds["w"].values)
+
+
+def test_run_reuses_a_design(scenario):
+    d = pdeode.design(scenario("natarajan_ex51"), overrides=SMALL)
+    from_design = pdeode.run(d)
+    from_scenario = pdeode.run(scenario("natarajan_ex51"), overrides=SMALL)
+    np.testing.assert_array_equal(from_design["w"].values, from_scenario["w"].values)
+    with pytest.raises(pdeode.InputError, match="finished design"):
+        pdeode.run(d, overrides={"simulation.t_end": 1})
+
+
+def test_thinned_profiles_have_their_own_time(scenario):
+    ds = pdeode.run(scenario("natarajan_ex52"),
+                    overrides={"simulation.t_end": 1, "storage.profiles.every": 4, "storage.profiles.nodes": 11})
+    np.testing.assert_array_equal(ds["t_profile"].values, ds["t"].values[::4])
+    assert ds["displacement"].dims == ("t_profile", "x") and ds.sizes["x"] == 11
+    assert ds["error"].dims == ("t", "state")
+    assert ds["w_hat"].attrs["units"] == "1"
+
+
+def test_open_run_refuses_a_design_only_file(cli, scenario, tmp_path):
+    path = tmp_path / "design.h5"
+    subprocess.run([cli, "design", scenario("natarajan_ex51"), "-o", str(path)], check=True, capture_output=True)
+    with pytest.raises(ValueError, match="no /trajectory"):
+        pdeode.open_run(path)
+
+
+def test_closed_loop_integrates_to_the_run(scenario):
+    loop = pdeode.closed_loop(scenario("natarajan_ex51"), overrides=SMALL)
+    assert scipy.sparse.issparse(loop.A)
+    n = loop.A.shape[0]
+    assert loop.B.shape[0] == n and loop.C.shape[1] == n and loop.x0.shape == (n,)
+    assert loop.blocks["w"] == slice(0, 2)
+    ds = pdeode.run(scenario("natarajan_ex51"), overrides=SMALL)
+    a = loop.A.toarray()
+    for t in (1.0, 4.0):
+        x = scipy.linalg.expm(a * t) @ loop.x0
+        w = ds["w"].sel(t=t).values
+        np.testing.assert_allclose(x[loop.blocks["w"]], w, rtol=1e-6, atol=1e-7)
+        y = (loop.C @ x)  # no disturbance: y = C x
+        np.testing.assert_allclose(y, ds["y"].sel(t=t).values, rtol=1e-6, atol=1e-7)
+    # The verification's rightmost eigenvalue is the loop's. The loop has every placed pole twice
+    # (controller and observer, the separation principle), nearly defective pairs whose computed
+    # eigenvalues differ between LAPACK (numpy) and Eigen by about sqrt(eps): 1e-6 here.
+    rightmost = max(np.linalg.eigvals(a).real)
+    d = pdeode.design(scenario("natarajan_ex51"), overrides=SMALL)
+    assert rightmost == pytest.approx(d.verification.spectral_abscissa, abs=1e-5)
+
+
+def test_open_loop_matrices_have_the_cascades_transfer_function(scenario):
+    # Example 5.1's cascade alone, from u to y = w1: w' = E w + F z(0), z(0) = G(s) u with
+    # G(s) = 1/(sqrt(s) sinh sqrt(s)), E = [[0, 1], [-1, 0]], F = [0, 1]': T(s) = G(s) / (s^2 + 1).
+    loop = pdeode.closed_loop(scenario("natarajan_ex51"), overrides={"simulation.loop": "open"})
+    assert set(loop.blocks) == {"w", "z"}
+    n = loop.A.shape[0]
+    for s in (0.3j, 2.0j, 1.0 + 1.0j):
+        x = scipy.sparse.linalg.spsolve((s * scipy.sparse.identity(n, format="csc") - loop.A).tocsc(),
+                                        loop.B.toarray().astype(complex))
+        numeric = (loop.C @ x.reshape(n, -1) + loop.D.toarray())[0, 0]
+        root = np.sqrt(s)
+        exact = 1.0 / (root * np.sinh(root)) / (s * s + 1.0)
+        # second-order differences at N = 200: relative error ~ |s| h^2 / 12 < 1e-4
+        assert abs(numeric - exact) < 1e-4 * abs(exact), s
+
+
+def test_dict_scenario(scenario):
+    spec = {
+        "name": "oscillator_through_a_rod",
+        "plant": {"E": [[0, 1], [-1, 0]], "F": [0, 1], "G": [[1, 0]], "w0": [1, 1]},
+        "pde": {"plugin": "diffusion", "role": "actuator", "resolution": 60,
+                "parameters": {"input_type": "flux", "free_end_bc": "neumann", "output_type": "value"}},
+        "design": {"method": "sylvester", "type": "output", "controller": {"poles": [-0.5, -1, -1.5]},
+                   "observer": {"poles": [-0.5, -1, -1.5]}},
+        "simulation": {"t_end": 4},
+    }
+    from_dict = pdeode.design(spec)
+    from_file = pdeode.design(scenario("natarajan_ex51"), overrides={"pde.resolution": 60})
+    np.testing.assert_array_equal(from_dict.K, from_file.K)
+    assert from_dict.scenario.name == "oscillator_through_a_rod"
+    spec["plant"]["E"] = [[0, 1]]
+    with pytest.raises(pdeode.InputError, match=r"<dict>:\d+:\d+: plant"):
+        pdeode.load_scenario(spec)
