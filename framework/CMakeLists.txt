@@ -17,6 +17,8 @@ add_library(pdeode_framework SHARED
   src/scenario/scenario.cpp
   src/storage/chunk_codec.cpp
   src/storage/design_record.cpp
+  src/storage/sparse_dataset.cpp
+  src/storage/stored_design.cpp
   src/storage/h5_file.cpp
   src/storage/run_file.cpp
   src/storage/batch_index.cpp

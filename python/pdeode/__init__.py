@@ -26,7 +26,7 @@ from ._runfile import open_run
 __all__ = [
     "Design", "DesignError", "ClosedLoop", "Discretization", "Error", "InputError", "IntegrationError", "IoError",
     "Model", "NumericalError", "Plugin", "PluginError", "Scenario", "Verification", "__version__", "closed_loop",
-    "design", "load_scenario", "model", "open_run", "plugins", "run", "set_log_level",
+    "design", "load_design", "load_scenario", "model", "open_run", "plugins", "run", "set_log_level",
 ]
 
 
@@ -157,6 +157,32 @@ def design(scenario, overrides=None, strict=False):
     """
     loaded = _scenario(scenario, overrides)
     return Design(loaded, _pdeode._design(loaded, strict))
+
+
+def load_design(path, scenario=None, overrides=None, strict=False):
+    """The design stored in a run file or a `pdeode design -o` file, read back, not made again.
+
+    scenario: the scenario it is to drive (a path, dict or Scenario); None: the file's own
+    (its stored scenario text and overrides). The design must have been made for that
+    scenario's plugin, PDE, plant and design section; pdeode.InputError names the first key that
+    differs. Everything else (simulation, perturb, storage, w0) may differ. The design is
+    verified on the loop it drives, as a new one is.
+    """
+    path = os.fspath(path)
+    if scenario is None:
+        import h5py
+        try:
+            with h5py.File(path, "r") as raw:
+                text = raw.attrs["scenario_yaml"]
+                source = raw.attrs.get("scenario_file", path)
+                stored_overrides = raw.attrs.get("overrides", "")
+        except (OSError, KeyError) as error:
+            raise InputError(f"{path}: not a pdeode run or design file ({error})") from None
+        assignments = [line for line in str(stored_overrides).split("\n") if line]
+        loaded = _pdeode._load_scenario_text(str(text), str(source), assignments + override_list(overrides))
+    else:
+        loaded = _scenario(scenario, overrides)
+    return Design(loaded, _pdeode._design(loaded, strict, path))
 
 
 # ----------------------------------------------------------------------------------------------

@@ -66,14 +66,14 @@ void BindDesign(py::module_& module) {
 
   module.def(
       "_design",
-      [](std::shared_ptr<const LoadedScenario> scenario, bool strict) {
+      [](std::shared_ptr<const LoadedScenario> scenario, bool strict, const std::string& stored) {
         DesignHandle handle{scenario, nullptr};
         {
           py::gil_scoped_release unlocked;
           const std::lock_guard<std::mutex> lock(FrameworkLock());
           const auto logger = GetLogger("pdeode.design");
           handle.prepared = std::make_shared<simulation::PreparedDesign>(
-              simulation::PrepareDesign(scenario->scenario, Registry(), logger));
+              simulation::PrepareDesign(scenario->scenario, Registry(), logger, stored));
           if (!handle.prepared->design) {
             throw InputError(scenario->scenario.source_name +
                              ": simulation.loop is 'open': there is no design to make");
@@ -82,7 +82,7 @@ void BindDesign(py::module_& module) {
         }
         return handle;
       },
-      py::arg("scenario"), py::arg("strict"));
+      py::arg("scenario"), py::arg("strict"), py::arg("stored") = std::string());
 
   module.def("_design_record", [](const DesignHandle& handle) {
     py::dict record;

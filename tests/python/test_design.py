@@ -11,6 +11,7 @@ L places sigma(E + L C Pi) at {-1, -2}.
 """
 import numpy as np
 import pytest
+import scipy.linalg
 import scipy.signal
 
 import pdeode
@@ -97,3 +98,34 @@ def test_strict_refuses_a_missed_promise(scenario):
 def test_open_loop_has_no_design(scenario):
     with pytest.raises(pdeode.InputError, match="open"):
         pdeode.design(scenario("natarajan_ex51"), overrides={"simulation.loop": "open"})
+
+
+def test_lqr_stores_the_riccati_solution(scenario):
+    # X_K solves the CARE of (E1, Pi B1 + J1, Q, R) and K = -R^-1 B' X (pdeode's sign: E1 + B K).
+    q = np.diag([1.0, 2.0, 3.0])
+    d = pdeode.design(scenario("natarajan_ex51"),
+                      overrides={"design.controller": {"lqr": {"Q": q.tolist(), "R": [[0.5]]}}})
+    b = (independent_pib() + J1).reshape(3, 1)
+    x = scipy.linalg.solve_continuous_are(E1, b, q, np.array([[0.5]]))
+    np.testing.assert_allclose(d.X_K, x, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(d.K, -(b.T @ x) / 0.5, rtol=1e-9)
+    assert d.gain_method_K == "lqr"
+    assert "X_L" not in d.record  # the observer's poles are placed, not LQR
+
+
+def test_a_stored_design_is_read_back_and_drives_the_same_run(scenario, tmp_path):
+    small = {"pde.resolution": 50, "simulation.t_end": 3}
+    path = tmp_path / "original.h5"
+    original = pdeode.run(scenario("natarajan_ex51"), output=path, overrides=small)
+    stored = pdeode.load_design(path)  # with the file's own scenario and overrides
+    assert stored.scenario.overrides == ["pde.resolution=50", "simulation.t_end=3"]
+    made = pdeode.design(scenario("natarajan_ex51"), overrides=small)
+    assert set(stored.record) == set(made.record)
+    for name, value in made.record.items():
+        np.testing.assert_array_equal(stored.record[name], value, err_msg=name)
+    assert stored.verification.ok
+    again = pdeode.run(stored)
+    for name in ("w", "u", "y", "controller", "z"):
+        np.testing.assert_array_equal(again[name].values, original[name].values, err_msg=name)
+    with pytest.raises(pdeode.InputError, match="pde.resolution: the design was made for 50; the scenario has 200"):
+        pdeode.load_design(path, scenario("natarajan_ex51"))

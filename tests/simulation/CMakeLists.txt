@@ -4,7 +4,7 @@
 # real command-line tool (PDEODE_CLI) and read its HDF5 files back with pdeode's H5File.
 pdeode_add_test(NAME simulation_test
   SOURCES example51_run_test.cpp example52_run_test.cpp run_robustness_test.cpp input_limits_test.cpp
-          json_output_test.cpp
+          json_output_test.cpp stored_design_test.cpp
   LIBS hdf5::hdf5 nlohmann_json::nlohmann_json)
 target_compile_definitions(simulation_test PRIVATE
   PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"

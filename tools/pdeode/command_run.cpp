@@ -67,6 +67,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     bool strict{false};
     double max_output_gb{4.0};
     bool json{false};
+    std::string design;  ///< --design FILE.h5
   };
   auto options = std::make_shared<Options>();
   auto* command = app.add_subcommand("run", "design, simulate and store one scenario run (HDF5)");
@@ -82,6 +83,9 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
   command->add_flag("--strict", options->strict,
                     "refuse (exit 2, nothing written) a design whose closed loop misses the eigenvalues it promised");
   command->add_flag("--json", options->json, "print the summary as one JSON object (docs/json-output.md)");
+  command->add_option("--design", options->design,
+                      "reuse the design stored in this run or design file (pdeode design -o) instead of "
+                      "designing again; it must have been made for this plugin, PDE, plant and design section");
   return [&context, options]() {
     const Scenario scenario = LoadScenario(options->scenario, options->overrides);
     simulation::RunOptions run;
@@ -90,6 +94,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     run.force = options->force;
     run.max_output_bytes = options->max_output_gb * 1e9;
     run.overrides = options->overrides;
+    run.stored_design = options->design;
     if (run.output.has_parent_path() && !std::filesystem::exists(run.output.parent_path()) &&
         options->output.empty()) {
       std::filesystem::create_directories(run.output.parent_path());

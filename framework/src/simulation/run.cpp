@@ -13,6 +13,8 @@
 #include "pdeode/core/expression.h"
 #include "pdeode/core/memory.h"
 #include "pdeode/simulation/closed_loop.h"
+#include "pdeode/simulation/made_for.h"
+#include "pdeode/storage/stored_design.h"
 #include "pdeode/storage/h5_file.h"
 #include "pdeode/storage/run_file.h"
 #include "pdeode/synthesis/design.h"
@@ -89,7 +91,7 @@ Method ChooseMethod(const Scenario& scenario, StiffnessClass stiffness) {
 }
 
 PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
-                             const std::shared_ptr<spdlog::logger>& logger) {
+                             const std::shared_ptr<spdlog::logger>& logger, const std::filesystem::path& stored_design) {
   for (const auto& path : scenario.pde.plugin_path) {
     if (std::filesystem::is_directory(path)) registry.ScanFolder(path); else registry.LoadFile(path);
   }
@@ -107,13 +109,31 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
                                                         scenario.design.input_filter);
   prepared.problem = synthesis::BindProblem(scenario.plant, scenario.design, prepared.pde->inputs(),
                                             prepared.pde->outputs(), scenario.pde.role);
-  if (scenario.simulation.loop != SimulationSection::Loop::kOpen) {
+  const synthesis::DesignMadeFor made_for = DesignMadeForScenario(scenario, registry, resolution);
+  if (!stored_design.empty()) {
+    if (scenario.simulation.loop == SimulationSection::Loop::kOpen) {
+      throw InputError(fmt::format("--design {}: simulation.loop is 'open': there is no loop for the design to drive",
+                                   stored_design.string()));
+    }
+    // A stored realization is at most a copy of the cascade and a filter: a margin of 4.
+    const auto cascade_states = static_cast<std::int64_t>(prepared.pde->discrete().A.rows() + scenario.plant.E.value.rows());
+    prepared.design = stored_design::Read(stored_design, 4 * cascade_states + 64);
+    const std::string difference = stored_design::FirstDifference(prepared.design->made_for, made_for);
+    if (!difference.empty()) {
+      throw InputError(fmt::format("--design {}: {} (a stored design is reused only for the plugin, PDE, plant and "
+                                   "design section it was made for)",
+                                   stored_design.string(), difference));
+    }
+    logger->info("design read from {} ({}, made {:.3f} s)", stored_design.string(), prepared.design->law,
+                 prepared.design->design_seconds);
+  } else if (scenario.simulation.loop != SimulationSection::Loop::kOpen) {
     prepared.design = synthesis::Design(prepared.problem, *prepared.pde, logger);
+    prepared.design->made_for = made_for;
   }
   // Design time = model, discretisation and synthesis: what a method costs before the first step.
   prepared.design_seconds = Seconds(design_start);
   if (prepared.design) {
-    prepared.design->design_seconds = prepared.design_seconds;
+    if (stored_design.empty()) prepared.design->design_seconds = prepared.design_seconds;
     // The design checked on the loop it drives: the nominal cascade closed by its realization.
     const auto cascade =
         synthesis::BuildDiscreteCascade(prepared.problem.plant, prepared.pde->discrete(), scenario.pde.role);
@@ -416,7 +436,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   // 2. Design (or reuse the caller's) and its verification.
   std::optional<PreparedDesign> own;
   if (options.prepared == nullptr) {
-    own = PrepareDesign(scenario, registry, logger);
+    own = PrepareDesign(scenario, registry, logger, options.stored_design);
     ReportVerification(*own, options.strict, logger);
   }
   const PreparedDesign& prepared = options.prepared != nullptr ? *options.prepared : *own;

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include "pdeode/storage/run_file.h"
+#include "pdeode/storage/sparse_dataset.h"
+#include "pdeode/storage/stored_design.h"
 
 namespace pdeode {
 
@@ -40,24 +42,109 @@ void WriteVerificationGroup(H5File& file, const analysis::Verification& verifica
 
 namespace {
 
-/// The method's record written as datasets and attributes of /design.
+/// The method's record written as datasets and attributes of /design. Each entry's name and
+/// kind are listed in the attribute `record_entries` ("name kind" lines), so the record reads
+/// back as it was stored (storage/stored_design.h).
 class DesignGroupSink final : public synthesis::RecordSink {
  public:
   explicit DesignGroupSink(H5File& file) : file_(file) {}
-  void Matrix(const std::string& name, const Eigen::MatrixXd& value) override { file_.WriteMatrix(Path(name), value); }
-  void Vector(const std::string& name, const Eigen::VectorXd& value) override { file_.WriteVector(Path(name), value); }
+  void Matrix(const std::string& name, const Eigen::MatrixXd& value) override {
+    file_.WriteMatrix(Path(name), value);
+    List(name, "matrix");
+  }
+  void Vector(const std::string& name, const Eigen::VectorXd& value) override {
+    file_.WriteVector(Path(name), value);
+    List(name, "vector");
+  }
   void Eigenvalues(const std::string& name, const Eigen::VectorXcd& value) override {
     file_.WriteComplexVector(Path(name), value);
+    List(name, "eigenvalues");
   }
-  void Text(const std::string& name, const std::string& value) override { file_.SetAttribute(kGroup, name, value); }
-  void Real(const std::string& name, double value) override { file_.SetAttribute(kGroup, name, value); }
-  void Integer(const std::string& name, std::int64_t value) override { file_.SetAttribute(kGroup, name, value); }
+  void Text(const std::string& name, const std::string& value) override {
+    file_.SetAttribute(kGroup, name, value);
+    List(name, "text");
+  }
+  void Real(const std::string& name, double value) override {
+    file_.SetAttribute(kGroup, name, value);
+    List(name, "real");
+  }
+  void Integer(const std::string& name, std::int64_t value) override {
+    file_.SetAttribute(kGroup, name, value);
+    List(name, "integer");
+  }
+  const std::string& entries() const { return entries_; }
 
  private:
   static constexpr const char* kGroup = run_layout::kDesign;
   static std::string Path(const std::string& name) { return std::string(kGroup) + "/" + name; }
+  void List(const std::string& name, const char* kind) { entries_ += (entries_.empty() ? "" : "\n") + name + " " + kind; }
   H5File& file_;
+  std::string entries_;
 };
+
+std::string JoinLines(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const auto& line : lines) text += (text.empty() ? "" : "\n") + line;
+  return text;
+}
+
+/// /design/realization: the linear system the closed loop is built from (synthesis/realization.h).
+void WriteRealization(H5File& file, const synthesis::ControllerRealization& realization) {
+  const std::string group = stored_design::kRealization;
+  file.EnsureGroup(group);
+  file.SetAttribute(group, "output", std::string(stored_design::ToString(realization.output)));
+  file.SetAttribute(group, "law", realization.law);
+  WriteSparseMatrix(file, group + "/A", realization.A);
+  WriteSparseMatrix(file, group + "/C", realization.C);
+  std::vector<std::string> blocks;
+  for (const auto& block : realization.blocks) blocks.push_back(fmt::format("{} {} {}", block.name, block.offset, block.size));
+  file.SetAttribute(group, "blocks", JoinLines(blocks));
+  file.SetAttribute(group, "inputs", static_cast<std::int64_t>(realization.inputs.size()));
+  for (std::size_t i = 0; i < realization.inputs.size(); ++i) {
+    const std::string input = fmt::format("{}/input_{}", group, i);
+    file.EnsureGroup(input);
+    file.SetAttribute(input, "signal", std::string(synthesis::ToString(realization.inputs[i].signal)));
+    WriteSparseMatrix(file, input + "/B", realization.inputs[i].B);
+    WriteSparseMatrix(file, input + "/D", realization.inputs[i].D);
+  }
+}
+
+/// /design/promise: what the verification checks the loop against (analysis/verification.h).
+void WritePromise(H5File& file, const synthesis::DesignPromise& promise) {
+  const std::string group = stored_design::kPromise;
+  file.EnsureGroup(group);
+  Eigen::VectorXcd targets(static_cast<Eigen::Index>(promise.targets.size()));
+  std::vector<std::string> sources;
+  for (std::size_t i = 0; i < promise.targets.size(); ++i) {
+    targets(static_cast<Eigen::Index>(i)) = promise.targets[i].value;
+    sources.push_back(promise.targets[i].what);
+  }
+  file.WriteComplexVector(group + "/targets", targets);
+  file.SetAttribute(group, "target_sources", JoinLines(sources));
+  file.SetAttribute(group, "pde_abscissa", promise.pde_abscissa);
+  file.SetAttribute(group, "pde_part", promise.pde_what);
+  file.SetAttribute(group, "agreements", static_cast<std::int64_t>(promise.agreements.size()));
+  for (std::size_t i = 0; i < promise.agreements.size(); ++i) {
+    const auto& agreement = promise.agreements[i];
+    const std::string path = fmt::format("{}/agreement_{}", group, i);
+    file.WriteMatrix(path + "/exact", agreement.exact);
+    file.WriteMatrix(path + "/discrete", agreement.discrete);
+    file.SetAttribute(path, "what", agreement.what);
+    file.SetAttribute(path, "hint", agreement.hint);
+  }
+}
+
+/// /design/made_for: one attribute per key path, their order in `keys`.
+void WriteMadeFor(H5File& file, const synthesis::DesignMadeFor& made_for) {
+  const std::string group = stored_design::kMadeFor;
+  file.EnsureGroup(group);
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : made_for) {
+    file.SetAttribute(group, key, value);
+    keys.push_back(key);
+  }
+  file.SetAttribute(group, "keys", JoinLines(keys));
+}
 
 }  // namespace
 
@@ -73,10 +160,13 @@ void WriteDesignGroup(H5File& file, const synthesis::DesignResult& design) {
   std::string warnings;
   for (const auto& warning : design.warnings) warnings += (warnings.empty() ? "" : "\n") + warning;
   file.SetAttribute(group, "warnings", warnings);
-  if (design.record) {
-    DesignGroupSink sink(file);
-    design.record->Store(sink);
-  }
+  DesignGroupSink sink(file);
+  if (design.record) design.record->Store(sink);
+  file.SetAttribute(group, "record_entries", sink.entries());
+  file.SetAttribute(group, "record_summary", design.record ? design.record->Summary() : std::string());
+  WriteRealization(file, design.realization);
+  WritePromise(file, design.promise);
+  if (!design.made_for.empty()) WriteMadeFor(file, design.made_for);
 }
 
 }  // namespace pdeode

@@ -289,6 +289,11 @@ double H5File::GetRealAttribute(const std::string& object, const std::string& na
   Handle attribute(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose);
   if (!attribute.valid()) Fail(object, "no attribute " + name);
+  // H5Aread writes every element: an array attribute would overrun `value`.
+  Handle space(H5Aget_space(attribute.get()), H5Sclose);
+  if (!space.valid() || H5Sget_simple_extent_npoints(space.get()) != 1) {
+    Fail(object, "attribute " + name + " is not a single number");
+  }
   double value = 0.0;
   if (H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0) Fail(object, "cannot read attribute " + name + " as a number");
   return value;
@@ -310,6 +315,31 @@ Eigen::MatrixXd H5File::ReadMatrix(const std::string& path) const {
     Fail(path, "cannot read dataset");
   }
   return data;
+}
+
+std::int64_t H5File::ElementCount(const std::string& path) const {
+  Handle dataset(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) Fail(path, "no such dataset");
+  Handle space(H5Dget_space(dataset.get()), H5Sclose);
+  const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+  if (rank < 0 || rank > 2) Fail(path, "expected a 0-, 1- or 2-dimensional dataset");
+  const hssize_t points = H5Sget_simple_extent_npoints(space.get());
+  if (points < 0) Fail(path, "has no readable extent");
+  return static_cast<std::int64_t>(points);
+}
+
+std::vector<std::int64_t> H5File::ReadIndexVector(const std::string& path) const {
+  Handle dataset(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) Fail(path, "no such dataset");
+  Handle space(H5Dget_space(dataset.get()), H5Sclose);
+  Handle type(H5Dget_type(dataset.get()), H5Tclose);
+  const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+  if (rank < 0 || rank > 1 || H5Tget_class(type.get()) != H5T_INTEGER) Fail(path, "expected a 1-D integer dataset");
+  std::vector<std::int64_t> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get())));
+  if (!values.empty() && H5Dread(dataset.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+    Fail(path, "cannot read dataset");
+  }
+  return values;
 }
 
 void H5File::Flush() {

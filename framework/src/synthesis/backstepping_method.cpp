@@ -29,6 +29,7 @@ struct BacksteppingRecordData {
   Eigen::VectorXcd achieved_eigs_K;   ///< σ(E + F K)
   Eigen::VectorXcd achieved_eigs_L;   ///< σ(E − L_bs G) (sensor) or σ(E + L G) (output feedback)
   std::string gain_method_K, gain_method_L;
+  Eigen::MatrixXd X_K, X_L;           ///< the CARE solutions of LQR gains (empty otherwise)
 };
 
 class BacksteppingRecord final : public DesignRecord {
@@ -75,6 +76,8 @@ class BacksteppingRecord final : public DesignRecord {
     if (d_.law.law == BacksteppingLaw::kString) sink.Real("string_damping", d_.law.string_damping);
     sink.Text("gain_method_K", d_.gain_method_K);
     sink.Text("gain_method_L", d_.gain_method_L);
+    if (d_.X_K.size() > 0) sink.Matrix("X_K", d_.X_K);
+    if (d_.X_L.size() > 0) sink.Matrix("X_L", d_.X_L);
     std::string notes;
     for (const auto& note : d_.law.notes) notes += (notes.empty() ? "" : "\n") + note;
     sink.Text("notes", notes);
@@ -149,12 +152,13 @@ DesignResult DesignWithBackstepping(const CascadeProblem& problem, const DesignP
   Eigen::MatrixXd gain;
   if (actuator) {
     const Eigen::MatrixXd f1 = (data.split.t_inv * plant.F).topRows(n1);
-    data.K = n1 > 0 ? ChooseGain(section.controller, data.split.e1, f1, false, &data.gain_method_K, &condition)
+    data.K = n1 > 0 ? ChooseGain(section.controller, data.split.e1, f1, false, &data.gain_method_K, &condition,
+                                 &data.X_K)
                     : Eigen::MatrixXd::Zero(plant.F.cols(), 0);
     gain = data.K * data.split.t_inv.topRows(n1);
   } else {
     const Eigen::MatrixXd g1 = (plant.G * data.split.t).leftCols(n1);
-    data.L = ChooseGain(section.observer, data.split.e1, g1, true, &data.gain_method_L, &condition);
+    data.L = ChooseGain(section.observer, data.split.e1, g1, true, &data.gain_method_L, &condition, &data.X_L);
     gain = -(t_left * data.L);  // the laws' sign: E − L_bs G Hurwitz
   }
   data.law = DesignBackstepping(pde.model(), pde.discrete(), plant.E, plant.F,
@@ -168,7 +172,7 @@ DesignResult DesignWithBackstepping(const CascadeProblem& problem, const DesignP
     result.promise.Add(data.achieved_eigs_K, "sigma(E + F K) (the backstepping target ODE)");
     if (section.type == DesignType::kOutput) {
       const Eigen::MatrixXd g1 = (plant.G * data.split.t).leftCols(n1);
-      data.L = ChooseGain(section.observer, data.split.e1, g1, true, &data.gain_method_L, &condition);
+      data.L = ChooseGain(section.observer, data.split.e1, g1, true, &data.gain_method_L, &condition, &data.X_L);
       data.L_w = t_left * data.L;
       data.achieved_eigs_L = Eigenvalues(plant.E + data.L_w * plant.G);
       DemandHurwitz(data.achieved_eigs_L, "E + L G");

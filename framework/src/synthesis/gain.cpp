@@ -67,7 +67,8 @@ auto AtKey(const InputLocation& at, Compute compute) -> decltype(compute()) {
 }  // namespace
 
 Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                           bool observer, std::string* method, double* condition) {
+                           bool observer, std::string* method, double* condition, Eigen::MatrixXd* riccati) {
+  if (riccati != nullptr) riccati->resize(0, 0);
   // Observer gains L (a + L c) are placed on the dual pair (aᵀ, cᵀ); `b` is c then.
   const Eigen::Index n = a.rows();
   const Eigen::Index m = observer ? b.rows() : b.cols();
@@ -93,8 +94,10 @@ Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
       }
       *method = "lqr";
       return AtKey(section.at, [&]() -> Eigen::MatrixXd {
-        if (observer) return numerics::Lqr(a.transpose(), b.transpose(), section.q, section.r).k.transpose();
-        return numerics::Lqr(a, b, section.q, section.r).k;
+        const numerics::LqrSolution lqr = observer ? numerics::Lqr(a.transpose(), b.transpose(), section.q, section.r)
+                                                   : numerics::Lqr(a, b, section.q, section.r);
+        if (riccati != nullptr) *riccati = lqr.x;
+        return observer ? Eigen::MatrixXd(lqr.k.transpose()) : lqr.k;
       });
     }
     case GainSection::Kind::kExplicit: {

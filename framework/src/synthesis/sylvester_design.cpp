@@ -198,14 +198,14 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
     CheckMargins(design.margins, section, false, &design.warnings, logger);
     // 4. K: E1 + (ΠB1 + J1) K Hurwitz.
     design.K = n1 > 0 ? ChooseGain(section.controller, split.e1, b, false, &design.gain_method_K,
-                                   &design.condition_K)
+                                   &design.condition_K, &design.X_K)
                       : Eigen::MatrixXd::Zero(pde.inputs(), 0);
     design.achieved_eigs_K = Eigenvalues(split.e1 + b * design.K);
     DemandHurwitz(design.achieved_eigs_K, "E1 + (PiB1 + J1) K");
     // 5. Output feedback: L1 with E1 + L1 G1 Hurwitz (Theorem 3.7), L = T [L1; 0].
     if (section.type == DesignType::kOutput) {
       design.L = ChooseGain(section.observer, split.e1, design.G1, true, &design.gain_method_L,
-                            &design.condition_L);
+                            &design.condition_L, &design.X_L);
       design.L_w = split.t.leftCols(n1) * design.L;
       design.achieved_eigs_L = Eigenvalues(plant.E + design.L_w * plant.G);
       DemandHurwitz(design.achieved_eigs_L, "E + L G");
@@ -236,7 +236,7 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
     design.margins = numerics::PbhObserverMargins(split.e1, c);
     CheckMargins(design.margins, section, true, &design.warnings, logger);
     design.L = ChooseGain(section.observer, split.e1, c, true, &design.gain_method_L,
-                          &design.condition_L);
+                          &design.condition_L, &design.X_L);
     design.achieved_eigs_L = Eigenvalues(split.e1 + design.L * c);
     DemandHurwitz(design.achieved_eigs_L, "E1 + L (C1Pi + J1)");
     design.L_w = split.t.leftCols(n1) * design.L;

@@ -82,6 +82,8 @@ class SylvesterRecord final : public DesignRecord {
     sink.Real("pi_relative_residual", d.pi_residual);
     sink.Text("gain_method_K", d.gain_method_K);
     sink.Text("gain_method_L", d.gain_method_L);
+    if (d.X_K.size() > 0) sink.Matrix("X_K", d.X_K);
+    if (d.X_L.size() > 0) sink.Matrix("X_L", d.X_L);
   }
 
  private:

@@ -36,11 +36,17 @@ struct PreparedDesign {
   double design_seconds{0.0};
 };
 
-/// Loads the scenario's plugin paths, creates the model and runs `design.method`'s design.
-/// @throws InputError / PluginError for bad input, DesignError for an unsolvable design or a
-///         configuration the method does not cover.
+/// Loads the scenario's plugin paths, creates the model and runs `design.method`'s design, or,
+/// with `stored_design`, reads the design stored in that run or design file instead
+/// (storage/stored_design.h) after checking that it was made for this scenario's plugin, PDE,
+/// plant and design section (simulation/made_for.h). Either way the design is verified on the
+/// nominal loop it drives.
+/// @throws InputError / PluginError for bad input (a stored design made for something else names
+///         the first key that differs), DesignError for an unsolvable design or a configuration
+///         the method does not cover, IoError for a stored design that does not read back.
 PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
-                             const std::shared_ptr<spdlog::logger>& logger);
+                             const std::shared_ptr<spdlog::logger>& logger,
+                             const std::filesystem::path& stored_design = {});
 
 /// Logs the verification's verdict and findings (warnings when missed); with `strict` a missed
 /// verdict is a DesignError naming the findings.
@@ -63,6 +69,8 @@ struct RunOptions {
   std::function<void(double, double)> progress;
   /// A design already made for this scenario (pdeode compare); null: design here.
   const PreparedDesign* prepared{nullptr};
+  /// A run or design file whose stored design is reused (`run --design`); empty: design here.
+  std::filesystem::path stored_design;
 };
 
 struct RunResult {

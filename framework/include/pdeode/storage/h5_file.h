@@ -47,6 +47,11 @@ class H5File {
   /// A numeric (float or integer) scalar attribute, converted to double.
   double GetRealAttribute(const std::string& object, const std::string& name) const;
   Eigen::MatrixXd ReadMatrix(const std::string& path) const;
+  /// An integer dataset of rank 0 or 1, as int64 (HDF5 converts narrower integer types).
+  std::vector<std::int64_t> ReadIndexVector(const std::string& path) const;
+  /// The number of values in the dataset `path` (rank 0, 1 or 2), read before reading it: a
+  /// file from elsewhere is checked against what the reader expects before anything is allocated.
+  std::int64_t ElementCount(const std::string& path) const;
   bool Exists(const std::string& path) const;
   /// Writes every row appended so far (waiting for their compression) and flushes the file.
   void Flush();

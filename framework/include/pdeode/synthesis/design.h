@@ -22,6 +22,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pdeode/synthesis/cascade.h"
@@ -86,6 +87,12 @@ class DesignRecord {
   virtual void Store(RecordSink& sink) const = 0;
 };
 
+/// What a design was made for, as (key path, canonical text) pairs in a fixed order: the plugin
+/// and its version, the PDE's validated parameters, role and resolution, the plant's matrices and
+/// the design section (simulation/stored_design.h). Stored with the design; a stored design is
+/// reused only for a scenario with the same entries.
+using DesignMadeFor = std::vector<std::pair<std::string, std::string>>;
+
 /// One design.
 struct DesignResult {
   std::string method;  ///< the registered name, e.g. "sylvester"
@@ -98,6 +105,7 @@ struct DesignResult {
   std::shared_ptr<const DesignRecord> record;
   ControllerRealization realization;
   DesignPromise promise;
+  DesignMadeFor made_for;  ///< set by the pipeline (simulation/run.h); empty: not recorded
 };
 
 using DesignFunction = DesignResult (*)(const CascadeProblem& problem, const DesignPde& pde,

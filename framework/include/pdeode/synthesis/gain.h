@@ -15,11 +15,12 @@ namespace pdeode::synthesis {
 
 /// K with σ(a + b K) as `section` asks, or (observer = true, b = c) L with σ(a + L c).
 /// `method` receives a description ("poles (KNV)", "lqr", "explicit"), `condition` the
-/// eigenvector condition number of a placement (0 otherwise).
+/// eigenvector condition number of a placement (0 otherwise), `riccati` (optional) the CARE
+/// solution X of an LQR gain (of the dual pair (aᵀ, cᵀ) for an observer; empty otherwise).
 /// @throws InputError at the section's key for a wrong pole count or weight / gain size.
 Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
                            const Eigen::MatrixXd& b, bool observer, std::string* method,
-                           double* condition);
+                           double* condition, Eigen::MatrixXd* riccati = nullptr);
 
 /// The eigenvalues of a dense matrix (empty for an empty one).
 Eigen::VectorXcd Eigenvalues(const Eigen::MatrixXd& m);

@@ -57,6 +57,7 @@ struct SylvesterDesign {
   Eigen::VectorXcd achieved_eigs_L;  ///< σ(E + L G) (actuator) or σ(E1 + L (C1Π + J1)) (sensor)
   std::string gain_method_K, gain_method_L;
   double condition_K{0.0}, condition_L{0.0};
+  Eigen::MatrixXd X_K, X_L;        ///< the CARE solutions of LQR gains (empty for placed or given ones)
 
   // Discrete view.
   int resolution{0};
