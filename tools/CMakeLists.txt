@@ -38,8 +38,9 @@ endif()
 # install puts them, so the build tree's host finds them by the same rule.
 target_compile_definitions(pdeode_cli PRIVATE PDEODE_DATA_FROM_BINDIR="${pdeode_data_from_bin}")
 set(pdeode_scripts plot_report.py plot_compare.py plot.py)
+set(pdeode_script_modules pdeode_figures.py)  # imported by the scripts from their own folder
 set(pdeode_script_copies)
-foreach(script ${pdeode_scripts})
+foreach(script ${pdeode_scripts} ${pdeode_script_modules})
   add_custom_command(OUTPUT ${PDEODE_DATA_BUILD_DIR}/${script}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${script}
             ${PDEODE_DATA_BUILD_DIR}/${script}
@@ -53,6 +54,8 @@ add_dependencies(pdeode_cli pdeode_scripts)
 install(TARGETS pdeode_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 list(TRANSFORM pdeode_scripts PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 install(PROGRAMS ${pdeode_scripts} DESTINATION ${PDEODE_DATA_INSTALL_DIR})
+list(TRANSFORM pdeode_script_modules PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+install(FILES ${pdeode_script_modules} DESTINATION ${PDEODE_DATA_INSTALL_DIR})
 
 if(PDEODE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

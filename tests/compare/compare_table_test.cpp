@@ -6,6 +6,7 @@
 #include "compare_test_util.h"
 #include "pdeode/analysis/compare.h"
 #include "pdeode/core/error.h"
+#include "pdeode/core/version.h"
 
 namespace pdeode::analysis::testing {
 namespace {
@@ -47,6 +48,11 @@ TEST(CompareTable, NumbersAreRecomputableFromTheRunFiles) {
     const H5File file(row.at("file"), H5File::Mode::kReadOnly);
     EXPECT_EQ(file.GetStringAttribute("/", "status"), "complete");
     EXPECT_EQ(file.GetStringAttribute("/design", "method"), row.at("design"));
+    // What the table was made from: enough to make it again.
+    EXPECT_EQ(row.at("resolution"), "40");
+    EXPECT_EQ(row.at("t_end"), "8");
+    EXPECT_EQ(row.at("overrides"), "pde.resolution=40; simulation.t_end=8");
+    EXPECT_EQ(row.at("pdeode_version"), kVersion);
     // Twelve significant digits in the CSV; the recomputation sums in the same order except the
     // decay fit (QR here, normal equations in the host), whose conditioning on t ∈ [4, 8] costs
     // a few more digits: 1e-9 relative covers both.

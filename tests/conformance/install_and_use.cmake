@@ -123,7 +123,8 @@ set(expected
   ${INCLUDEDIR}/pdeode/testing/conformance_suite.h
   ${DATADIR}/pdeode/plot_report.py
   ${DATADIR}/pdeode/plot_compare.py
-  ${DATADIR}/pdeode/plot.py)
+  ${DATADIR}/pdeode/plot.py
+  ${DATADIR}/pdeode/pdeode_figures.py)
 foreach(file ${expected})
   if(NOT EXISTS ${staged}/${file})
     fail("not installed: <prefix>/${file}")

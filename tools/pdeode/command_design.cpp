@@ -62,7 +62,8 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
     simulation::ReportVerification(prepared, options->strict, GetLogger("pdeode.design"));
     if (!options->output.empty()) {
       RunFileWriter file(options->output, /*overwrite=*/true,
-                         RunHeader{scenario.text, scenario.source_name, options->overrides, scenario.pde.plugin, ""});
+                         RunHeader{scenario.text, scenario.source_name, options->overrides, scenario.pde.plugin, "", 0.0,
+                                   true, scenario.name});
       file.WriteDesign(design);
       if (prepared.verification) file.WriteVerification(*prepared.verification);
       file.MarkComplete();

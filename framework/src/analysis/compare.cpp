@@ -10,6 +10,7 @@
 #include "pdeode/analysis/spectrum.h"
 #include "pdeode/analysis/verification.h"
 #include "pdeode/core/error.h"
+#include "pdeode/core/version.h"
 #include "pdeode/pde/parameters.h"
 #include "pdeode/simulation/run.h"
 #include "pdeode/storage/run_file.h"
@@ -97,6 +98,9 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
   comparison.scenario_name = ScenarioName(base, scenario_file);
   comparison.scenario_file = scenario_file.string();
   comparison.role = base.pde.role;
+  comparison.overrides = options.overrides;
+  comparison.t_end = base.simulation.t_end;
+  comparison.pdeode_version = kVersion;
   comparison.margin_parameter = base.compare.margin_parameter;
   comparison.margin_options.max = base.compare.margin_max;
   comparison.margin_options.tolerance = base.compare.margin_tolerance;
@@ -148,6 +152,7 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
       continue;
     }
     result.law = LawOf(*prepared);
+    if (prepared->design) result.resolution = prepared->design->resolution;
     simulation::ReportVerification(*prepared, options.strict, logger);
     result.design_seconds = prepared->design_seconds;
     result.file = RunFileFor(options.output_dir, comparison.scenario_name, method);
@@ -216,6 +221,15 @@ std::string MarginText(const DesignColumn& result, bool observer) {
 std::string FormatComparisonMarkdown(const Comparison& comparison) {
   std::string text = fmt::format("# Design comparison: {}\n\nScenario `{}`.\n\n", comparison.scenario_name,
                                  comparison.scenario_file);
+  std::string overrides;
+  for (const auto& assignment : comparison.overrides) overrides += (overrides.empty() ? "`" : ", `") + assignment + "`";
+  std::string resolutions;
+  for (const auto& design : comparison.designs) {
+    if (design.resolution > 0) resolutions += fmt::format("{}{} {}", resolutions.empty() ? "" : ", ", design.method, design.resolution);
+  }
+  text += fmt::format("Made with pdeode {}; overrides: {}; t_end = {}; N: {}.\n\n", comparison.pdeode_version,
+                      overrides.empty() ? "none" : overrides, Number(comparison.t_end),
+                      resolutions.empty() ? "n/a" : resolutions);
   std::string header = "| |", rule = "|---|";
   for (const auto& design : comparison.designs) {
     header += fmt::format(" {} |", design.method);
@@ -280,11 +294,18 @@ std::string FormatComparisonCsv(const Comparison& comparison) {
   std::string text =
       "design,status,message,verification,decay_rate_spectrum,decay_rate_fit,fit_start,fit_end,"
       "control_energy,peak_control,time_to_1pct,margin,margin_plus,margin_minus,margin_plus_capped,"
-      "margin_minus_capped,design_seconds,simulation_seconds,states,file\n";
+      "margin_minus_capped,design_seconds,simulation_seconds,states,file,resolution,t_end,overrides,pdeode_version\n";
   const auto quoted = [](std::string value) {
     std::string out = "\"";
     for (char c : value) out += c == '"' ? std::string("\"\"") : std::string(1, c);
     return out + "\"";
+  };
+  std::string overrides;
+  // "; " between assignments: one row per line, for line-based tools.
+  for (const auto& assignment : comparison.overrides) overrides += (overrides.empty() ? "" : "; ") + assignment;
+  const auto provenance = [&](const DesignColumn& d) {
+    return fmt::format("{},{:.12g},{},{}", d.resolution > 0 ? std::to_string(d.resolution) : std::string(),
+                       comparison.t_end, quoted(overrides), quoted(comparison.pdeode_version));
   };
   for (const auto& d : comparison.designs) {
     const auto g = [](double value) { return std::isnan(value) ? std::string("nan") : fmt::format("{:.12g}", value); };
@@ -292,7 +313,7 @@ std::string FormatComparisonCsv(const Comparison& comparison) {
       const auto colon = d.status.find(": ");
       const std::string status = d.status.substr(0, colon);
       const std::string message = colon == std::string::npos ? std::string() : d.status.substr(colon + 2);
-      text += fmt::format("{},{},{},,,,,,,,,,,,,,,,,\n", d.method, status, quoted(message));
+      text += fmt::format("{},{},{},,,,,,,,,,,,,,,,,{}\n", d.method, status, quoted(message), provenance(d));
       continue;
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -304,6 +325,7 @@ std::string FormatComparisonCsv(const Comparison& comparison) {
                         g(d.margin ? d.margin->minus : nan), d.margin && d.margin->plus_capped ? 1 : 0,
                         d.margin && d.margin->minus_capped ? 1 : 0, g(d.design_seconds),
                         g(d.simulation_seconds), d.states, quoted(d.file.string()));
+    text.insert(text.size() - 1, "," + provenance(d));
   }
   return text;
 }

@@ -422,7 +422,7 @@ double SimulatedDecayRate(const Scenario& scenario, const PreparedDesign& prepar
 RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const IntegratorOptions& integrator) {
   return RunHeader{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin,
                    ToString(integrator.method), integrator.method == Method::kRk4 ? integrator.fixed_step : 0.0,
-                   scenario.storage.compression == StorageSection::Compression::kDeflate};
+                   scenario.storage.compression == StorageSection::Compression::kDeflate, scenario.name};
 }
 
 }  // namespace

@@ -138,6 +138,7 @@ RunFileWriter::RunFileWriter(const std::filesystem::path& file, bool overwrite, 
     file_.SetAttribute(run_layout::kRoot, "layout_version", run_layout::kLayoutVersion);
     file_.SetAttribute(run_layout::kRoot, "scenario_yaml", header.scenario_yaml);
     file_.SetAttribute(run_layout::kRoot, "scenario_file", header.scenario_file);
+    file_.SetAttribute(run_layout::kRoot, "scenario_name", header.scenario_name);
     file_.SetAttribute(run_layout::kRoot, "overrides", overrides);
     file_.SetAttribute(run_layout::kRoot, "plugin", header.plugin);
     if (!header.integrator.empty()) file_.SetAttribute(run_layout::kRoot, "integrator", header.integrator);

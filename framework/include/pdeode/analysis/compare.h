@@ -56,6 +56,7 @@ struct DesignColumn {
   std::optional<MarginResult> margin;
   double design_seconds{0.0};
   double simulation_seconds{0.0};
+  int resolution{0};  ///< the discretisation N the design was made and simulated on
   bool complete() const { return status == "complete"; }
 };
 
@@ -68,6 +69,11 @@ struct Comparison {
   MarginOptions margin_options;
   std::vector<DesignColumn> designs;
   std::filesystem::path markdown, csv;  ///< the table files written
+  // What the table was made from, so it can be made again: the `--set` overrides, the horizon
+  // and the version of pdeode (N is per design: DesignColumn::resolution).
+  std::vector<std::string> overrides;
+  double t_end{0.0};
+  std::string pdeode_version;
 };
 
 /// Runs the comparison and writes the run files and DIR/comparison.{md,csv}.

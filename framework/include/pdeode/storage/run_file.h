@@ -61,6 +61,7 @@ struct RunHeader {
   std::string integrator;  ///< empty for a design-only file
   double integrator_step{0.0};  ///< rk4: its fixed step (0: adaptive)
   bool compress{true};          ///< the trajectory's filter (storage.compression)
+  std::string scenario_name;    ///< the scenario's `name` (titles of figures and tables)
 };
 
 /// The scalars of `/metrics` and their attributes.
