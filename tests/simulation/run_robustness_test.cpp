@@ -271,6 +271,28 @@ TEST(Storage, DecimatedProfilesAreTheFullRunsRowsAtTheChosenNodes) {
   EXPECT_EQ((a.ReadMatrix("/trajectory/w") - c.ReadMatrix("/trajectory/w")).cwiseAbs().maxCoeff(), 0.0);
 }
 
+TEST(Storage, ControllerStateLeftOutChangesNothingElse) {
+  // Example 5.1's output feedback: /trajectory/controller holds the controller's copy of the
+  // cascade (N + 3 values a row). Left out, every other dataset is the full run's, bit for bit.
+  const ScratchDir scratch;
+  const auto full = scratch / "full.h5", lean = scratch / "lean.h5";
+  const std::vector<std::string> sets{"pde.resolution=40", "simulation.t_end=3"};
+  RunOk(Ex51(), full, sets);
+  auto lean_sets = sets;
+  lean_sets.push_back("storage.controller=none");
+  RunOk(Ex51(), lean, lean_sets);
+  const H5File a(full, H5File::Mode::kReadOnly), b(lean, H5File::Mode::kReadOnly);
+  EXPECT_EQ(a.ReadMatrix("/trajectory/controller").cols(), 43);
+  EXPECT_FALSE(b.Exists("/trajectory/controller"));
+  EXPECT_FALSE(b.Exists("/trajectory/controller_state"));
+  for (const char* dataset : {"/trajectory/t", "/trajectory/w", "/trajectory/u", "/trajectory/y", "/trajectory/z/z",
+                              "/metrics/control_energy", "/metrics/decay_rate_fit"}) {
+    EXPECT_EQ((a.ReadMatrix(dataset) - b.ReadMatrix(dataset)).cwiseAbs().maxCoeff(), 0.0) << dataset;
+  }
+  ExpectCleanFailure({"run", Ex51(), "-o", (scratch / "bad.h5").string(), "--set", "storage.controller=some"},
+                     {"storage.controller", "all", "none"});
+}
+
 TEST(Storage, BadProfileChoicesNameTheirKey) {
   const ScratchDir scratch;
   const auto file = scratch / "bad.h5";

@@ -334,7 +334,7 @@ CompareSection ReadCompare(const ScenarioNode& node) {
 }
 
 StorageSection ReadStorage(const ScenarioNode& node) {
-  node.ExpectKeys({"compression", "profiles"});
+  node.ExpectKeys({"compression", "profiles", "controller"});
   StorageSection storage;
   if (auto compression = node.Optional("compression")) {
     storage.compression = compression->AsChoice({"deflate", "none"}) == "none" ? StorageSection::Compression::kNone
@@ -361,6 +361,9 @@ StorageSection ReadStorage(const ScenarioNode& node) {
         }
       }
     }
+  }
+  if (auto controller = node.Optional("controller")) {
+    storage.store_controller = controller->AsChoice({"all", "none"}) == "all";
   }
   return storage;
 }

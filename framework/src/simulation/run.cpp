@@ -237,7 +237,7 @@ class TrajectoryRecorder {
     // PDE states); the law's output v is its input. /trajectory/u and the metrics report the
     // signal the PDE receives, so filtered and unfiltered designs are compared on the same signal.
     if (filtered && actuator) filter_ = file.Trajectory("filter_input", m, "input", "output v of the control law (input of the Remark 3.8 filter)");
-    if (loop.has_observer && actuator) {
+    if (loop.has_observer && actuator && storage.store_controller) {
       controller_ = file.Trajectory("controller", static_cast<int>(loop.controller.size), "controller_state",
                                     "state of the output-feedback controller");
     }
@@ -388,8 +388,9 @@ RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error) {
 /// input and the estimation error are counted too).
 double ValuesPerRow(const Scenario& scenario, const ClosedLoop& loop, const DiscreteSystem& simulated,
                     std::size_t stored_nodes) {
+  const double controller = scenario.storage.store_controller ? static_cast<double>(loop.controller.size) : 0.0;
   double values = 1.0 + 3.0 * static_cast<double>(loop.plant_states) + 2.0 * static_cast<double>(loop.U.rows()) +
-                  static_cast<double>(loop.Y.rows()) + static_cast<double>(loop.controller.size);
+                  static_cast<double>(loop.Y.rows()) + controller;
   values += static_cast<double>(simulated.profiles.size() * stored_nodes) /
             static_cast<double>(scenario.storage.profile_every);
   return values;
@@ -405,7 +406,7 @@ void RefuseOversizedOutput(const Scenario& scenario, const ClosedLoop& loop, con
     throw InputError(fmt::format(
         "simulation.dt_output: the run would store {:.0f} output rows of {:.0f} values, {:.3g} GB before "
         "compression (limit {:.3g} GB): raise dt_output, shorten t_end, lower pde.resolution, store fewer "
-        "profiles (storage.profiles.every, storage.profiles.nodes), or raise the limit (pdeode run --max-output-gb)",
+        "profiles (storage.profiles.every, storage.profiles.nodes) or no controller state (storage.controller), or raise the limit (pdeode run --max-output-gb)",
         rows, per_row, bytes / 1e9, limit / 1e9));
   }
 }

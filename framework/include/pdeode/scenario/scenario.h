@@ -142,6 +142,9 @@ struct StorageSection {
   long long profile_nodes{0};
   static constexpr long long kAllNodes = 0;
   static constexpr long long kNoNodes = -1;
+  /// `controller`: `all` stores the output-feedback controller's state (its copy of the discrete
+  /// cascade, as many values a row as the PDE has states) at every output row; `none` does not.
+  bool store_controller{true};
 };
 
 /// `compare:` — what `pdeode compare` runs and how it measures robustness.
