@@ -15,6 +15,11 @@ namespace {
 
 using Triplet = Eigen::Triplet<double>;
 constexpr double kPi = 3.14159265358979323846;
+// Unstable Kelvin-Voigt modes the design can move into the ODE (each adds a state or two to a
+// dense design), and modes scanned for the stable part's abscissa (a loop over them).
+constexpr int kMaxUnstableModes = 256;
+constexpr double kMaxScannedModes = 1e6;
+constexpr double kMaxTravelTime = 40.0;
 
 const char* Name(LeftBoundary b) {
   switch (b) {
@@ -168,6 +173,14 @@ DampedWaveModel::DampedWaveModel(const DampedWaveConfig& config) : config_(confi
   PDEODE_THROW_UNLESS(std::isfinite(config.speed) && config.speed > 0.0,
                       "damped_wave: parameter 'speed' = {:g} is invalid; expected c > 0",
                       config.speed);
+  // G(s) is evaluated as a ratio of cosh/sinh-like terms of √q l, which lose precision and then
+  // overflow as the travel time l / c grows (measured with the default string at the check
+  // point s = -0.3 + 2.5i: dG/ds off by 1e-2 at l / c = 50, G = inf at 70). Refused beyond 40.
+  PDEODE_THROW_UNLESS(config.length / config.speed <= kMaxTravelTime,
+                      "damped_wave: length / speed = {:g} (the travel time of a wave along the string) is "
+                      "too long; expected at most {:g}: G(s) is a ratio of cosh(s length / speed)-like terms "
+                      "that overflow double precision; rescale time or length",
+                      config.length / config.speed, kMaxTravelTime);
   PDEODE_THROW_UNLESS(std::isfinite(config.kelvin_voigt) && config.kelvin_voigt >= 0.0,
                       "damped_wave: parameter 'kelvin_voigt' = {:g} is invalid; expected "
                       "beta >= 0",
@@ -216,6 +229,25 @@ DampedWaveModel::DampedWaveModel(const DampedWaveConfig& config) : config_(confi
       "form)",
       config.kelvin_voigt, left,
       config.input == InputKind::kDirichlet ? "dirichlet" : "neumann");
+  if (config.kelvin_voigt > 0.0) {
+    // Bounds before the mode loops: the unstable modes are those with κ² < −d/β, and the stable
+    // part's abscissa needs every mode up to KelvinVoigtModeCount(). A tiny β makes both huge
+    // (β = 1e-12, d = −0.6: 2.5e5 unstable modes and 4.5e11 to scan), which no design can use.
+    const double unstable = config.damping < 0.0
+                                ? std::sqrt(-config.damping / config.kelvin_voigt) * config.length / kPi
+                                : 0.0;
+    PDEODE_THROW_UNLESS(unstable <= kMaxUnstableModes,
+                        "damped_wave: damping = {:g} with kelvin_voigt = {:g} makes about {:.3g} modes "
+                        "unstable (those with kappa^2 < -damping / kelvin_voigt); at most {} can be moved "
+                        "into the ODE: raise kelvin_voigt or damping",
+                        config.damping, config.kelvin_voigt, unstable, kMaxUnstableModes);
+    const double scanned = static_cast<double>(KelvinVoigtModeCountEstimate());
+    PDEODE_THROW_UNLESS(scanned <= kMaxScannedModes,
+                        "damped_wave: kelvin_voigt = {:g} is too small for speed = {:g} and length = {:g}: "
+                        "bounding the stable spectrum would take {:.3g} modes (at most {:g}); use "
+                        "kelvin_voigt = 0 (no Kelvin-Voigt damping) or a larger value",
+                        config.kelvin_voigt, config.speed, config.length, scanned, kMaxScannedModes);
+  }
   for (int n = 0; n < UnstableModeCount(); ++n) {
     const ModalQuadratic mode = Mode(n);
     // A nearly double root is refused too: its two eigenvectors are almost parallel, so the pair's
@@ -319,7 +351,7 @@ DampedWaveModel::ModalQuadratic DampedWaveModel::Mode(int n) const {
   return mode;
 }
 
-int DampedWaveModel::KelvinVoigtModeCount() const {
+double DampedWaveModel::KelvinVoigtModeCountEstimate() const {
   // Complex roots have Re = −b/2, decreasing in κ, left of −c²/β once b > 2c²/β (κ_b); the
   // real roots of large κ tend to −c²/β, from below for d ≤ 0 (then p/b ≥ c²/β). Twice the
   // larger of κ_b and the κ_r where the roots turn real (βκ² − 2cκ + d = 0) covers both.
@@ -327,7 +359,11 @@ int DampedWaveModel::KelvinVoigtModeCount() const {
   const double kappa_b = std::sqrt(std::max(0.0, (2.0 * c * c / beta - d) / beta));
   const double kappa_r = (c + std::sqrt(std::max(0.0, c * c - beta * d))) / beta;
   const double kappa_cap = 2.0 * std::max({kappa_b, kappa_r, kPi / config_.length});
-  return static_cast<int>(std::ceil(kappa_cap * config_.length / kPi)) + 1;
+  return std::ceil(kappa_cap * config_.length / kPi) + 1.0;
+}
+
+int DampedWaveModel::KelvinVoigtModeCount() const {
+  return static_cast<int>(KelvinVoigtModeCountEstimate());  // bounded by the constructor
 }
 
 int DampedWaveModel::UnstableModeCount() const {

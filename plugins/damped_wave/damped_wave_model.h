@@ -155,6 +155,7 @@ class DampedWaveModel final : public PdeModel {
   ModalQuadratic Mode(int n) const;
   /// The modes n < this count hold every eigenvalue right of −c²/β and the rightmost stable one.
   int KelvinVoigtModeCount() const;
+  double KelvinVoigtModeCountEstimate() const;  ///< the same, before the constructor has bounded it
   /// The leading modes with b ≤ 0 (Re λ ≥ 0); 0 for β = 0 (then d ≥ 0).
   int UnstableModeCount() const;
   std::vector<UnstableMode> KelvinVoigtUnstableModes() const;

@@ -12,15 +12,17 @@ same errors (pdeode.InputError is a ValueError and carries the command line's on
 The whole API is documented in docs/python.md.
 """
 from dataclasses import dataclass, field
+import math
+import numbers
 import os
 import tempfile
 
 import numpy as np
 
 from . import _pdeode
-from ._convert import is_path, override_list, parameter_texts
+from ._convert import is_path, override_list, parameter_texts, path_text, scenario_text, whole_number
 from ._pdeode import (DesignError, Error, InputError, IntegrationError, IoError, NumericalError, PluginError,
-                      Scenario, __version__, set_log_level)
+                      Scenario, __version__)
 from ._runfile import open_run
 
 __all__ = [
@@ -44,6 +46,14 @@ class Plugin:
     parameters: list  # [{name, allowed, default, unit, doc}, ...]
 
 
+def set_log_level(level):
+    """The level of every pdeode logger (stderr): trace, debug, info, warn (the default), error,
+    critical or off, in any case."""
+    if not isinstance(level, str):
+        raise TypeError(f"set_log_level: expected a level name, not {type(level).__name__}")
+    _pdeode.set_log_level(level.strip().lower())
+
+
 def plugins():
     """The PDE plugins found: the built-in folder next to libpdeode, then PDEODE_PLUGIN_PATH."""
     return [Plugin(name=p["name"], version=p["version"], file=str(p["file"]), description=p["description"],
@@ -61,11 +71,9 @@ def load_scenario(source, overrides=None):
     if isinstance(source, Scenario):
         return _pdeode._load_scenario_text(source.text, source.source, list(source.overrides) + assignments)
     if isinstance(source, dict):
-        import json
-        # JSON is YAML; indented, so an error's line number points at one key.
-        return _pdeode._load_scenario_text(json.dumps(source, indent=2), "<dict>", assignments)
+        return _pdeode._load_scenario_text(scenario_text(source), "<dict>", assignments)
     if is_path(source):
-        return _pdeode._load_scenario_file(os.fspath(source), assignments)
+        return _pdeode._load_scenario_file(path_text(source, "load_scenario"), assignments)
     raise TypeError(f"load_scenario: expected a path, a dict or a pdeode.Scenario, not {type(source).__name__}")
 
 
@@ -116,19 +124,22 @@ class Design:
     """
 
     def __init__(self, scenario, handle):
-        self.scenario = scenario
-        self._handle = handle
         info = _pdeode._design_info(handle)
-        self.method = info["method"]
-        self.law = info["law"]
-        self.type = info["type"]
-        self.role = info["role"]
-        self.resolution = info["resolution"]
-        self.design_seconds = info["design_seconds"]
-        self.warnings = list(info["warnings"])
-        self.summary = info["summary"]
-        self.verification = _verification(info["verification"])
-        self.record = dict(_pdeode._design_record(handle))
+        record = dict(_pdeode._design_record(handle))
+        for value in record.values():
+            if isinstance(value, np.ndarray):
+                value.flags.writeable = False  # the design's gains: editing them would change nothing
+        values = {
+            "scenario": scenario, "_handle": handle, "method": info["method"], "law": info["law"],
+            "type": info["type"], "role": info["role"], "resolution": info["resolution"],
+            "design_seconds": info["design_seconds"], "warnings": tuple(info["warnings"]),
+            "summary": info["summary"], "verification": _verification(info["verification"]), "record": record,
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"pdeode.Design is read-only ({name!r}): make a new design with other overrides")
 
     def __getattr__(self, name):
         record = self.__dict__.get("record", {})
@@ -144,8 +155,8 @@ class Design:
         return f"<pdeode.Design {self.method}: {self.law}>"
 
     def __str__(self):
-        verdict = f"  verification: {self.verification.summary}\n" if self.verification else ""
-        return self.summary + verdict
+        verdict = f"\n  verification: {self.verification.summary}" if self.verification else ""
+        return self.summary.rstrip("\n") + verdict
 
 
 def design(scenario, overrides=None, strict=False):
@@ -168,9 +179,11 @@ def load_design(path, scenario=None, overrides=None, strict=False):
     differs. Everything else (simulation, perturb, storage, w0) may differ. The design is
     verified on the loop it drives, as a new one is.
     """
-    path = os.fspath(path)
+    path = path_text(path, "load_design")
     if scenario is None:
         import h5py
+        if not os.path.isfile(path):
+            raise InputError(f"load_design: {path}: no such file")
         try:
             with h5py.File(path, "r") as raw:
                 text = raw.attrs["scenario_yaml"]
@@ -201,21 +214,43 @@ def run(scenario, output=None, overrides=None, force=False, strict=False, max_ou
     if isinstance(scenario, Design):
         if overrides:
             raise InputError("run: overrides cannot change a finished design; pass the scenario instead")
-        prepared, loaded = scenario._handle, scenario.scenario
+        prepared, loaded = scenario._handle, None  # the design's own scenario (held by the handle)
     else:
         loaded = _scenario(scenario, overrides)
+    if isinstance(max_output_gb, bool) or not isinstance(max_output_gb, (int, float)) \
+            or not math.isfinite(max_output_gb) or max_output_gb <= 0:
+        raise InputError(f"run: max_output_gb = {max_output_gb!r}: expected a positive number of GB")
+    for flag, value in (("force", force), ("strict", strict)):
+        if not isinstance(value, bool):
+            raise TypeError(f"run: {flag} must be True or False, not {value!r}")
     max_bytes = float(max_output_gb) * 1e9
     if output is None:
         with tempfile.TemporaryDirectory(prefix="pdeode-") as folder:
             path = os.path.join(folder, "run.h5")
-            summary = _pdeode._run(loaded, path, False, strict, max_bytes, prepared)
+            summary = _run_keeping_partial(loaded, path, False, strict, max_bytes, prepared)
             dataset = open_run(path)
     else:
-        summary = _pdeode._run(loaded, os.fspath(output), force, strict, max_bytes, prepared)
-        dataset = open_run(output)
+        path = path_text(output, "run: output")
+        if os.path.exists(path) and not force and not os.path.isdir(path):
+            raise InputError(f"{path}: output file exists; pass force=True to overwrite it")
+        summary = _run_keeping_partial(loaded, path, force, strict, max_bytes, prepared)
+        dataset = open_run(path)
     summary["verification"] = _verification(summary["verification"])
     dataset.attrs["summary"] = summary
     return dataset
+
+
+def _run_keeping_partial(loaded, path, force, strict, max_bytes, prepared):
+    """_pdeode._run; a failed integration carries what was written before it failed as
+    `error.dataset` (the run file's prefix, or None), since a temporary file is deleted."""
+    try:
+        return _pdeode._run(loaded, path, force, strict, max_bytes, prepared)
+    except IntegrationError as error:
+        try:
+            error.dataset = open_run(path)
+        except Exception:  # noqa: BLE001 - nothing readable was written
+            error.dataset = None
+        raise
 
 
 # ----------------------------------------------------------------------------------------------
@@ -228,7 +263,8 @@ class ClosedLoop:
 
     d is the exogenous input: the disturbance added to the control (actuator) or the plant input
     (sensor). `blocks` maps each part of the state (w, z, controller_w, w_hat, ...) to its slice;
-    `control` = (U, U_ex): the control (actuator) or plant input (sensor) u = U x + U_ex d.
+    U, U_ex give the control (actuator) or the plant input (sensor): u = U x + U_ex d;
+    `plant_states` is the size of w; `error_map` (observers) gives e = w - w_hat = error_map x.
     For python-control: control.ss(*loop.dense()).
     """
     A: object
@@ -259,7 +295,9 @@ def closed_loop(scenario, overrides=None):
     has a `perturb:` section, closed by the design's controller or observer (open loop: the cascade).
     """
     if isinstance(scenario, Design):
-        loaded, handle = scenario.scenario, scenario._handle
+        if overrides:
+            raise InputError("closed_loop: overrides cannot change a finished design; pass the scenario instead")
+        loaded, handle = None, scenario._handle  # the design's own scenario (held by the handle)
     else:
         loaded, handle = _scenario(scenario, overrides), None
     loop = _pdeode._closed_loop(loaded, handle)
@@ -290,21 +328,28 @@ class Model:
         self.info = _pdeode._model_info(self._handle)
 
     def transfer_function(self, s):
-        """G(s), a q x m complex numpy array (the exact, not the discretised, transfer function)."""
+        """G(s), a q x m complex numpy array (the exact, not the discretised, transfer function).
+        Raises pdeode.InputError at a pole (an eigenvalue of the PDE) or a non-finite s."""
+        if isinstance(s, bool) or not isinstance(s, numbers.Number):
+            raise InputError(f"transfer_function: s = {s!r}: expected a number")
         return _pdeode._transfer_function(self._handle, complex(s))
 
     def eigenvalues(self, count):
         """The first `count` eigenvalues of the PDE's generator by decreasing real part, where the
         plugin knows them in closed form (an empty array otherwise)."""
-        return _pdeode._known_eigenvalues(self._handle, int(count))
+        checked = whole_number(count, "eigenvalues", 0, 100000)
+        if checked is None:
+            raise InputError(f"eigenvalues: count {count!r}: expected an integer in [0, 100000]")
+        return _pdeode._known_eigenvalues(self._handle, checked)
 
     def discretize(self, resolution=None):
         """The discrete view at `resolution` (default: the plugin's)."""
         if resolution is None:
             resolution = self.info["default_resolution"]
-        if isinstance(resolution, bool) or int(resolution) != resolution:
+        checked = whole_number(resolution, "discretize", 2, 10_000_000)
+        if checked is None:
             raise InputError(f"discretize: resolution {resolution!r}: expected an integer in [2, 1e7]")
-        return Discretization(**_pdeode._discretize(self._handle, int(resolution)))
+        return Discretization(**_pdeode._discretize(self._handle, checked))
 
     def __repr__(self):
         return f"<pdeode.Model {self.plugin} {self.parameters}>"

@@ -1,7 +1,12 @@
 """Run files (docs/hdf5-layout.md, layout 2) as xarray Datasets."""
+import os
+
 import h5py
 import numpy as np
 import xarray as xr
+
+from ._convert import path_text
+from ._pdeode import InputError, IoError
 
 
 def _read_scalars(group):
@@ -23,14 +28,21 @@ def open_run(path):
     Attributes: the file's root attributes (status, scenario_yaml, plugin, integrator, ...),
     `metrics` (a dict of /metrics) and `verification` (the verdict) where present.
     """
-    path = str(path)
-    with h5py.File(path, "r") as raw:
+    path = path_text(path, "open_run")
+    if not os.path.isfile(path):
+        raise InputError(f"open_run: {path}: no such file" if not os.path.exists(path)
+                         else f"open_run: {path}: not a file")
+    try:
+        raw = h5py.File(path, "r")
+    except OSError as error:
+        raise IoError(f"open_run: {path}: not an HDF5 file, or it cannot be read ({str(error).splitlines()[0]})") from None
+    with raw:
         layout = int(raw.attrs.get("layout_version", 1))
         if layout < 2:
-            raise ValueError(f"{path}: run-file layout {layout}; pdeode.open_run reads layout 2 and later "
+            raise InputError(f"{path}: run-file layout {layout}; pdeode.open_run reads layout 2 and later "
                              "(run the scenario again with this pdeode)")
         if "trajectory" not in raw:
-            raise ValueError(f"{path}: no /trajectory group (a design-only file from `pdeode design -o`?)")
+            raise InputError(f"{path}: no /trajectory group (a design-only file from `pdeode design -o`?)")
         attributes = {key: _string(value) for key, value in raw.attrs.items()}
         metrics = _read_scalars(raw["metrics"]) if "metrics" in raw else None
         verdict = _string(raw["verification"].attrs["verdict"]) if "verification" in raw else None

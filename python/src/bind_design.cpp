@@ -82,7 +82,7 @@ void BindDesign(py::module_& module) {
         }
         return handle;
       },
-      py::arg("scenario"), py::arg("strict"), py::arg("stored") = std::string());
+      py::arg("scenario").none(false), py::arg("strict"), py::arg("stored") = std::string());
 
   module.def("_design_record", [](const DesignHandle& handle) {
     py::dict record;

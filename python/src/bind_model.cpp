@@ -6,12 +6,19 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 #include "bindings.h"
 #include "pdeode/core/error.h"
 
 namespace pdeode::python {
 
 namespace {
+
+/// The most closed-form eigenvalues one call returns (plugin-check asks for a few dozen).
+constexpr long long kMaxEigenvalues = 100000;
 
 /// A model and the name it was created under.
 struct ModelHandle {
@@ -87,13 +94,35 @@ void BindModel(py::module_& module) {
 
   module.def(
       "_transfer_function",
-      [](const ModelHandle& handle, Complex s) -> Eigen::MatrixXcd { return handle.model->TransferFunction(s); },
+      [](const ModelHandle& handle, Complex s) -> Eigen::MatrixXcd {
+        if (!std::isfinite(s.real()) || !std::isfinite(s.imag())) {
+          throw InputError("transfer_function: s is not a finite number");
+        }
+        py::gil_scoped_release unlocked;
+        const std::lock_guard<std::mutex> lock(FrameworkLock());
+        try {
+          return handle.model->TransferFunction(s);
+        } catch (const PluginError& error) {
+          // The host's contract check refuses a non-finite G, which is what a pole gives.
+          throw InputError(fmt::format("transfer_function: G is not finite at s = {}{:+}i: s is an eigenvalue "
+                                       "of the PDE (a pole of G) or too close to one ({})",
+                                       s.real(), s.imag(), error.what()));
+        }
+      },
       py::arg("model"), py::arg("s"));
 
   module.def(
       "_known_eigenvalues",
-      [](const ModelHandle& handle, int count) {
-        const auto values = handle.model->KnownEigenvalues(count);
+      [](const ModelHandle& handle, long long count) {
+        if (count < 0 || count > kMaxEigenvalues) {
+          throw InputError(fmt::format("eigenvalues: count {}: expected an integer in [0, {}]", count, kMaxEigenvalues));
+        }
+        std::vector<Complex> values;
+        {
+          py::gil_scoped_release unlocked;
+          const std::lock_guard<std::mutex> lock(FrameworkLock());
+          values = handle.model->KnownEigenvalues(static_cast<int>(count));
+        }
         return Eigen::VectorXcd(Eigen::Map<const Eigen::VectorXcd>(values.data(), static_cast<Eigen::Index>(values.size())));
       },
       py::arg("model"), py::arg("count"));
@@ -109,6 +138,7 @@ void BindModel(py::module_& module) {
         DiscreteSystem system;
         {
           py::gil_scoped_release unlocked;
+          const std::lock_guard<std::mutex> lock(FrameworkLock());
           system = handle.model->Discretize(static_cast<int>(resolution));
         }
         py::dict profiles;

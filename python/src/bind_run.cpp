@@ -7,6 +7,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.h"
+#include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
 
 namespace pdeode::python {
@@ -36,8 +37,8 @@ py::dict SummaryDict(const simulation::RunResult& result) {
   integrator["rhs_evaluations"] = result.stats.rhs_evaluations;
   integrator["linear_setups"] = result.stats.linear_setups;
   py::dict out;
-  out["design_method"] = result.design_method;
-  out["law"] = result.law;
+  out["design_method"] = result.design_method.empty() ? py::object(py::none()) : py::object(py::str(result.design_method));
+  out["law"] = result.law.empty() ? py::object(py::none()) : py::object(py::str(result.law));
   out["verification"] = VerificationOrNone(result.verification);
   out["integrator"] = integrator;
   out["output_rows"] = result.output_rows;
@@ -52,8 +53,11 @@ py::dict SummaryDict(const simulation::RunResult& result) {
 void BindRun(py::module_& module) {
   module.def(
       "_run",
-      [](std::shared_ptr<const LoadedScenario> scenario, const std::filesystem::path& output, bool force,
+      [](std::shared_ptr<const LoadedScenario> given, const std::filesystem::path& output, bool force,
          bool strict, double max_output_bytes, const DesignHandle* design) {
+        // A design drives the scenario it was made with, whatever else is passed.
+        const std::shared_ptr<const LoadedScenario> scenario = design ? design->scenario : given;
+        if (!scenario) throw InputError("run: no scenario");
         simulation::RunOptions options;
         options.output = output;
         options.force = force;
@@ -65,16 +69,21 @@ void BindRun(py::module_& module) {
         {
           py::gil_scoped_release unlocked;
           const std::lock_guard<std::mutex> lock(FrameworkLock());
-          result = simulation::RunScenario(scenario->scenario, Registry(), options, GetLogger("pdeode.run"));
+          const auto logger = GetLogger("pdeode.run");
+          // RunScenario verifies only designs it makes; a given one is held to `strict` here.
+          if (design) simulation::ReportVerification(*design->prepared, strict, logger);
+          result = simulation::RunScenario(scenario->scenario, Registry(), options, logger);
         }
         return SummaryDict(result);
       },
-      py::arg("scenario"), py::arg("output"), py::arg("force"), py::arg("strict"), py::arg("max_output_bytes"),
+      py::arg("scenario").none(true), py::arg("output"), py::arg("force"), py::arg("strict"), py::arg("max_output_bytes"),
       py::arg("design").none(true));
 
   module.def(
       "_closed_loop",
-      [](std::shared_ptr<const LoadedScenario> scenario, const DesignHandle* design) {
+      [](std::shared_ptr<const LoadedScenario> given, const DesignHandle* design) {
+        const std::shared_ptr<const LoadedScenario> scenario = design ? design->scenario : given;
+        if (!scenario) throw InputError("closed_loop: no scenario");
         simulation::ClosedLoop loop;
         {
           py::gil_scoped_release unlocked;
@@ -101,10 +110,10 @@ void BindRun(py::module_& module) {
         out["blocks"] = blocks;
         out["role"] = std::string(ToString(loop.role));
         out["plant_states"] = loop.plant_states;
-        out["error_map"] = loop.error_map;
+        out["error_map"] = loop.has_observer && loop.role == Role::kSensor ? py::cast(loop.error_map) : py::none();
         return out;
       },
-      py::arg("scenario"), py::arg("design").none(true));
+      py::arg("scenario").none(true), py::arg("design").none(true));
 }
 
 }  // namespace pdeode::python

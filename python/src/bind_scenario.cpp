@@ -4,6 +4,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <optional>
+
 #include "bindings.h"
 
 namespace pdeode::python {
@@ -48,7 +50,13 @@ void BindScenario(py::module_& module) {
   module.def(
       "_load_scenario_file",
       [](const std::filesystem::path& file, std::vector<std::string> overrides) {
-        Scenario scenario = LoadScenario(file, overrides);  // before `overrides` is moved from
+        // Without the GIL: a pipe with no writer blocks here, not every Python thread.
+        std::optional<Scenario> loaded;
+        {
+          py::gil_scoped_release unlocked;
+          loaded = LoadScenario(file, overrides);
+        }
+        Scenario scenario = std::move(*loaded);  // before `overrides` is moved from
         return Loaded(std::move(scenario), std::move(overrides));
       },
       py::arg("file"), py::arg("overrides"));

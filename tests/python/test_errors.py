@@ -62,3 +62,75 @@ def test_bad_argument_types(scenario):
         pdeode.load_scenario(42)
     with pytest.raises(TypeError, match="key.path=value"):
         pdeode.load_scenario(scenario("natarajan_ex51"), overrides=[("pde.resolution", 3)])
+
+
+def test_a_design_is_read_only_and_drives_its_own_scenario(scenario):
+    d = pdeode.design(scenario("natarajan_ex51"), overrides={"pde.resolution": 30, "simulation.t_end": 1})
+    with pytest.raises(AttributeError, match="read-only"):
+        d.scenario = pdeode.load_scenario(scenario("natarajan_ex52"))
+    with pytest.raises(ValueError):
+        d.K[0, 0] = 1.0  # numpy: assignment destination is read-only
+    with pytest.raises(pdeode.InputError, match="finished design"):
+        pdeode.closed_loop(d, overrides={"simulation.loop": "open"})
+    loop = pdeode.closed_loop(d)  # the design's own scenario: Example 5.1 at N = 30
+    # [w; z_h] (2 + 31 states) and the controller's copy of it: the scenario at N = 30, not another
+    assert loop.blocks["z"] == slice(2, 33) and loop.A.shape[0] == 2 * 33
+
+
+def test_strict_applies_to_a_given_design(scenario, tmp_path):
+    # N = 8 is too coarse for Example 5.1: the loop misses the observer pole -1 (verdict missed).
+    d = pdeode.design(scenario("natarajan_ex51"), overrides={"pde.resolution": 8})
+    assert not d.verification.ok
+    with pytest.raises(pdeode.DesignError, match="misses"):
+        pdeode.run(d, strict=True, output=tmp_path / "strict.h5")
+    assert not (tmp_path / "strict.h5").exists()
+
+
+def test_paths_and_files(scenario, tmp_path):
+    path = tmp_path / "bytes.h5"
+    ds = pdeode.run(scenario("natarajan_ex51"), output=bytes(path), overrides={"pde.resolution": 30,
+                                                                               "simulation.t_end": 1})
+    assert path.exists() and ds.sizes["t"] == 21
+    with pytest.raises(pdeode.InputError, match="force=True"):
+        pdeode.run(scenario("natarajan_ex51"), output=path, overrides={"pde.resolution": 30})
+    with pytest.raises(pdeode.InputError, match="no such file"):
+        pdeode.open_run(tmp_path / "missing.h5")
+    text = tmp_path / "text.h5"
+    text.write_text("not hdf5")
+    with pytest.raises(pdeode.IoError, match="not an HDF5 file"):
+        pdeode.open_run(text)
+    with pytest.raises(TypeError):
+        pdeode.open_run(None)
+    with pytest.raises(pdeode.InputError, match="more than 1048576 bytes"):
+        pdeode.load_scenario("/dev/zero")
+
+
+def test_bad_numbers_are_input_errors(scenario):
+    rod = pdeode.model("diffusion")
+    with pytest.raises(pdeode.InputError, match="pole"):
+        rod.transfer_function(0)  # the rod's eigenvalue 0
+    with pytest.raises(pdeode.InputError, match="finite"):
+        rod.transfer_function(float("nan"))
+    for count in (-1, 1.5, "3", 10**9):
+        with pytest.raises(pdeode.InputError, match="count"):
+            rod.eigenvalues(count)
+    for resolution in (10**30, float("nan"), float("inf")):
+        with pytest.raises(pdeode.InputError, match="resolution"):
+            rod.discretize(resolution)
+    for limit in (float("nan"), -1, 0):
+        with pytest.raises(pdeode.InputError, match="max_output_gb"):
+            pdeode.run(scenario("natarajan_ex51"), max_output_gb=limit)
+
+
+def test_numpy_and_complex_values_in_dict_scenarios(scenario):
+    import numpy as np
+    spec = {"plant": {"E": np.array([[0, 1], [-1, 0]]), "F": [0, 1], "G": [[1, 0]], "w0": [1, 1]},
+            "pde": {"plugin": "diffusion", "role": "actuator", "resolution": np.int64(40),
+                    "parameters": {"input_type": "flux", "free_end_bc": "neumann", "output_type": "value"}},
+            "design": {"method": "sylvester", "type": "output", "controller": {"poles": np.array([-0.5, -1, -1.5])},
+                       "observer": {"poles": [-1 + 0.5j, -1 - 0.5j, -2]}}}
+    d = pdeode.design(spec)
+    np.testing.assert_allclose(np.sort_complex(d.achieved_eigs_L), np.sort_complex([-2, -1 - 0.5j, -1 + 0.5j]),
+                               atol=1e-9)
+    same = pdeode.design(scenario("natarajan_ex51"), overrides={"pde.resolution": 40})
+    np.testing.assert_array_equal(d.K, same.K)

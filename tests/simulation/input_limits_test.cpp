@@ -67,13 +67,14 @@ TEST(DesignLimits, ARequestBeyondTheMachinesMemoryIsRefusedWithItsEstimate) {
 }
 
 TEST(DesignLimits, AnUnresolvedGridIsNamedAsTheLikelyCause) {
-  // A string with speed 1e-8: on 200 nodes the discrete C_h Pi_h is [0, 0] while the exact C1Pi
-  // is not; the observer then does not converge. Used to pass without a word.
-  const CliResult warned = RunCli({"design", Ex52(), "--set", "pde.parameters.speed=1e-8"});
+  // A slow string (speed 0.025: a travel time of 40, the plugin's limit): on 200 nodes the
+  // discrete C_h Pi_h is 7 % off the exact C1Pi, and the observer misses its poles by 19 %.
+  // (It used to pass without a word; the test used speed 1e-8, which the plugin now refuses.)
+  const CliResult warned = RunCli({"design", Ex52(), "--set", "pde.parameters.speed=0.025"});
   EXPECT_EQ(warned.exit_code, 0) << warned.err;
   EXPECT_NE(warned.err.find("likely cause: C1Pi (exact, from G) and C_h Pi_h (discrete) disagree"), std::string::npos)
       << warned.err;
-  ExpectRefusal({"design", Ex52(), "--set", "pde.parameters.speed=1e-8", "--strict"}, {"raise pde.resolution"});
+  ExpectRefusal({"design", Ex52(), "--set", "pde.parameters.speed=0.025", "--strict"}, {"raise pde.resolution"});
   const CliResult good = RunCli({"design", Ex52()});
   EXPECT_EQ(good.err.find("likely cause"), std::string::npos) << good.err;
 }
@@ -90,6 +91,19 @@ TEST(DesignLimits, StiffOrShortRodsAndAHurwitzPlantEndCleanly) {
   // 1e308 overflows the rod's mode normalisation: a plugin-contract error naming the values.
   ExpectRefusal({"design", Ex51(), "--set", "pde.parameters.length=1e308"},
                 {"plugin 'diffusion' broke its contract: UnstableModes()", "coupling C phi = [", "more"});
+}
+
+TEST(DesignLimits, StringsBeyondWhatCanBeEvaluatedAreRefusedAtOnce) {
+  // Each of these used to hang in the damped_wave model's constructor (a mode loop of 4.5e11
+  // turns) or to end in a NaN transfer function blamed on the plugin.
+  ExpectRefusal({"plugin-check", "damped_wave", "--set", "kelvin_voigt=1e-12", "--set", "damping=-0.6", "--set",
+                 "left_boundary=fixed", "--set", "input=neumann", "--set", "output=slope"},
+                {"makes about 2.47e+05 modes unstable", "at most 256"});
+  ExpectRefusal({"plugin-check", "damped_wave", "--set", "kelvin_voigt=1e-9", "--set", "left_boundary=fixed", "--set",
+                 "input=neumann", "--set", "output=slope"},
+                {"kelvin_voigt = 1e-09 is too small", "modes (at most 1e+06)"});
+  ExpectRefusal({"design", Ex52(), "--set", "pde.parameters.length=1e6"},
+                {"length / speed = 1e+06", "at most 40"});
 }
 
 TEST(OutputLimits, OutputTimesAreBoundedBeforeAnythingRuns) {

@@ -79,6 +79,13 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
   command->add_option("--max-output-gb", options->max_output_gb,
                       "refuse a run whose trajectory would store more than this many GB (uncompressed)")
       ->check(CLI::PositiveNumber)
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            // CLI::PositiveNumber lets "nan" through (every comparison with NaN is false).
+            const double value = std::strtod(text.c_str(), nullptr);
+            return std::isfinite(value) ? std::string() : std::string("expected a finite number of GB");
+          },
+          "FINITE"))
       ->capture_default_str();
   command->add_flag("--strict", options->strict,
                     "refuse (exit 2, nothing written) a design whose closed loop misses the eigenvalues it promised");

@@ -163,13 +163,20 @@ ScenarioNode ScenarioNode::LoadFile(const std::filesystem::path& file) {
   if (!error && size > kMaxScenarioBytes) {
     throw InputError(fmt::format("{}: {} bytes; a scenario is at most {} bytes", file.string(), size, kMaxScenarioBytes));
   }
-  std::ifstream stream(file);
+  std::ifstream stream(file, std::ios::binary);
   if (!stream) {
     throw InputError(fmt::format("{}: cannot open scenario file", file.string()));
   }
-  std::stringstream buffer;
-  buffer << stream.rdbuf();
-  return LoadString(buffer.str(), file.string());
+  // Read at most one byte more than the limit: a pipe or a device (/dev/zero) has no size to
+  // check beforehand, and must not fill the memory.
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  stream.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(stream.gcount()));
+  if (text.size() > kMaxScenarioBytes) {
+    throw InputError(fmt::format("{}: more than {} bytes; a scenario is at most {} bytes", file.string(),
+                                 kMaxScenarioBytes, kMaxScenarioBytes));
+  }
+  return LoadString(text, file.string());
 }
 
 ScenarioNode ScenarioNode::Child(const YAML::Node& node, const std::string& path) const {

@@ -77,6 +77,7 @@ class SylvesterRecord final : public DesignRecord {
       sink.Matrix("Pi2L", d.Pi2L);
     }
     StoreGains(sink, d.K, d.L, d.L_w, d.achieved_eigs_K, d.achieved_eigs_L);
+    sink.Matrix("J1", d.J1);  // with PiB (resp. CPi) it gives the pair K (resp. L) was chosen on
     sink.Matrix("Pi_h", d.Pi_h);
     sink.Real("projection_error_estimate", d.projection.error_estimate);
     sink.Real("pi_relative_residual", d.pi_residual);
