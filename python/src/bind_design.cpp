@@ -69,8 +69,7 @@ void BindDesign(py::module_& module) {
       [](std::shared_ptr<const LoadedScenario> scenario, bool strict, const std::string& stored) {
         DesignHandle handle{scenario, nullptr};
         {
-          py::gil_scoped_release unlocked;
-          const std::lock_guard<std::mutex> lock(FrameworkLock());
+          const FrameworkCall call;
           const auto logger = GetLogger("pdeode.design");
           handle.prepared = std::make_shared<simulation::PreparedDesign>(
               simulation::PrepareDesign(scenario->scenario, Registry(), logger, stored));

@@ -42,8 +42,7 @@ void BindModel(py::module_& module) {
   module.def("_plugins", []() {
     std::vector<PluginListing> listings;
     {
-      py::gil_scoped_release unlocked;
-      const std::lock_guard<std::mutex> lock(FrameworkLock());
+      const FrameworkCall call;
       listings = Registry().List();
     }
     py::list out;
@@ -70,8 +69,7 @@ void BindModel(py::module_& module) {
       [](const std::string& plugin, const std::map<std::string, std::string>& parameters) {
         std::map<std::string, RawParameter> raw;
         for (const auto& [name, text] : parameters) raw[name] = RawParameter{text, "parameters"};
-        py::gil_scoped_release unlocked;
-        const std::lock_guard<std::mutex> lock(FrameworkLock());
+        const FrameworkCall call;
         return ModelHandle{plugin, std::shared_ptr<const PdeModel>(Registry().CreateModel(plugin, raw, "parameters"))};
       },
       py::arg("plugin"), py::arg("parameters"));
@@ -98,8 +96,7 @@ void BindModel(py::module_& module) {
         if (!std::isfinite(s.real()) || !std::isfinite(s.imag())) {
           throw InputError("transfer_function: s is not a finite number");
         }
-        py::gil_scoped_release unlocked;
-        const std::lock_guard<std::mutex> lock(FrameworkLock());
+        const FrameworkCall call;
         try {
           return handle.model->TransferFunction(s);
         } catch (const PluginError& error) {
@@ -119,8 +116,7 @@ void BindModel(py::module_& module) {
         }
         std::vector<Complex> values;
         {
-          py::gil_scoped_release unlocked;
-          const std::lock_guard<std::mutex> lock(FrameworkLock());
+          const FrameworkCall call;
           values = handle.model->KnownEigenvalues(static_cast<int>(count));
         }
         return Eigen::VectorXcd(Eigen::Map<const Eigen::VectorXcd>(values.data(), static_cast<Eigen::Index>(values.size())));
@@ -137,8 +133,7 @@ void BindModel(py::module_& module) {
         }
         DiscreteSystem system;
         {
-          py::gil_scoped_release unlocked;
-          const std::lock_guard<std::mutex> lock(FrameworkLock());
+          const FrameworkCall call;
           system = handle.model->Discretize(static_cast<int>(resolution));
         }
         py::dict profiles;

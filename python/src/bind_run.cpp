@@ -67,8 +67,7 @@ void BindRun(py::module_& module) {
         options.prepared = design ? design->prepared.get() : nullptr;
         simulation::RunResult result;
         {
-          py::gil_scoped_release unlocked;
-          const std::lock_guard<std::mutex> lock(FrameworkLock());
+          const FrameworkCall call;
           const auto logger = GetLogger("pdeode.run");
           // RunScenario verifies only designs it makes; a given one is held to `strict` here.
           if (design) simulation::ReportVerification(*design->prepared, strict, logger);
@@ -86,8 +85,7 @@ void BindRun(py::module_& module) {
         if (!scenario) throw InputError("closed_loop: no scenario");
         simulation::ClosedLoop loop;
         {
-          py::gil_scoped_release unlocked;
-          const std::lock_guard<std::mutex> lock(FrameworkLock());
+          const FrameworkCall call;
           std::shared_ptr<simulation::PreparedDesign> prepared;
           if (design) {
             prepared = design->prepared;

@@ -39,6 +39,19 @@ struct DesignHandle {
 PluginRegistry& Registry();
 std::mutex& FrameworkLock();
 
+/// Held for the duration of a call into the framework: the GIL released first (other Python
+/// threads run; a thread waiting for the lock does not hold the GIL), then FrameworkLock() taken.
+class FrameworkCall {
+ public:
+  FrameworkCall() : lock_(FrameworkLock()) {}
+  FrameworkCall(const FrameworkCall&) = delete;
+  FrameworkCall& operator=(const FrameworkCall&) = delete;
+
+ private:
+  py::gil_scoped_release unlocked_;  // declared first: released before the lock is waited for
+  std::lock_guard<std::mutex> lock_;
+};
+
 /// The verification as a dict (verdict, eigenvalues, targets, findings, ...), or None.
 py::object VerificationOrNone(const std::optional<analysis::Verification>& verification);
 

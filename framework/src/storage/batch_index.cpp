@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pdeode/storage/text_lines.h"
 #include "pdeode/batch/summary.h"
 #include "pdeode/core/error.h"
 #include "pdeode/core/version.h"
@@ -105,9 +106,7 @@ void WriteSummaryIndex(const SummaryTable& table, const std::string& scenario_fi
     index.Attribute("runs", static_cast<long long>(table.rows.size()));
     index.Attribute("complete", static_cast<long long>(table.CountWithStatus("complete")));
     index.Attribute("failed", static_cast<long long>(table.CountWithStatus("failed")));
-    std::string keys;
-    for (const auto& key : table.key_paths) keys += (keys.empty() ? "" : "\n") + key;
-    index.Attribute("swept_keys", keys);
+    index.Attribute("swept_keys", JoinLines(table.key_paths));
 
     std::vector<std::string> ids, statuses, messages, verdicts;
     for (const auto& row : table.rows) {

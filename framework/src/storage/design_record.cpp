@@ -5,6 +5,7 @@
 #include "pdeode/storage/run_file.h"
 #include "pdeode/storage/sparse_dataset.h"
 #include "pdeode/storage/stored_design.h"
+#include "pdeode/storage/text_lines.h"
 
 namespace pdeode {
 
@@ -14,30 +15,28 @@ void WriteVerificationGroup(H5File& file, const analysis::Verification& verifica
   const Eigen::Index k = static_cast<Eigen::Index>(verification.targets.size());
   Eigen::VectorXcd targets(k), nearest(k);
   Eigen::VectorXd distance(k), met(k);
-  std::string what;
+  std::vector<std::string> what;
   for (Eigen::Index i = 0; i < k; ++i) {
     const auto& check = verification.targets[static_cast<std::size_t>(i)];
     targets(i) = check.target;
     nearest(i) = check.nearest;
     distance(i) = check.distance;
     met(i) = check.met ? 1.0 : 0.0;
-    what += (what.empty() ? "" : "\n") + check.what;
+    what.push_back(check.what);
   }
   file.WriteComplexVector(group + "/targets", targets);
   file.WriteComplexVector(group + "/nearest", nearest);
   file.WriteVector(group + "/distance", distance);
   file.WriteVector(group + "/met", met);
   file.SetAttribute(group, "verdict", verification.verdict);
-  file.SetAttribute(group, "target_sources", what);
+  file.SetAttribute(group, "target_sources", JoinLines(what));
   file.SetAttribute(group, "spectral_abscissa", verification.spectral_abscissa);
   file.SetAttribute(group, "promised_abscissa", verification.promised_abscissa);
   file.SetAttribute(group, "pde_abscissa", verification.pde_abscissa);
   file.SetAttribute(group, "pde_part", verification.pde_what);
   file.SetAttribute(group, "tolerance", verification.tolerance);
   file.SetAttribute(group, "spectrum_method", verification.spectrum_method);
-  std::string findings;
-  for (const auto& finding : verification.findings) findings += (findings.empty() ? "" : "\n") + finding;
-  file.SetAttribute(group, "findings", findings);
+  file.SetAttribute(group, "findings", JoinLines(verification.findings));
 }
 
 namespace {
@@ -81,12 +80,6 @@ class DesignGroupSink final : public synthesis::RecordSink {
   H5File& file_;
   std::string entries_;
 };
-
-std::string JoinLines(const std::vector<std::string>& lines) {
-  std::string text;
-  for (const auto& line : lines) text += (text.empty() ? "" : "\n") + line;
-  return text;
-}
 
 /// /design/realization: the linear system the closed loop is built from (synthesis/realization.h).
 void WriteRealization(H5File& file, const synthesis::ControllerRealization& realization) {
@@ -157,9 +150,7 @@ void WriteDesignGroup(H5File& file, const synthesis::DesignResult& design) {
   file.SetAttribute(group, "role", std::string(ToString(design.role)));
   file.SetAttribute(group, "resolution", static_cast<std::int64_t>(design.resolution));
   file.SetAttribute(group, "design_seconds", design.design_seconds);
-  std::string warnings;
-  for (const auto& warning : design.warnings) warnings += (warnings.empty() ? "" : "\n") + warning;
-  file.SetAttribute(group, "warnings", warnings);
+  file.SetAttribute(group, "warnings", JoinLines(design.warnings));
   DesignGroupSink sink(file);
   if (design.record) design.record->Store(sink);
   file.SetAttribute(group, "record_entries", sink.entries());

@@ -10,6 +10,7 @@
 #include "pdeode/storage/h5_file.h"
 #include "pdeode/storage/design_record.h"
 #include "pdeode/storage/h5_handle.h"
+#include "pdeode/storage/text_lines.h"
 
 namespace pdeode {
 
@@ -109,14 +110,6 @@ herr_t CollectScalar(hid_t group, const char* name, const H5L_info_t*, void* dat
   return 0;
 }
 
-std::vector<std::string> SplitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty()) lines.push_back(line);
-  }
-  return lines;
-}
 
 struct QuietHdf5 {
   QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }  // pdeode reports errors itself
@@ -129,8 +122,7 @@ std::string run_layout::Metric(const std::string& name) { return std::string(kMe
 
 RunFileWriter::RunFileWriter(const std::filesystem::path& file, bool overwrite, const RunHeader& header)
     : file_(file, overwrite ? H5File::Mode::kTruncate : H5File::Mode::kCreateNew) {
-  std::string overrides;
-  for (const auto& assignment : header.overrides) overrides += (overrides.empty() ? "" : "\n") + assignment;
+  const std::string overrides = JoinLines(header.overrides);
   file_.SetAttribute(run_layout::kRoot, run_layout::kStatus, std::string("running"));
   file_.SetRowCompression(header.compress);
   try {
@@ -338,8 +330,7 @@ RunRecord ReadRunRecord(const std::filesystem::path& file) {
 void WriteFailureRecord(const std::filesystem::path& file, const std::string& scenario_yaml,
                         const std::string& scenario_file, const std::vector<std::string>& overrides,
                         const std::string& message) {
-  std::string joined;
-  for (const auto& assignment : overrides) joined += (joined.empty() ? "" : "\n") + assignment;
+  const std::string joined = JoinLines(overrides);
   H5File h5(file, H5File::Mode::kTruncate);
   h5.SetAttribute("/", "status", "failed: " + message);
   h5.SetAttribute("/", "pdeode_version", std::string(kVersion));

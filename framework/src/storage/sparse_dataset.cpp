@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <limits>
 #include <vector>
 
 #include "pdeode/core/error.h"
@@ -42,7 +44,9 @@ Eigen::SparseMatrix<double> ReadSparseMatrix(const H5File& file, const std::stri
   const auto rows = static_cast<Eigen::Index>(rows_value);
   const auto cols = static_cast<Eigen::Index>(cols_value);
   const std::int64_t nonzeros = file.ElementCount(group + "/data");
-  if (nonzeros > max_nonzeros) fail(fmt::format("{} values: expected at most {}", nonzeros, max_nonzeros));
+  // Eigen's sparse matrices index with int.
+  const std::int64_t limit = std::min<std::int64_t>(max_nonzeros, std::numeric_limits<int>::max());
+  if (nonzeros > limit) fail(fmt::format("{} values: expected at most {}", nonzeros, limit));
   if (file.ElementCount(group + "/indices") != nonzeros) fail("indices and data differ in length");
   if (file.ElementCount(group + "/indptr") != cols + 1) fail("indptr does not have cols + 1 entries");
   const Eigen::MatrixXd data = file.ReadMatrix(group + "/data");

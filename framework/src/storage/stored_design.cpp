@@ -10,19 +10,13 @@
 #include "pdeode/storage/h5_file.h"
 #include "pdeode/storage/run_file.h"
 #include "pdeode/storage/sparse_dataset.h"
+#include "pdeode/storage/text_lines.h"
 
 namespace pdeode::stored_design {
 
 namespace {
 
 using synthesis::ControllerRealization;
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream stream(text);
-  for (std::string line; std::getline(stream, line);) lines.push_back(line);
-  return lines;
-}
 
 Eigen::VectorXcd ReadComplexVector(const H5File& file, const std::string& path) {
   const Eigen::MatrixXd pairs = file.ReadMatrix(path);
@@ -56,7 +50,7 @@ std::shared_ptr<const synthesis::DesignRecord> ReadRecord(const H5File& file, st
   const std::string group = run_layout::kDesign;
   auto record = std::make_shared<StoredRecord>();
   record->summary_ = file.GetStringAttribute(group, "record_summary");
-  for (const auto& line : Lines(file.GetStringAttribute(group, "record_entries"))) {
+  for (const auto& line : SplitLines(file.GetStringAttribute(group, "record_entries"))) {
     const auto space = line.rfind(' ');
     if (space == std::string::npos) throw IoError(fmt::format("{}: /design: bad record entry '{}'", file.path().string(), line));
     const std::string name = line.substr(0, space);
@@ -104,7 +98,7 @@ ControllerRealization ReadRealization(const H5File& file, std::int64_t max_state
   realization.law = file.GetStringAttribute(group, "law");
   realization.A = ReadSparseMatrix(file, group + "/A", max_nonzeros, max_states);
   realization.C = ReadSparseMatrix(file, group + "/C", max_nonzeros, max_states);
-  for (const auto& line : Lines(file.GetStringAttribute(group, "blocks"))) {
+  for (const auto& line : SplitLines(file.GetStringAttribute(group, "blocks"))) {
     std::istringstream fields(line);
     synthesis::StateBlock block;
     if (!(fields >> block.name >> block.offset >> block.size) || block.offset < 0 || block.size < 0 ||
@@ -151,7 +145,7 @@ synthesis::DesignPromise ReadPromise(const H5File& file, std::int64_t max_values
     throw IoError(fmt::format("{}: {}/targets: too many targets", file.path().string(), group));
   }
   const Eigen::VectorXcd targets = ReadComplexVector(file, group + "/targets");
-  const auto sources = Lines(file.GetStringAttribute(group, "target_sources"));
+  const auto sources = SplitLines(file.GetStringAttribute(group, "target_sources"));
   if (static_cast<Eigen::Index>(sources.size()) != targets.size()) {
     throw IoError(fmt::format("{}: {}: {} targets but {} sources", file.path().string(), group, targets.size(), sources.size()));
   }
@@ -173,7 +167,7 @@ synthesis::DesignPromise ReadPromise(const H5File& file, std::int64_t max_values
 
 synthesis::DesignMadeFor ReadMadeFor(const H5File& file) {
   synthesis::DesignMadeFor made_for;
-  for (const auto& key : Lines(file.GetStringAttribute(kMadeFor, "keys"))) {
+  for (const auto& key : SplitLines(file.GetStringAttribute(kMadeFor, "keys"))) {
     made_for.emplace_back(key, file.GetStringAttribute(kMadeFor, key));
   }
   return made_for;
@@ -214,7 +208,7 @@ synthesis::DesignResult Read(const std::filesystem::path& path, std::int64_t max
   }
   design.resolution = static_cast<int>(file.GetRealAttribute(group, "resolution"));
   design.design_seconds = file.GetRealAttribute(group, "design_seconds");
-  design.warnings = Lines(file.GetStringAttribute(group, "warnings"));
+  design.warnings = SplitLines(file.GetStringAttribute(group, "warnings"));
   design.made_for = ReadMadeFor(file);
   design.realization = ReadRealization(file, max_states);
   design.promise = ReadPromise(file, max_values);
