@@ -1,10 +1,11 @@
 # One folder per PDE family; each builds a MODULE library with pdeode_add_plugin().
 
-# pdeode_add_plugin_model(<name>): the object library <name>_model from <name>_model.cpp, which
+# pdeode_add_plugin_model(<name> [more sources]): the object library <name>_model from
+# <name>_model.cpp (and the extra sources), which
 # the plugin <name> and its unit tests (tests/plugins, tests/backstepping) link, so the model is
 # compiled once and not once per target.
 function(pdeode_add_plugin_model name)
-  add_library(${name}_model OBJECT ${name}_model.cpp)
+  add_library(${name}_model OBJECT ${name}_model.cpp ${ARGN})
   set_target_properties(${name}_model PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
                         VISIBILITY_INLINES_HIDDEN YES)
   target_include_directories(${name}_model PUBLIC ${PROJECT_SOURCE_DIR})
@@ -15,3 +16,4 @@ add_subdirectory(diffusion)
 add_subdirectory(transport)
 add_subdirectory(damped_wave)
 add_subdirectory(heat_two_port)
+add_subdirectory(heat_plate)

@@ -958,10 +958,10 @@ DiscreteSystem DiffusionModel::Discretize(int resolution) const {
   if (direct != 0.0) system.D.insert(0, 0) = direct;
   system.D.makeCompressed();
 
-  system.nodes.resize(n_cells + 1);
+  system.nodes.resize(n_cells + 1, 1);  // one column: an interval
   std::vector<Eigen::Triplet<double>> profile_entries, gram_entries;
   for (int j = 0; j <= n_cells; ++j) {
-    system.nodes(j) = j * h;
+    system.nodes(j, 0) = j * h;
     if (index[j] >= 0) profile_entries.emplace_back(j, index[j], 1.0);
   }
   for (int i = 0; i < states; ++i) gram_entries.emplace_back(i, i, weights(i));

@@ -308,7 +308,9 @@ def closed_loop(scenario, overrides=None):
 @dataclass(frozen=True)
 class Discretization:
     """A PDE model's discrete view: z' = A z + B u, y = C z + D u (scipy.sparse), `nodes` the
-    profile points, `gram` the state-space inner product, `profiles` {name: nodes x n map}."""
+    profile points (1-D for an interval; (number of nodes, 2) for a plate, whose `grid` is then
+    [x axis, y axis] with x varying fastest in the node order), `gram` the state-space inner
+    product, `profiles` {name: nodes x n map}."""
     A: object
     B: object
     C: object
@@ -316,6 +318,7 @@ class Discretization:
     nodes: np.ndarray
     gram: object
     profiles: dict = field(default_factory=dict)
+    grid: list = field(default_factory=list)
 
 
 class Model:

@@ -24,7 +24,8 @@ def open_run(path):
     state / input / output / controller_state, and t_profile when the profiles are stored at
     every k-th output only (storage.profiles.every = k > 1).
     Variables: w, u, y (and w_hat, error, controller, filter_input where the run has them) on
-    (t, ...); each PDE profile (z, or displacement and velocity, ...) on (t or t_profile, x).
+    (t, ...); each PDE profile (z, or displacement and velocity, ...) on (t or t_profile, x), a
+    plate's on (t or t_profile, profile_y, x): its axis y is renamed, y is the measured output.
     Attributes: the file's root attributes (status, scenario_yaml, plugin, integrator, ...),
     `metrics` (a dict of /metrics) and `verification` (the verdict) where present.
     """
@@ -58,7 +59,8 @@ def open_run(path):
         profiles.close()
         if not (profile_times.shape == times.shape and np.array_equal(profile_times, times)):
             profiles = profiles.rename({"t": "t_profile"})
-        clashes = [name for name in profiles.data_vars if name in trajectory.variables]
+        # A profile or a plate's axis y named like a trajectory variable (the output y) gets a prefix.
+        clashes = [name for name in profiles.variables if name in trajectory.variables and name != "t"]
         profiles = profiles.rename({name: "profile_" + name for name in clashes})
         parts.append(profiles)
     # "override" keeps each variable's own attributes (units, long_name); the dataset's are the file's.

@@ -143,7 +143,16 @@ void BindModel(py::module_& module) {
         out["B"] = system.B;
         out["C"] = system.C;
         out["D"] = system.D;
-        out["nodes"] = system.nodes;
+        // An interval's nodes stay a 1-D array; a plate's are (number of nodes) x 2, with the
+        // axes of its grid.
+        if (system.dimension() == 1) {
+          out["nodes"] = Eigen::VectorXd(system.nodes.col(0));
+        } else {
+          out["nodes"] = system.nodes;
+          py::list grid;
+          for (const auto& axis : system.grid) grid.append(axis);
+          out["grid"] = grid;
+        }
         out["gram"] = system.gram;
         out["profiles"] = profiles;
         return out;

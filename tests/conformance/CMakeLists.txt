@@ -132,7 +132,10 @@ add_dependencies(flawed_plugin_test ${PDEODE_FLAWED_PLUGINS} pdeode_cli)
 # 2N states make the default eight times slower (six minutes under ASan), and the orders already
 # hold there.
 set(each_resolutions_damped_wave -N 50 -N 100 -N 200)
-foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port)
+# The plate at N = 6, 12, 24 (up to 625 states) rather than 8, 16, 32: the same orders, a quarter
+# of the time in the dense spectra.
+set(each_resolutions_heat_plate -N 6 -N 12 -N 24)
+foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port heat_plate)
   add_test(NAME conformance.each.${plugin}
     COMMAND $<TARGET_FILE:pdeode_cli> plugin-check ${plugin} --each ${each_resolutions_${plugin}})
   set_tests_properties(conformance.each.${plugin} PROPERTIES

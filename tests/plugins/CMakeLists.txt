@@ -3,3 +3,4 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/diffusion.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/transport.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/damped_wave.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/heat_plate.cmake OPTIONAL)

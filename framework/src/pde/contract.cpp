@@ -101,6 +101,55 @@ std::vector<std::string> InfoViolations(const ModelInfo& info) {
   return violations;
 }
 
+namespace {
+
+/// nodes (number of nodes) × d with d = 1 or 2; for d = 2 a structured grid whose tensor product
+/// (x fastest) is the node list, with strictly increasing axes.
+std::vector<std::string> GridViolations(const DiscreteSystem& system) {
+  std::vector<std::string> violations;
+  if (system.node_count() == 0) return violations;
+  const Eigen::Index d = system.nodes.cols();
+  if (d != 1 && d != 2) {
+    violations.push_back(fmt::format("nodes has {} columns, expected 1 (an interval) or 2 (a plate)", d));
+    return violations;
+  }
+  if (d == 1) {
+    if (!system.grid.empty()) violations.push_back("grid is given for 1-D nodes (leave it empty)");
+    return violations;
+  }
+  if (system.grid.size() != 2) {
+    violations.push_back(fmt::format("grid has {} axes; 2-D nodes need the 2 axes of their structured grid",
+                                     system.grid.size()));
+    return violations;
+  }
+  const Eigen::Index nx = system.grid[0].size(), ny = system.grid[1].size();
+  if (nx * ny != system.node_count()) {
+    violations.push_back(fmt::format("grid is {} x {} = {} nodes, but nodes has {} rows", nx, ny, nx * ny,
+                                     system.node_count()));
+    return violations;
+  }
+  for (const auto& axis : system.grid) {
+    if (axis.size() < 2 || !axis.allFinite() || !((axis.tail(axis.size() - 1) - axis.head(axis.size() - 1)).array() > 0.0).all()) {
+      violations.push_back("grid: an axis has fewer than 2 values, or values that are not finite and strictly increasing");
+      return violations;
+    }
+  }
+  for (Eigen::Index j = 0; j < ny; ++j) {
+    for (Eigen::Index i = 0; i < nx; ++i) {
+      const Eigen::Index node = i + nx * j;
+      if (system.nodes(node, 0) != system.grid[0](i) || system.nodes(node, 1) != system.grid[1](j)) {
+        violations.push_back(fmt::format("nodes row {} is ({}, {}); the grid (x varying fastest) puts ({}, {}) there",
+                                         node, system.nodes(node, 0), system.nodes(node, 1), system.grid[0](i),
+                                         system.grid[1](j)));
+        return violations;
+      }
+    }
+  }
+  return violations;
+}
+
+}  // namespace
+
 std::vector<std::string> DiscreteViolations(const ModelInfo& info, const DiscreteSystem& system,
                                             int resolution) {
   std::vector<std::string> violations;
@@ -159,10 +208,10 @@ std::vector<std::string> DiscreteViolations(const ModelInfo& info, const Discret
                                        "'.', '..' or containing '/')",
                                        method, profile.name));
     }
-    if (profile.map.rows() != system.nodes.size() || profile.map.cols() != n) {
+    if (profile.map.rows() != system.node_count() || profile.map.cols() != n) {
       violations.push_back(fmt::format("{}: profile '{}' maps with a {} matrix, expected {} ({} nodes, {})",
                                        method, profile.name, ShapeText(profile.map.rows(), profile.map.cols()),
-                                       ShapeText(system.nodes.size(), n), system.nodes.size(), states));
+                                       ShapeText(system.node_count(), n), system.node_count(), states));
     }
     names.push_back(profile.name);
   }
@@ -170,10 +219,11 @@ std::vector<std::string> DiscreteViolations(const ModelInfo& info, const Discret
   if (std::adjacent_find(names.begin(), names.end()) != names.end()) {
     violations.push_back(method + ": two profile maps have the same name");
   }
-  if (system.profiles.empty() && system.nodes.size() > 0) {
+  if (system.profiles.empty() && system.node_count() > 0) {
     violations.push_back(method + ": nodes are given but no profile map");
   }
   if (!system.nodes.allFinite()) violations.push_back(method + ": a node coordinate is not finite");
+  for (const auto& violation : GridViolations(system)) violations.push_back(method + ": " + violation);
   return violations;
 }
 

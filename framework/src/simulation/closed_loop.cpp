@@ -35,13 +35,17 @@ Eigen::VectorXd InitialPdeState(const DiscreteSystem& system,
     if (found == nullptr) {
       throw InputError(fmt::format("{}.{}: the PDE has no profile '{}'; it has: {}", where, name, name, known));
     }
-    const Expression expression(text, "x", where + "." + name);
+    const bool plate = system.dimension() == 2;
+    const Expression expression = plate ? Expression(text, "x", "y", where + "." + name)
+                                        : Expression(text, "x", where + "." + name);
     for (int k = 0; k < found->map.outerSize(); ++k) {
       for (SparseMatrix::InnerIterator it(found->map, k); it; ++it) {
         entries.emplace_back(row + it.row(), it.col(), it.value());
       }
     }
-    for (Eigen::Index i = 0; i < found->map.rows(); ++i) targets.push_back(expression(system.nodes(i)));
+    for (Eigen::Index i = 0; i < found->map.rows(); ++i) {
+      targets.push_back(plate ? expression(system.nodes(i, 0), system.nodes(i, 1)) : expression(system.nodes(i, 0)));
+    }
     row += found->map.rows();
   }
   SparseMatrix stacked(row, n);

@@ -186,16 +186,35 @@ ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& 
 
 namespace {
 
-/// The plugin's nodes the profiles are stored at (storage.profiles.nodes): all of them, none, or
-/// every s-th with s = ⌈(M − 1)/(c − 1)⌉ and always the last node, so both ends are kept.
-std::vector<std::int64_t> StoredProfileNodes(Eigen::Index nodes, long long spec) {
-  std::vector<std::int64_t> stored;
-  if (spec == StorageSection::kNoNodes || nodes == 0) return stored;
-  const std::int64_t last = static_cast<std::int64_t>(nodes) - 1;
+/// The indices 0, s, 2s, ... of `count` points with s = ⌈(count − 1)/(c − 1)⌉ for `spec` = c,
+/// and always the last, so both ends are kept (all of them for kAllNodes or c ≥ count).
+std::vector<std::int64_t> EvenlySpaced(Eigen::Index count, long long spec) {
+  std::vector<std::int64_t> picked;
+  if (count == 0) return picked;
+  const std::int64_t last = static_cast<std::int64_t>(count) - 1;
   const std::int64_t stride =
-      spec == StorageSection::kAllNodes || spec >= nodes ? 1 : (last + spec - 2) / (spec - 1);
-  for (std::int64_t i = 0; i <= last; i += stride) stored.push_back(i);
-  if (stored.back() != last) stored.push_back(last);
+      spec == StorageSection::kAllNodes || spec >= count ? 1 : (last + spec - 2) / (spec - 1);
+  for (std::int64_t i = 0; i <= last; i += stride) picked.push_back(i);
+  if (picked.back() != last) picked.push_back(last);
+  return picked;
+}
+
+/// The plugin's nodes the profiles are stored at (storage.profiles.nodes): all of them, none, or
+/// c evenly spaced ones (EvenlySpaced); on a plate c along each axis of its grid.
+StoredNodes StoredProfileNodes(const DiscreteSystem& system, long long spec) {
+  StoredNodes stored;
+  if (spec == StorageSection::kNoNodes || system.node_count() == 0) return stored;
+  if (system.dimension() == 1) {
+    stored.index = EvenlySpaced(system.node_count(), spec);
+    stored.axes = {system.nodes.col(0)(stored.index)};
+    return stored;
+  }
+  const Eigen::Index nx = system.grid[0].size();
+  const std::vector<std::int64_t> ix = EvenlySpaced(nx, spec), iy = EvenlySpaced(system.grid[1].size(), spec);
+  for (const std::int64_t j : iy) {
+    for (const std::int64_t i : ix) stored.index.push_back(i + nx * j);
+  }
+  stored.axes = {system.grid[0](ix), system.grid[1](iy)};
   return stored;
 }
 
@@ -216,7 +235,7 @@ class TrajectoryRecorder {
  public:
   TrajectoryRecorder(RunFileWriter& file, const ClosedLoop& loop, const DiscreteSystem& simulated,
                      const Signals& signals, bool filtered, double absolute_tolerance,
-                     const StorageSection& storage, const std::vector<std::int64_t>& stored_nodes)
+                     const StorageSection& storage, const StoredNodes& stored_nodes)
       : loop_(loop), signals_(signals), metrics_(absolute_tolerance), d_(loop.B_ex.cols()),
         profile_every_(storage.profile_every) {
     const bool actuator = loop.role == Role::kActuator;
@@ -226,11 +245,11 @@ class TrajectoryRecorder {
     w_ = file.Trajectory("w", static_cast<int>(n), "state", "plant state w");
     u_ = file.Trajectory("u", m, "input", "boundary input of the PDE u");
     y_ = file.Trajectory("y", static_cast<int>(loop.Y.rows()), "output", "measured output y");
-    if (!stored_nodes.empty() && !simulated.profiles.empty()) {
-      profile_t_ = file.ProfileAxes(simulated.nodes(stored_nodes), profile_every_);
+    if (!stored_nodes.index.empty() && !simulated.profiles.empty()) {
+      profile_t_ = file.ProfileAxes(stored_nodes, profile_every_);
       for (const auto& profile : simulated.profiles) {
-        profile_maps_.push_back(SelectRows(profile.map, stored_nodes));
-        profiles_.push_back(file.Profile(profile.name, static_cast<int>(stored_nodes.size()), profile_every_));
+        profile_maps_.push_back(SelectRows(profile.map, stored_nodes.index));
+        profiles_.push_back(file.Profile(profile.name, stored_nodes, profile_every_));
       }
     }
     // With the Remark 3.8 filter the PDE's boundary input is the filter state x_u (the last m
@@ -459,10 +478,9 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
                : ReadSignals(scenario.simulation.input, loop.B_ex.cols(), "simulation.input",
                              scenario.simulation.input_at);
   result.state_size = loop.A.rows();
-  const std::vector<std::int64_t> stored_nodes =
-      simulated.profiles.empty() ? std::vector<std::int64_t>{}
-                                 : StoredProfileNodes(simulated.nodes.size(), scenario.storage.profile_nodes);
-  RefuseOversizedOutput(scenario, loop, simulated, stored_nodes.size(), options.max_output_bytes);
+  const StoredNodes stored_nodes =
+      simulated.profiles.empty() ? StoredNodes{} : StoredProfileNodes(simulated, scenario.storage.profile_nodes);
+  RefuseOversizedOutput(scenario, loop, simulated, stored_nodes.index.size(), options.max_output_bytes);
   const IntegratorOptions integrator =
       IntegratorOptionsOf(scenario, ChooseMethod(scenario, prepared.pde->info().stiffness), loop.A, logger);
   result.method = integrator.method;
@@ -475,7 +493,10 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   try {
     if (prepared.design) file.WriteDesign(*prepared.design);
     if (prepared.verification) file.WriteVerification(*prepared.verification);
-    file.WriteGrid(simulated.nodes, stored_nodes);
+    // Without stored profiles /grid still shows where the plugin's nodes are.
+    const bool with_index = !stored_nodes.index.empty();
+    file.WriteGrid(with_index ? stored_nodes : StoredProfileNodes(simulated, StorageSection::kAllNodes),
+                   simulated.node_count(), with_index);
     file.Flush();
     TrajectoryRecorder recorder(file, loop, simulated, signals, prepared.pde->filtered(), scenario.simulation.atol,
                                 scenario.storage, stored_nodes);

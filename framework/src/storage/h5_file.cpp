@@ -9,8 +9,12 @@
 #include <hdf5_hl.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstring>
+#include <functional>
+#include <numeric>
+#include <type_traits>
 
 #include "chunk_codec.h"
 #include "pdeode/core/error.h"
@@ -354,23 +358,37 @@ void H5File::FlushCompleted() {
   if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0) Fail("/", "cannot flush" + SystemReason());
 }
 
+static_assert(std::is_same_v<hsize_t, unsigned long long>, "RowAppender::dims_ holds hsize_t");
+
 H5File::RowAppender::RowAppender(H5File& file, const std::string& path, int width, int chunk_rows,
                                  bool one_dimensional)
+    : RowAppender(file, path, one_dimensional ? std::vector<int>{} : std::vector<int>{width}, chunk_rows) {
+  if (one_dimensional && width != 1) file.Fail(path, "a one-dimensional row stream has width 1");
+}
+
+H5File::RowAppender::RowAppender(H5File& file, const std::string& path, const std::vector<int>& row_shape,
+                                 int chunk_rows)
     : file_(file),
       path_(path),
-      width_(width),
-      rank_(one_dimensional ? 1 : 2),
-      chunk_rows_(chunk_rows > 0 ? chunk_rows : std::clamp((1 << 17) / std::max(width, 1), 1, 64)),
+      width_(std::accumulate(row_shape.begin(), row_shape.end(), 1, std::multiplies<>())),
+      rank_(1 + static_cast<int>(row_shape.size())),
+      chunk_rows_(chunk_rows > 0 ? chunk_rows : std::clamp((1 << 17) / std::max(width_, 1), 1, 64)),
       compress_(file.compress_rows_) {
-  if (one_dimensional && width != 1) file.Fail(path, "a one-dimensional row stream has width 1");
-  buffer_.assign(static_cast<std::size_t>(chunk_rows_) * static_cast<std::size_t>(width), 0.0);
+  if (row_shape.size() > 2) file.Fail(path, "a row stream's rows have at most 2 dimensions");
+  buffer_.assign(static_cast<std::size_t>(chunk_rows_) * static_cast<std::size_t>(width_), 0.0);
   file.EnsureGroup(Parent(path));
-  const hsize_t dims[2] = {0, static_cast<hsize_t>(width)};
-  const hsize_t max_dims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(width)};
-  Handle space(H5Screate_simple(rank_, dims, max_dims), H5Sclose);
+  // dims_: the dataset's shape with the row count first; the chunk is chunk_rows_ whole rows,
+  // so a chunk's bytes are the same rows in C order whatever the row's own shape is.
+  dims_ = {0, 1, 1};
+  for (std::size_t i = 0; i < row_shape.size(); ++i) dims_[i + 1] = static_cast<hsize_t>(row_shape[i]);
+  std::array<hsize_t, 3> max_dims = dims_;
+  max_dims[0] = H5S_UNLIMITED;
+  Handle space(H5Screate_simple(rank_, dims_.data(), max_dims.data()), H5Sclose);
   Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows_), static_cast<hsize_t>(std::max(width, 1))};
-  H5Pset_chunk(properties.get(), rank_, chunk);
+  std::array<hsize_t, 3> chunk = dims_;
+  chunk[0] = static_cast<hsize_t>(chunk_rows_);
+  for (int i = 1; i < rank_; ++i) chunk[i] = std::max<hsize_t>(chunk[i], 1);
+  H5Pset_chunk(properties.get(), rank_, chunk.data());
   if (compress_) {
     // Shuffle first: the bytes of neighbouring doubles (exponents together) compress better and
     // faster than the doubles themselves; level 1 because runs are written as they integrate.
@@ -436,17 +454,19 @@ void H5File::RowAppender::WriteFront() {
     const std::int64_t before = extent_;
     // The chunk must lie inside the extent when it is written (dims beyond rank_ are ignored).
     if (chunk.rows_after > extent_) {
-      const hsize_t new_dims[2] = {static_cast<hsize_t>(chunk.rows_after), static_cast<hsize_t>(width_)};
-      if (H5Dset_extent(dataset_, new_dims) < 0) file_.Fail(path_, "cannot extend dataset" + SystemReason());
+      std::array<hsize_t, 3> new_dims = dims_;
+      new_dims[0] = static_cast<hsize_t>(chunk.rows_after);
+      if (H5Dset_extent(dataset_, new_dims.data()) < 0) file_.Fail(path_, "cannot extend dataset" + SystemReason());
       extent_ = chunk.rows_after;
     }
-    const hsize_t offset[2] = {static_cast<hsize_t>(chunk.index * chunk_rows_), 0};
+    const hsize_t offset[3] = {static_cast<hsize_t>(chunk.index * chunk_rows_), 0, 0};
     // Filter mask 0: every filter of the dataset's pipeline was applied.
     if (width_ > 0 && H5Dwrite_chunk(dataset_, H5P_DEFAULT, 0, offset, bytes.size(), bytes.data()) < 0) {
       const std::string reason = SystemReason();
       // Back to the rows that are there: a failed write never leaves rows that read back as zeros.
-      const hsize_t old_dims[2] = {static_cast<hsize_t>(before), static_cast<hsize_t>(width_)};
-      if (H5Dset_extent(dataset_, old_dims) >= 0) extent_ = before;
+      std::array<hsize_t, 3> old_dims = dims_;
+      old_dims[0] = static_cast<hsize_t>(before);
+      if (H5Dset_extent(dataset_, old_dims.data()) >= 0) extent_ = before;
       file_.Fail(path_, "cannot append rows" + reason);
     }
     last_write_ = std::chrono::steady_clock::now();

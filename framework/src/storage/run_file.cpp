@@ -37,20 +37,22 @@ herr_t CollectDatasetName(hid_t, const char* name, const H5L_info_t*, void* data
   return 0;
 }
 
-/// Reads the last row of a 1-D or 2-D dataset ("" when it reads): the last chunk written is the
-/// one a full disk loses. (Integer index coordinates are read as doubles; HDF5 converts.)
+/// Reads the last row of a 1-D, 2-D or (a plate's profile) 3-D dataset ("" when it reads): the
+/// last chunk written is the one a full disk loses. (Integer index coordinates are read as
+/// doubles; HDF5 converts.)
 std::string LastRowUnreadable(hid_t dataset, const std::string& path) {
   Id space(H5Dget_space(dataset), H5Sclose);
-  hsize_t dims[2] = {0, 1};
+  hsize_t dims[3] = {0, 1, 1};
   const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
-  if ((rank != 1 && rank != 2) || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0) {
+  if (rank < 1 || rank > 3 || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0) {
     return path + " has no readable extent";
   }
-  if (dims[0] == 0 || dims[1] == 0) return "";
-  const hsize_t start[2] = {dims[0] - 1, 0};
-  const hsize_t count[2] = {1, dims[1]};
+  const hsize_t width = dims[1] * dims[2];
+  if (dims[0] == 0 || width == 0) return "";
+  const hsize_t start[3] = {dims[0] - 1, 0, 0};
+  const hsize_t count[3] = {1, dims[1], dims[2]};
   Id memory(H5Screate_simple(rank, count, nullptr), H5Sclose);
-  std::vector<double> row(dims[1]);
+  std::vector<double> row(width);
   if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
       H5Dread(dataset, H5T_NATIVE_DOUBLE, memory.get(), space.get(), H5P_DEFAULT, row.data()) < 0) {
     return path + " does not read back";
@@ -147,14 +149,16 @@ void RunFileWriter::WriteVerification(const analysis::Verification& verification
   WriteVerificationGroup(file_, verification);
 }
 
-void RunFileWriter::WriteGrid(const Eigen::VectorXd& nodes, const std::vector<std::int64_t>& stored) {
-  if (stored.empty()) {
-    file_.WriteVector(run_layout::kGridX, nodes);
-  } else {
-    file_.WriteVector(run_layout::kGridX, nodes(stored));
-    file_.WriteIndexVector(run_layout::kGridNodeIndex, stored);
-  }
-  file_.SetAttribute(run_layout::kGrid, "plugin_nodes", static_cast<std::int64_t>(nodes.size()));
+std::vector<int> StoredNodes::RowShape() const {
+  if (axes.size() == 2) return {static_cast<int>(axes[1].size()), static_cast<int>(axes[0].size())};
+  return {static_cast<int>(index.size())};
+}
+
+void RunFileWriter::WriteGrid(const StoredNodes& nodes, std::int64_t plugin_nodes, bool with_index) {
+  if (!nodes.axes.empty()) file_.WriteVector(run_layout::kGridX, nodes.axes[0]);
+  if (nodes.axes.size() == 2) file_.WriteVector(run_layout::kGridY, nodes.axes[1]);
+  if (with_index) file_.WriteIndexVector(run_layout::kGridNodeIndex, nodes.index);
+  file_.SetAttribute(run_layout::kGrid, "plugin_nodes", plugin_nodes);
 }
 
 namespace {
@@ -193,25 +197,33 @@ std::unique_ptr<H5File::RowAppender> RunFileWriter::Trajectory(const std::string
   return stream;
 }
 
-std::unique_ptr<H5File::RowAppender> RunFileWriter::ProfileAxes(const Eigen::VectorXd& nodes, std::int64_t every) {
-  const std::string t = run_layout::Trajectory("z/t"), x = run_layout::Trajectory("z/x");
+std::unique_ptr<H5File::RowAppender> RunFileWriter::ProfileAxes(const StoredNodes& nodes, std::int64_t every) {
+  const std::string t = run_layout::Trajectory("z/t");
   auto stream = std::make_unique<H5File::RowAppender>(file_, t, 1, 0, /*one_dimensional=*/true);
   file_.MakeDimensionScale(t, "t");
   Describe(file_, t, every == 1 ? "time" : fmt::format("time of output rows 0, k, 2k, ... (k = {})", every));
-  file_.WriteVector(x, nodes);
-  file_.MakeDimensionScale(x, "x");
-  Describe(file_, x, "position along the PDE domain");
+  const char* names[2] = {"x", "y"};
+  const char* meanings[2] = {"position along the PDE domain", "second coordinate of the plate"};
+  if (nodes.axes.size() == 2) meanings[0] = "first coordinate of the plate";
+  for (std::size_t i = 0; i < nodes.axes.size() && i < 2; ++i) {
+    const std::string axis = run_layout::Trajectory(std::string("z/") + names[i]);
+    file_.WriteVector(axis, nodes.axes[i]);
+    file_.MakeDimensionScale(axis, names[i]);
+    Describe(file_, axis, meanings[i]);
+  }
   return stream;
 }
 
-std::unique_ptr<H5File::RowAppender> RunFileWriter::Profile(const std::string& name, int columns,
+std::unique_ptr<H5File::RowAppender> RunFileWriter::Profile(const std::string& name, const StoredNodes& nodes,
                                                             std::int64_t every) {
   const std::string path = run_layout::Trajectory("z/" + name);
-  auto stream = std::make_unique<H5File::RowAppender>(file_, path, columns);
+  auto stream = std::make_unique<H5File::RowAppender>(file_, path, nodes.RowShape());
   file_.AttachDimensionScale(path, run_layout::Trajectory("z/t"), 0);
-  file_.AttachDimensionScale(path, run_layout::Trajectory("z/x"), 1);
+  const bool plate = nodes.axes.size() == 2;
+  if (plate) file_.AttachDimensionScale(path, run_layout::Trajectory("z/y"), 1);
+  file_.AttachDimensionScale(path, run_layout::Trajectory("z/x"), plate ? 2 : 1);
   file_.SetAttribute(path, "every", every);
-  Describe(file_, path, "PDE profile " + name + "(x, t)");
+Describe(file_, path, "PDE profile " + name + (plate ? "(x, y, t)" : "(x, t)"));
   return stream;
 }
 

@@ -308,7 +308,10 @@ BacksteppingDesign DesignBackstepping(const PdeModel& model, const DiscreteSyste
     }
     out.string_damping = c;
   }
-  const Eigen::VectorXd& x = discrete.nodes;
+  if (discrete.dimension() != 1) {
+    throw DesignError("backstepping: the laws are for an interval (1-D nodes); this PDE is a plate");
+  }
+  const Eigen::VectorXd x = discrete.nodes.col(0);
   if (x.size() < 3 || std::abs(x(0)) > 1e-12) {
     throw DesignError("backstepping: the discrete view must have nodes 0 = x_0 < ... < x_N = l");
   }

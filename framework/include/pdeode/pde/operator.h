@@ -118,12 +118,21 @@ struct DiscreteSystem {
   SparseMatrix B;      ///< n × m
   SparseMatrix C;      ///< q × n
   SparseMatrix D;      ///< q × m
-  Eigen::VectorXd nodes;    ///< coordinates of the profile points
+  /// The profile points: (number of nodes) × d, one row of d coordinates per node (d = 1 for an
+  /// interval, 2 for a plate). A 1-D plugin may assign an Eigen::VectorXd (one column).
+  Eigen::MatrixXd nodes;
+  /// For d = 2, the axes of the structured grid the nodes form: grid[0] holds the n_x distinct
+  /// x values, grid[1] the n_y distinct y values, and node i0 + n_x·i1 is (grid[0](i0),
+  /// grid[1](i1)): x varies fastest. Empty for d = 1 (the nodes are their own axis). The run
+  /// files store 2-D profiles as n_y × n_x arrays on these axes.
+  std::vector<Eigen::VectorXd> grid;
   /// n × n, symmetric positive definite: ⟨z_h, v_h⟩ = z_hᵀ W v_h, the discrete state-space inner
   /// product (L², or energy H¹ × L² for the wave). The run files' state norms use it.
   SparseMatrix gram;
   std::vector<ProfileMap> profiles;
   int state_size() const { return static_cast<int>(A.rows()); }
+  Eigen::Index node_count() const { return nodes.rows(); }
+  int dimension() const { return nodes.rows() == 0 ? 1 : static_cast<int>(nodes.cols()); }
 };
 
 /// A configured PDE: one parameter set, immutable. Created by a PdePlugin.

@@ -28,7 +28,8 @@ namespace pdeode {
 /// Bumped whenever PdePlugin, PdeModel or any type they exchange changes layout or meaning.
 /// 2: ParameterSet::Key. 3: ModelInfo::stable_part_abscissa required, schema ranges as Range.
 /// 4: UnstableMode::frequency and the imaginary couplings (complex-conjugate pairs).
-#define PDEODE_PLUGIN_ABI_VERSION 4
+/// 5: DiscreteSystem::nodes is (number of nodes) × d, DiscreteSystem::grid (2-D plates).
+#define PDEODE_PLUGIN_ABI_VERSION 5
 inline constexpr std::uint32_t kPluginAbiVersion = PDEODE_PLUGIN_ABI_VERSION;
 
 using PluginFactory = PdePlugin*();

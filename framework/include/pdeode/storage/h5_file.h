@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -78,6 +79,9 @@ class H5File {
     /// profile's chunk then fills within a few outputs, which bounds what a kill loses).
     /// `one_dimensional` (width 1): a dataset of shape (rows), e.g. the time axis.
     RowAppender(H5File& file, const std::string& path, int width, int chunk_rows = 0, bool one_dimensional = false);
+    /// Rows of shape `row_shape` (empty: scalars, {w}: vectors, {n_y, n_x}: 2-D profiles): a
+    /// dataset of shape (rows, row_shape...); Append takes each row flattened in C order.
+    RowAppender(H5File& file, const std::string& path, const std::vector<int>& row_shape, int chunk_rows = 0);
     ~RowAppender();
     RowAppender(const RowAppender&) = delete;
     RowAppender& operator=(const RowAppender&) = delete;
@@ -104,6 +108,7 @@ class H5File {
     std::int64_t dataset_{-1};
     int width_{0};
     int rank_{2};
+    std::array<unsigned long long, 3> dims_{};  ///< hsize_t: (rows in the file, row shape...)
     int chunk_rows_{0};
     bool compress_{true};
     std::int64_t full_chunks_{0};   ///< chunks filled (submitted or written)

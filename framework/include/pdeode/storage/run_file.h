@@ -37,6 +37,7 @@ inline constexpr const char* kRoot = "/";
 inline constexpr const char* kStatus = "status";
 inline constexpr const char* kGrid = "/grid";
 inline constexpr const char* kGridX = "/grid/x";
+inline constexpr const char* kGridY = "/grid/y";
 inline constexpr const char* kGridNodeIndex = "/grid/node_index";
 inline constexpr const char* kTrajectory = "/trajectory";
 inline constexpr const char* kMetrics = "/metrics";
@@ -84,6 +85,17 @@ struct AnalysisRecord {
   std::int64_t margin_evaluations{0};
 };
 
+/// The profile nodes a run stores (storage.profiles.nodes): the plugin's node indices in stored
+/// order and the axes they lie on, {x} for an interval or {x, y} for a plate, whose stored
+/// profiles are n_y × n_x arrays with x varying fastest (index = i_x + n_x·i_y in the plugin's
+/// structured grid, DiscreteSystem::grid).
+struct StoredNodes {
+  std::vector<std::int64_t> index;
+  std::vector<Eigen::VectorXd> axes;
+  /// The shape of one stored profile: {n} or {n_y, n_x}.
+  std::vector<int> RowShape() const;
+};
+
 class RunFileWriter {
  public:
   /// Creates the file (refusing an existing one unless `overwrite`) with `status = running` and
@@ -91,9 +103,10 @@ class RunFileWriter {
   RunFileWriter(const std::filesystem::path& file, bool overwrite, const RunHeader& header);
   void WriteDesign(const synthesis::DesignResult& design);
   void WriteVerification(const analysis::Verification& verification);
-  /// `/grid/x` = the stored profile nodes `nodes(stored)` (all `nodes` when no profile is stored),
-  /// `/grid/node_index` = `stored` (indices into the plugin's nodes), attribute `plugin_nodes`.
-  void WriteGrid(const Eigen::VectorXd& nodes, const std::vector<std::int64_t>& stored);
+  /// `/grid/x` (and `/grid/y` for a plate) = the axes of the stored profile nodes, `/grid/node_index`
+  /// = their indices into the plugin's nodes (only when `with_index`: profiles are stored),
+  /// attribute `plugin_nodes`.
+  void WriteGrid(const StoredNodes& nodes, std::int64_t plugin_nodes, bool with_index);
   /// The output times `/trajectory/t`: 1-D, the dimension scale `t` of every trajectory.
   std::unique_ptr<H5File::RowAppender> TimeAxis();
   /// A row stream `/trajectory/<name>` of `columns` values per output time, with `units` and
@@ -102,10 +115,13 @@ class RunFileWriter {
   std::unique_ptr<H5File::RowAppender> Trajectory(const std::string& name, int columns, const std::string& index,
                                                   const std::string& long_name);
   /// The profiles' own axes: `/trajectory/z/t` (the output times of the stored rows, every
-  /// `every`-th: appended by the caller) and `/trajectory/z/x` = `nodes`, both dimension scales.
-  std::unique_ptr<H5File::RowAppender> ProfileAxes(const Eigen::VectorXd& nodes, std::int64_t every);
-  /// A profile stream `/trajectory/z/<name>` on the axes (z/t, z/x); attribute `every`.
-  std::unique_ptr<H5File::RowAppender> Profile(const std::string& name, int columns, std::int64_t every);
+  /// `every`-th: appended by the caller), `/trajectory/z/x` and for a plate `/trajectory/z/y`,
+  /// all dimension scales.
+  std::unique_ptr<H5File::RowAppender> ProfileAxes(const StoredNodes& nodes, std::int64_t every);
+  /// A profile stream `/trajectory/z/<name>` on the axes (z/t, z/x) or, for a plate, (z/t, z/y,
+  /// z/x); attribute `every`. Append takes the stored nodes' values in their order.
+  std::unique_ptr<H5File::RowAppender> Profile(const std::string& name, const StoredNodes& nodes,
+                                               std::int64_t every);
   void WriteMetrics(const RunMetricsRecord& metrics);
   void MarkComplete();
   /// Records the failure and flushes what was written; never throws (it runs while unwinding).
