@@ -1,14 +1,19 @@
-# How much of the edge must the heater cover? heat_plate_ex51 with the input segment centred on
-# the right edge and its length swept from a tenth of the edge to all of it.
+# How much of the edge must the heater cover? An oscillator driven through an insulated plate,
+# the heat flux entering through the right edge from its bottom corner up to a swept height, the
+# plant seeing the mean temperature of the upper half of the left edge: from a tenth of the edge
+# (the heater far from the sensed half) to all of it.
 #
 #   pdeode batch scenarios/sweep_heat_plate_segment.yaml -j 2
-#   pdeode report out/sweep_heat_plate_segment --x pde.parameters.input_from --y peak_input
+#   pdeode report out/sweep_heat_plate_segment --x pde.parameters.input_to --y peak_control
 #
-# The design places the same poles for every segment, so the decay rate stays 0.5; what changes
-# is the effort: ΠB1 + J1 scales with the segment's length, and a shorter heater needs a larger
-# gain and peak input.
+# What a reader should see: 5 complete runs with the same decay rate (0.499, the poles are the
+# same) and an effort that grows as the heater shrinks: peak |u| 11.8 at a tenth of the edge,
+# 1.18 for all of it, almost exactly 1/length (∫|u|² almost exactly 1/length²). At the
+# oscillator's frequency the plate's modes across y (decay rates ≥ π²/L_y² ≈ 39) are fast, so
+# what counts is the heat delivered, not where it enters: moving the heater away from the
+# sensed half changes the effort by only 0.2 %.
 name: sweep_heat_plate_segment
-description: "heat_plate_ex51 with the input segment's length swept (centred on the right edge)"
+description: "Oscillator through an insulated plate: the input segment's length swept (from the right edge's bottom corner)"
 
 plant:
   E: [[0, 1], [-1, 0]]
@@ -24,9 +29,10 @@ pde:
     length_x: 1
     length_y: 0.5
     input_edge: right
-    input_from: 0.25          # swept with input_to below: segments [f, 1 − f]
-    input_to: 0.75
+    input_from: 0
+    input_to: 0.5             # swept below
     output_edge: left
+    output_from: 0.5          # the upper half of the left edge
 
 design:
   method: sylvester
@@ -39,7 +45,5 @@ simulation:
   dt_output: 0.05
 
 sweep:
-  mode: zip
   values:
-    pde.parameters.input_from: [0.45, 0.375, 0.25, 0.125, 0]
-    pde.parameters.input_to: [0.55, 0.625, 0.75, 0.875, 1]
+    pde.parameters.input_to: [0.1, 0.25, 0.5, 0.75, 1]

@@ -75,3 +75,39 @@ def test_a_plate_run_stores_its_profiles_on_the_grid(tmp_path, scenario):
     t, w = run["t"].values, run["w"].values
     derivative = (w[2:, 1] - w[:-2, 1]) / (t[2:] - t[:-2])
     np.testing.assert_allclose(derivative, -w[1:-1, 0] + mean[1:-1], atol=5e-3)
+
+
+def test_a_plate_run_writes_an_xdmf_description_of_its_profiles(tmp_path, scenario, cli):
+    import subprocess
+    import xml.etree.ElementTree as ElementTree
+
+    import h5py
+
+    output = tmp_path / "plate.h5"
+    command = [cli, "run", scenario("heat_plate_ex51"), "-o", str(output), "--set", "pde.resolution=8",
+               "--set", "simulation.t_end=1", "--set", "storage.profiles.every=4"]
+    subprocess.run(command, check=True, capture_output=True)
+    root = ElementTree.parse(tmp_path / "plate.xdmf").getroot()
+    grids = root.find("Domain/Grid").findall("Grid")
+    with h5py.File(output, "r") as f:
+        times, z = f["trajectory/z/t"][:], f["trajectory/z/z"][:]
+        x, y = f["trajectory/z/x"][:], f["trajectory/z/y"][:]
+    assert len(grids) == len(times) == 6  # rows 0, 4, ..., 20 of t = 0, 0.05, ..., 1
+    for row, grid in enumerate(grids):
+        assert float(grid.find("Time").get("Value")) == times[row]
+        assert grid.find("Topology").get("Dimensions") == f"{len(y)} {len(x)}"
+        vx, vy = grid.find("Geometry").findall("DataItem")
+        assert (vx.text, vy.text) == ("plate.h5:/trajectory/z/x", "plate.h5:/trajectory/z/y")
+        selection, source = grid.find("Attribute/DataItem").findall("DataItem")
+        start, stride, count = np.array(selection.text.split(), dtype=int).reshape(3, 3)
+        assert source.text == "plate.h5:/trajectory/z/z"
+        assert source.get("Dimensions") == " ".join(map(str, z.shape))
+        # The hyperslab is exactly the stored profile of this row.
+        picked = z[start[0]::stride[0]][: count[0], start[1]: start[1] + count[1], start[2]: start[2] + count[2]]
+        np.testing.assert_array_equal(picked[0], z[row])
+    # An existing description is not overwritten without --force, and nothing else is written.
+    output.unlink()
+    refused = subprocess.run(command, capture_output=True, text=True)
+    assert refused.returncode == 2
+    assert "plate.xdmf: exists" in refused.stderr and "--force" in refused.stderr
+    assert not output.exists()

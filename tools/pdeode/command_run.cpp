@@ -118,6 +118,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     const bool observer = scenario.pde.role == Role::kSensor;
     std::printf("\n%-28s %s\n", "run", scenario.name.empty() ? scenario.source_name.c_str() : scenario.name.c_str());
     std::printf("%-28s %s\n", "file", run.output.c_str());
+    if (!result.xdmf.empty()) std::printf("%-28s %s (ParaView: the plate's profiles)\n", "xdmf", result.xdmf.c_str());
     if (!result.design_method.empty()) {
       std::printf("%-28s %s: %s\n", "design", result.design_method.c_str(), result.law.c_str());
     }

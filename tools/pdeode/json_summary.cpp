@@ -125,6 +125,7 @@ std::string RunJson(const Scenario& scenario, const std::filesystem::path& file,
   Json object = {{"scenario", NameOf(scenario)},
                  {"scenario_file", scenario.source_name},
                  {"file", file.string()},
+                 {"xdmf", result.xdmf.empty() ? Json(nullptr) : Json(result.xdmf.string())},
                  {"plugin", scenario.pde.plugin},
                  {"design_method", result.design_method.empty() ? Json(nullptr) : Json(result.design_method)},
                  {"law", result.law.empty() ? Json(nullptr) : Json(result.law)}};

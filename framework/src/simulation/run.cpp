@@ -17,6 +17,7 @@
 #include "pdeode/storage/stored_design.h"
 #include "pdeode/storage/h5_file.h"
 #include "pdeode/storage/run_file.h"
+#include "pdeode/storage/xdmf.h"
 #include "pdeode/synthesis/design.h"
 
 namespace pdeode::simulation {
@@ -486,8 +487,26 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   result.method = integrator.method;
   result.fixed_step = integrator.method == Method::kRk4 ? integrator.fixed_step : 0.0;
 
+  // A plate's profiles get an XDMF description beside the run file (written once it is complete).
+  const bool plate_profiles = stored_nodes.axes.size() == 2 && !stored_nodes.index.empty();
+  const std::filesystem::path xdmf = XdmfPathFor(options.output);
+  if (plate_profiles) {
+    if (xdmf == options.output) {
+      throw InputError(fmt::format("{}: a plate's run writes its XDMF description beside the run file, as {}; "
+                                   "name the run file .h5", options.output.string(), xdmf.string()));
+    }
+    if (std::filesystem::exists(xdmf) && !options.force) {
+      throw InputError(fmt::format("{}: exists (a plate's run writes this XDMF description of its profiles beside "
+                                   "the run file); use --force to overwrite it", xdmf.string()));
+    }
+  }
+
   // 4. The run file: header, design, verification, grid; then the trajectory and the metrics.
   //    Anything that fails from here on marks the file failed before it is reported.
+  if (plate_profiles) {
+    std::error_code ignored;
+    std::filesystem::remove(xdmf, ignored);  // --force: an old description must not outlive its run
+  }
   {
   RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, integrator));
   try {
@@ -524,6 +543,14 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
       // The status cannot be rewritten either; the error below is what the user sees.
     }
     throw IoError(fmt::format("{}: {}", options.output.string(), reason));
+  }
+  if (plate_profiles) {
+    std::vector<std::string> names;
+    for (const auto& profile : simulated.profiles) names.push_back(profile.name);
+    const Eigen::MatrixXd times = H5File(options.output, H5File::Mode::kReadOnly).ReadMatrix(run_layout::Trajectory("z/t"));
+    WriteXdmf(xdmf, options.output, std::vector<double>(times.data(), times.data() + times.size()),
+              static_cast<long>(stored_nodes.axes[0].size()), static_cast<long>(stored_nodes.axes[1].size()), names);
+    result.xdmf = xdmf;
   }
   return result;
 }

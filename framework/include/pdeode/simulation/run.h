@@ -85,6 +85,8 @@ struct RunResult {
   long output_rows{0};
   double design_seconds{0.0};
   double simulation_seconds{0.0};
+  /// A plate's run: the XDMF description of its profiles beside the run file (empty otherwise).
+  std::filesystem::path xdmf;
 };
 
 /// The integration method for the scenario: its `simulation.integrator`, or from the plugin's
