@@ -27,6 +27,7 @@ import matplotlib.animation
 import matplotlib.ticker
 import matplotlib.pyplot as plt
 import numpy as np
+import PIL.Image
 
 import pdeode_figures as figures
 
@@ -36,7 +37,7 @@ PANELS = ("state", "norm", "input", "profile")
 # closed loop's profile changes fastest (Example 5.1 through the plate: at rest, heated, cooled, decaying).
 SNAPSHOT_FRACTIONS = (0.0, 0.1, 0.25, 0.5, 1.0)
 SNAPSHOT_COLUMNS = 5  # more snapshots than this wrap onto further rows
-MAX_FRAMES = 200                           # an animation shows at most this many profile rows, evenly spaced
+MAX_FRAMES = 200  # an animation shows at most this many profile rows, evenly spaced
 MOVIE_FORMATS = ("gif", "mp4")
 MOVIE_DPI = 100
 
@@ -210,9 +211,9 @@ def plate_image(axes, profile, values, norm):
     axes.set_xlim(x[0], x[-1])  # the edge nodes' cells are halves, as in the finite volumes
     axes.set_ylim(y[0], y[-1])
     axes.set_aspect("equal")
-    for axis in (axes.xaxis, axes.yaxis):  # few, short tick labels: neighbouring snapshots' do not touch
-        axis.set_major_locator(matplotlib.ticker.MaxNLocator(nbins=3, steps=[1, 2, 2.5, 5, 10]))
-        axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda value, _: f"{value:g}"))
+    for axis, nodes in ((axes.xaxis, x), (axes.yaxis, y)):  # the edges and the middle, in few digits:
+        axis.set_major_locator(matplotlib.ticker.FixedLocator([nodes[0], (nodes[0] + nodes[-1]) / 2, nodes[-1]]))
+        axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda value, _: f"{value:.3g}"))
     return image
 
 
@@ -250,13 +251,18 @@ def draw_snapshots(container, run, rows):
 def fit_height(figure, container, snapshots, lines, resize):
     """Resizes the figure's height until the snapshots' equal-aspect boxes fill their cells: no
     empty bands above and below them, and a colour bar as tall as the images. The snapshots lie in
-    `container`, the figure or a subfigure, whose fractions their positions are."""
-    for _ in range(5):
+    `container` (the figure or a subfigure), whose fractions their positions are."""
+    for _ in range(6):
         figure.canvas.draw()  # lays the figure out and applies the aspect
-        width, height = container.bbox.width / figure.dpi, container.bbox.height / figure.dpi
-        cell, box = snapshots[0].get_position(original=True), snapshots[0].get_position(original=False)
-        ratio = (box.height * height) / (box.width * width)
-        delta = cell.width * width * ratio - cell.height * height  # inches, per line of snapshots
+        renderer = figure.canvas.get_renderer()
+        scale = container.bbox.height / figure.dpi
+        axes = snapshots[0]
+        cell, box = axes.get_position(original=True), axes.get_position(original=False)
+        if box.width < 0.98 * cell.width:  # height-limited: grow until the width is filled
+            delta = (cell.width / box.width - 1.0) * box.height * scale
+        else:  # width-limited: drop the empty bands above and below the snapshot and its labels
+            tight = axes.get_tightbbox(renderer).transformed(container.transSubfigure.inverted())
+            delta = -(max(0.0, cell.y1 - tight.y1) + max(0.0, tight.y0 - cell.y0)) * scale
         if abs(delta) < 0.01:
             return
         resize(lines * delta)
@@ -278,6 +284,24 @@ def frame_times(times):
     return texts
 
 
+class PlateGifWriter(matplotlib.animation.PillowWriter):
+    """matplotlib's PillowWriter with one palette for every frame: 192 levels of RdBu_r and 64 greys
+    (text, axes, background). Pillow's own palette per frame bands a smooth profile into a few
+    levels, and the levels move from frame to frame."""
+
+    def __init__(self, fps):
+        super().__init__(fps=fps)
+        levels = plt.get_cmap("RdBu_r")(np.linspace(0.0, 1.0, 192))[:, :3]
+        greys = np.repeat(np.linspace(0.0, 1.0, 64)[:, None], 3, axis=1)
+        self._palette = PIL.Image.new("P", (1, 1))
+        self._palette.putpalette(np.round(255 * np.vstack([levels, greys])).astype(np.uint8).ravel().tolist())
+
+    def grab_frame(self, **savefig_kwargs):
+        super().grab_frame(**savefig_kwargs)
+        self._frames[-1] = self._frames[-1].convert("RGB").quantize(palette=self._palette,
+                                                                     dither=PIL.Image.Dither.NONE)
+
+
 def animate(run, path, fps):
     profile = run["profile"]
     plate = is_plate(run)
@@ -291,11 +315,14 @@ def animate(run, path, fps):
     norm = figures.centred_norm(values)
     if plate:
         aspect = (profile["y"][-1] - profile["y"][0]) / (profile["x"][-1] - profile["x"][0])
-        figure, axes = plt.subplots(figsize=(6.0, min(6.0, max(2.4, 4.4 * aspect + 1.2))))
+        figure, axes = plt.subplots(figsize=(6.0, min(8.0, max(2.4, 4.4 * aspect + 1.2))))
         image = plate_image(axes, profile, values[0], norm)
         figure.colorbar(image, ax=axes, label=profile_label(profile))
         axes.set_xlabel(figures.with_units("position $x$", profile["x_units"]))
         axes.set_ylabel(figures.with_units("position $y$", profile["y_units"]))
+        axes.set_title(f"{run['title']}   $t = {titles[0]}${status}")
+        fit_height(figure, figure, [axes], 1, lambda delta: figure.set_size_inches(
+            6.0, max(1.5, figure.get_size_inches()[1] + delta)))
 
         def update(frame):
             image.set_array(values[frame])
@@ -313,15 +340,22 @@ def animate(run, path, fps):
             curve.set_ydata(values[frame])
             axes.set_title(f"{run['title']}   $t = {titles[frame]}${status}")
     update(0)
-    movie = matplotlib.animation.FuncAnimation(figure, update, frames=len(rows), interval=1000.0 / fps)
-    writer = matplotlib.animation.PillowWriter(fps=fps) if movie_format(path) == "gif" else \
-        matplotlib.animation.FFMpegWriter(fps=fps)
-    movie.save(path, writer=writer, dpi=MOVIE_DPI)
+    figure.set_dpi(MOVIE_DPI)
+    figure.canvas.draw()
+    figure.set_layout_engine("none")  # laid out once: the frames differ only in their data and time
+    if movie_format(path) == "mp4":
+        writer = matplotlib.animation.FFMpegWriter(fps=fps)
+    else:
+        writer = PlateGifWriter(fps) if plate else matplotlib.animation.PillowWriter(fps=fps)
+    with writer.saving(figure, path, MOVIE_DPI):
+        for frame in range(len(rows)):
+            update(frame)
+            writer.grab_frame()
     plt.close(figure)
     return len(rows)
 
 
-def draw_panels(panels, figure, run, times):
+def draw_panels(panels, figure, run):
     for name, axes in panels.items():
         if name == "state":
             draw_state(axes, run)
@@ -348,14 +382,14 @@ def plate_figure(run, panel, times, status):
         snapshots = draw_snapshots(figure, run, rows)
         if snapshots:
             fit_height(figure, figure, snapshots, lines, lambda delta: figure.set_size_inches(
-                width, max(1.5, figure.get_size_inches()[1] + delta)))
+                width, max(1.0, figure.get_size_inches()[1] + delta)))
         return figure
     top_height, bottom_height = 3.2, [0.6 + 1.6 * lines]
     figure = plt.figure(figsize=(10.0, top_height + bottom_height[0]))
     figure.suptitle(f"{run['title']} — {run['law']}{status}")
     layout = figure.add_gridspec(2, 1, height_ratios=(top_height, bottom_height[0]))
     top, bottom = figure.add_subfigure(layout[0]), figure.add_subfigure(layout[1])
-    draw_panels(dict(zip(PANELS[:3], top.subplots(1, 3))), top, run, times)
+    draw_panels(dict(zip(PANELS[:3], top.subplots(1, 3))), top, run)
     snapshots = draw_snapshots(bottom, run, rows)
 
     def resize(delta):
@@ -377,7 +411,7 @@ def main():
                         help="one panel alone (e.g. --panel state for the paper's Figures 2 and 3), or all")
     parser.add_argument("--times", metavar="T1,T2,...",
                         help="a plate's profile snapshots at these times (the nearest stored profile rows; "
-                        "default: the first, 1/4, 1/2 and the last)")
+                        "default: 0, 1/10, 1/4, 1/2 and all of the stored time span)")
     parser.add_argument("--animate", metavar="MOVIE", help="also (or, without -o, only) write the PDE profile over "
                         f"time as .gif or .mp4 (MP4 needs ffmpeg), at most {MAX_FRAMES} frames")
     parser.add_argument("--fps", type=float, default=20.0, help="frames per second of --animate (default 20)")
@@ -412,7 +446,7 @@ def main():
                 figure, single = plt.subplots(figsize=(4.8, 3.0))
                 panels = {args.panel: single}
                 single.set_title(f"{run['title']}{status}")
-            draw_panels(panels, figure, run, times)
+            draw_panels(panels, figure, run)
         figures.save(figure, output, SCRIPT)
         print(f"wrote {output}")
     if args.animate is not None:

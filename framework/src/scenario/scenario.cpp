@@ -281,7 +281,13 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
   expressions("input", &simulation.input);
   expressions("disturbance", &simulation.disturbance);
   if (auto profiles = node.Optional("initial_profiles")) {
-    for (const auto& [name, value] : profiles->Entries()) simulation.initial_profiles[name] = checked(value, "x");
+    // In x, or x and y on a plate; which one the PDE is is known only once it is discretized
+    // (InitialPdeState refuses a y on an interval there).
+    for (const auto& [name, value] : profiles->Entries()) {
+      const std::string text = value.AsString();
+      Expression(text, "x", "y", value.Location() + ": " + value.path());
+      simulation.initial_profiles[name] = text;
+    }
   }
   return simulation;
 }
