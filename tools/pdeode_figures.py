@@ -62,7 +62,9 @@ METRIC_LABELS = {
 
 
 def fail(script, message):
-    sys.exit(f"{script}: error: {message}")
+    """One line on stderr and exit status 2: bad input, as for the pdeode host."""
+    print(f"{script}: error: {message}", file=sys.stderr)
+    sys.exit(2)
 
 
 def output_format(script, path):

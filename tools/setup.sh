@@ -30,6 +30,8 @@ packages=(
   python3-xarray python3-h5netcdf  # run files opened as xarray Datasets (pdeode.open_run)
   pybind11-dev python3-dev  # the Python module pdeode (python/)
   python3-pytest python3-scipy     # its tests, and independent reference computations
+  python3-pil              # GIF animations of profiles (tools/plot.py --animate)
+  time                     # GNU time: peak memory in tools/bench
 )
 
 missing=()

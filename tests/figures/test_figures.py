@@ -3,10 +3,12 @@
 
 SVG output keeps its text as text, so what a reader sees (titles, axis labels, legend entries)
 is checked in the file itself; line styles are checked as the dash patterns of the curves.
+A plate's snapshots and the animations are checked on a small plate (10 x 5 cells, t_end = 2).
 """
 import csv
 import os
 import re
+import shutil
 import subprocess
 import sys
 
@@ -16,6 +18,7 @@ import pytest
 TOOLS = os.path.join(os.environ["PDEODE_SOURCE_DIR"], "tools")
 sys.path.insert(0, TOOLS)
 import pdeode_figures as figures  # noqa: E402
+import plot  # noqa: E402
 
 CLI = os.environ["PDEODE_CLI"]
 SCENARIOS = os.path.join(os.environ["PDEODE_SOURCE_DIR"], "scenarios")
@@ -79,7 +82,7 @@ def test_grid_has_labelled_axes_and_colourbar(runs, tmp_path):
 def test_unknown_format_is_refused(runs, tmp_path):
     result = subprocess.run([sys.executable, os.path.join(TOOLS, "plot.py"), str(runs["ex52"]), "-o",
                              str(tmp_path / "x.jpg")], capture_output=True, text=True)
-    assert result.returncode != 0
+    assert result.returncode == 2
     assert "unknown figure format 'jpg'" in result.stderr
     assert not (tmp_path / "x.jpg").exists()
 
@@ -109,3 +112,110 @@ def test_report_axes_are_readable(tmp_path):
     text = svg.read_text()
     assert "generator_scale (perturb)" in text
     assert "decay rate (spectrum)" in text
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    """A small plate and a small rod: 41 and 21 stored profile rows."""
+    folder = tmp_path_factory.mktemp("small")
+    plate = folder / "plate.h5"
+    run(CLI, "run", os.path.join(SCENARIOS, "heat_plate_ex51.yaml"), "-o", str(plate), "--set", "pde.resolution=10",
+        "--set", "simulation.t_end=2")
+    rod = folder / "rod.h5"
+    run(CLI, "run", os.path.join(SCENARIOS, "natarajan_ex51.yaml"), "-o", str(rod), "--set", "pde.resolution=20",
+        "--set", "simulation.t_end=1")
+    return {"plate": plate, "rod": rod}
+
+
+def plot_py(*arguments):
+    return subprocess.run([sys.executable, os.path.join(TOOLS, "plot.py"), *map(str, arguments)],
+                          capture_output=True, text=True, timeout=240)
+
+
+def axes_count(svg_text):
+    return len(re.findall(r"<g id=\"axes_\d+\"", svg_text))
+
+
+def assert_refused(result, *words):
+    """A refusal: status 2 and one line on stderr naming the problem."""
+    assert result.returncode == 2, result.stderr
+    message = result.stderr.strip()
+    assert message.startswith("plot.py: error: ") and "\n" not in message, message
+    for word in words:
+        assert word in message, (word, message)
+
+
+def test_plate_snapshots_on_one_centred_scale(small, tmp_path):
+    svg = tmp_path / "snapshots.svg"
+    result = plot_py(small["plate"], "--panel", "profile", "-o", svg)
+    assert result.returncode == 0 and not result.stderr, result.stderr  # no layout warnings either
+    text = svg.read_text()
+    assert "heat_plate_ex51" in text and SCENARIOS not in text
+    for time in ("0", "0.2", "0.5", "1", "2"):  # the default snapshots: 0, 1/10, 1/4, 1/2 and all of t_end = 2
+        assert f"<!-- $t = {time}$ -->" in text, time
+    assert "<!-- z$(x, y, t)$ -->" in text  # the colour bar: the profile's name; units "1" add nothing
+    assert "<!-- position $x$ -->" in text and "<!-- position $y$ -->" in text
+    assert axes_count(text) == 5 + 1  # five snapshots and one shared colour bar
+
+
+def test_plate_grid_keeps_the_time_panels(small, tmp_path):
+    svg = tmp_path / "all.svg"
+    result = plot_py(small["plate"], "-o", svg)
+    assert result.returncode == 0 and not result.stderr, result.stderr
+    text = svg.read_text()
+    for label in ("plant state", "control", "time $t$", "$t = 0.5$", "z$(x, y, t)$", "position $y$",
+                  "heat_plate_ex51 — Sylvester: Theorem 3.7 output feedback"):
+        assert label in text, label
+    assert axes_count(text) == 3 + 5 + 1
+
+
+def test_plate_snapshot_times_are_chosen_and_checked(small, tmp_path):
+    svg = tmp_path / "times.svg"
+    result = plot_py(small["plate"], "--panel", "profile", "--times", "1,0.33", "-o", svg)
+    assert result.returncode == 0, result.stderr
+    assert "0.33 -> 0.35" in result.stdout  # not a stored row (every 0.05): moved, and said so
+    text = svg.read_text()
+    assert "$t = 0.35$" in text and "$t = 1$" in text and "$t = 0.2$" not in text
+    assert axes_count(text) == 2 + 1
+
+    refused = tmp_path / "refused.svg"
+    assert_refused(plot_py(small["plate"], "--panel", "profile", "--times", "0,3", "-o", refused),
+                   "--times 3", "outside the stored profile times [0, 2]")
+    assert_refused(plot_py(small["plate"], "--times", "soon", "-o", refused), "--times soon")
+    assert_refused(plot_py(small["rod"], "--times", "0.5", "-o", refused), "no plate profile")
+    assert not refused.exists()
+
+
+def test_animation_frames_are_capped_and_told_apart():
+    assert list(plot.frame_rows(41)) == list(range(41))
+    rows = plot.frame_rows(401)
+    assert len(rows) == plot.MAX_FRAMES == 200 and rows[0] == 0 and rows[-1] == 400
+    assert len(set(plot.frame_times(np.linspace(0.0, 20.0, 401)[rows]))) == 200
+
+
+@pytest.mark.parametrize("case, frames", [("plate", 41), ("rod", 21)])
+def test_gif_animation(small, tmp_path, case, frames):
+    from PIL import Image  # Pillow: matplotlib's own dependency
+    gif = tmp_path / f"{case}.gif"
+    result = plot_py(small[case], "--animate", gif)
+    assert result.returncode == 0, result.stderr
+    assert f"({frames} frames)" in result.stdout
+    assert not (tmp_path / f"{case}.png").exists() and not small[case].with_suffix(".png").exists()  # no figure
+    with Image.open(gif) as movie:
+        assert movie.format == "GIF"
+        assert movie.n_frames == frames  # every stored profile row, each a frame (titles differ)
+        width, height = movie.size
+        assert 400 <= width <= 1000 and 150 <= height <= 800, movie.size
+        assert movie.info["duration"] == 50  # --fps 20
+
+
+def test_mp4_animation_or_one_line_refusal(small, tmp_path):
+    mp4 = tmp_path / "plate.mp4"
+    result = plot_py(small["plate"], "--animate", mp4)
+    if shutil.which("ffmpeg"):
+        assert result.returncode == 0, result.stderr
+        assert mp4.read_bytes()[4:8] == b"ftyp"
+    else:
+        assert_refused(result, "ffmpeg", ".gif")
+        assert not mp4.exists()
+    assert_refused(plot_py(small["plate"], "--animate", tmp_path / "plate.avi"), "'avi'", ".gif or .mp4")
