@@ -103,6 +103,10 @@ const ParameterSchema& HeatPlateSchema() {
                 "edge whose segment the output averages z over (not a dirichlet edge)");
     s.AddReal("output_from", 0.0, "", "start of the output segment (fraction of the edge)", Range::Between(0.0, 1.0));
     s.AddReal("output_to", 1.0, "", "end of the output segment (fraction of the edge)", Range::Between(0.0, 1.0));
+    s.AddChoice("output", "edge_mean", {"edge_mean", "point"},
+                "the output: the mean of z on the output segment, or z at the point (output_x, output_y)");
+    s.AddReal("output_x", 0.5, "", "output: point: x of the point, a fraction of L_x", Range::Between(0.0, 1.0));
+    s.AddReal("output_y", 0.5, "", "output: point: y of the point, a fraction of L_y", Range::Between(0.0, 1.0));
     return s;
   }();
   return schema;
@@ -126,6 +130,9 @@ PlateConfig ConfigFromParameters(const ParameterSet& parameters) {
   config.output_edge = EdgeFromName(parameters.GetString("output_edge"));
   config.output_from = parameters.GetReal("output_from");
   config.output_to = parameters.GetReal("output_to");
+  config.point_output = parameters.GetString("output") == "point";
+  config.output_x = parameters.GetReal("output_x");
+  config.output_y = parameters.GetReal("output_y");
   PDEODE_THROW_UNLESS(config.input_to - config.input_from >= 1e-6,
                       "heat_plate: {} = {:g} must exceed {} = {:g} (by 1e-6 at least): the input segment is empty",
                       parameters.Key("input_to"), config.input_to, parameters.Key("input_from"), config.input_from);
@@ -135,9 +142,32 @@ PlateConfig ConfigFromParameters(const ParameterSet& parameters) {
   PDEODE_THROW_UNLESS(config.edges[static_cast<std::size_t>(config.input_edge)].kind != Kind::kDirichlet,
                       "heat_plate: {} = {} is a dirichlet edge (z = 0 there); a flux input needs a neumann or robin edge",
                       parameters.Key("input_edge"), ToString(config.input_edge));
-  PDEODE_THROW_UNLESS(config.edges[static_cast<std::size_t>(config.output_edge)].kind != Kind::kDirichlet,
-                      "heat_plate: {} = {} is a dirichlet edge, where z = 0: the output would be identically zero",
-                      parameters.Key("output_edge"), ToString(config.output_edge));
+  if (!config.point_output) {
+    PDEODE_THROW_UNLESS(config.edges[static_cast<std::size_t>(config.output_edge)].kind != Kind::kDirichlet,
+                        "heat_plate: {} = {} is a dirichlet edge, where z = 0: the output would be identically zero",
+                        parameters.Key("output_edge"), ToString(config.output_edge));
+    return config;
+  }
+  // The point's distance from the input edge, as a fraction of the plate across it: the series
+  // falls off like e^{−κ_k ν}, too slowly on the input edge itself (and on a Dirichlet edge z = 0).
+  const double across = config.input_edge == Edge::kLeft    ? config.output_x
+                        : config.input_edge == Edge::kRight ? 1.0 - config.output_x
+                        : config.input_edge == Edge::kBottom ? config.output_y
+                                                             : 1.0 - config.output_y;
+  PDEODE_THROW_UNLESS(across >= 1e-3,
+                      "heat_plate: the output point ({}, {}) = ({:g}, {:g}) lies within 0.1 % of the input edge, "
+                      "where the point value of the series converges too slowly; move it off the edge "
+                      "or use output: edge_mean", parameters.Key("output_x"), parameters.Key("output_y"),
+                      config.output_x, config.output_y);
+  const auto on = [&](Edge edge) {
+    const double at = edge == Edge::kLeft ? config.output_x : edge == Edge::kRight ? 1.0 - config.output_x
+                      : edge == Edge::kBottom ? config.output_y : 1.0 - config.output_y;
+    return at == 0.0 && config.edges[static_cast<std::size_t>(edge)].kind == Kind::kDirichlet;
+  };
+  for (const Edge edge : {Edge::kLeft, Edge::kRight, Edge::kBottom, Edge::kTop}) {
+    PDEODE_THROW_UNLESS(!on(edge), "heat_plate: the output point ({:g}, {:g}) lies on the dirichlet {} edge, where z = 0",
+                        config.output_x, config.output_y, ToString(edge));
+  }
   return config;
 }
 
@@ -154,7 +184,13 @@ HeatPlateModel::HeatPlateModel(PlateConfig config)
   opposite_condition_ = config_.edges[static_cast<std::size_t>(Opposite(in))];
   input_low_ = config_.input_from * tangential_length;
   input_high_ = config_.input_to * tangential_length;
-  if (out == in || out == Opposite(in)) {
+  if (config_.point_output) {
+    output_place_ = OutputPlace::kPoint;
+    const double x = config_.output_x * config_.length_x, y = config_.output_y * config_.length_y;
+    side_tau_ = vertical ? y : x;
+    point_nu_ = in == Edge::kLeft ? x : in == Edge::kRight ? config_.length_x - x : in == Edge::kBottom ? y : config_.length_y - y;
+    decay_distance_ = point_nu_;
+  } else if (out == in || out == Opposite(in)) {
     output_place_ = out == in ? OutputPlace::kInputEdge : OutputPlace::kOppositeEdge;
     output_low_ = config_.output_from * tangential_length;
     output_high_ = config_.output_to * tangential_length;
@@ -205,7 +241,11 @@ ModelInfo HeatPlateModel::Info() const {
                        to * length);
   };
   info.input_names = {"dz/dn on the " + segment(config_.input_edge, config_.input_from, config_.input_to)};
-  info.output_names = {"mean z on the " + segment(config_.output_edge, config_.output_from, config_.output_to)};
+  const std::string output =
+      config_.point_output
+          ? fmt::format("z({:g}, {:g})", config_.output_x * config_.length_x, config_.output_y * config_.length_y)
+          : "mean z on the " + segment(config_.output_edge, config_.output_from, config_.output_to);
+  info.output_names = {output};
   info.stiffness = StiffnessClass::kParabolic;
   info.default_resolution = 16;
   info.declared_order = 2.0;
@@ -219,10 +259,10 @@ ModelInfo HeatPlateModel::Info() const {
   }
   info.description = fmt::format(
       "heat plate z_t = {:g} (z_xx + z_yy) + {:g} z on (0, {:g}) x (0, {:g}); {}; input dz/dn = u on the {}; "
-      "output the mean of z on the {}; 5-point finite differences",
+      "output {}; 5-point finite differences",
       config_.diffusivity, config_.reaction, config_.length_x, config_.length_y, edges,
       segment(config_.input_edge, config_.input_from, config_.input_to),
-      segment(config_.output_edge, config_.output_from, config_.output_to));
+      config_.point_output ? output : "the mean of z on the " + segment(config_.output_edge, config_.output_from, config_.output_to));
   return info;
 }
 
@@ -249,6 +289,16 @@ Complex HeatPlateModel::Term(int k, Complex s) const {
     case OutputPlace::kOppositeEdge:  // f(0) = 1 (a dirichlet output edge is refused)
       return input * modes.Integral(k, output_low_, output_high_) / (output_high_ - output_low_) *
              std::exp(-end.exponent) / denominator;
+    case OutputPlace::kPoint: {
+      const NormalProfile at = NormalProfile::At(m, length - point_nu_);  // ξ = L_ν − ν
+      Complex value;
+      switch (opposite_condition_.kind) {
+        case Kind::kNeumann: value = at.c; break;
+        case Kind::kDirichlet: value = at.s; break;
+        case Kind::kRobin: value = at.c + beta_opposite * at.s; break;
+      }
+      return input * modes.Value(k, side_tau_) * std::exp(at.exponent - end.exponent) * value / denominator;
+    }
     case OutputPlace::kSideEdge: {
       // ∫ ζ_k dν over [ν1, ν2] = c_k (F(L_ν − ν1) − F(L_ν − ν2)), F' = f, F(0) = 0.
       const auto antiderivative = [&](double xi) {
@@ -340,6 +390,7 @@ std::vector<UnstableMode> HeatPlateModel::UnstableModes() const {
     UnstableMode mode;
     mode.eigenvalue = plate_mode.lambda;
     const double out_length = (config_.output_to - config_.output_from) * edge_length(config_.output_edge);
+    const double point_x = config_.output_x * config_.length_x, point_y = config_.output_y * config_.length_y;
     const double in_length = (config_.input_to - config_.input_from) * edge_length(config_.input_edge);
     if (modes_x_.IsConstant(plate_mode.j) && modes_y_.IsConstant(plate_mode.k)) {
       // φ = 1, ψ = 1/(L_x L_y), as for the rod of Example 5.1: C φ = 1, ⟨B, ψ⟩ = a |Γ_in| / (L_x L_y).
@@ -350,8 +401,10 @@ std::vector<UnstableMode> HeatPlateModel::UnstableModes() const {
     } else {
       // φ = ψ = X_j Y_k (L²-normalised): C φ = mean of φ on Γ_out, ⟨B, ψ⟩ = a ∫_{Γ_in} ψ.
       mode.output_coupling = Eigen::VectorXd::Constant(
-          1, edge_integral(plate_mode.j, plate_mode.k, config_.output_edge, config_.output_from, config_.output_to) /
-                 out_length);
+          1, config_.point_output
+                 ? modes_x_.Value(plate_mode.j, point_x) * modes_y_.Value(plate_mode.k, point_y)
+                 : edge_integral(plate_mode.j, plate_mode.k, config_.output_edge, config_.output_from, config_.output_to) /
+                       out_length);
       mode.input_coupling = Eigen::RowVectorXd::Constant(
           1, config_.diffusivity *
                  edge_integral(plate_mode.j, plate_mode.k, config_.input_edge, config_.input_from, config_.input_to));
@@ -459,10 +512,42 @@ DiscreteSystem HeatPlateModel::Discretize(int resolution) const {
   // ⟨B u, v⟩ = a ∫_{Γ_in} v u: B_h = W⁻¹ (a ∫ hat_p).
   edge_weights(config_.input_edge, config_.input_from, config_.input_to,
                [&](int p, double weight) { b_entries.emplace_back(p, 0, a * weight / area(p)); });
-  const double out_length =
-      (config_.output_to - config_.output_from) * (Vertical(config_.output_edge) ? ly : lx);
-  edge_weights(config_.output_edge, config_.output_from, config_.output_to,
-               [&](int p, double weight) { c_entries.emplace_back(0, p, weight / out_length); });
+  if (config_.point_output) {
+    // Cubic Lagrange interpolation in x and y on the 4 × 4 nodes around the point: its error
+    // O(h⁴) stays below the scheme's smooth O(h²) nodal error, so G_h converges at a clean order
+    // 2 (bilinear interpolation adds an O(h²) term that jumps with the point's place in its cell).
+    // Dirichlet nodes hold z = 0 and contribute nothing.
+    const auto cubic = [](double at, int cells, int* first, double weights[4]) {
+      const int count = std::min(cells + 1, 4);
+      *first = std::clamp(static_cast<int>(std::floor(at)) - 1, 0, cells + 1 - count);
+      for (int k = 0; k < 4; ++k) {
+        weights[k] = 0.0;
+        if (k >= count) continue;
+        double w = 1.0;
+        for (int l = 0; l < count; ++l) {
+          if (l != k) w *= (at - (*first + l)) / static_cast<double>(k - l);
+        }
+        weights[k] = w;
+      }
+    };
+    int first_x = 0, first_y = 0;
+    double weight_x[4], weight_y[4];
+    cubic(config_.output_x * nx, nx, &first_x, weight_x);
+    cubic(config_.output_y * ny, ny, &first_y, weight_y);
+    for (int b = 0; b < 4; ++b) {
+      for (int c = 0; c < 4; ++c) {
+        const double weight = weight_x[c] * weight_y[b];
+        if (weight == 0.0) continue;
+        const int p = state[static_cast<std::size_t>(node(first_x + c, first_y + b))];
+        if (p >= 0) c_entries.emplace_back(0, p, weight);
+      }
+    }
+  } else {
+    const double out_length =
+        (config_.output_to - config_.output_from) * (Vertical(config_.output_edge) ? ly : lx);
+    edge_weights(config_.output_edge, config_.output_from, config_.output_to,
+                 [&](int p, double weight) { c_entries.emplace_back(0, p, weight / out_length); });
+  }
   system.B.resize(n, 1);
   system.B.setFromTriplets(b_entries.begin(), b_entries.end());
   system.C.resize(1, n);

@@ -2,7 +2,8 @@
 /// @file
 /// The heat_plate model: z_t = a Δz + r z on the rectangle (0, L_x) × (0, L_y), each edge
 /// Neumann, Dirichlet or Robin; the input a boundary flux on a segment of one edge, the output
-/// the mean of z over a segment of an edge (docs/heat-plate.md has the derivations).
+/// the mean of z over a segment of an edge, or z at a point (docs/heat-plate.md has the
+/// derivations).
 ///
 /// Exact view. G(s) by separation of variables along the input edge: with T_k the tangential
 /// eigenfunctions of that edge (plate_modes.h) and ν the distance from it, each mode is a 1-D
@@ -43,6 +44,9 @@ struct PlateConfig {
   Edge output_edge{Edge::kLeft};
   double output_from{0.0};
   double output_to{1.0};
+  bool point_output{false};  ///< output: point: y = z(output_x L_x, output_y L_y)
+  double output_x{0.5};      ///< fractions of L_x and L_y
+  double output_y{0.5};
 };
 
 const ParameterSchema& HeatPlateSchema();
@@ -78,10 +82,11 @@ class HeatPlateModel final : public PdeModel {
   const ModeFamily* tangential_{nullptr};
   double normal_length_{0.0};
   EdgeCondition input_condition_, opposite_condition_;
-  enum class OutputPlace { kInputEdge, kOppositeEdge, kSideEdge } output_place_{OutputPlace::kOppositeEdge};
+  enum class OutputPlace { kInputEdge, kOppositeEdge, kSideEdge, kPoint } output_place_{OutputPlace::kOppositeEdge};
   double input_low_{0.0}, input_high_{0.0};    ///< the input segment in the tangential coordinate
   double output_low_{0.0}, output_high_{0.0};  ///< the output segment: tangential or (side edge) ν
-  double side_tau_{0.0};                       ///< τ of a side output edge
+  double side_tau_{0.0};                       ///< τ of a side output edge, or of the output point
+  double point_nu_{0.0};                       ///< ν of the output point
   double decay_distance_{0.0};                 ///< distance from the input edge to the output segment
   /// The output segment is too close to the input edge for e^{−κ_k d} to end the series within
   /// 2048 terms: sum it as G(s_ref) + Σ_k [term_k(s) − term_k(s_ref)].

@@ -193,6 +193,30 @@ TEST(HeatPlateDiscrete, TransferFunctionConvergesAtOrderTwoWithSegmentEndsOffThe
   }
 }
 
+TEST(HeatPlateDiscrete, PointOutputConvergesAtACleanOrderTwoToTheSeries) {
+  // z at a point off the grid, next to a Dirichlet and a Robin edge: the discrete output (cubic
+  // interpolation of the nodes) converges with e·N² constant, and the Richardson extrapolation
+  // of G_h from N = 48 and 96, computed without the series, meets the series' G.
+  const HeatPlateModel plate = Model({{"left", "dirichlet"}, {"top", "robin"}, {"top_robin", "0.5"},
+                                      {"input_from", "0.1"}, {"input_to", "0.6"}, {"output", "point"},
+                                      {"output_x", "0.21"}, {"output_y", "0.93"}});
+  EXPECT_EQ(plate.Info().output_names.front(), "z(0.21, 0.93)");
+  for (const Complex s : {Complex(0, 1), Complex(2, 0), Complex(-1, 3)}) {
+    const Complex exact = plate.TransferFunction(s)(0, 0);
+    std::vector<double> scaled;
+    std::vector<Complex> discrete;
+    for (int n : {24, 48, 96}) {
+      discrete.push_back(DiscreteTransfer(plate.Discretize(n), s));
+      scaled.push_back(std::abs(discrete.back() - exact) * n * n);
+    }
+    const auto [low, high] = std::minmax_element(scaled.begin(), scaled.end());
+    EXPECT_LT(*high / *low, 1.05) << s;
+    const Complex richardson = (4.0 * discrete[2] - discrete[1]) / 3.0;
+    // The next term is O(h⁴): the extrapolation removes all but a fraction O(h²) of the error.
+    EXPECT_LT(std::abs(richardson - exact), 1e-2 * std::abs(discrete[2] - exact)) << s;
+  }
+}
+
 TEST(HeatPlateRefusals, NamesTheKey) {
   const auto refused = [](const std::map<std::string, std::string>& values, const std::string& words) {
     try {
@@ -209,6 +233,9 @@ TEST(HeatPlateRefusals, NamesTheKey) {
   // L_x = L_y: λ_10 = λ_01 = r − π² > 0 is a double unstable eigenvalue.
   refused({{"reaction", "12"}}, "is double");
   refused({{"reaction", "1000"}}, "more than 16 unstable modes");
+  refused({{"output", "point"}, {"output_x", "1"}}, "within 0.1 % of the input edge");
+  refused({{"output", "point"}, {"output_x", "0.5"}, {"output_y", "0"}, {"bottom", "dirichlet"}},
+          "lies on the dirichlet bottom edge");
   const HeatPlateModel plate = Model({});
   EXPECT_THROW(plate.Discretize(1), InputError);
   EXPECT_THROW(plate.Discretize(5000), InputError);
