@@ -166,6 +166,16 @@ def time_text(t):
     return f"{t:.6g}"
 
 
+MAX_SNAPSHOTS = 12
+
+
+def writable_folder(path, what):
+    """Refuses (exit 2) an output whose folder does not exist or cannot be written, before any work."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+        bad_input(f"{what} {path}: the folder {folder} does not exist or cannot be written")
+
+
 def parse_times(text):
     try:
         times = [float(item) for item in text.split(",") if item.strip()]
@@ -173,6 +183,9 @@ def parse_times(text):
         bad_input(f"--times {text}: expected times separated by commas, e.g. --times 0,5,10")
     if not times or not all(math.isfinite(t) for t in times):
         bad_input(f"--times {text}: expected finite times separated by commas, e.g. --times 0,5,10")
+    if len(times) > MAX_SNAPSHOTS:
+        bad_input(f"--times: {len(times)} times; a figure holds at most {MAX_SNAPSHOTS} snapshots "
+                  "(for the whole evolution, --animate)")
     return times
 
 
@@ -420,10 +433,14 @@ def main():
     output = args.output or (args.file[:-3] if args.file.endswith(".h5") else args.file) + ".png"
     if draw_figure:
         figures.output_format(SCRIPT, output)
+    if draw_figure:
+        writable_folder(output, "-o")
     if args.animate is not None:
         movie_format(args.animate)
-        if not (args.fps > 0 and math.isfinite(args.fps)):
-            bad_input(f"--fps {args.fps:g}: expected a positive number of frames per second")
+        writable_folder(args.animate, "--animate")
+        # GIF frame durations are whole milliseconds up to 65535: 0.02 to 100 frames per second.
+        if not (math.isfinite(args.fps) and 0.02 <= args.fps <= 100):
+            bad_input(f"--fps {args.fps:g}: expected between 0.02 and 100 frames per second")
     times = parse_times(args.times) if args.times is not None else None
     if times is not None and not (draw_figure and args.panel in ("all", "profile")):
         bad_input("--times picks the profile's snapshots: it needs a figure with the profile panel "

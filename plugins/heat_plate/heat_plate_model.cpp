@@ -22,8 +22,11 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr int kReferenceTerms = 1 << 16;
 /// More unstable modes than this are refused: each is moved into the ODE.
 constexpr int kMaxUnstableModes = 16;
-/// (N_x + 1)(N_y + 1) above this is refused before anything is allocated.
-constexpr double kMaxNodes = 4.2e6;
+/// (N_x + 1)(N_y + 1) above this is refused before anything is allocated: the control law
+/// reaches the plate through every node of the input segment, so a closed loop has N/2 dense
+/// rows, and at 500 x 500 nodes the design with its verification already needs 4.4 GB
+/// (tools/bench/README.md).
+constexpr double kMaxNodes = 4.0e5;
 
 constexpr const char* kEdgeNames[4] = {"left", "right", "bottom", "top"};
 
@@ -223,10 +226,11 @@ HeatPlateModel::HeatPlateModel(PlateConfig config)
                       "heat_plate: reaction {:g} leaves more than {} unstable modes; lower pde.parameters.reaction",
                       config_.reaction, kMaxUnstableModes);
   for (std::size_t i = 1; i < unstable_.size(); ++i) {
-    PDEODE_THROW_UNLESS(unstable_[i - 1].lambda - unstable_[i].lambda > 1e-9 * std::max(1.0, std::abs(unstable_[i].lambda)),
-                        "heat_plate: the unstable eigenvalue {:g} is double (modes ({}, {}) and ({}, {})); "
-                        "it cannot be moved into the ODE as a simple mode: make length_x and length_y "
-                        "differ or lower the reaction",
+    // Closer than 1e-3 (relative), no grid a run can afford tells the two apart.
+    PDEODE_THROW_UNLESS(unstable_[i - 1].lambda - unstable_[i].lambda > 1e-3 * std::max(1.0, std::abs(unstable_[i].lambda)),
+                        "heat_plate: the unstable eigenvalue {:g} is double or nearly so (modes ({}, {}) and ({}, {})); "
+                        "it cannot be moved into the ODE as a simple mode: make pde.parameters.length_x and "
+                        "length_y differ by more than 0.1 % or lower the reaction",
                         unstable_[i].lambda, unstable_[i - 1].j, unstable_[i - 1].k, unstable_[i].j, unstable_[i].k);
   }
   stable_abscissa_ = leading[unstable_.size()].lambda;
@@ -421,8 +425,9 @@ DiscreteSystem HeatPlateModel::Discretize(int resolution) const {
   const double lx = config_.length_x, ly = config_.length_y;
   const double ny_real = std::max(2.0, std::round(resolution * ly / lx));
   PDEODE_THROW_UNLESS((resolution + 1.0) * (ny_real + 1.0) <= kMaxNodes,
-                      "heat_plate: resolution {} gives {} x {} nodes; at most {:g} nodes are supported",
-                      resolution, resolution + 1, ny_real + 1, kMaxNodes);
+                      "heat_plate: pde.resolution {} gives {} x {} nodes (L_y/L_x = {:g}); at most {:g} nodes are "
+                      "supported (the closed loop's dense input rows: 500 x 500 nodes already need 4.4 GB)",
+                      resolution, resolution + 1, ny_real + 1, ly / lx, kMaxNodes);
   const int nx = resolution, ny = static_cast<int>(ny_real);
   const double hx = lx / nx, hy = ly / ny;
   const double a = config_.diffusivity, r = config_.reaction;

@@ -231,14 +231,15 @@ TEST(HeatPlateRefusals, NamesTheKey) {
   refused({{"input_from", "0.5"}, {"input_to", "0.5"}}, "the input segment is empty");
   refused({{"output_from", "0.7"}, {"output_to", "0.2"}}, "the output segment is empty");
   // L_x = L_y: λ_10 = λ_01 = r − π² > 0 is a double unstable eigenvalue.
-  refused({{"reaction", "12"}}, "is double");
+  refused({{"reaction", "12"}}, "is double or nearly so");
+  refused({{"reaction", "50"}, {"length_y", "1.0000001"}}, "is double or nearly so");
   refused({{"reaction", "1000"}}, "more than 16 unstable modes");
   refused({{"output", "point"}, {"output_x", "1"}}, "within 0.1 % of the input edge");
   refused({{"output", "point"}, {"output_x", "0.5"}, {"output_y", "0"}, {"bottom", "dirichlet"}},
           "lies on the dirichlet bottom edge");
   const HeatPlateModel plate = Model({});
   EXPECT_THROW(plate.Discretize(1), InputError);
-  EXPECT_THROW(plate.Discretize(5000), InputError);
+  EXPECT_THROW(plate.Discretize(700), InputError);  // 701 x 701 nodes > 4e5
 }
 
 }  // namespace

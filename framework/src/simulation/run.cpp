@@ -499,6 +499,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
       throw InputError(fmt::format("{}: exists (a plate's run writes this XDMF description of its profiles beside "
                                    "the run file); use --force to overwrite it", xdmf.string()));
     }
+    CheckXdmfWritable(xdmf);
   }
 
   // 4. The run file: header, design, verification, grid; then the trajectory and the metrics.

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <system_error>
 
@@ -75,9 +77,31 @@ void WriteXdmf(const std::filesystem::path& xdmf, const std::filesystem::path& r
   std::error_code error;
   std::filesystem::rename(partial, xdmf, error);
   if (error) {
+    const std::string reason = error.message();
     std::filesystem::remove(partial, error);
-    throw IoError(fmt::format("{}: cannot write the XDMF description ({})", xdmf.string(), error.message()));
+    throw IoError(fmt::format("{}: cannot write the XDMF description ({})", xdmf.string(), reason));
   }
+}
+
+void CheckXdmfWritable(const std::filesystem::path& xdmf) {
+  std::error_code error;
+  const auto status = std::filesystem::symlink_status(xdmf, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+      !std::filesystem::is_symlink(status)) {
+    throw InputError(fmt::format("{}: exists and is not a file; a plate's run writes its XDMF description there",
+                                 xdmf.string()));
+  }
+  // Create and remove the temporary the description is written through: a folder that takes the
+  // run file but not this is found before the run, not after it.
+  const std::filesystem::path partial = xdmf.string() + ".partial";
+  {
+    std::ofstream probe(partial, std::ios::binary | std::ios::trunc);
+    if (!probe) {
+      throw IoError(fmt::format("{}: cannot be written ({}); a plate's run writes its XDMF description there",
+                                partial.string(), std::strerror(errno)));
+    }
+  }
+  std::filesystem::remove(partial, error);
 }
 
 }  // namespace pdeode

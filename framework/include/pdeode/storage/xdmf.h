@@ -16,6 +16,10 @@ namespace pdeode {
 /// The description's path beside `run_file`: its extension replaced by ".xdmf".
 std::filesystem::path XdmfPathFor(const std::filesystem::path& run_file);
 
+/// Before a run: the description can be written at `xdmf` (not a folder, its folder writable).
+/// @throws InputError or IoError naming the path.
+void CheckXdmfWritable(const std::filesystem::path& xdmf);
+
 /// Writes the description of the plate profiles `profiles` of `run_file` at the stored times
 /// `times` on an n_x × n_y grid (written to a temporary name and renamed, so a reader never sees
 /// half a file). @throws IoError when it cannot be written.
