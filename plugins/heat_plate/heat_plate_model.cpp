@@ -49,6 +49,17 @@ Edge Opposite(Edge edge) {
   return edge;
 }
 
+/// The distance of (x, y) from `edge` of the plate (0, l_x) × (0, l_y).
+double DistanceFromEdge(Edge edge, double x, double y, double lx, double ly) {
+  switch (edge) {
+    case Edge::kLeft: return x;
+    case Edge::kRight: return lx - x;
+    case Edge::kBottom: return y;
+    case Edge::kTop: return ly - y;
+  }
+  return 0.0;
+}
+
 const char* KindName(Kind kind) {
   switch (kind) {
     case Kind::kNeumann: return "neumann";
@@ -153,19 +164,15 @@ PlateConfig ConfigFromParameters(const ParameterSet& parameters) {
   }
   // The point's distance from the input edge, as a fraction of the plate across it: the series
   // falls off like e^{−κ_k ν}, too slowly on the input edge itself (and on a Dirichlet edge z = 0).
-  const double across = config.input_edge == Edge::kLeft    ? config.output_x
-                        : config.input_edge == Edge::kRight ? 1.0 - config.output_x
-                        : config.input_edge == Edge::kBottom ? config.output_y
-                                                             : 1.0 - config.output_y;
+  const double across = DistanceFromEdge(config.input_edge, config.output_x, config.output_y, 1.0, 1.0);
   PDEODE_THROW_UNLESS(across >= 1e-3,
                       "heat_plate: the output point ({}, {}) = ({:g}, {:g}) lies within 0.1 % of the input edge, "
                       "where the point value of the series converges too slowly; move it off the edge "
                       "or use output: edge_mean", parameters.Key("output_x"), parameters.Key("output_y"),
                       config.output_x, config.output_y);
   const auto on = [&](Edge edge) {
-    const double at = edge == Edge::kLeft ? config.output_x : edge == Edge::kRight ? 1.0 - config.output_x
-                      : edge == Edge::kBottom ? config.output_y : 1.0 - config.output_y;
-    return at == 0.0 && config.edges[static_cast<std::size_t>(edge)].kind == Kind::kDirichlet;
+    return DistanceFromEdge(edge, config.output_x, config.output_y, 1.0, 1.0) == 0.0 &&
+           config.edges[static_cast<std::size_t>(edge)].kind == Kind::kDirichlet;
   };
   for (const Edge edge : {Edge::kLeft, Edge::kRight, Edge::kBottom, Edge::kTop}) {
     PDEODE_THROW_UNLESS(!on(edge), "heat_plate: the output point ({:g}, {:g}) lies on the dirichlet {} edge, where z = 0",
@@ -191,7 +198,7 @@ HeatPlateModel::HeatPlateModel(PlateConfig config)
     output_place_ = OutputPlace::kPoint;
     const double x = config_.output_x * config_.length_x, y = config_.output_y * config_.length_y;
     side_tau_ = vertical ? y : x;
-    point_nu_ = in == Edge::kLeft ? x : in == Edge::kRight ? config_.length_x - x : in == Edge::kBottom ? y : config_.length_y - y;
+    point_nu_ = DistanceFromEdge(in, x, y, config_.length_x, config_.length_y);
     decay_distance_ = point_nu_;
   } else if (out == in || out == Opposite(in)) {
     output_place_ = out == in ? OutputPlace::kInputEdge : OutputPlace::kOppositeEdge;
@@ -278,14 +285,24 @@ Complex HeatPlateModel::Term(int k, Complex s) const {
   const double beta_opposite = opposite_condition_.beta;
   // ζ_k(ν) = c_k f(L_ν − ν): f satisfies the opposite edge's condition at ξ = 0, and the input
   // edge's −ζ' + β_in ζ = b_k u fixes c_k = b_k u / (f'(L_ν) + β_in f(L_ν)).
+  // f, f' and F = ∫_0^ξ f at one ξ (mantissas, × e^{at.exponent}): Neumann f = cosh μξ,
+  // Dirichlet sinh(μξ)/μ, Robin cosh μξ + β sinh(μξ)/μ.
+  struct Opposite {
+    Complex f, slope, integral;
+  };
+  const auto opposite = [&](const NormalProfile& at) -> Opposite {
+    switch (opposite_condition_.kind) {
+      case Kind::kNeumann: return {at.c, m * at.s, at.s};
+      case Kind::kDirichlet: return {at.s, at.c, at.q};
+      case Kind::kRobin:
+        return {at.c + beta_opposite * at.s, m * at.s + beta_opposite * at.c, at.s + beta_opposite * at.q};
+    }
+    return {};
+  };
   const NormalProfile end = NormalProfile::At(m, length);
-  Complex f, slope;
-  switch (opposite_condition_.kind) {
-    case Kind::kNeumann: f = end.c; slope = m * end.s; break;
-    case Kind::kDirichlet: f = end.s; slope = end.c; break;
-    case Kind::kRobin: f = end.c + beta_opposite * end.s; slope = m * end.s + beta_opposite * end.c; break;
-  }
-  const Complex denominator = slope + input_condition_.beta * f;  // × e^{end.exponent}
+  const Opposite at_end = opposite(end);
+  const Complex f = at_end.f;
+  const Complex denominator = at_end.slope + input_condition_.beta * f;  // × e^{end.exponent}
   const double input = modes.Integral(k, input_low_, input_high_);
   switch (output_place_) {
     case OutputPlace::kInputEdge:
@@ -295,25 +312,13 @@ Complex HeatPlateModel::Term(int k, Complex s) const {
              std::exp(-end.exponent) / denominator;
     case OutputPlace::kPoint: {
       const NormalProfile at = NormalProfile::At(m, length - point_nu_);  // ξ = L_ν − ν
-      Complex value;
-      switch (opposite_condition_.kind) {
-        case Kind::kNeumann: value = at.c; break;
-        case Kind::kDirichlet: value = at.s; break;
-        case Kind::kRobin: value = at.c + beta_opposite * at.s; break;
-      }
-      return input * modes.Value(k, side_tau_) * std::exp(at.exponent - end.exponent) * value / denominator;
+      return input * modes.Value(k, side_tau_) * std::exp(at.exponent - end.exponent) * opposite(at).f / denominator;
     }
     case OutputPlace::kSideEdge: {
       // ∫ ζ_k dν over [ν1, ν2] = c_k (F(L_ν − ν1) − F(L_ν − ν2)), F' = f, F(0) = 0.
       const auto antiderivative = [&](double xi) {
         const NormalProfile at = NormalProfile::At(m, xi);
-        Complex value;
-        switch (opposite_condition_.kind) {
-          case Kind::kNeumann: value = at.s; break;
-          case Kind::kDirichlet: value = at.q; break;
-          case Kind::kRobin: value = at.s + beta_opposite * at.q; break;
-        }
-        return std::exp(at.exponent - end.exponent) * value;
+        return std::exp(at.exponent - end.exponent) * opposite(at).integral;
       };
       const Complex integral = antiderivative(length - output_low_) - antiderivative(length - output_high_);
       return input * modes.Value(k, side_tau_) * integral / (denominator * (output_high_ - output_low_));
