@@ -30,7 +30,7 @@ find_package(ZLIB REQUIRED)                             # run files' chunks comp
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)                # every --json output
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixsparse sunlinsolklu
-             sunnonlinsolfixedpoint)
+             sunlinsolspgmr sunnonlinsolfixedpoint)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 

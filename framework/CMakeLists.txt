@@ -47,9 +47,11 @@ target_link_libraries(pdeode_framework
   PUBLIC Boost::headers Eigen3::Eigen spdlog::spdlog ${CMAKE_DL_LIBS}
   PRIVATE yaml-cpp PkgConfig::MUPARSER hdf5::hdf5 hdf5::hdf5_hl ZLIB::ZLIB Threads::Threads nlohmann_json::nlohmann_json pdeode_warnings
           SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixsparse_shared
-          SUNDIALS::sunlinsolklu_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
+          SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared
+          SUNDIALS::sunnonlinsolfixedpoint_shared)
 
-# KLU (SuiteSparse) directly: the shift-invert spectra of the closed loop (src/analysis/spectrum.cpp).
+# KLU (SuiteSparse) directly: shifted solves with a low-rank update (src/numerics/shifted_low_rank_solver.cpp),
+# for the shift-invert spectra of the closed loop and BDF's Newton matrices.
 find_path(PDEODE_KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(PDEODE_KLU_LIBRARY klu REQUIRED)
 target_include_directories(pdeode_framework PRIVATE ${PDEODE_KLU_INCLUDE_DIR})

@@ -98,7 +98,7 @@ void BindRun(py::module_& module) {
         py::list blocks;
         for (const auto& block : loop.blocks) blocks.append(py::make_tuple(block.name, block.offset, block.size));
         py::dict out;
-        out["A"] = loop.A;
+        out["A"] = loop.A.Assembled();
         out["B"] = loop.B_ex;
         out["U"] = loop.U;
         out["U_ex"] = loop.U_ex;

@@ -63,7 +63,7 @@ Eigen::VectorXcd LoopEigenvalues(const Scenario& scenario, PluginRegistry& regis
                                  simulation::PreparedDesign* prepared_out = nullptr) {
   auto prepared = simulation::PrepareDesign(scenario, registry, QuietLogger());
   const auto loop = simulation::AssembleScenarioLoop(scenario, prepared, registry);
-  const Eigen::VectorXcd eigenvalues = ClosedLoopEigenvalues(loop.A);
+  const Eigen::VectorXcd eigenvalues = ClosedLoopEigenvalues(loop.A.Assembled());
   if (prepared_out != nullptr) *prepared_out = std::move(prepared);
   return eigenvalues;
 }
@@ -89,7 +89,7 @@ Eigen::VectorXcd ObserverEigenvalues(const Scenario& scenario, PluginRegistry& r
   const auto prepared = simulation::PrepareDesign(scenario, registry, QuietLogger());
   const auto loop = simulation::AssembleScenarioLoop(scenario, prepared, registry);
   const Eigen::Index offset = loop.Block("w_hat").offset, size = loop.A.rows() - offset;
-  return ClosedLoopEigenvalues(SparseMatrix(loop.A.block(offset, offset, size, size)));
+  return ClosedLoopEigenvalues(loop.A.DiagonalBlock(offset, size).Assembled());
 }
 
 TEST(BacksteppingScenario, HeatObserverErrorConvergesToTheObserverPoles) {

@@ -57,7 +57,7 @@ simulation::PreparedDesign Prepare(const Scenario& scenario) {
 
 double Abscissa(const Scenario& scenario, const simulation::PreparedDesign& prepared) {
   const auto loop = simulation::AssembleScenarioLoop(scenario, prepared, Registry());
-  return analysis::SpectralAbscissa(analysis::ClosedLoopEigenvalues(analysis::DecisiveMatrix(loop)));
+  return analysis::SpectralAbscissa(analysis::ClosedLoopEigenvalues(analysis::DecisiveMatrix(loop).Assembled()));
 }
 
 TEST(Verification, Example51IsOkWithAbscissaMinusOneHalf) {

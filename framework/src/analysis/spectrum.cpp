@@ -4,7 +4,6 @@
 #include <Spectra/GenEigsRealShiftSolver.h>
 #include <Spectra/GenEigsSolver.h>
 #include <Spectra/MatOp/SparseGenMatProd.h>
-#include <klu.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 #include <stdexcept>
 
 #include "pdeode/core/error.h"
+#include "pdeode/numerics/shifted_low_rank_solver.h"
 
 namespace pdeode::analysis {
 
@@ -35,64 +35,44 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
 
 namespace {
 
-/// y = (A − σI)⁻¹ x for Spectra, by KLU (block triangular form, then AMD on each block): the
-/// loop's few dense rows and columns (a gain times the boundary input, an observer gain times the
-/// output) are ordered last and the factors keep O(nnz) entries. Eigen's SparseLU (Spectra's
-/// own operator) fills in on them: 3 GB at 4·10⁴ states.
+/// y = (A − σI)⁻¹ x for Spectra. KLU orders the loop's few dense rows and columns last (Eigen's
+/// SparseLU, Spectra's own operator, fills in on them: 3 GB at 4·10⁴ states), and a low-rank part
+/// (a plate's gains) never enters the LU at all.
 class ShiftInvert {
  public:
   using Scalar = double;
-  explicit ShiftInvert(const SparseMatrix& a) : a_(a) { klu_defaults(&common_); }
-  ShiftInvert(const ShiftInvert&) = delete;
-  ShiftInvert& operator=(const ShiftInvert&) = delete;
-  ~ShiftInvert() { Release(); }
-  Eigen::Index rows() const { return a_.rows(); }
-  Eigen::Index cols() const { return a_.cols(); }
+  explicit ShiftInvert(const numerics::SparsePlusLowRank& a) : solver_(a) {}
+  Eigen::Index rows() const { return solver_.rows(); }
+  Eigen::Index cols() const { return solver_.rows(); }
   void set_shift(double sigma) {
-    Release();
-    // A sparse sum, not coeffRef: a loop without stored diagonal entries (the wave's [[0, I], ...])
-    // would insert each one into the compressed matrix, O(N) moves apiece.
-    SparseMatrix identity(a_.rows(), a_.cols());
-    identity.setIdentity();
-    shifted_ = a_ - sigma * identity;
-    shifted_.makeCompressed();
-    const int n = static_cast<int>(shifted_.rows());
-    symbolic_ = klu_analyze(n, shifted_.outerIndexPtr(), shifted_.innerIndexPtr(), &common_);
-    if (symbolic_ != nullptr) {
-      numeric_ = klu_factor(shifted_.outerIndexPtr(), shifted_.innerIndexPtr(), shifted_.valuePtr(), symbolic_,
-                            &common_);
-    }
-    if (symbolic_ == nullptr || numeric_ == nullptr || common_.status != KLU_OK) {
-      throw std::invalid_argument(fmt::format("the sparse LU of A - {:g} I failed (KLU status {})", sigma,
-                                              common_.status));
+    try {
+      solver_.Factor(-sigma, 1.0);
+    } catch (const NumericalError& error) {
+      throw std::invalid_argument(error.what());
     }
   }
   void perform_op(const double* x_in, double* y_out) const {
-    const Eigen::Index n = a_.rows();
-    std::copy(x_in, x_in + n, y_out);
-    klu_solve(symbolic_, numeric_, static_cast<int>(n), 1, y_out, &common_);
+    std::copy(x_in, x_in + rows(), y_out);
+    solver_.Solve(y_out);
   }
 
  private:
-  void Release() {
-    if (numeric_ != nullptr) klu_free_numeric(&numeric_, &common_);
-    if (symbolic_ != nullptr) klu_free_symbolic(&symbolic_, &common_);
-  }
-  const SparseMatrix& a_;
-  SparseMatrix shifted_;
-  mutable klu_common common_{};
-  klu_symbolic* symbolic_{nullptr};
-  klu_numeric* numeric_{nullptr};
+  numerics::ShiftedLowRankSolver solver_;
 };
 
 }  // namespace
 
 Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
                                      Eigen::Index dense_limit, std::string* how) {
+  return DecisiveEigenvalues(numerics::SparsePlusLowRank(a), count, shift, dense_limit, how);
+}
+
+Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen::Index count, double shift,
+                                     Eigen::Index dense_limit, std::string* how) {
   const Eigen::Index n = a.rows();
   if (n <= dense_limit) {
     if (how != nullptr) *how = fmt::format("dense: all {} eigenvalues", n);
-    return ClosedLoopEigenvalues(a, dense_limit);
+    return ClosedLoopEigenvalues(a.Assembled(), dense_limit);
   }
   const Eigen::Index nev = std::max<Eigen::Index>(1, std::min(count, n - 2));
   const Eigen::Index ncv = std::min(n, std::max<Eigen::Index>(2 * nev + 1, 30));
@@ -108,7 +88,8 @@ Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, 
           n, nev, shift, dense_limit));
     }
     if (how != nullptr) {
-      *how = fmt::format("shift-invert Arnoldi: the {} eigenvalues nearest to {:g} of {}", nev, shift, n);
+      *how = fmt::format("shift-invert Arnoldi: the {} eigenvalues nearest to {:g} of {}{}", nev, shift, n,
+                         a.rank() > 0 ? fmt::format(" (a rank-{} part by Woodbury)", a.rank()) : "");
     }
     return solver.eigenvalues();
   } catch (const std::invalid_argument& error) {

@@ -124,10 +124,10 @@ std::string Verification::Summary() const {
                      spectrum_method);
 }
 
-SparseMatrix DecisiveMatrix(const simulation::ClosedLoop& loop) {
+numerics::SparsePlusLowRank DecisiveMatrix(const simulation::ClosedLoop& loop) {
   if (loop.role == Role::kActuator || !loop.has_observer) return loop.A;
   const auto& c = loop.controller;
-  return SparseMatrix(loop.A.block(c.offset, c.offset, c.size, c.size));
+  return loop.A.DiagonalBlock(c.offset, c.size);
 }
 
 Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::DesignPromise& promise,
@@ -141,7 +141,7 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
   result.promised_abscissa = promised;
   const double slack = options.tolerance * Scale(promised);
 
-  const SparseMatrix decisive = DecisiveMatrix(loop);
+  const numerics::SparsePlusLowRank decisive = DecisiveMatrix(loop);
   const Eigen::Index count = static_cast<Eigen::Index>(promise.targets.size()) + 12;
   result.eigenvalues =
       DecisiveEigenvalues(decisive, count, DecisiveShift(promised), options.dense_limit, &result.spectrum_method);

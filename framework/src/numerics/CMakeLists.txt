@@ -7,5 +7,7 @@ target_sources(pdeode_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/pole_placement.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/riccati.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/schur_reorder.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shifted_low_rank_solver.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/sparse_plus_low_rank.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/spectral_split.cpp
 )

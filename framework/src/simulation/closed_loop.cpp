@@ -91,7 +91,7 @@ ClosedLoop AssembleClosedLoop(const synthesis::DiscreteCascade& cascade,
   a.Add(0, 0, cascade.A);
   b_ex.Add(0, 0, cascade.B);
   if (realization == nullptr) {
-    loop.A = a.Build();
+    loop.A = numerics::SparsePlusLowRank(a.Build());
     loop.B_ex = b_ex.Build();
     loop.U = SparseMatrix(inputs, size);
     return loop;
@@ -116,9 +116,23 @@ ClosedLoop AssembleClosedLoop(const synthesis::DiscreteCascade& cascade,
   check(input_port, inputs);
 
   // The realization's own dynamics and what it reads of x_p: x_c' = A_c x_c + B_x x_p + B_y y.
-  a.Add(n_p, n_p, r.A);
+  // The products of a gain and a signal map are low-rank terms P Q, the loop's sparse part S.
+  a.Add(n_p, n_p, r.A.sparse);
   if (state_port != nullptr) a.Add(n_p, 0, state_port->B);
-  if (measurement_port != nullptr) a.Add(n_p, 0, SparseMatrix(measurement_port->B * cascade.C));
+  std::vector<std::pair<SparseMatrix, SparseMatrix>> terms;
+  terms.emplace_back(synthesis::Embed(r.A.left, size, r.A.rank(), n_p, 0),
+                     synthesis::Embed(r.A.right, r.A.rank(), size, 0, n_p));
+  if (measurement_port != nullptr) {
+    terms.emplace_back(synthesis::Embed(measurement_port->B, size, cascade.outputs(), n_p, 0),
+                       synthesis::Embed(cascade.C, cascade.outputs(), size, 0, 0));
+  }
+  // A term is folded into S when it at most doubles S's entries.
+  const auto close = [&terms](const SparseMatrix& sparse) {
+    numerics::SparsePlusLowRank closed(sparse);
+    const auto limit = static_cast<double>(sparse.nonZeros());
+    for (const auto& [p, q] : terms) closed.Add(p, q, limit);
+    return closed;
+  };
   for (const auto& block : r.blocks) loop.blocks.push_back({block.name, n_p + block.offset, block.size});
   loop.has_observer = n_c > 0;
 
@@ -133,9 +147,8 @@ ClosedLoop AssembleClosedLoop(const synthesis::DiscreteCascade& cascade,
     u.Add(0, 0, law_on_cascade);
     u.Add(0, n_p, r.C);
     loop.U = u.Build();
-    const SparseMatrix feed = synthesis::Embed(cascade.B, size, inputs, 0, 0);
-    loop.A = SparseMatrix(a.Build() + feed * loop.U);
-    loop.A.makeCompressed();
+    terms.emplace_back(synthesis::Embed(cascade.B, size, inputs, 0, 0), loop.U);
+    loop.A = close(a.Build());
     loop.B_ex = b_ex.Build();
     return loop;
   }
@@ -143,7 +156,7 @@ ClosedLoop AssembleClosedLoop(const synthesis::DiscreteCascade& cascade,
   // An observer: the plant's input is d(t) alone; the observer reads it too; e = w − ŵ.
   PDEODE_DEMAND(r.outputs() == n);
   if (input_port != nullptr) b_ex.Add(n_p, 0, input_port->B);
-  loop.A = a.Build();
+  loop.A = close(a.Build());
   loop.B_ex = b_ex.Build();
   loop.U = SparseMatrix(inputs, size);
   BlockBuilder error(n, size);

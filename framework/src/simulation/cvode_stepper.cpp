@@ -1,11 +1,14 @@
-/// CVODE: BDF with KLU and the exact constant Jacobian (parabolic loops), or Adams–Moulton with
-/// fixed-point iteration (kept for comparison; RK4 is the default for hyperbolic loops).
+/// CVODE: BDF with KLU and the exact constant Jacobian (parabolic loops), or with GMRES and an exact
+/// Woodbury preconditioner when the loop has a low-rank part; or Adams–Moulton with fixed-point
+/// iteration (kept for comparison; RK4 is the default for hyperbolic loops).
 #include <cvode/cvode.h>
 #include <fmt/format.h>
 #include <sunlinsol/sunlinsol_klu.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "pdeode/numerics/shifted_low_rank_solver.h"
 #include "stepper.h"
 
 namespace pdeode::simulation::detail {
@@ -36,15 +39,25 @@ class CvodeStepper final : public Stepper {
     cvode_.reset(CVodeCreate(method_ == Method::kBdf ? CV_BDF : CV_ADAMS, context));
     if (!cvode_) throw IntegrationError("CVodeCreate failed");
     void* memory = cvode_.get();
-    Check(CVodeInit(memory, &LinearRhs::Evaluate, t0, state_.y.get()), "CVodeInit");
-    Check(CVodeSetUserData(memory, &rhs_), "CVodeSetUserData");
+    Check(CVodeInit(memory, &CvodeStepper::Rhs, t0, state_.y.get()), "CVodeInit");
+    Check(CVodeSetUserData(memory, this), "CVodeSetUserData");
     Check(CVodeSetErrHandlerFn(memory, &CvodeStepper::ErrorHandler, this), "CVodeSetErrHandlerFn");
     Check(CVodeSStolerances(memory, options.rtol, options.atol), "CVodeSStolerances");
     Check(CVodeSetMaxNumSteps(memory, options.max_steps_per_output), "CVodeSetMaxNumSteps");
     if (options.max_step > 0) Check(CVodeSetMaxStep(memory, options.max_step), "CVodeSetMaxStep");
 
-    if (method_ == Method::kBdf) {
-      jacobian_.reset(SUNSparseMatrix(n, n, std::max<sunindextype>(rhs_.a.nonZeros(), 1), CSC_MAT, context));
+    if (method_ == Method::kBdf && rhs_.a.rank() > 0) {
+      // I − γ(S + P Q): GMRES on it, preconditioned by its exact inverse at the last setup's γ
+      // (KLU on I − γS, Woodbury for P Q); between setups γ drifts and GMRES makes up the rest.
+      newton_ = std::make_unique<numerics::ShiftedLowRankSolver>(rhs_.a);
+      linear_solver_.reset(SUNLinSol_SPGMR(state_.y.get(), SUN_PREC_LEFT, 0, context));
+      if (!linear_solver_) throw IntegrationError("SUNDIALS SPGMR setup failed");
+      Check(CVodeSetLinearSolver(memory, linear_solver_.get(), nullptr), "CVodeSetLinearSolver");
+      Check(CVodeSetPreconditioner(memory, &CvodeStepper::PreconditionerSetup, &CvodeStepper::PreconditionerSolve),
+            "CVodeSetPreconditioner");
+      Check(CVodeSetJacTimes(memory, nullptr, &CvodeStepper::JacobianTimes), "CVodeSetJacTimes");
+    } else if (method_ == Method::kBdf) {
+      jacobian_.reset(SUNSparseMatrix(n, n, std::max<sunindextype>(rhs_.a.sparse.nonZeros(), 1), CSC_MAT, context));
       linear_solver_.reset(SUNLinSol_KLU(state_.y.get(), jacobian_.get(), context));
       if (!jacobian_ || !linear_solver_) throw IntegrationError("SUNDIALS KLU setup failed");
       // AMD on A + Aᵀ: the closed loop's few dense rows (K Π) and columns (F C) are set aside by
@@ -88,15 +101,50 @@ class CvodeStepper final : public Stepper {
     CVodeGetNumNonlinSolvIters(memory, &stats.nonlinear_iterations);
     CVodeGetLastStep(memory, &stats.last_step);
     if (method_ == Method::kBdf) {
-      CVodeGetNumJacEvals(memory, &stats.jacobian_evaluations);
       CVodeGetNumLinSolvSetups(memory, &stats.linear_setups);
+      if (newton_) {
+        CVodeGetNumLinIters(memory, &stats.linear_iterations);
+      } else {
+        CVodeGetNumJacEvals(memory, &stats.jacobian_evaluations);
+      }
     }
     return stats;
   }
 
  private:
+  static int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    return LinearRhs::Evaluate(t, y, ydot, &static_cast<CvodeStepper*>(user)->rhs_);
+  }
+
+  static int PreconditionerSetup(sunrealtype, N_Vector, N_Vector, sunbooleantype, sunbooleantype* current,
+                                 sunrealtype gamma, void* user) {
+    auto* self = static_cast<CvodeStepper*>(user);
+    *current = SUNTRUE;
+    try {
+      self->newton_->Factor(1.0, -gamma);
+      return 0;
+    } catch (const std::exception& error) {
+      // Recoverable: CVODE retries with a smaller step, so another γ.
+      self->logger_->debug("preconditioner setup at gamma {:.3g}: {}", gamma, error.what());
+      return 1;
+    }
+  }
+
+  static int PreconditionerSolve(sunrealtype, N_Vector, N_Vector, N_Vector r, N_Vector z, sunrealtype, sunrealtype,
+                                 int, void* user) {
+    auto* self = static_cast<CvodeStepper*>(user);
+    N_VScale(1.0, r, z);
+    self->newton_->Solve(N_VGetArrayPointer(z));
+    return 0;
+  }
+
+  static int JacobianTimes(N_Vector v, N_Vector jv, sunrealtype, N_Vector, N_Vector, void* user, N_Vector) {
+    static_cast<CvodeStepper*>(user)->rhs_.a.Apply(N_VGetArrayPointer(v), N_VGetArrayPointer(jv));
+    return 0;
+  }
+
   static int Jacobian(sunrealtype, N_Vector, N_Vector, SUNMatrix jac, void* user, N_Vector, N_Vector, N_Vector) {
-    const auto& a = static_cast<LinearRhs*>(user)->a;
+    const auto& a = static_cast<CvodeStepper*>(user)->rhs_.a.sparse;
     // J = A exactly (the system is linear); copy the CSC arrays.
     sunindextype* pointers = SUNSparseMatrix_IndexPointers(jac);
     sunindextype* indices = SUNSparseMatrix_IndexValues(jac);
@@ -127,6 +175,7 @@ class CvodeStepper final : public Stepper {
   std::unique_ptr<_generic_SUNMatrix, MatrixDeleter> jacobian_;
   std::unique_ptr<_generic_SUNLinearSolver, LinearSolverDeleter> linear_solver_;
   std::unique_ptr<_generic_SUNNonlinearSolver, NonlinearSolverDeleter> nonlinear_solver_;
+  std::unique_ptr<numerics::ShiftedLowRankSolver> newton_;  ///< BDF with a low-rank part
   std::unique_ptr<void, CvodeDeleter> cvode_;
 };
 

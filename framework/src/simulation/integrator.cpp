@@ -29,16 +29,16 @@ std::string SundialsFlagName(char* (*name_of)(long), long flag) {
   return result;
 }
 
-LinearRhs::LinearRhs(const Eigen::SparseMatrix<double>& a_in, const Eigen::SparseMatrix<double>& b_ex_in,
+LinearRhs::LinearRhs(const numerics::SparsePlusLowRank& a_in, const Eigen::SparseMatrix<double>& b_ex_in,
                      Forcing forcing_in)
-    : b_ex(b_ex_in), forcing(std::move(forcing_in)), d(Eigen::VectorXd::Zero(b_ex_in.cols())) {
+    : a(a_in), b_ex(b_ex_in), forcing(std::move(forcing_in)), d(Eigen::VectorXd::Zero(b_ex_in.cols())) {
   // Store the diagonal explicitly (zeros included): CVODE forms I − γJ in place, and a
   // Jacobian pattern without a full diagonal would force a reallocation and a new symbolic
   // factorization at every setup.
   Eigen::SparseMatrix<double> zero_diagonal(a_in.rows(), a_in.cols());
   zero_diagonal.setIdentity();
-  a = a_in + 0.0 * zero_diagonal;
-  a.makeCompressed();
+  a.sparse = a_in.sparse + 0.0 * zero_diagonal;
+  a.sparse.makeCompressed();
 }
 
 int LinearRhs::Evaluate(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
@@ -47,7 +47,7 @@ int LinearRhs::Evaluate(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     const Eigen::Index n = self->a.rows();
     Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), n);
     Eigen::Map<Eigen::VectorXd> dx(N_VGetArrayPointer(ydot), n);
-    dx.noalias() = self->a * x;
+    self->a.Apply(x.data(), dx.data());
     if (self->forcing) {
       self->forcing(t, self->d);
       dx.noalias() += self->b_ex * self->d;
@@ -79,7 +79,7 @@ SerialState::SerialState(const Eigen::VectorXd& x0) : context(new SUNContext), s
 
 }  // namespace detail
 
-LinearOdeIntegrator::LinearOdeIntegrator(const Eigen::SparseMatrix<double>& a,
+LinearOdeIntegrator::LinearOdeIntegrator(const numerics::SparsePlusLowRank& a,
                                          const Eigen::SparseMatrix<double>& b_ex, Forcing forcing,
                                          const Eigen::VectorXd& x0, double t0, const IntegratorOptions& options)
     : t_(t0), size_(a.rows()) {

@@ -315,7 +315,7 @@ class TrajectoryRecorder {
 
 /// The scenario's tolerances, and for RK4 the fixed step at 90 % of its stability limit (capped by
 /// simulation.max_step). When ρ(A) cannot be estimated, the adaptive ERK pair takes over.
-IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, const SparseMatrix& a,
+IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, const numerics::SparsePlusLowRank& a,
                                       const std::shared_ptr<spdlog::logger>& logger) {
   IntegratorOptions options;
   options.method = method;
@@ -326,7 +326,7 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
     double rho = 0.0;
     int reductions = 0;
     const double dt = scenario.simulation.dt_output;
-    options.fixed_step = StableRk4Step(a, dt, &rho, &reductions);
+    options.fixed_step = StableRk4Step(a.Assembled(), dt, &rho, &reductions);
     if (options.fixed_step == 0.0) {
       logger->warn("rk4: no stable step found (the spectral radius of the closed loop could not be estimated, or "
                    "the stability probe kept failing); integrating with the adaptive explicit pair (erk) under "

@@ -31,8 +31,8 @@ std::string SundialsFlagName(char* (*name_of)(long), long flag);
 /// ẋ = A x + B_ex d(t). An exception of d(t) is kept in `pending` (it must not cross SUNDIALS'
 /// C frames) and rethrown by the stepper after the solver call returns.
 struct LinearRhs {
-  LinearRhs(const Eigen::SparseMatrix<double>& a, const Eigen::SparseMatrix<double>& b_ex, Forcing forcing);
-  Eigen::SparseMatrix<double> a;  ///< compressed, with an explicit (possibly zero) diagonal
+  LinearRhs(const numerics::SparsePlusLowRank& a, const Eigen::SparseMatrix<double>& b_ex, Forcing forcing);
+  numerics::SparsePlusLowRank a;  ///< its sparse part compressed, with an explicit (possibly zero) diagonal
   Eigen::SparseMatrix<double> b_ex;
   Forcing forcing;
   Eigen::VectorXd d;

@@ -87,7 +87,12 @@ void WriteRealization(H5File& file, const synthesis::ControllerRealization& real
   file.EnsureGroup(group);
   file.SetAttribute(group, "output", std::string(stored_design::ToString(realization.output)));
   file.SetAttribute(group, "law", realization.law);
-  WriteSparseMatrix(file, group + "/A", realization.A);
+  // A = A_sparse + A_left A_right: the low-rank part is stored factored (an observer's gains).
+  WriteSparseMatrix(file, group + "/A", realization.A.sparse);
+  if (realization.A.rank() > 0) {
+    WriteSparseMatrix(file, group + "/A_left", realization.A.left);
+    WriteSparseMatrix(file, group + "/A_right", realization.A.right);
+  }
   WriteSparseMatrix(file, group + "/C", realization.C);
   std::vector<std::string> blocks;
   for (const auto& block : realization.blocks) blocks.push_back(fmt::format("{} {} {}", block.name, block.offset, block.size));

@@ -96,7 +96,11 @@ ControllerRealization ReadRealization(const H5File& file, std::int64_t max_state
     throw IoError(fmt::format("{}: {}: unknown output '{}'", file.path().string(), group, output));
   }
   realization.law = file.GetStringAttribute(group, "law");
-  realization.A = ReadSparseMatrix(file, group + "/A", max_nonzeros, max_states);
+  realization.A = numerics::SparsePlusLowRank(ReadSparseMatrix(file, group + "/A", max_nonzeros, max_states));
+  if (file.Exists(group + "/A_left") || file.Exists(group + "/A_right")) {
+    realization.A.left = ReadSparseMatrix(file, group + "/A_left", max_nonzeros, max_states);
+    realization.A.right = ReadSparseMatrix(file, group + "/A_right", max_nonzeros, max_states);
+  }
   realization.C = ReadSparseMatrix(file, group + "/C", max_nonzeros, max_states);
   for (const auto& line : SplitLines(file.GetStringAttribute(group, "blocks"))) {
     std::istringstream fields(line);
@@ -128,7 +132,9 @@ ControllerRealization ReadRealization(const H5File& file, std::int64_t max_state
   }
   // The interconnection (simulation/closed_loop.h) checks every size against the cascade; these
   // are the realization's own.
-  const bool consistent = realization.A.rows() == realization.A.cols() && realization.C.cols() == realization.A.rows();
+  const auto& a = realization.A;
+  const bool consistent = a.rows() == a.cols() && realization.C.cols() == a.rows() && a.left.rows() == a.rows() &&
+                          a.right.cols() == a.cols() && a.left.cols() == a.right.rows();
   bool ports = true;
   for (const auto& port : realization.inputs) {
     ports = ports && port.B.rows() == realization.A.rows() && port.D.rows() == realization.C.rows() &&

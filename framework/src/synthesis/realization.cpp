@@ -21,10 +21,12 @@ Eigen::MatrixXd Beside(const Eigen::MatrixXd& left, const Eigen::MatrixXd& right
   return joined;
 }
 
-/// The Luenberger copy A + L C of the cascade, its y-port −L and u-port B. L is (n + N) × p,
-/// dense in general (V L_ζ, Π2 L); L C keeps the sparsity of C's columns: O((n + N) · nnz cols).
-SparseMatrix LuenbergerCopy(const DiscreteCascade& cascade, const SparseMatrix& l) {
-  return SparseMatrix(cascade.A + l * cascade.C);
+/// The Luenberger copy A + L C of the cascade (its y-port is −L, its u-port B). L is (n + N) × p,
+/// dense in general (V L_ζ, Π2 L), so L C has a dense column per entry of C: kept as a rank-p term.
+numerics::SparsePlusLowRank LuenbergerCopy(const DiscreteCascade& cascade, const SparseMatrix& l) {
+  numerics::SparsePlusLowRank copy(cascade.A);
+  copy.Add(l, cascade.C, 0.0);
+  return copy;
 }
 
 }  // namespace
@@ -53,7 +55,7 @@ ControllerRealization StateFeedbackRealization(const Eigen::MatrixXd& k_w, const
   realization.law = std::move(law);
   const Eigen::Index m = k_w.rows();
   const Eigen::Index size = k_w.cols() + k_z.cols();
-  realization.A = SparseMatrix(0, 0);
+  realization.A = numerics::SparsePlusLowRank(SparseMatrix(0, 0));
   realization.C = SparseMatrix(m, 0);
   realization.inputs.push_back({Signal::kCascadeState, SparseMatrix(0, size), ToSparse(Beside(k_w, k_z))});
   return realization;
@@ -70,9 +72,9 @@ ControllerRealization ObserverBasedRealization(const DiscreteCascade& cascade, c
   realization.output = ControllerRealization::Output::kControl;
   realization.law = std::move(law);
   // x̂' = (A + L C + B K) x̂ − L y: the feedback B K has the rows of B (boundary nodes and the
-  // plant's J rows), each as long as K: O((n + nnz(B)) (n + N)) entries.
-  realization.A = SparseMatrix(LuenbergerCopy(cascade, l) + cascade.B * k);
-  realization.A.makeCompressed();
+  // plant's J rows), each as long as K: a rank-m term.
+  realization.A = LuenbergerCopy(cascade, l);
+  realization.A.Add(cascade.B, k, 0.0);
   realization.C = k;
   realization.inputs.push_back({Signal::kMeasurement, SparseMatrix(-l), SparseMatrix(k.rows(), l.cols())});
   realization.blocks = {{"controller_w", 0, n}, {"controller_z", n, big_n}};
@@ -88,7 +90,6 @@ ControllerRealization CascadeObserverRealization(const DiscreteCascade& cascade,
   realization.output = ControllerRealization::Output::kPlantEstimate;
   realization.law = std::move(law);
   realization.A = LuenbergerCopy(cascade, l);
-  realization.A.makeCompressed();
   SparseMatrix select(n, n + big_n);  // ŵ = [I 0] x̂
   for (Eigen::Index i = 0; i < n; ++i) select.insert(i, i) = 1.0;
   select.makeCompressed();

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "pdeode/numerics/sparse_plus_low_rank.h"
 #include "pdeode/pde/operator.h"
 
 namespace pdeode::analysis {
@@ -20,9 +21,12 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
 
 /// The eigenvalues of the sparse A that decide its decay. Up to `dense_limit` states: all of
 /// them (ClosedLoopEigenvalues). Above: the `count` eigenvalues nearest to the real `shift`, by
-/// shift-invert Arnoldi (Spectra, sparse LU of A − shift·I); with `shift` right of every
+/// shift-invert Arnoldi (Spectra; A − shift·I solved by numerics::ShiftedLowRankSolver: a sparse
+/// LU of its sparse part and Woodbury for a low-rank part); with `shift` right of every
 /// eigenvalue that matters, these are the rightmost ones. `how` receives a one-line account.
 /// @throws NumericalError when the factorization or the Arnoldi iteration fails (named).
+Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen::Index count, double shift,
+                                     Eigen::Index dense_limit, std::string* how = nullptr);
 Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
                                      Eigen::Index dense_limit, std::string* how = nullptr);
 

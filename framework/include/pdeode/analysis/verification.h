@@ -62,7 +62,7 @@ struct Verification {
 };
 
 /// The decisive matrix of a loop: the loop (controllers) or the observer block (observers).
-SparseMatrix DecisiveMatrix(const simulation::ClosedLoop& loop);
+numerics::SparsePlusLowRank DecisiveMatrix(const simulation::ClosedLoop& loop);
 
 /// The shift the decisive eigenvalues are computed around for a loop promised to have spectral
 /// abscissa `promised_abscissa` (0 when not finite): right of it by max(1, |promised| / 2). One rule

@@ -7,7 +7,9 @@
 ///  - an observer's plant input is d(t) itself, and it reads y and d; e = w − ŵ;
 ///  - open loop: x = x_p, u = d(t).
 /// No branch per design method: every design arrives as a realization. Assembly is sparse
-/// products only, O(nnz) in time and memory. The simulated cascade may differ from the one the
+/// products only, O(nnz) in time and memory. A gain's term (B K, L C, the feed of u) that would
+/// more than double the loop's sparse part is kept factored in A's low-rank part (a plate's input
+/// segment makes N/2 dense rows of it); the rod's, a boundary node's, is folded. The simulated cascade may differ from the one the
 /// realization was built on (perturb section); it must have the same discrete state size.
 
 #include <Eigen/Dense>
@@ -16,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "pdeode/numerics/sparse_plus_low_rank.h"
 #include "pdeode/pde/operator.h"
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/synthesis/discrete_cascade.h"
@@ -26,7 +29,7 @@ namespace pdeode::simulation {
 using synthesis::StateBlock;
 
 struct ClosedLoop {
-  SparseMatrix A;           ///< n_x × n_x
+  numerics::SparsePlusLowRank A;  ///< n_x × n_x, sparse plus low rank
   SparseMatrix B_ex;        ///< n_x × n_d: how d(t) enters
   SparseMatrix U;           ///< m_u × n_x: the control (actuator) or plant input (sensor), less d
   SparseMatrix U_ex;        ///< m_u × n_d: the part of the input that is d(t)

@@ -3,7 +3,9 @@
 /// Time integration of a linear system  ẋ = A x + B_ex d(t)  with SUNDIALS 6.
 ///  - `kBdf` (CVODE): variable-order BDF with the KLU sparse direct solver and the exact constant
 ///    Jacobian A (evaluated once; CVODE refactors I − γA only when the step size changes enough);
-///    for parabolic problems.
+///    for parabolic problems. When A has a low-rank part (numerics/sparse_plus_low_rank.h), the
+///    Newton systems go to GMRES preconditioned by the exact (I − γA)⁻¹ of the last setup: KLU on
+///    I − γS and Woodbury for the rest, so GMRES converges in one or two iterations.
 ///  - `kRk4` (ARKODE ERKStep): the classical fourth-order Runge–Kutta method at a fixed step, for
 ///    hyperbolic problems, whose step is bounded by the CFL condition, not by stiffness, and where
 ///    BDF's numerical damping would smear the wave. The caller chooses the step (StableRk4Step);
@@ -23,8 +25,10 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "pdeode/core/error.h"
+#include "pdeode/numerics/sparse_plus_low_rank.h"
 
 namespace pdeode::simulation {
 
@@ -50,6 +54,7 @@ struct IntegratorStats {
   long rhs_evaluations{0};
   long jacobian_evaluations{0};
   long linear_setups{0};  ///< factorizations of I − γA (BDF)
+  long linear_iterations{0};  ///< GMRES iterations (BDF on a loop with a low-rank part)
   long error_test_failures{0};
   long nonlinear_iterations{0};  ///< CVODE only
   double last_step{0.0};
@@ -77,9 +82,13 @@ double StableRk4Step(const Eigen::SparseMatrix<double>& a, double dt_output, dou
 
 class LinearOdeIntegrator {
  public:
-  LinearOdeIntegrator(const Eigen::SparseMatrix<double>& a, const Eigen::SparseMatrix<double>& b_ex,
+  LinearOdeIntegrator(const numerics::SparsePlusLowRank& a, const Eigen::SparseMatrix<double>& b_ex,
                       Forcing forcing, const Eigen::VectorXd& x0, double t0,
                       const IntegratorOptions& options);
+  LinearOdeIntegrator(const Eigen::SparseMatrix<double>& a, const Eigen::SparseMatrix<double>& b_ex,
+                      Forcing forcing, const Eigen::VectorXd& x0, double t0,
+                      const IntegratorOptions& options)
+      : LinearOdeIntegrator(numerics::SparsePlusLowRank(a), b_ex, std::move(forcing), x0, t0, options) {}
   ~LinearOdeIntegrator();
   LinearOdeIntegrator(const LinearOdeIntegrator&) = delete;
   LinearOdeIntegrator& operator=(const LinearOdeIntegrator&) = delete;

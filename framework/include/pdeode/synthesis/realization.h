@@ -4,7 +4,7 @@
 /// discrete cascade (synthesis/discrete_cascade.h) and produces the control u (controllers) or
 /// the estimate ŵ (observers),
 ///     x_c' = A_c x_c + Σ B_s s,   out = C_c x_c + Σ D_s s,   s ∈ {x = [w; z_h], y, u_plant},
-/// with sparse blocks. The closed loop is one generic interconnection of the cascade with it
+/// with sparse blocks (A_c with a low-rank part). The closed loop is one generic interconnection of the cascade with it
 /// (simulation/closed_loop.h), whatever method made the design.
 ///
 /// The three shapes the designs use:
@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "pdeode/numerics/sparse_plus_low_rank.h"
 #include "pdeode/synthesis/discrete_cascade.h"
 
 namespace pdeode::synthesis {
@@ -46,7 +47,9 @@ struct ControllerRealization {
   enum class Output { kControl, kPlantEstimate };
   Output output{Output::kControl};  ///< u into the cascade, or ŵ (not fed back)
   std::string law;                  ///< what it realizes, e.g. "Theorem 3.7 output feedback"
-  SparseMatrix A;                   ///< n_c × n_c
+  /// n_c × n_c, a sparse part and the gains' low-rank terms (an observer's L C and B K): the
+  /// interconnection decides which to fold (simulation/closed_loop.h).
+  numerics::SparsePlusLowRank A;
   SparseMatrix C;                   ///< outputs × n_c
   std::vector<RealizationInput> inputs;
   std::vector<StateBlock> blocks;   ///< named ranges of x_c
