@@ -3,6 +3,7 @@ pdeode_add_test(NAME numerics_test SOURCES
   contour_projection_test.cpp
   dense_sylvester_test.cpp
   discrete_sylvester_test.cpp
+  low_rank_test.cpp
   pbh_test.cpp
   pole_placement_test.cpp
   riccati_test.cpp

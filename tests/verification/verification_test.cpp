@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <complex>
@@ -76,6 +77,49 @@ TEST(Verification, Example51IsOkWithAbscissaMinusOneHalf) {
   for (Eigen::Index i = 0; i < verification.eigenvalues.size(); ++i) {
     EXPECT_GT(std::abs(verification.eigenvalues(i)), 0.4) << "eigenvalue " << verification.eigenvalues(i);
   }
+}
+
+/// The loop of a plate scenario at `cells`, which must keep `rank` gain terms factored.
+simulation::ClosedLoop PlateLoop(const std::string& scenario_name, int cells, Eigen::Index rank) {
+  const Scenario scenario = LoadScenario(std::string(PDEODE_SOURCE_DIR) + "/scenarios/" + scenario_name + ".yaml",
+                                         {"pde.resolution=" + std::to_string(cells)});
+  const auto prepared = Prepare(scenario);
+  auto loop = simulation::AssembleScenarioLoop(scenario, prepared, Registry());
+  EXPECT_EQ(loop.A.rank(), rank);
+  return loop;
+}
+
+/// Every computed eigenvalue lies within `tolerance` (relative) of one of `reference`.
+void ExpectAmong(const Eigen::VectorXcd& computed, const Eigen::VectorXcd& reference, double tolerance) {
+  for (Eigen::Index i = 0; i < computed.size(); ++i) {
+    const double nearest = (reference.array() - computed(i)).abs().minCoeff();
+    EXPECT_LT(nearest, tolerance * std::max(1.0, std::abs(computed(i)))) << "eigenvalue " << computed(i);
+  }
+  EXPECT_NEAR(analysis::SpectralAbscissa(computed), analysis::SpectralAbscissa(reference), tolerance);
+}
+
+TEST(Verification, PlateLoopsKeepTheirGainTermsFactoredAndShiftInvertSeesTheAssembledLoop) {
+  // Shift-invert Arnoldi through Woodbury is forced by a dense limit of 0.
+  // RORPack's plate at 24 x 24 cells, state feedback: the input segment's 13 nodes make the feed
+  // of u (13 rows as long as the state) larger than the loop's sparse part: rank 1. Its
+  // eigenvalues near the shift are simple, and the dense spectrum of the assembled loop holds
+  // them to rounding times their condition.
+  const auto rorpack = PlateLoop("heat_plate_rorpack", 24, 1);
+  std::string how;
+  const Eigen::VectorXcd near = analysis::DecisiveEigenvalues(rorpack.A, 18, 0.5, 0, &how);
+  EXPECT_NE(how.find("rank-1 part by Woodbury"), std::string::npos) << how;
+  ExpectAmong(near, analysis::ClosedLoopEigenvalues(rorpack.A.Assembled()), 1e-9);
+  // Example 5.1 through the plate at 48 x 24: B K, L C and the feed of u are kept (rank 3). The
+  // loop holds the poles of K and of L, −0.5, −1, −1.5, twice, 1e-4 apart: such a pair moves
+  // like the square root of a perturbation, so the dense QR of the assembled loop (backward
+  // error ε‖A‖, ‖A‖ ≈ 1e4) places them only to about 1e-4. The reference is the same Arnoldi
+  // with KLU on the assembled loop, the Woodbury solves' only difference; 1e-6 ≈ √ε.
+  const auto ex51 = PlateLoop("heat_plate_ex51", 48, 3);
+  const Eigen::VectorXcd factored = analysis::DecisiveEigenvalues(ex51.A, 18, 0.5, 0, &how);
+  EXPECT_NE(how.find("rank-3 part by Woodbury"), std::string::npos) << how;
+  const Eigen::VectorXcd assembled = analysis::DecisiveEigenvalues(ex51.A.Assembled(), 18, 0.5, 0, &how);
+  EXPECT_EQ(how.find("Woodbury"), std::string::npos) << how;
+  ExpectAmong(factored, assembled, 1e-6);
 }
 
 TEST(Verification, Example51AlongGeneratorScaleMatchesTheProjectedPaperController) {

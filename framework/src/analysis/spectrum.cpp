@@ -53,7 +53,7 @@ class ShiftInvert {
   }
   void perform_op(const double* x_in, double* y_out) const {
     std::copy(x_in, x_in + rows(), y_out);
-    solver_.Solve(y_out);
+    solver_.Solve(y_out, /*refine=*/true);
   }
 
  private:

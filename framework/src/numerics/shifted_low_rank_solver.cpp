@@ -44,6 +44,8 @@ ShiftedLowRankSolver::~ShiftedLowRankSolver() = default;
 void ShiftedLowRankSolver::Factor(double alpha, double beta) {
   klu_->ReleaseNumeric();
   auto& common = klu_->common;
+  alpha_ = alpha;
+  beta_ = beta;
   const int n = static_cast<int>(shifted_.rows());
   Eigen::Map<Eigen::VectorXd> values(shifted_.valuePtr(), shifted_.nonZeros());
   values = beta * s_values_;
@@ -75,14 +77,28 @@ void ShiftedLowRankSolver::Factor(double alpha, double beta) {
   }
 }
 
-void ShiftedLowRankSolver::Solve(double* x) const {
+void ShiftedLowRankSolver::Solve(double* x, bool refine) const {
   PDEODE_DEMAND(klu_->numeric != nullptr);
   const Eigen::Index n = m_.rows();
-  klu_solve(klu_->symbolic, klu_->numeric, static_cast<int>(n), 1, x, &klu_->common);
-  if (m_.rank() == 0) return;
   Eigen::Map<Eigen::VectorXd> y(x, n);
-  const Eigen::VectorXd reduced = capacitance_.solve(m_.right * y);
-  y.noalias() -= z_ * reduced;
+  const auto solve = [&](Eigen::Map<Eigen::VectorXd> v) {
+    klu_solve(klu_->symbolic, klu_->numeric, static_cast<int>(n), 1, v.data(), &klu_->common);
+    if (m_.rank() == 0) return;
+    const Eigen::VectorXd reduced = capacitance_.solve(m_.right * v);
+    v.noalias() -= z_ * reduced;
+  };
+  if (!refine || m_.rank() == 0) {
+    solve(y);
+    return;
+  }
+  const Eigen::VectorXd b = y;
+  solve(y);
+  // r = b − (α I + β M) y; y += (α I + β M)⁻¹ r.
+  Eigen::VectorXd residual(n);
+  m_.Apply(y.data(), residual.data());
+  residual = b - alpha_ * y - beta_ * residual;
+  solve(Eigen::Map<Eigen::VectorXd>(residual.data(), n));
+  y += residual;
 }
 
 }  // namespace pdeode::numerics

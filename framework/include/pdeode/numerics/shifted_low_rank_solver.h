@@ -28,8 +28,10 @@ class ShiftedLowRankSolver {
   /// Factors α I + β M. The sparsity analysis is done once, at the first call.
   /// @throws NumericalError when G is singular to KLU or the capacitance is singular (rcond < 1e-14).
   void Factor(double alpha, double beta);
-  /// x ← (α I + β M)⁻¹ x, for the last factorization.
-  void Solve(double* x) const;
+  /// x ← (α I + β M)⁻¹ x, for the last factorization. Woodbury is accurate to the conditioning
+  /// of G, not of α I + β M: where G is much worse (an eigenvalue of S near −α/β that the
+  /// low-rank part moves away), `refine` adds one step of iterative refinement (one more solve).
+  void Solve(double* x, bool refine = false) const;
   Eigen::Index rows() const { return m_.rows(); }
 
  private:
@@ -39,6 +41,7 @@ class ShiftedLowRankSolver {
   Eigen::VectorXd s_values_;            ///< S's values in shifted_'s pattern
   Eigen::MatrixXd z_;            ///< G⁻¹ β P
   Eigen::PartialPivLU<Eigen::MatrixXd> capacitance_;
+  double alpha_{0.0}, beta_{0.0};
   struct Klu;                    ///< KLU's common, symbolic and numeric objects (klu.h stays private)
   std::unique_ptr<Klu> klu_;
 };
