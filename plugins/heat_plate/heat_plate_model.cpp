@@ -22,10 +22,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr int kReferenceTerms = 1 << 16;
 /// More unstable modes than this are refused: each is moved into the ODE.
 constexpr int kMaxUnstableModes = 16;
-/// (N_x + 1)(N_y + 1) above this is refused before anything is allocated: the control law
-/// reaches the plate through every node of the input segment, so a closed loop has N/2 dense
-/// rows, and at 500 x 500 nodes the design with its verification already needs 4.4 GB
-/// (tools/bench/README.md).
+/// (N_x + 1)(N_y + 1) above this is refused before anything is allocated: at 500 x 500 cells
+/// Example 5.1's output-feedback run takes 8 minutes and 1.35 GB, and the sparse LU's fill
+/// grows faster than the nodes (tools/bench/README.md).
 constexpr double kMaxNodes = 4.0e5;
 
 constexpr const char* kEdgeNames[4] = {"left", "right", "bottom", "top"};
@@ -431,7 +430,7 @@ DiscreteSystem HeatPlateModel::Discretize(int resolution) const {
   const double ny_real = std::max(2.0, std::round(resolution * ly / lx));
   PDEODE_THROW_UNLESS((resolution + 1.0) * (ny_real + 1.0) <= kMaxNodes,
                       "heat_plate: pde.resolution {} gives {} x {} nodes (L_y/L_x = {:g}); at most {:g} nodes are "
-                      "supported (the closed loop's dense input rows: 500 x 500 nodes already need 4.4 GB)",
+                      "supported (a run at 500 x 500 cells with an observer takes 8 minutes and 1.35 GB)",
                       resolution, resolution + 1, ny_real + 1, ly / lx, kMaxNodes);
   const int nx = resolution, ny = static_cast<int>(ny_real);
   const double hx = lx / nx, hy = ly / ny;

@@ -36,6 +36,7 @@ py::dict SummaryDict(const simulation::RunResult& result) {
   integrator["steps"] = result.stats.steps;
   integrator["rhs_evaluations"] = result.stats.rhs_evaluations;
   integrator["linear_setups"] = result.stats.linear_setups;
+  integrator["linear_iterations"] = result.stats.linear_iterations;
   py::dict out;
   out["design_method"] = result.design_method.empty() ? py::object(py::none()) : py::object(py::str(result.design_method));
   out["law"] = result.law.empty() ? py::object(py::none()) : py::object(py::str(result.law));

@@ -126,9 +126,12 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
       std::printf("%-28s %s\n", "verification", result.verification->Summary().c_str());
       for (const auto& finding : result.verification->findings) std::printf("%-28s %s\n", "", finding.c_str());
     }
-    std::printf("%-28s %s, %ld states, %ld steps, %ld RHS, %ld factorizations%s\n", "integrator",
+    std::printf("%-28s %s, %ld states, %ld steps, %ld RHS, %ld factorizations%s%s\n", "integrator",
                 ToString(result.method), static_cast<long>(result.state_size), result.stats.steps,
                 result.stats.rhs_evaluations, result.stats.linear_setups,
+                result.stats.linear_iterations > 0
+                    ? fmt::format(", {} GMRES iterations (low-rank loop)", result.stats.linear_iterations).c_str()
+                    : "",
                 result.fixed_step > 0 ? fmt::format(", fixed step {:.4g}", result.fixed_step).c_str() : "");
     std::printf("%-28s %.3f s design, %.3f s simulation\n", "time", result.design_seconds, result.simulation_seconds);
     const char* tracked = observer ? "|w - w_hat|" : "|w|";

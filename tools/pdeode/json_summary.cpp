@@ -135,7 +135,8 @@ std::string RunJson(const Scenario& scenario, const std::filesystem::path& file,
                           {"states", result.state_size},
                           {"steps", result.stats.steps},
                           {"rhs_evaluations", result.stats.rhs_evaluations},
-                          {"linear_setups", result.stats.linear_setups}};
+                          {"linear_setups", result.stats.linear_setups},
+                          {"linear_iterations", result.stats.linear_iterations}};
   object["output_rows"] = result.output_rows;
   object["design_seconds"] = Number(result.design_seconds);
   object["simulation_seconds"] = Number(result.simulation_seconds);
