@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "pdeode/analysis/robustness.h"
@@ -31,6 +32,50 @@ TEST(MarginSearch, SymmetricQuadratic) {
   EXPECT_NEAR(result.plus, root, options.tolerance);
   EXPECT_NEAR(result.minus, root, options.tolerance);
   EXPECT_NEAR(result.margin(), root, options.tolerance);
+}
+
+// Bisection from the doubling bracket [0.2, 0.4] to 1e-6 takes 18 spectra; regula falsi on a
+// smooth abscissa lands next to the crossing and closes the bracket from the other side.
+TEST(MarginSearch, NarrowsASmoothCrossingInFewSpectra) {
+  MarginOptions options;
+  options.tolerance = 1e-6;
+  const double root = std::sqrt(0.07 - options.threshold);
+  const auto result = SearchMargin([](double delta) { return -0.07 + delta * delta; }, options);
+  for (const double side : {result.plus, result.minus}) {
+    EXPECT_LE(side, root);
+    EXPECT_GT(side, root - options.tolerance);
+  }
+  // 1 nominal + on each side 3 doubling (0.1, 0.2 stable, 0.4 not) and at most 6 narrowing
+  EXPECT_LE(result.evaluations, 19);
+}
+
+// A kink (the rightmost eigenvalue changes branch) and no spectrum at all (NaN) beyond the
+// crossing: the bracket still closes on a stable point within the tolerance.
+TEST(MarginSearch, KinksAndMissingSpectraFallBackToBisection) {
+  MarginOptions options;
+  options.tolerance = 1e-5;
+  const auto kinked = [](double delta) { return std::max(-0.5 + std::abs(delta), 8.0 * (std::abs(delta) - 0.3)); };
+  const auto with_kink = SearchMargin(kinked, options);
+  const double kink_root = 0.3 - options.threshold / 8.0;
+  EXPECT_LE(with_kink.minus, kink_root);
+  EXPECT_GT(with_kink.minus, kink_root - options.tolerance);
+  EXPECT_EQ(with_kink.plus, with_kink.minus);
+  const auto gap = [](double delta) { return std::abs(delta) > 0.23 ? std::nan("") : -1.0; };
+  const auto with_gap = SearchMargin(gap, options);
+  EXPECT_LE(with_gap.plus, 0.23);
+  EXPECT_GT(with_gap.plus, 0.23 - options.tolerance);
+}
+
+TEST(MarginSearch, ConcurrentSidesGiveTheSequentialResult) {
+  MarginOptions options;
+  options.tolerance = 1e-4;
+  const auto abscissa = [](double delta) { return -0.3 + 0.2 * delta * delta + 0.05 * delta; };
+  const auto together = SearchMargin(abscissa, options);
+  options.concurrent = false;
+  const auto alone = SearchMargin(abscissa, options);
+  EXPECT_EQ(together.plus, alone.plus);
+  EXPECT_EQ(together.minus, alone.minus);
+  EXPECT_EQ(together.evaluations, alone.evaluations);
 }
 
 TEST(MarginSearch, CapsAtTheBound) {

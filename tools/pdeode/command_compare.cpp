@@ -73,6 +73,22 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
       compare.output_dir = options->output;
     }
     compare.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
+    // The overlay plots are drawn from the finished run files while the margins are searched.
+    std::unique_ptr<BackgroundPlot> plot;
+    if (!options->no_plot) {
+      compare.on_runs_written = [&](const analysis::Comparison& ran) -> std::function<void()> {
+        std::vector<std::string> arguments;
+        for (const auto& design : ran.designs) {
+          if (!design.file.empty()) arguments.push_back(design.file.string());
+        }
+        if (arguments.empty()) return nullptr;
+        arguments.push_back("-o");
+        arguments.push_back((compare.output_dir / ran.scenario_name).string());
+        plot = std::make_unique<BackgroundPlot>(PlotScriptPath("PDEODE_PLOT_COMPARE_SCRIPT", "plot_compare.py"),
+                                                arguments);
+        return [&plot] { plot->Wait(); };
+      };
+    }
     const auto comparison =
         analysis::CompareDesigns(options->scenario, context.Registry(), compare, GetLogger("pdeode.compare"));
     if (options->json) {
@@ -80,15 +96,6 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
     } else {
       std::fputs(analysis::FormatComparisonMarkdown(comparison).c_str(), stdout);
       std::printf("\nwrote %s and %s\n", comparison.markdown.c_str(), comparison.csv.c_str());
-    }
-    std::vector<std::string> files;
-    for (const auto& design : comparison.designs) {
-      if (!design.file.empty()) files.push_back(design.file.string());
-    }
-    if (!options->no_plot && !files.empty()) {
-      files.push_back("-o");
-      files.push_back((compare.output_dir / comparison.scenario_name).string());
-      RunPlotScript(PlotScriptPath("PDEODE_PLOT_COMPARE_SCRIPT", "plot_compare.py"), files, options->json);
     }
     int complete = 0;
     for (const auto& design : comparison.designs) complete += design.complete() ? 1 : 0;

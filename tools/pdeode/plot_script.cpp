@@ -19,25 +19,45 @@ std::string Python() {
   return "/usr/bin/python3";
 }
 
-/// Runs `argv` and returns its exit status (127 when it cannot be started); `quiet_stdout`: the
-/// child's standard output goes to standard error (stdout carries a JSON summary).
-int Spawn(const std::vector<std::string>& argv_text, bool quiet_stdout) {
+/// Starts `argv` (-1 when it cannot be started); `quiet_stdout`: the child's standard output goes
+/// to standard error (stdout carries a JSON summary or a table still to come).
+pid_t Start(const std::vector<std::string>& argv_text, bool quiet_stdout) {
   std::vector<std::string> copy = argv_text;
   std::vector<char*> argv;
   for (auto& arg : copy) argv.push_back(arg.data());
   argv.push_back(nullptr);
   std::fflush(nullptr);
   const pid_t pid = fork();
-  if (pid < 0) return 127;
   if (pid == 0) {
     if (quiet_stdout) dup2(STDERR_FILENO, STDOUT_FILENO);
     execv(argv[0], argv.data());
     _exit(127);
   }
+  return pid;
+}
+
+/// The exit status of a started child (127 when it could not be started).
+int Finish(pid_t pid) {
+  if (pid < 0) return 127;
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+bool Report(int status, const std::vector<std::string>& argv) {
+  if (status == 0) return true;
+  std::fprintf(stderr,
+               "pdeode: warning: the plot was not drawn (exit status %d; needs python3-h5py and "
+               "python3-matplotlib). Run by hand:\n  %s\n",
+               status, ShellCommand(argv).c_str());
+  return false;
+}
+
+std::vector<std::string> PythonCommand(const std::string& script, const std::vector<std::string>& arguments) {
+  std::vector<std::string> argv{Python(), script};
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  return argv;
 }
 
 }  // namespace
@@ -64,15 +84,21 @@ std::string ShellCommand(const std::vector<std::string>& argv) {
 }
 
 bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments, bool quiet_stdout) {
-  std::vector<std::string> argv{Python(), script};
-  argv.insert(argv.end(), arguments.begin(), arguments.end());
-  const int status = Spawn(argv, quiet_stdout);
-  if (status == 0) return true;
-  std::fprintf(stderr,
-               "pdeode: warning: the plot was not drawn (exit status %d; needs python3-h5py and "
-               "python3-matplotlib). Run by hand:\n  %s\n",
-               status, ShellCommand(argv).c_str());
-  return false;
+  const auto argv = PythonCommand(script, arguments);
+  return Report(Finish(Start(argv, quiet_stdout)), argv);
+}
+
+BackgroundPlot::BackgroundPlot(const std::string& script, const std::vector<std::string>& arguments)
+    : argv_(PythonCommand(script, arguments)), pid_(Start(argv_, /*quiet_stdout=*/true)) {}
+
+BackgroundPlot::~BackgroundPlot() { Wait(); }
+
+bool BackgroundPlot::Wait() {
+  if (!waited_) {
+    drawn_ = Report(Finish(pid_), argv_);
+    waited_ = true;
+  }
+  return drawn_;
 }
 
 }  // namespace pdeode::cli

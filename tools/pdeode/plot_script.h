@@ -18,6 +18,23 @@ std::string PlotScriptPath(const char* environment_variable, const char* script)
 bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments,
                    bool quiet_stdout = false);
 
+/// A plot script drawing while the host goes on (its standard output goes to standard error).
+/// `Wait()` (or the destructor) waits for it and returns what RunPlotScript would.
+class BackgroundPlot {
+ public:
+  BackgroundPlot(const std::string& script, const std::vector<std::string>& arguments);
+  ~BackgroundPlot();
+  BackgroundPlot(const BackgroundPlot&) = delete;
+  BackgroundPlot& operator=(const BackgroundPlot&) = delete;
+  bool Wait();
+
+ private:
+  std::vector<std::string> argv_;
+  int pid_;
+  bool waited_{false};
+  bool drawn_{false};
+};
+
 /// `argv` as one shell-quoted line (for messages).
 std::string ShellCommand(const std::vector<std::string>& argv);
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <mutex>
+#include <utility>
 
 #include "pdeode/analysis/spectrum.h"
 #include "pdeode/analysis/verification.h"
@@ -130,6 +132,14 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
                              : NominalParameter(base, registry, comparison.margin_parameter);
   std::filesystem::create_directories(options.output_dir);
 
+  // The designs that ran, for the margins and /analysis after all runs.
+  struct Completed {
+    std::size_t column;
+    Scenario scenario;
+    simulation::PreparedDesign prepared;
+  };
+  std::vector<Completed> completed;
+  completed.reserve(methods.size());
   for (const std::string& method : methods) {
     std::vector<std::string> overrides = options.overrides;
     overrides.push_back(fmt::format("design.method={}", method));
@@ -173,25 +183,49 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
       continue;
     }
     comparison.tracked_signal = scenario.pde.role == Role::kActuator ? "w" : "error = w - w_hat";
-
-    const Verification& verification = *prepared->verification;
-    const Eigen::VectorXcd& eigenvalues = verification.eigenvalues;
-    result.verdict = verification.verdict;
     // The table's spectrum is that of the simulated (perhaps perturbed) loop, like its trajectory.
     result.spectral_abscissa = -result.metrics.decay_rate_spectrum;
-    if (with_margin && scenario.pde.role == Role::kSensor) {
-      logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
-    } else if (with_margin) {
-      say(fmt::format("{}: robustness margin along {}", method, comparison.margin_parameter));
-      const auto abscissa = [&](double delta) {
-        const Scenario moved = AlongFamily(scenario, comparison.margin_parameter, nominal, delta);
-        return LoopAbscissaLike(simulation::AssembleScenarioLoop(moved, *prepared, registry), verification);
-      };
-      result.margin = SearchMargin(abscissa, comparison.margin_options);
-    }
+    result.verdict = prepared->verification->verdict;
     result.status = "complete";
-    WriteAnalysisOf(result, eigenvalues, comparison);
+    completed.push_back(Completed{comparison.designs.size(), scenario, std::move(*prepared)});
     comparison.designs.push_back(std::move(result));
+  }
+
+  // Every run file is written and closed: a reader (the plot) may have them until /analysis is
+  // added, below, while the margins are searched.
+  std::function<void()> release_files;
+  if (options.on_runs_written) release_files = options.on_runs_written(comparison);
+  const auto released = [&] {
+    if (release_files) std::exchange(release_files, nullptr)();
+  };
+  struct ReleaseOnExit {
+    const decltype(released)& release;
+    ~ReleaseOnExit() { release(); }
+  } release_on_exit{released};
+
+  for (Completed& done : completed) {
+    if (!with_margin) break;
+    DesignColumn& result = comparison.designs[done.column];
+    if (done.scenario.pde.role == Role::kSensor) {
+      logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
+      continue;
+    }
+    say(fmt::format("{}: robustness margin along {}", result.method, comparison.margin_parameter));
+    // Two threads search the two sides; the plugin (which need not be reentrant) is called under
+    // a lock, the spectra run in parallel.
+    std::mutex plugin_calls;
+    const auto abscissa = [&](double delta) {
+      const Scenario moved = AlongFamily(done.scenario, comparison.margin_parameter, nominal, delta);
+      std::unique_lock lock(plugin_calls);
+      const simulation::ClosedLoop loop = simulation::AssembleScenarioLoop(moved, done.prepared, registry);
+      lock.unlock();
+      return LoopAbscissaLike(loop, *done.prepared.verification);
+    };
+    result.margin = SearchMargin(abscissa, comparison.margin_options);
+  }
+  released();
+  for (const Completed& done : completed) {
+    WriteAnalysisOf(comparison.designs[done.column], done.prepared.verification->eigenvalues, comparison);
   }
 
   std::ofstream(comparison.markdown) << FormatComparisonMarkdown(comparison);
@@ -280,7 +314,7 @@ std::string FormatComparisonMarkdown(const Comparison& comparison) {
       "when ‖{0}(t_end)‖ is above it). "
       "Robustness margin: the largest |δ| such that the loop with the nominal controller stays "
       "exponentially stable (spectral abscissa < −{1:g}) for all tried perturbations in [−δ, δ] "
-      "along `{2}` ({3}); bracketed by doubling from 0.1 up to {4:g}, bisected to {5:g}; "
+      "along `{2}` ({3}); bracketed by doubling from 0.1 up to {4:g}, narrowed to {5:g}; "
       "\">=\" means the bound was reached.\n",
       comparison.tracked_signal.empty() ? "w" : comparison.tracked_signal, comparison.margin_options.threshold,
       comparison.margin_parameter,

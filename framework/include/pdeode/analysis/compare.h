@@ -33,6 +33,8 @@ class logger;
 
 namespace pdeode::analysis {
 
+struct Comparison;
+
 struct CompareOptions {
   std::filesystem::path output_dir;          ///< created if missing
   std::vector<std::string> overrides;        ///< `--set` assignments, applied to every design
@@ -41,6 +43,10 @@ struct CompareOptions {
   bool force{false};                         ///< overwrite existing run files and tables
   bool strict{false};                        ///< a design that misses its verification is an error
   std::function<void(const std::string&)> progress;  ///< one line per step
+  /// Called once every design's run file (DesignColumn::file) is written and closed, before the
+  /// robustness margins; the files are the reader's until the function it returns is called,
+  /// before /analysis is added to them (the command draws the overlay plots meanwhile).
+  std::function<std::function<void()>(const Comparison&)> on_runs_written;
 };
 
 /// One design's column.

@@ -8,8 +8,9 @@
 /// parameter p gives p ← p₀ (1 + δ). The loop counts as exponentially stable at δ when the
 /// spectral abscissa of its discretised closed loop is below −threshold. The search brackets
 /// each side by doubling (|δ| = 0.1, 0.2, 0.4, …, up to the bound: `max` above, 1 − 1e-3 below,
-/// where (1 + δ) reaches 0), then bisects to `tolerance`. A stable island beyond the first
-/// unstable bracket point is not looked for.
+/// where (1 + δ) reaches 0), then narrows the bracket to `tolerance` by safeguarded regula falsi
+/// on the abscissa (bisection where that stalls). A stable island beyond the first unstable
+/// bracket point is not looked for. The two sides are searched concurrently.
 
 #include <functional>
 #include <string>
@@ -20,6 +21,7 @@ struct MarginOptions {
   double max{10.0};          ///< largest δ tried above 0
   double tolerance{1e-3};    ///< width of the final bracket in δ
   double threshold{1e-6};    ///< stable: abscissa < −threshold
+  bool concurrent{true};     ///< the side below 0 on a second thread (on a machine with two cores)
 };
 
 struct MarginResult {
@@ -32,7 +34,8 @@ struct MarginResult {
   double margin() const { return std::min(plus, minus); }  ///< the symmetric margin
 };
 
-/// `abscissa(δ)`: the spectral abscissa of the closed loop at δ.
+/// `abscissa(δ)`: the spectral abscissa of the closed loop at δ. With `concurrent` it is called
+/// from two threads at once.
 MarginResult SearchMargin(const std::function<double(double)>& abscissa, const MarginOptions& options);
 
 }  // namespace pdeode::analysis
