@@ -34,8 +34,8 @@ TEST(MarginSearch, SymmetricQuadratic) {
   EXPECT_NEAR(result.margin(), root, options.tolerance);
 }
 
-// Bisection from the doubling bracket [0.2, 0.4] to 1e-6 takes 18 spectra; regula falsi on a
-// smooth abscissa lands next to the crossing and closes the bracket from the other side.
+// Bisection from the doubling bracket [0.2, 0.4] to 1e-6 takes 18 spectra; the ITP step's
+// interpolation on a smooth abscissa takes 6.
 TEST(MarginSearch, NarrowsASmoothCrossingInFewSpectra) {
   MarginOptions options;
   options.tolerance = 1e-6;
@@ -64,6 +64,24 @@ TEST(MarginSearch, KinksAndMissingSpectraFallBackToBisection) {
   const auto with_gap = SearchMargin(gap, options);
   EXPECT_LE(with_gap.plus, 0.23);
   EXPECT_GT(with_gap.plus, 0.23 - options.tolerance);
+}
+
+// A jump (an eigenvalue that appears, as in a partial spectrum) defeats interpolation: ITP then
+// costs at most one spectrum more than bisection. A tolerance below the spacing of doubles ends
+// when the bracket cannot be split any more.
+TEST(MarginSearch, AJumpCostsAtMostBisectionPlusOneAndTinyTolerancesEnd) {
+  MarginOptions options;
+  options.tolerance = 1e-6;
+  const auto jump = [](double delta) { return std::abs(delta) < 0.3 ? -1.0 : 1e-3; };
+  const auto result = SearchMargin(jump, options);
+  EXPECT_LE(result.plus, 0.3);
+  EXPECT_GT(result.plus, 0.3 - options.tolerance * (1 + 1e-9));  // the bracket's width, to rounding
+  const int bisection = static_cast<int>(std::ceil(std::log2(0.2 / options.tolerance)));  // from [0.2, 0.4]
+  EXPECT_LE(result.evaluations, 1 + 2 * (3 + bisection + 1));
+  options.tolerance = 1e-17;
+  const auto tiny = SearchMargin([](double delta) { return std::abs(delta) - 0.3; }, options);
+  EXPECT_LE(tiny.plus, 0.3);
+  EXPECT_NEAR(tiny.plus, 0.3 - options.threshold, 1e-15);
 }
 
 TEST(MarginSearch, ConcurrentSidesGiveTheSequentialResult) {

@@ -73,7 +73,8 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
       compare.output_dir = options->output;
     }
     compare.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
-    // The overlay plots are drawn from the finished run files while the margins are searched.
+    // The overlay plots are drawn from the finished run files while the margins are searched
+    // (the plot's line comes before the table: the table is printed once it is done).
     std::unique_ptr<BackgroundPlot> plot;
     if (!options->no_plot) {
       compare.on_runs_written = [&](const analysis::Comparison& ran) -> std::function<void()> {
@@ -85,7 +86,7 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
         arguments.push_back("-o");
         arguments.push_back((compare.output_dir / ran.scenario_name).string());
         plot = std::make_unique<BackgroundPlot>(PlotScriptPath("PDEODE_PLOT_COMPARE_SCRIPT", "plot_compare.py"),
-                                                arguments);
+                                                arguments, options->json);
         return [&plot] { plot->Wait(); };
       };
     }

@@ -88,8 +88,9 @@ bool RunPlotScript(const std::string& script, const std::vector<std::string>& ar
   return Report(Finish(Start(argv, quiet_stdout)), argv);
 }
 
-BackgroundPlot::BackgroundPlot(const std::string& script, const std::vector<std::string>& arguments)
-    : argv_(PythonCommand(script, arguments)), pid_(Start(argv_, /*quiet_stdout=*/true)) {}
+BackgroundPlot::BackgroundPlot(const std::string& script, const std::vector<std::string>& arguments,
+                               bool quiet_stdout)
+    : argv_(PythonCommand(script, arguments)), pid_(Start(argv_, quiet_stdout)) {}
 
 BackgroundPlot::~BackgroundPlot() { Wait(); }
 

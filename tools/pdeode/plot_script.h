@@ -18,11 +18,11 @@ std::string PlotScriptPath(const char* environment_variable, const char* script)
 bool RunPlotScript(const std::string& script, const std::vector<std::string>& arguments,
                    bool quiet_stdout = false);
 
-/// A plot script drawing while the host goes on (its standard output goes to standard error).
-/// `Wait()` (or the destructor) waits for it and returns what RunPlotScript would.
+/// A plot script drawing while the host goes on (`quiet_stdout` as for RunPlotScript). `Wait()`
+/// (or the destructor) waits for it and returns what RunPlotScript would.
 class BackgroundPlot {
  public:
-  BackgroundPlot(const std::string& script, const std::vector<std::string>& arguments);
+  BackgroundPlot(const std::string& script, const std::vector<std::string>& arguments, bool quiet_stdout);
   ~BackgroundPlot();
   BackgroundPlot(const BackgroundPlot&) = delete;
   BackgroundPlot& operator=(const BackgroundPlot&) = delete;

@@ -132,11 +132,13 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
                              : NominalParameter(base, registry, comparison.margin_parameter);
   std::filesystem::create_directories(options.output_dir);
 
-  // The designs that ran, for the margins and /analysis after all runs.
+  // The designs that ran, for the margins and /analysis after all runs; a design is kept only
+  // while its margin is still to be searched.
   struct Completed {
     std::size_t column;
     Scenario scenario;
-    simulation::PreparedDesign prepared;
+    Eigen::VectorXcd eigenvalues;  // the verification's, for /analysis
+    std::optional<simulation::PreparedDesign> prepared;
   };
   std::vector<Completed> completed;
   completed.reserve(methods.size());
@@ -187,7 +189,9 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
     result.spectral_abscissa = -result.metrics.decay_rate_spectrum;
     result.verdict = prepared->verification->verdict;
     result.status = "complete";
-    completed.push_back(Completed{comparison.designs.size(), scenario, std::move(*prepared)});
+    const bool margin_wanted = with_margin && scenario.pde.role == Role::kActuator;
+    completed.push_back(Completed{comparison.designs.size(), scenario, prepared->verification->eigenvalues,
+                                  margin_wanted ? std::move(prepared) : std::nullopt});
     comparison.designs.push_back(std::move(result));
   }
 
@@ -203,13 +207,21 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
     ~ReleaseOnExit() { release(); }
   } release_on_exit{released};
 
-  for (Completed& done : completed) {
-    if (!with_margin) break;
-    DesignColumn& result = comparison.designs[done.column];
-    if (done.scenario.pde.role == Role::kSensor) {
-      logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
-      continue;
+  std::size_t analysed = 0;  // /analysis is written for completed[0, analysed)
+  const auto write_analysis = [&](std::size_t up_to) {
+    released();
+    for (; analysed < up_to; ++analysed) {
+      const Completed& done = completed[analysed];
+      WriteAnalysisOf(comparison.designs[done.column], done.eigenvalues, comparison);
     }
+  };
+  for (std::size_t i = 0; i < completed.size(); ++i) {
+    Completed& done = completed[i];
+    DesignColumn& result = comparison.designs[done.column];
+    if (with_margin && done.scenario.pde.role == Role::kSensor) {
+      logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
+    }
+    if (!done.prepared) continue;
     say(fmt::format("{}: robustness margin along {}", result.method, comparison.margin_parameter));
     // Two threads search the two sides; the plugin (which need not be reentrant) is called under
     // a lock, the spectra run in parallel.
@@ -217,16 +229,19 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
     const auto abscissa = [&](double delta) {
       const Scenario moved = AlongFamily(done.scenario, comparison.margin_parameter, nominal, delta);
       std::unique_lock lock(plugin_calls);
-      const simulation::ClosedLoop loop = simulation::AssembleScenarioLoop(moved, done.prepared, registry);
+      const simulation::ClosedLoop loop = simulation::AssembleScenarioLoop(moved, *done.prepared, registry);
       lock.unlock();
-      return LoopAbscissaLike(loop, *done.prepared.verification);
+      return LoopAbscissaLike(loop, *done.prepared->verification);
     };
-    result.margin = SearchMargin(abscissa, comparison.margin_options);
+    try {
+      result.margin = SearchMargin(abscissa, comparison.margin_options);
+    } catch (...) {
+      write_analysis(i);  // the designs before this one keep their analysis
+      throw;
+    }
+    done.prepared.reset();
   }
-  released();
-  for (const Completed& done : completed) {
-    WriteAnalysisOf(comparison.designs[done.column], done.prepared.verification->eigenvalues, comparison);
-  }
+  write_analysis(completed.size());
 
   std::ofstream(comparison.markdown) << FormatComparisonMarkdown(comparison);
   std::ofstream(comparison.csv) << FormatComparisonCsv(comparison);

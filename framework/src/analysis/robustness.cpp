@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <future>
+#include <system_error>
 #include <thread>
 
 namespace pdeode::analysis {
@@ -23,37 +24,41 @@ struct Probe {
 
 bool Stable(double f) { return f < 0.0; }  // NaN (no spectrum) is not stability
 
-/// Narrows [good, bad] (f(good) < 0 ≤ f(bad), or f(bad) not finite) to width `tolerance`.
-/// Regula falsi on f with the Illinois weighting (the end kept twice has its f halved), each
-/// trial kept tolerance/2 inside the bracket so that a trial next to the crossing closes it from
-/// the other side; bisection when f(bad) is not finite or three trials did not halve the bracket.
-/// The abscissa is continuous in δ and piecewise smooth (a maximum of eigenvalues' real parts),
-/// so this needs 3 to 5 spectra where bisection from 0.1 to 1e-3 needs 7 to 10.
+/// Narrows [good, bad] (f(good) < 0 ≤ f(bad), or f(bad) not finite) to width `tolerance` by the
+/// ITP method (Oliveira & Takahashi, ACM TOMS 47(1), 2020: interpolate, truncate, project): the
+/// regula falsi point of f, moved toward the midpoint by κ₁ w², then projected into the ball
+/// around the midpoint that keeps the evaluations within one of bisection's. The abscissa is
+/// continuous in δ and piecewise smooth (a maximum of eigenvalues' real parts), and there the
+/// interpolation converges superlinearly (compare_string.yaml: 5 spectra where bisection needs
+/// 8), and never takes more than bisection's count plus one. Where f is not finite (no spectrum)
+/// the step is the midpoint.
 double Narrow(const Probe& f, double sign, double good, double f_good, double bad, double f_bad, double tolerance) {
-  int last_moved = 0;  // +1: the last trial replaced good, −1: bad
-  int since_halved = 0;
-  double width_before = bad - good;
-  while (bad - good > tolerance) {
-    const bool secant = std::isfinite(f_bad) && std::isfinite(f_good) && since_halved < 3;
-    double trial = secant ? good + (bad - good) * (-f_good) / (f_bad - f_good) : 0.5 * (good + bad);
-    trial = std::clamp(trial, good + 0.5 * tolerance, bad - 0.5 * tolerance);
+  if (!(bad - good > tolerance)) return good;
+  const double epsilon = 0.5 * tolerance;
+  const double halvings = std::ceil(std::log2((bad - good) / (2.0 * epsilon)));
+  const double most = halvings + 1.0;  // n₀ = 1 spare evaluation
+  const double kappa1 = 0.2 / (bad - good);
+  // The projection halves the bracket's bound exactly; its rounding (a few ulps of δ) is not a
+  // reason for one more spectrum.
+  const double width = tolerance * (1.0 + 1e-9);
+  for (int j = 0; bad - good > width; ++j) {
+    const double middle = 0.5 * (good + bad);
+    const double radius = epsilon * std::exp2(most - j) - 0.5 * (bad - good);
+    const double shrink = kappa1 * (bad - good) * (bad - good);
+    double falsi = (f_bad * good - f_good * bad) / (f_bad - f_good);
+    if (!std::isfinite(falsi)) falsi = middle;
+    const double toward = middle >= falsi ? 1.0 : -1.0;
+    const double truncated = shrink <= std::abs(middle - falsi) ? falsi + toward * shrink : middle;
+    double trial = std::abs(truncated - middle) <= radius ? truncated : middle - toward * radius;
+    if (!(trial > good && trial < bad)) trial = middle;
+    if (!(trial > good && trial < bad)) break;  // the bracket is a few ulps wide
     const double value = f(sign * trial);
     if (Stable(value)) {
-      if (last_moved == +1) f_bad *= 0.5;
       good = trial;
       f_good = value;
-      last_moved = +1;
     } else {
-      if (last_moved == -1) f_good *= 0.5;
       bad = trial;
       f_bad = value;
-      last_moved = -1;
-    }
-    if (!secant || bad - good <= 0.5 * width_before) {
-      width_before = bad - good;
-      since_halved = 0;
-    } else {
-      ++since_halved;
     }
   }
   return good;
@@ -87,9 +92,15 @@ MarginResult SearchMargin(const std::function<double(double)>& abscissa, const M
   if (result.nominal_stable) {
     const double lower = std::min(options.max, 1.0 - 1e-3);
     const auto minus_side = [&] { return SearchSide(f, f_nominal, -1.0, lower, options.tolerance); };
+    std::future<std::pair<double, bool>> minus;
     if (options.concurrent && std::thread::hardware_concurrency() > 1) {
-      // The two sides are independent: the side below 0 on a second thread.
-      auto minus = std::async(std::launch::async, minus_side);
+      // The two sides are independent: the side below 0 on a second thread, if one starts.
+      try {
+        minus = std::async(std::launch::async, minus_side);
+      } catch (const std::system_error&) {
+      }
+    }
+    if (minus.valid()) {
       std::tie(result.plus, result.plus_capped) = SearchSide(f, f_nominal, +1.0, options.max, options.tolerance);
       std::tie(result.minus, result.minus_capped) = minus.get();
     } else {

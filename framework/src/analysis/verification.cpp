@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
+#include <system_error>
+#include <thread>
 
 #include "pdeode/analysis/spectrum.h"
 #include "pdeode/core/error.h"
@@ -135,16 +138,29 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
   Verification result;
   result.tolerance = options.tolerance;
   result.pde_what = promise.pde_what;
-  result.pde_abscissa = std::isnan(promise.pde_abscissa) ? DiscretePdeAbscissa(pde, options) : promise.pde_abscissa;
+  const numerics::SparsePlusLowRank decisive = DecisiveMatrix(loop);
+  const Eigen::Index count = static_cast<Eigen::Index>(promise.targets.size()) + 12;
+  // Two spectra, the discrete PDE's and the loop's: when the loop's is dense (all eigenvalues,
+  // so the shift, which needs the PDE's abscissa, is not used) the two run at once.
+  std::future<Eigen::VectorXcd> dense_loop;
+  const bool pde_spectrum = std::isnan(promise.pde_abscissa);
+  if (pde_spectrum && decisive.rows() <= options.dense_limit && std::thread::hardware_concurrency() > 1) {
+    try {
+      dense_loop = std::async(std::launch::async, [&] {
+        return DecisiveEigenvalues(decisive, count, 0.0, options.dense_limit, &result.spectrum_method);
+      });
+    } catch (const std::system_error&) {  // no thread: one after the other
+    }
+  }
+  result.pde_abscissa = pde_spectrum ? DiscretePdeAbscissa(pde, options) : promise.pde_abscissa;
   double promised = result.pde_abscissa;
   for (const auto& target : promise.targets) promised = std::max(promised, target.value.real());
   result.promised_abscissa = promised;
   const double slack = options.tolerance * Scale(promised);
 
-  const numerics::SparsePlusLowRank decisive = DecisiveMatrix(loop);
-  const Eigen::Index count = static_cast<Eigen::Index>(promise.targets.size()) + 12;
-  result.eigenvalues =
-      DecisiveEigenvalues(decisive, count, DecisiveShift(promised), options.dense_limit, &result.spectrum_method);
+  result.eigenvalues = dense_loop.valid() ? dense_loop.get()
+                                          : DecisiveEigenvalues(decisive, count, DecisiveShift(promised),
+                                                                options.dense_limit, &result.spectrum_method);
   result.spectral_abscissa = SpectralAbscissa(result.eigenvalues);
 
   // One computed eigenvalue per promised one (a double pole needs two), nearest first.

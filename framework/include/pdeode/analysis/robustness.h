@@ -8,9 +8,9 @@
 /// parameter p gives p ← p₀ (1 + δ). The loop counts as exponentially stable at δ when the
 /// spectral abscissa of its discretised closed loop is below −threshold. The search brackets
 /// each side by doubling (|δ| = 0.1, 0.2, 0.4, …, up to the bound: `max` above, 1 − 1e-3 below,
-/// where (1 + δ) reaches 0), then narrows the bracket to `tolerance` by safeguarded regula falsi
-/// on the abscissa (bisection where that stalls). A stable island beyond the first unstable
-/// bracket point is not looked for. The two sides are searched concurrently.
+/// where (1 + δ) reaches 0), then narrows the bracket to `tolerance` by the ITP method on the
+/// abscissa (regula falsi, truncated and projected: at most one spectrum more than bisection).
+/// A stable island beyond the first unstable bracket point is not looked for. The two sides are searched concurrently.
 
 #include <functional>
 #include <string>
