@@ -189,7 +189,8 @@ TEST(DiskFull, ARunOntoAFullDiskFailsCleanlyAndNothingClaimsCompleteness) {
   for (const char* resolution : {"700", "900"}) {
     const auto file = scratch / "tiny" / "run.h5";
     fs::remove(file);
-    const CliResult result = RunCli({"run", Ex51(), "-o", file.string(), "--set", std::string("pde.resolution=") + resolution});
+    const CliResult result = RunCli({"run", Ex51(), "-o", file.string(), "--set", std::string("pde.resolution=") + resolution,
+                                     "--set", "storage.compression=deflate"});
     EXPECT_EQ(result.exit_code, 2) << resolution << ": " << result.err;
     const auto errors = LinesStartingWith(result.err, "pdeode: error:");
     ASSERT_EQ(errors.size(), 1u) << result.err;
@@ -245,7 +246,8 @@ TEST(ReaderMessages, TheyPointWhereTheMistakeIs) {
 }
 
 TEST(DiskFull, ABatchOntoAFullDiskRecordsFailuresAndNoFileClaimsWhatItLacks) {
-  // The sweep of compare_heat_dirichlet writes 8.5 MB in 14 runs; the disk holds 3 MB.
+  // The sweep of compare_heat_dirichlet writes more than 8.5 MB in 14 runs (8.5 MB deflated); the
+  // disk holds 3 MB.
   const ScratchDir scratch;
   const TinyDisk disk(scratch / "tiny");
   if (!disk.mounted()) GTEST_SKIP() << "needs root to mount a tmpfs";

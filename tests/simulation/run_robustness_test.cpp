@@ -207,8 +207,8 @@ int FilterCount(const fs::path& file, const std::string& dataset) {
 TEST(Storage, UncompressedRunStoresTheSameNumbers) {
   const ScratchDir scratch;
   const auto packed = scratch / "packed.h5", plain = scratch / "plain.h5";
-  RunOk(Ex51(), packed, {"pde.resolution=50", "simulation.t_end=5"});
-  RunOk(Ex51(), plain, {"pde.resolution=50", "simulation.t_end=5", "storage.compression=none"});
+  RunOk(Ex51(), packed, {"pde.resolution=50", "simulation.t_end=5", "storage.compression=deflate"});
+  RunOk(Ex51(), plain, {"pde.resolution=50", "simulation.t_end=5"});  // none is the default
   EXPECT_EQ(FilterCount(packed, "/trajectory/z/z"), 2);
   EXPECT_EQ(FilterCount(plain, "/trajectory/z/z"), 0);
   const H5File a(packed, H5File::Mode::kReadOnly), b(plain, H5File::Mode::kReadOnly);

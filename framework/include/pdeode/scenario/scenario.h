@@ -131,10 +131,11 @@ struct PerturbSection {
 
 /// `storage:` — how a run file stores its trajectory (docs/hdf5-layout.md).
 struct StorageSection {
-  /// `deflate`: byte shuffle + deflate level 1 (measured: 20 % smaller and 20 % faster than deflate
-  /// alone on Example 5.1's profiles); `none`: uncompressed, the fastest to write.
+  /// `none` (default): uncompressed, written at no measurable cost; `deflate`: byte shuffle +
+  /// deflate level 1 (20 % smaller and 20 % faster than deflate alone on Example 5.1's profiles),
+  /// files 1.5 to 1.7 times smaller for about twice the integration's CPU time (docs/integrators.md).
   enum class Compression { kDeflate, kNone };
-  Compression compression{Compression::kDeflate};
+  Compression compression{Compression::kNone};
   /// `profiles.every`: the PDE profiles are stored at every k-th output row (t, w, u, y at all).
   long long profile_every{1};
   /// `profiles.nodes`: `all` (0), `none` (−1), or a count c ≥ 2: every s-th node with
