@@ -6,6 +6,7 @@
 
 
 #include "pdeode/core/logging.h"
+#include "serial_vector_ops.h"
 #include "stepper.h"
 
 namespace pdeode::simulation {
@@ -74,6 +75,7 @@ SerialState::SerialState(const Eigen::VectorXd& x0) : context(new SUNContext), s
   }
   y.reset(N_VNew_Serial(static_cast<sunindextype>(size), *context));
   if (!y) throw IntegrationError("N_VNew_Serial failed");
+  UseEigenKernels(y.get());  // before any solver clones it
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y.get()), size) = x0;
 }
 
