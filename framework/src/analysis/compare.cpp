@@ -199,47 +199,40 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
   // added, below, while the margins are searched.
   std::function<void()> release_files;
   if (options.on_runs_written) release_files = options.on_runs_written(comparison);
-  const auto released = [&] {
-    if (release_files) std::exchange(release_files, nullptr)();
-  };
-  struct ReleaseOnExit {
-    const decltype(released)& release;
-    ~ReleaseOnExit() { release(); }
-  } release_on_exit{released};
-
   std::size_t analysed = 0;  // /analysis is written for completed[0, analysed)
   const auto write_analysis = [&](std::size_t up_to) {
-    released();
+    if (release_files) std::exchange(release_files, nullptr)();
     for (; analysed < up_to; ++analysed) {
       const Completed& done = completed[analysed];
       WriteAnalysisOf(comparison.designs[done.column], done.eigenvalues, comparison);
     }
   };
-  for (std::size_t i = 0; i < completed.size(); ++i) {
-    Completed& done = completed[i];
-    DesignColumn& result = comparison.designs[done.column];
-    if (with_margin && done.scenario.pde.role == Role::kSensor) {
-      logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
-    }
-    if (!done.prepared) continue;
-    say(fmt::format("{}: robustness margin along {}", result.method, comparison.margin_parameter));
-    // Two threads search the two sides; the plugin (which need not be reentrant) is called under
-    // a lock, the spectra run in parallel.
-    std::mutex plugin_calls;
-    const auto abscissa = [&](double delta) {
-      const Scenario moved = AlongFamily(done.scenario, comparison.margin_parameter, nominal, delta);
-      std::unique_lock lock(plugin_calls);
-      const simulation::ClosedLoop loop = simulation::AssembleScenarioLoop(moved, *done.prepared, registry);
-      lock.unlock();
-      return LoopAbscissaLike(loop, *done.prepared->verification);
-    };
-    try {
+  std::size_t searched = 0;
+  try {
+    for (; searched < completed.size(); ++searched) {
+      Completed& done = completed[searched];
+      DesignColumn& result = comparison.designs[done.column];
+      if (with_margin && done.scenario.pde.role == Role::kSensor) {
+        logger->info("no robustness margin for an observer: its error dynamics use the nominal PDE copy");
+      }
+      if (!done.prepared) continue;
+      say(fmt::format("{}: robustness margin along {}", result.method, comparison.margin_parameter));
+      // Two threads search the two sides; the plugin (which need not be reentrant) is called
+      // under a lock, the spectra run in parallel.
+      std::mutex plugin_calls;
+      const auto abscissa = [&](double delta) {
+        const Scenario moved = AlongFamily(done.scenario, comparison.margin_parameter, nominal, delta);
+        std::unique_lock lock(plugin_calls);
+        const simulation::ClosedLoop loop = simulation::AssembleScenarioLoop(moved, *done.prepared, registry);
+        lock.unlock();
+        return LoopAbscissaLike(loop, *done.prepared->verification);
+      };
       result.margin = SearchMargin(abscissa, comparison.margin_options);
-    } catch (...) {
-      write_analysis(i);  // the designs before this one keep their analysis
-      throw;
+      done.prepared.reset();
     }
-    done.prepared.reset();
+  } catch (...) {
+    write_analysis(searched);  // the plot is waited for; the designs before this one keep their analysis
+    throw;
   }
   write_analysis(completed.size());
 

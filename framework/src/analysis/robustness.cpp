@@ -100,13 +100,8 @@ MarginResult SearchMargin(const std::function<double(double)>& abscissa, const M
       } catch (const std::system_error&) {
       }
     }
-    if (minus.valid()) {
-      std::tie(result.plus, result.plus_capped) = SearchSide(f, f_nominal, +1.0, options.max, options.tolerance);
-      std::tie(result.minus, result.minus_capped) = minus.get();
-    } else {
-      std::tie(result.plus, result.plus_capped) = SearchSide(f, f_nominal, +1.0, options.max, options.tolerance);
-      std::tie(result.minus, result.minus_capped) = minus_side();
-    }
+    std::tie(result.plus, result.plus_capped) = SearchSide(f, f_nominal, +1.0, options.max, options.tolerance);
+    std::tie(result.minus, result.minus_capped) = minus.valid() ? minus.get() : minus_side();
   }
   result.evaluations = evaluations.load();
   return result;
