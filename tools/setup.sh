@@ -25,6 +25,7 @@ packages=(
   libmuparser-dev          # expressions in scenario files
   nlohmann-json3-dev       # --json output
   libspectra-dev           # sparse eigenvalues
+  liblapacke-dev libopenblas0-pthread  # dense eigenvalues (dgeev), OpenBLAS as the LAPACK
   libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-h5py python3-matplotlib
   python3-xarray python3-h5netcdf  # run files opened as xarray Datasets (pdeode.open_run)

@@ -1,6 +1,7 @@
 # Unit tests of framework/include/pdeode/numerics (owned with that folder).
 pdeode_add_test(NAME numerics_test SOURCES
   contour_projection_test.cpp
+  dense_eigenvalues_test.cpp
   dense_sylvester_test.cpp
   discrete_sylvester_test.cpp
   low_rank_test.cpp

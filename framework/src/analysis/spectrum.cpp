@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "pdeode/core/error.h"
+#include "pdeode/numerics/dense_eigenvalues.h"
 #include "pdeode/numerics/shifted_low_rank_solver.h"
 
 namespace pdeode::analysis {
@@ -24,13 +25,11 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
         a.rows(), max_size));
   }
   if (a.rows() == 0) return {};
-  const Eigen::MatrixXd dense(a);
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(dense, false);
-  if (solver.info() != Eigen::Success) {
-    throw NumericalError(fmt::format("the closed-loop spectrum ({} states): the dense eigenvalue "
-                                     "iteration did not converge", a.rows()));
+  try {
+    return numerics::DenseEigenvalues(Eigen::MatrixXd(a));
+  } catch (const NumericalError& error) {
+    throw NumericalError(fmt::format("the closed-loop spectrum: {}", error.what()));
   }
-  return solver.eigenvalues();
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "pdeode/core/error.h"
+#include "pdeode/numerics/dense_eigenvalues.h"
 #include "pdeode/pde/contract.h"
 // The mode check uses the designs' own projection onto the unstable modes (DesignPde), so it
 // checks what the designs will use, not a second implementation of it.
@@ -226,13 +227,12 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   // 3 and 5 need the spectrum of A_h; dense, which is fine at conformance resolutions.
   std::vector<Eigen::VectorXcd> spectra;
   for (const auto& system : systems) {
-    Eigen::EigenSolver<Eigen::MatrixXd> solver(Eigen::MatrixXd(system.A), false);
-    if (solver.info() != Eigen::Success) {
-      Fail(&report, fmt::format("spectrum: the dense eigensolver did not converge on A_h ({} states)",
-                                system.A.rows()));
+    try {
+      spectra.push_back(numerics::DenseEigenvalues(Eigen::MatrixXd(system.A)));
+    } catch (const Error& error) {
+      Fail(&report, fmt::format("spectrum of A_h ({} states): {}", system.A.rows(), error.what()));
       return report;
     }
-    spectra.push_back(solver.eigenvalues());
   }
   const auto nearest = [](const Eigen::VectorXcd& spectrum, Complex target, Eigen::Index* where) {
     double best = std::numeric_limits<double>::infinity();

@@ -12,8 +12,8 @@
 
 namespace pdeode::analysis {
 
-/// All eigenvalues of the sparse A, by a dense real Schur decomposition (LAPACK-free Eigen).
-/// O(S³): about 0.1 s at S = 400 and 5 s at S = 1500 on one core; refused above `max_size`
+/// All eigenvalues of the sparse A, densely (numerics::DenseEigenvalues, LAPACK's dgeev).
+/// O(S³): about 0.04 s at S = 400 on one core with OpenBLAS; refused above `max_size`
 /// because a partial (Arnoldi) spectrum cannot certify the rightmost eigenvalue of these
 /// non-normal, stiff matrices.
 /// @throws InputError when A is larger than `max_size` (lower pde.resolution).
