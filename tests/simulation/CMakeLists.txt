@@ -15,7 +15,8 @@ add_dependencies(simulation_test diffusion damped_wave transport pdeode_cli)
 pdeode_add_test(NAME metrics_test SOURCES metrics_test.cpp)
 
 # The explicit integrators (RK4 at its stable step, the adaptive ERK pair) on closed forms.
-pdeode_add_test(NAME integrator_test SOURCES integrator_test.cpp bdf_low_rank_test.cpp serial_kernels_test.cpp)
+pdeode_add_test(NAME integrator_test SOURCES integrator_test.cpp bdf_low_rank_test.cpp serial_kernels_test.cpp
+                characteristic_test.cpp)
 # The kernel test calls SUNDIALS' own serial vector operations for its reference values.
 target_link_libraries(integrator_test PRIVATE SUNDIALS::nvecserial_shared)
 

@@ -252,12 +252,13 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
   simulation.integrator_at = node.Locate();
   if (auto value = node.Optional("integrator")) {
     simulation.integrator_at = value->Locate();
-    const std::string name = value->AsChoice({"auto", "bdf", "rk4", "erk", "adams"});
-    simulation.integrator = name == "auto"  ? SimulationSection::Integrator::kAuto
-                            : name == "bdf" ? SimulationSection::Integrator::kBdf
-                            : name == "rk4" ? SimulationSection::Integrator::kRk4
-                            : name == "erk" ? SimulationSection::Integrator::kErk
-                                            : SimulationSection::Integrator::kAdams;
+    const std::string name = value->AsChoice({"auto", "bdf", "rk4", "erk", "adams", "characteristic"});
+    simulation.integrator = name == "auto"    ? SimulationSection::Integrator::kAuto
+                            : name == "bdf"   ? SimulationSection::Integrator::kBdf
+                            : name == "rk4"   ? SimulationSection::Integrator::kRk4
+                            : name == "erk"   ? SimulationSection::Integrator::kErk
+                            : name == "adams" ? SimulationSection::Integrator::kAdams
+                                              : SimulationSection::Integrator::kCharacteristic;
   }
   if (auto value = node.Optional("loop")) {
     simulation.loop = value->AsChoice({"closed", "open"}) == "closed" ? SimulationSection::Loop::kClosed
@@ -424,6 +425,7 @@ const char* ToString(SimulationSection::Integrator integrator) {
     case SimulationSection::Integrator::kAdams: return "adams";
     case SimulationSection::Integrator::kErk: return "erk";
     case SimulationSection::Integrator::kRk4: return "rk4";
+    case SimulationSection::Integrator::kCharacteristic: return "characteristic";
   }
   return "?";
 }

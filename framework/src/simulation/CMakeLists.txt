@@ -1,6 +1,7 @@
 # Closed-loop assembly, SUNDIALS integration, streamed HDF5 runs; see framework/include/pdeode/simulation.
 target_sources(pdeode_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/characteristic_stepper.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cvode_stepper.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/erk_stepper.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/integrator.cpp

@@ -17,6 +17,7 @@ const char* ToString(Method method) {
     case Method::kAdams: return "adams";
     case Method::kErk: return "erk";
     case Method::kRk4: return "rk4";
+    case Method::kCharacteristic: return "characteristic";
   }
   return "?";
 }
@@ -86,6 +87,10 @@ LinearOdeIntegrator::LinearOdeIntegrator(const numerics::SparsePlusLowRank& a,
                                          const Eigen::VectorXd& x0, double t0, const IntegratorOptions& options)
     : t_(t0), size_(a.rows()) {
   detail::LinearRhs rhs(a, b_ex, std::move(forcing));
+  if (options.method == Method::kCharacteristic) {
+    stepper_ = detail::MakeCharacteristicStepper(std::move(rhs), x0, t0, options);
+    return;
+  }
   const bool explicit_rk = options.method == Method::kErk || options.method == Method::kRk4;
   auto logger = GetLogger(explicit_rk ? "pdeode.arkode" : "pdeode.cvode");
   stepper_ = explicit_rk ? detail::MakeErkStepper(std::move(rhs), x0, t0, options, logger)

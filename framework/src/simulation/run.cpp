@@ -86,6 +86,7 @@ Method ChooseMethod(const Scenario& scenario, StiffnessClass stiffness) {
     case SimulationSection::Integrator::kAdams: return Method::kAdams;
     case SimulationSection::Integrator::kErk: return Method::kErk;
     case SimulationSection::Integrator::kRk4: return Method::kRk4;
+    case SimulationSection::Integrator::kCharacteristic: return Method::kCharacteristic;
     case SimulationSection::Integrator::kAuto: break;
   }
   return stiffness == StiffnessClass::kParabolic ? Method::kBdf : Method::kRk4;
@@ -315,10 +316,38 @@ class TrajectoryRecorder {
 
 /// The scenario's tolerances, and for RK4 the fixed step at 90 % of its stability limit (capped by
 /// simulation.max_step). When ρ(A) cannot be estimated, the adaptive ERK pair takes over.
-IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, const numerics::SparsePlusLowRank& a,
+IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, const ClosedLoop& loop,
                                       const std::shared_ptr<spdlog::logger>& logger) {
+  const numerics::SparsePlusLowRank& a = loop.A;
   IntegratorOptions options;
   options.method = method;
+  // A hyperbolic loop left to `auto` is stepped along its characteristics when its PDE blocks are
+  // transport lines (exact for the delay, O(N) a step); otherwise by RK4.
+  const bool automatic = scenario.simulation.integrator == SimulationSection::Integrator::kAuto;
+  if (method == Method::kCharacteristic || (automatic && method == Method::kRk4)) {
+    for (const auto& block : loop.blocks) {
+      if (block.name == "z" || block.name == "z_hat" || block.name == "controller_z") {
+        options.lines.push_back({block.offset, block.size});
+      }
+    }
+    std::string obstacle;
+    const double step = CharacteristicStep(a, loop.B_ex, options.lines, &obstacle);
+    if (step > 0.0) {
+      options.method = Method::kCharacteristic;
+      options.fixed_step = step;
+      logger->info("characteristic: step h/c = {:.6g} ({:.6g} per output), {} line(s), {} other state(s)", step,
+                   scenario.simulation.dt_output / step, options.lines.size(),
+                   a.rows() - [&] { Eigen::Index n = 0; for (const auto& l : options.lines) n += l.size; return n; }());
+      return options;
+    }
+    if (method == Method::kCharacteristic) {
+      scenario.simulation.integrator_at.Fail(fmt::format(
+          "integrator characteristic steps transport lines (uniform first-order upwind, pde.parameters.scheme: "
+          "upwind1 for the transport plugin); this loop has none: {}", obstacle));
+    }
+    logger->debug("characteristic stepping does not apply ({}); rk4", obstacle);
+    options.lines.clear();
+  }
   options.rtol = scenario.simulation.rtol;
   options.atol = scenario.simulation.atol;
   options.max_step = scenario.simulation.max_step;
@@ -442,7 +471,7 @@ double SimulatedDecayRate(const Scenario& scenario, const PreparedDesign& prepar
 
 RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const IntegratorOptions& integrator) {
   return RunHeader{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin,
-                   ToString(integrator.method), integrator.method == Method::kRk4 ? integrator.fixed_step : 0.0,
+                   ToString(integrator.method), integrator.method == Method::kRk4 || integrator.method == Method::kCharacteristic ? integrator.fixed_step : 0.0,
                    scenario.storage.compression == StorageSection::Compression::kDeflate, scenario.name};
 }
 
@@ -483,9 +512,10 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
       simulated.profiles.empty() ? StoredNodes{} : StoredProfileNodes(simulated, scenario.storage.profile_nodes);
   RefuseOversizedOutput(scenario, loop, simulated, stored_nodes.index.size(), options.max_output_bytes);
   const IntegratorOptions integrator =
-      IntegratorOptionsOf(scenario, ChooseMethod(scenario, prepared.pde->info().stiffness), loop.A, logger);
+      IntegratorOptionsOf(scenario, ChooseMethod(scenario, prepared.pde->info().stiffness), loop, logger);
   result.method = integrator.method;
-  result.fixed_step = integrator.method == Method::kRk4 ? integrator.fixed_step : 0.0;
+  result.fixed_step =
+      integrator.method == Method::kRk4 || integrator.method == Method::kCharacteristic ? integrator.fixed_step : 0.0;
 
   // A plate's profiles get an XDMF description beside the run file (written once it is complete).
   const bool plate_profiles = stored_nodes.axes.size() == 2 && !stored_nodes.index.empty();

@@ -105,7 +105,7 @@ inline constexpr double kMaxOutputTimes = 1e7;
 
 /// `simulation:` — how `pdeode run` integrates the closed loop.
 struct SimulationSection {
-  enum class Integrator { kAuto, kBdf, kRk4, kErk, kAdams };
+  enum class Integrator { kAuto, kBdf, kRk4, kErk, kAdams, kCharacteristic };
   enum class Loop { kClosed, kOpen };
   double t_end{20.0};
   double dt_output{0.05};

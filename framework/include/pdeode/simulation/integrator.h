@@ -13,6 +13,10 @@
 ///  - `kErk` (ARKODE ERKStep): the adaptive Dormand–Prince 5(4) pair under rtol/atol. On a wave
 ///    the tolerance makes it resolve every discrete mode in time, the unphysical fastest ones too:
 ///    about 10 times the steps of `kRk4` on Example 5.2 (docs/integrators.md).
+///  - `kCharacteristic`: transport lines stepped along their characteristics, a shift at
+///    Courant number 1 (exact for the delay), and the rest of the loop solved exactly over each
+///    step against the lines' values, linear in time (framework/src/simulation/characteristic_stepper.cpp).
+///    Only for loops whose PDE blocks are uniform first-order upwind lines (CharacteristicStep).
 ///  - `kAdams` (CVODE): Adams–Moulton with fixed-point iteration; the hyperbolic choice before
 ///    RK4, kept for comparison (its order-12 history costs more per step than the RHS does).
 /// Every SUNDIALS handle is owned RAII; no exception crosses a C callback (it is stored and
@@ -26,6 +30,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "pdeode/core/error.h"
 #include "pdeode/numerics/sparse_plus_low_rank.h"
@@ -37,15 +42,22 @@ class IntegrationError : public Error {
   using Error::Error;
 };
 
-enum class Method { kBdf, kAdams, kErk, kRk4 };
+enum class Method { kBdf, kAdams, kErk, kRk4, kCharacteristic };
 const char* ToString(Method method);
+
+/// A contiguous range of loop states (a PDE block).
+struct StateRange {
+  Eigen::Index offset{0};
+  Eigen::Index size{0};
+};
 
 struct IntegratorOptions {
   Method method{Method::kBdf};
   double rtol{1e-8};
   double atol{1e-10};
   double max_step{0.0};  ///< 0: no limit
-  double fixed_step{0.0};  ///< kRk4: the step (required)
+  double fixed_step{0.0};  ///< kRk4: the step (required); kCharacteristic: h/c, for the record
+  std::vector<StateRange> lines;  ///< kCharacteristic: the loop's PDE blocks
   long max_steps_per_output{1000000};
 };
 
@@ -79,6 +91,14 @@ inline constexpr double kRk4StableRadius = 2.6156;
 /// `spectral_radius` receives ρ(A), `probe_reductions` how often the probe cut the step.
 double StableRk4Step(const Eigen::SparseMatrix<double>& a, double dt_output, double* spectral_radius = nullptr,
                      int* probe_reductions = nullptr);
+
+/// The step of characteristic stepping for the loop ẋ = A x + B_ex d(t), whose PDE blocks are
+/// `lines`: 1/α when every block is a uniform first-order upwind line, i.e. each row but the last
+/// reads only ż_j = α (z_{j+1} − z_j) + r z_j (the same α > 0 and r throughout, no d(t)); the
+/// last row is ż_{n−1} = α (u − z_{n−1}) + r z_{n−1} with any inflow u; and at most 200 states lie
+/// outside the lines. Otherwise 0, and `obstacle` says which row is not so.
+double CharacteristicStep(const numerics::SparsePlusLowRank& a, const Eigen::SparseMatrix<double>& b_ex,
+                          const std::vector<StateRange>& lines, std::string* obstacle = nullptr);
 
 class LinearOdeIntegrator {
  public:
