@@ -26,7 +26,8 @@ const ParameterSchema& TransportSchema() {
               "reaction r in z_t = c z_x + r z (any sign; the spectrum stays empty, G gains "
               "e^{rℓ/c})");
     s.AddChoice("scheme", "upwind2", {"upwind2", "upwind1"},
-                "method of lines: second-order upwind (default) or first-order upwind");
+                "method of lines: second-order upwind (default) or first-order upwind (whose loop the "
+                "characteristic integrator steps exactly along the characteristics)");
     return s;
   }();
   return schema;

@@ -18,8 +18,10 @@
 ///     information moves toward x = 0:
 ///       z_x(x_j) ≈ (−3 z_j + 4 z_{j+1} − z_{j+2}) / (2h),   j = 0..N−2,
 ///     and the second-order central stencil (z_N − z_{N−2})/(2h) at the last node j = N−1.
-///   scheme "upwind1": first-order upwind z_x ≈ (z_{j+1} − z_j)/h (monotone, order 1; kept
-///     for comparison only — too inaccurate for validation, see docs/backstepping.md §7).
+///   scheme "upwind1": first-order upwind z_x ≈ (z_{j+1} − z_j)/h (monotone, order 1 as a method
+///     of lines, too inaccurate under BDF or RK4, see docs/backstepping.md §7). Its explicit Euler
+///     step at h/c is the exact shift, which the host's `characteristic` integrator uses: exact
+///     at the nodes for any inflow (docs/integrators.md).
 /// States     z_0 .. z_{N−1} (N states); the inflow node is the input, not a state.
 /// Jacobian   A_h upper triangular except the single entry (N−1, N−2): block upper triangular
 ///            with diagonal r − 3c/(2h) (rows 0..N−3) and the trailing 2×2 block

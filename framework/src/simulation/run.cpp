@@ -335,9 +335,8 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
     if (step > 0.0) {
       options.method = Method::kCharacteristic;
       options.fixed_step = step;
-      logger->info("characteristic: step h/c = {:.6g} ({:.6g} per output), {} line(s), {} other state(s)", step,
-                   scenario.simulation.dt_output / step, options.lines.size(),
-                   a.rows() - [&] { Eigen::Index n = 0; for (const auto& l : options.lines) n += l.size; return n; }());
+      logger->info("characteristic: step h/c = {:.6g} ({:.6g} per output), {} line(s)", step,
+                   scenario.simulation.dt_output / step, options.lines.size());
       return options;
     }
     if (method == Method::kCharacteristic) {
