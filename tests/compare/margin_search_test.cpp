@@ -96,6 +96,30 @@ TEST(MarginSearch, ConcurrentSidesGiveTheSequentialResult) {
   EXPECT_EQ(together.evaluations, alone.evaluations);
 }
 
+// A nominal abscissa known already (the verification's) stands for the evaluation at δ = 0:
+// the same search, one spectrum fewer, and the function is never called at 0.
+TEST(MarginSearch, AKnownNominalAbscissaSavesOneSpectrum) {
+  MarginOptions options;
+  options.tolerance = 1e-4;
+  bool called_at_zero = false;
+  const auto abscissa = [&](double delta) {
+    called_at_zero = called_at_zero || delta == 0.0;
+    return -0.3 + 0.2 * delta * delta + 0.05 * delta;
+  };
+  const auto computed = SearchMargin(abscissa, options);
+  EXPECT_TRUE(called_at_zero);
+  called_at_zero = false;
+  options.nominal_abscissa = -0.3;
+  const auto known = SearchMargin(abscissa, options);
+  EXPECT_FALSE(called_at_zero);
+  EXPECT_EQ(known.plus, computed.plus);
+  EXPECT_EQ(known.minus, computed.minus);
+  EXPECT_EQ(known.evaluations, computed.evaluations - 1);
+  options.nominal_abscissa = 0.1;  // known unstable: nothing to search
+  EXPECT_FALSE(SearchMargin(abscissa, options).nominal_stable);
+  EXPECT_EQ(SearchMargin(abscissa, options).evaluations, 0);
+}
+
 TEST(MarginSearch, CapsAtTheBound) {
   MarginOptions options;
   options.max = 3.0;

@@ -227,7 +227,14 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
         lock.unlock();
         return LoopAbscissaLike(loop, *done.prepared->verification);
       };
-      result.margin = SearchMargin(abscissa, comparison.margin_options);
+      // At δ = 0 the family is the nominal loop the verification's spectrum was computed on,
+      // unless the scenario perturbs the simulated PDE itself.
+      MarginOptions search = comparison.margin_options;
+      const PerturbSection& own = done.scenario.perturb;
+      if (own.parameters.empty() && own.generator_scale == 0.0) {
+        search.nominal_abscissa = done.prepared->verification->spectral_abscissa;
+      }
+      result.margin = SearchMargin(abscissa, search);
       done.prepared.reset();
     }
   } catch (...) {

@@ -87,7 +87,7 @@ MarginResult SearchMargin(const std::function<double(double)>& abscissa, const M
   MarginResult result;
   std::atomic<int> evaluations{0};
   const Probe f{abscissa, options.threshold, evaluations};
-  const double f_nominal = f(0.0);
+  const double f_nominal = std::isnan(options.nominal_abscissa) ? f(0.0) : options.nominal_abscissa + options.threshold;
   result.nominal_stable = Stable(f_nominal);
   if (result.nominal_stable) {
     const double lower = std::min(options.max, 1.0 - 1e-3);

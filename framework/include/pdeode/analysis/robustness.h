@@ -13,6 +13,7 @@
 /// A stable island beyond the first unstable bracket point is not looked for. The two sides are searched concurrently.
 
 #include <functional>
+#include <limits>
 #include <string>
 
 namespace pdeode::analysis {
@@ -22,6 +23,9 @@ struct MarginOptions {
   double tolerance{1e-3};    ///< width of the final bracket in δ
   double threshold{1e-6};    ///< stable: abscissa < −threshold
   bool concurrent{true};     ///< the side below 0 on a second thread (on a machine with two cores)
+  /// The abscissa at δ = 0 when it is known already (the verification's spectrum of the same
+  /// loop); NaN: computed, as one more evaluation.
+  double nominal_abscissa{std::numeric_limits<double>::quiet_NaN()};
 };
 
 struct MarginResult {
