@@ -9,4 +9,5 @@ target_sources(pdeode_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/made_for.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/metrics.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rk4_step.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/rk4_stepper.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/run.cpp)

@@ -1,6 +1,5 @@
-/// ARKODE ERKStep for hyperbolic loops (waves, transport), whose step is limited by the
-/// discretisation's CFL condition, not by stiffness: the classical fourth-order Runge–Kutta
-/// method at a fixed step (`kRk4`), or the adaptive Dormand–Prince 5(4) pair (`kErk`).
+/// ARKODE ERKStep for `erk`: the adaptive Dormand–Prince 5(4) pair under rtol/atol, for non-stiff
+/// loops where the tolerance should hold for every discrete mode (`rk4` is rk4_stepper.cpp).
 #include <arkode/arkode_erkstep.h>
 #include <fmt/format.h>
 
@@ -28,19 +27,9 @@ class ErkStepper final : public Stepper {
     Check(ERKStepSStolerances(memory, options.rtol, options.atol), "ERKStepSStolerances");
     Check(ERKStepSetMaxNumSteps(memory, options.max_steps_per_output), "ERKStepSetMaxNumSteps");
     if (options.max_step > 0) Check(ERKStepSetMaxStep(memory, options.max_step), "ERKStepSetMaxStep");
-    if (options.method == Method::kRk4) {
-      if (!(options.fixed_step > 0)) throw IntegrationError("rk4 needs a positive fixed step");
-      // Zonneveld's 4(3) pair: its solution weights are the classical RK4's (b5 = 0), so at a fixed
-      // step it is RK4 with one stage spent on an unused error estimate. (A 4-stage RK4 table of
-      // our own ran at 3 RHS evaluations per step under SUNDIALS 6.4.1, reusing a stale stage,
-      // and went unstable at |h λ| = 2.)
-      Check(ERKStepSetTableNum(memory, ARKODE_ZONNEVELD_5_3_4), "ERKStepSetTableNum");
-      Check(ERKStepSetFixedStep(memory, options.fixed_step), "ERKStepSetFixedStep");
-    } else {
-      // Dormand–Prince 5(4), scipy's RK45: on Example 5.2 at rtol 1e-8 it takes 30,676 steps
-      // where ARKODE's default fourth-order pair takes 130,505.
-      Check(ERKStepSetTableNum(memory, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
-    }
+    // Dormand–Prince 5(4), scipy's RK45: on Example 5.2 at rtol 1e-8 it takes 30,676 steps
+    // where ARKODE's default fourth-order pair takes 130,505.
+    Check(ERKStepSetTableNum(memory, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
   }
 
   double AdvanceTo(double t_out) override {

@@ -91,10 +91,14 @@ LinearOdeIntegrator::LinearOdeIntegrator(const numerics::SparsePlusLowRank& a,
     stepper_ = detail::MakeCharacteristicStepper(std::move(rhs), x0, t0, options);
     return;
   }
-  const bool explicit_rk = options.method == Method::kErk || options.method == Method::kRk4;
-  auto logger = GetLogger(explicit_rk ? "pdeode.arkode" : "pdeode.cvode");
-  stepper_ = explicit_rk ? detail::MakeErkStepper(std::move(rhs), x0, t0, options, logger)
-                         : detail::MakeCvodeStepper(std::move(rhs), x0, t0, options, logger);
+  if (options.method == Method::kRk4) {
+    stepper_ = detail::MakeRk4Stepper(std::move(rhs), x0, t0, options);
+    return;
+  }
+  const bool erk = options.method == Method::kErk;
+  auto logger = GetLogger(erk ? "pdeode.arkode" : "pdeode.cvode");
+  stepper_ = erk ? detail::MakeErkStepper(std::move(rhs), x0, t0, options, logger)
+                 : detail::MakeCvodeStepper(std::move(rhs), x0, t0, options, logger);
 }
 
 LinearOdeIntegrator::~LinearOdeIntegrator() = default;

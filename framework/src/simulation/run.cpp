@@ -331,7 +331,12 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
       }
     }
     std::string obstacle;
-    const double step = CharacteristicStep(a, loop.B_ex, options.lines, &obstacle);
+    double step = CharacteristicStep(a, loop.B_ex, options.lines, &obstacle);
+    if (step > 0.0 && options.max_step > 0.0 && options.max_step < step) {
+      obstacle = fmt::format("simulation.max_step = {:g} is below its step h/c = {:g}, which is fixed", options.max_step,
+                             step);
+      step = 0.0;
+    }
     if (step > 0.0) {
       options.method = Method::kCharacteristic;
       options.fixed_step = step;

@@ -64,6 +64,8 @@ std::unique_ptr<Stepper> MakeCvodeStepper(LinearRhs rhs, const Eigen::VectorXd& 
                                           const IntegratorOptions& options, std::shared_ptr<spdlog::logger> logger);
 std::unique_ptr<Stepper> MakeCharacteristicStepper(LinearRhs rhs, const Eigen::VectorXd& x0, double t0,
                                                    const IntegratorOptions& options);
+std::unique_ptr<Stepper> MakeRk4Stepper(LinearRhs rhs, const Eigen::VectorXd& x0, double t0,
+                                        const IntegratorOptions& options);
 std::unique_ptr<Stepper> MakeErkStepper(LinearRhs rhs, const Eigen::VectorXd& x0, double t0,
                                         const IntegratorOptions& options, std::shared_ptr<spdlog::logger> logger);
 

@@ -6,7 +6,7 @@
 ///    for parabolic problems. When A has a low-rank part (numerics/sparse_plus_low_rank.h), the
 ///    Newton systems go to GMRES preconditioned by the exact (I − γA)⁻¹ of the last setup: KLU on
 ///    I − γS and Woodbury for the rest, so GMRES converges in one or two iterations.
-///  - `kRk4` (ARKODE ERKStep): the classical fourth-order Runge–Kutta method at a fixed step, for
+///  - `kRk4`: the classical fourth-order Runge–Kutta method at a fixed step (rk4_stepper.cpp), for
 ///    hyperbolic problems, whose step is bounded by the CFL condition, not by stiffness, and where
 ///    BDF's numerical damping would smear the wave. The caller chooses the step (StableRk4Step);
 ///    rtol and atol do not apply.
