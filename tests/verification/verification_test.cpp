@@ -19,6 +19,7 @@
 #include <complex>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -77,6 +78,26 @@ TEST(Verification, Example51IsOkWithAbscissaMinusOneHalf) {
   for (Eigen::Index i = 0; i < verification.eigenvalues.size(); ++i) {
     EXPECT_GT(std::abs(verification.eigenvalues(i)), 0.4) << "eigenvalue " << verification.eigenvalues(i);
   }
+}
+
+// The rod's own spectrum (201 states) is taken by shift-invert Arnoldi for a parabolic plugin
+// (VerificationOptions::parabolic_pde_dense_limit): its stable part's abscissa is the dense
+// spectrum's, the moved mode at 0 taken out.
+TEST(Verification, ParabolicPdeAbscissaByArnoldiIsTheDenseOne) {
+  const Scenario scenario = LoadScenario(Ex51());
+  const auto prepared = Prepare(scenario);
+  ASSERT_TRUE(prepared.verification);
+  const Eigen::VectorXcd all = analysis::ClosedLoopEigenvalues(prepared.pde->discrete().A);
+  ASSERT_EQ(all.size(), 201);
+  Eigen::Index moved = 0;
+  (all.array().abs()).minCoeff(&moved);
+  EXPECT_LT(std::abs(all(moved)), 1e-8);
+  double dense = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < all.size(); ++i) {
+    if (i != moved) dense = std::max(dense, all(i).real());
+  }
+  EXPECT_NEAR(prepared.verification->pde_abscissa, dense, 1e-9 * std::abs(dense));
+  EXPECT_NEAR(dense, -M_PI * M_PI, 1e-2 * M_PI * M_PI);  // the rod's second Neumann mode, -pi^2 (a = 1)
 }
 
 /// The loop of a plate scenario at `cells`, which must keep `rank` gain terms factored.

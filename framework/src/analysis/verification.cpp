@@ -30,7 +30,10 @@ double DiscretePdeAbscissa(const synthesis::DesignPde& pde, const VerificationOp
   const Eigen::VectorXcd& moved = pde.discrete_mode_eigenvalues();
   double shift = 1.0;
   for (Eigen::Index j = 0; j < moved.size(); ++j) shift = std::max(shift, moved(j).real() + 1.0);
-  Eigen::VectorXcd values = DecisiveEigenvalues(a, moved.size() + 6, shift, options.dense_limit);
+  const bool parabolic = pde.info().stiffness == StiffnessClass::kParabolic;
+  const Eigen::Index dense_limit =
+      parabolic ? std::min(options.dense_limit, options.parabolic_pde_dense_limit) : options.dense_limit;
+  Eigen::VectorXcd values = DecisiveEigenvalues(a, moved.size() + 6, shift, dense_limit);
   std::vector<bool> removed(static_cast<std::size_t>(values.size()), false);
   for (Eigen::Index j = 0; j < moved.size(); ++j) {
     double best = std::numeric_limits<double>::infinity();

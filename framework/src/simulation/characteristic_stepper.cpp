@@ -154,7 +154,7 @@ class CharacteristicStepper final : public Stepper {
     if (!plan_.obstacle.empty()) throw IntegrationError("characteristic stepping: " + plan_.obstacle);
     dt_ = 1.0 / plan_.alpha;
     const auto r = static_cast<Eigen::Index>(plan_.rest.size());
-    // A_R: the rest's rows of A (all columns), and A_RR, its dense square part.
+    // The rest's rows of A, split into A_RR (dense, its own columns) and A_RL (the line columns).
     std::vector<Eigen::Triplet<double>> rows;
     a_rr_ = Eigen::MatrixXd::Zero(r, r);
     std::vector<Eigen::Index> rest_index(static_cast<std::size_t>(a.cols()), -1);
@@ -192,14 +192,10 @@ class CharacteristicStepper final : public Stepper {
       Step(dt_, full_, x_);
       ++steps_;
     }
-    const double t_n = t0_ + static_cast<double>(steps_) * dt_;
-    if (t_out - t_n > slack) {
-      out_ = x_;
-      Step(t_out - t_n, MatricesFor(a_rr_, t_out - t_n, dt_, forced_), out_);
-    } else {
-      out_ = x_;
-    }
-    rhs_.RethrowPending();
+    // An output between grid times: the same step, partial, on a copy (the grid stays).
+    out_ = x_;
+    const double partial = t_out - (t0_ + static_cast<double>(steps_) * dt_);
+    if (partial > slack) Step(partial, MatricesFor(a_rr_, partial, dt_, forced_), out_);
     return t_out;
   }
 

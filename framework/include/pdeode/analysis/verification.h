@@ -35,6 +35,13 @@ struct VerificationOptions {
   /// Dense spectra up to this many states (all eigenvalues; about 0.2 s at 600, 1.2 s at 1000);
   /// shift-invert Arnoldi above (analysis/spectrum.h), 0.07 s for Example 5.1 at N = 4000.
   Eigen::Index dense_limit{600};
+  /// The discrete PDE's own spectrum (its stable part's abscissa, which the promise needs) for a
+  /// parabolic plugin: dense only up to this many states. A diffusion operator is self-adjoint in
+  /// its inner product, so the eigenvalues nearest a real shift right of them are the rightmost
+  /// ones; the dense spectrum of Example 5.1's 401-state rod cost 60 ms of a 0.14 s run. (A
+  /// rightmost eigenvalue Arnoldi missed would lower the promise, and the loop's own spectrum,
+  /// which holds the PDE's, would then fail it: a false alarm, never a false pass.)
+  Eigen::Index parabolic_pde_dense_limit{100};
 };
 
 struct TargetCheck {
