@@ -7,9 +7,18 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <map>
+#include <thread>
+#include <vector>
 
 #include "batch_test_util.h"
 #include "pdeode/storage/run_file.h"
@@ -108,6 +117,62 @@ TEST(BatchCli, RecordsTheFailureGoesOnAndRedoesOnlyWhatIsMissing) {
   // A third time with nothing missing: only the failure is tried again.
   const ProgramResult third = BatchWithItsFailure(dir);
   EXPECT_THAT(third.err, HasSubstr("(zip, 5 complete, 1 failed); 1 to run"));
+}
+
+/// The process ids of `pid`'s children (the kernel's list of them).
+std::vector<pid_t> ChildrenOf(pid_t pid) {
+  std::ifstream list("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  std::vector<pid_t> children;
+  for (pid_t child = 0; list >> child;) children.push_back(child);
+  return children;
+}
+
+// `-j` keeps its worker processes for many runs. One killed in the middle of a run (SIGKILL,
+// as the kernel's OOM killer would) costs that run only: it is recorded failed with the signal,
+// a new worker takes over, and every other run completes.
+TEST(BatchCli, AWorkerKilledInARunFailsThatRunOnly) {
+  const ScratchDir scratch;
+  const fs::path dir = scratch / "out";
+  std::vector<std::string> args{PDEODE_CLI, "batch", kScenario, "-o", dir.string(), "-j", "2",
+                                "--set", "simulation.t_end=400"};
+  std::vector<char*> argv;
+  for (auto& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  const pid_t batch = fork();
+  if (batch == 0) {
+    const int quiet = open("/dev/null", O_WRONLY);
+    dup2(quiet, STDOUT_FILENO);
+    dup2(quiet, STDERR_FILENO);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  ASSERT_GT(batch, 0);
+  // Once a worker's first run has written its log, that worker is in the middle of it.
+  pid_t victim = -1;
+  for (int attempt = 0; attempt < 2000 && victim < 0; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const auto children = ChildrenOf(batch);
+    if (!children.empty() && fs::exists(dir / "logs") && !fs::is_empty(dir / "logs")) victim = children.front();
+  }
+  ASSERT_GT(victim, 0) << "no worker process seen";
+  kill(victim, SIGKILL);
+  int status = 0;
+  waitpid(batch, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);  // some runs failed
+  const SummaryTable table = ReadSummaryCsv(dir / "summary.csv");
+  ASSERT_EQ(table.rows.size(), 6u);
+  int killed = 0;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const auto& row = table.rows[i];
+    if (row.message.find("killed by signal 9") != std::string::npos) {
+      ++killed;
+      EXPECT_EQ(row.status, "failed");
+      continue;
+    }
+    EXPECT_EQ(row.status, i == kFailingRun ? "failed" : "complete") << row.id << ": " << row.message;
+  }
+  EXPECT_EQ(killed, 1);
 }
 
 TEST(BatchCli, FilesOfADifferentScenarioAreRedone) {

@@ -1,15 +1,20 @@
 #include "batch_local.h"
 
 #include <fmt/format.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <deque>
-#include <map>
+#include <optional>
+#include <vector>
 
 #include "pdeode/core/error.h"
 
@@ -19,12 +24,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Worker {
-  std::size_t run;  ///< index into plan.runs
-  Clock::time_point start;
-};
-
-/// What a worker's end says about its run.
+/// What a worker's exit status (or the status it reported for a run) says about its run.
 batch::RunOutcome OutcomeOf(int status, const batch::RunTask& task) {
   batch::RunOutcome outcome;
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
@@ -52,6 +52,70 @@ batch::RunOutcome OutcomeOf(int status, const batch::RunTask& task) {
   return outcome;
 }
 
+/// One worker process: it reads run indices from `tasks` and answers each with one byte on
+/// `answers` (0 complete, 1 failed), until its task pipe closes.
+struct Worker {
+  pid_t pid{-1};
+  int tasks{-1};    ///< the parent's write end
+  int answers{-1};  ///< the parent's read end
+  std::optional<std::size_t> run;
+  Clock::time_point start;
+};
+
+bool WriteAll(int fd, const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t written = write(fd, bytes, size);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) return false;
+    bytes += written;
+    size -= static_cast<std::size_t>(written);
+  }
+  return true;
+}
+
+/// Reads exactly `size` bytes; false at end of file or on an error.
+bool ReadAll(int fd, void* data, std::size_t size) {
+  auto* bytes = static_cast<char*>(data);
+  while (size > 0) {
+    const ssize_t got = read(fd, bytes, size);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    bytes += got;
+    size -= static_cast<std::size_t>(got);
+  }
+  return true;
+}
+
+[[noreturn]] void ServeRuns(const batch::BatchPlan& plan, PluginRegistry& registry, int tasks, int answers) {
+  std::uint64_t index = 0;
+  while (ReadAll(tasks, &index, sizeof index)) {
+    const batch::RunOutcome outcome = batch::ExecuteRun(TaskOf(plan, plan.runs[index]), registry);
+    const char status = outcome.complete ? 0 : 1;
+    if (!WriteAll(answers, &status, 1)) break;
+  }
+  // _exit: the parent's atexit handlers and buffers are not this process's business.
+  _exit(0);
+}
+
+/// SIGPIPE ignored while the workers run: a task written to a worker that died must fail with
+/// EPIPE (its end is then read off its answer pipe), not end the batch.
+class IgnoreBrokenPipes {
+ public:
+  IgnoreBrokenPipes() {
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGPIPE, &ignore, &saved_);
+  }
+  ~IgnoreBrokenPipes() { sigaction(SIGPIPE, &saved_, nullptr); }
+  IgnoreBrokenPipes(const IgnoreBrokenPipes&) = delete;
+  IgnoreBrokenPipes& operator=(const IgnoreBrokenPipes&) = delete;
+
+ private:
+  struct sigaction saved_ {};
+};
+
 }  // namespace
 
 batch::RunTask TaskOf(const batch::BatchPlan& plan, const batch::PlannedRun& run) {
@@ -59,44 +123,94 @@ batch::RunTask TaskOf(const batch::BatchPlan& plan, const batch::PlannedRun& run
 }
 
 void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry, BatchProgress& progress) {
+  const IgnoreBrokenPipes ignore_broken_pipes;
   std::deque<std::size_t> pending;
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     if (plan.runs[i].run) pending.push_back(i);
   }
-  std::map<pid_t, Worker> workers;
-  while (!pending.empty() || !workers.empty()) {
-    while (static_cast<int>(workers.size()) < jobs && !pending.empty()) {
-      const std::size_t index = pending.front();
-      std::fflush(nullptr);  // or the child would print the parent's buffered output again
-      const pid_t pid = fork();
-      if (pid < 0) {
-        if (workers.empty()) {
-          throw IoError(fmt::format("cannot start a worker process: {}", std::strerror(errno)));
-        }
-        break;  // out of processes for now: wait for one to end
-      }
-      if (pid == 0) {
-        const batch::RunOutcome outcome = batch::ExecuteRun(TaskOf(plan, plan.runs[index]), registry);
-        // _exit: the parent's atexit handlers and buffers are not this process's business.
-        _exit(outcome.complete ? 0 : 1);
-      }
-      pending.pop_front();
-      workers.emplace(pid, Worker{index, Clock::now()});
+  std::vector<Worker> workers;
+  const auto close_worker_pipes = [](Worker& worker) {
+    if (worker.tasks >= 0) close(worker.tasks);
+    if (worker.answers >= 0) close(worker.answers);
+    worker.tasks = worker.answers = -1;
+  };
+  const auto start_worker = [&]() -> bool {
+    int to_child[2];
+    int from_child[2];
+    if (pipe2(to_child, O_CLOEXEC) != 0) return false;
+    if (pipe2(from_child, O_CLOEXEC) != 0) {
+      close(to_child[0]), close(to_child[1]);
+      return false;
     }
-    int status = 0;
-    const pid_t ended = waitpid(-1, &status, 0);
-    if (ended < 0) {
-      if (errno == EINTR) continue;
-      throw IoError(fmt::format("waiting for worker processes failed: {}", std::strerror(errno)));
+    std::fflush(nullptr);  // or the child would print the parent's buffered output again
+    const pid_t pid = fork();
+    if (pid < 0) {
+      close(to_child[0]), close(to_child[1]), close(from_child[0]), close(from_child[1]);
+      return false;
     }
-    const auto found = workers.find(ended);
-    if (found == workers.end()) continue;  // not one of ours
-    const Worker worker = found->second;
-    workers.erase(found);
-    const auto& run = plan.runs[worker.run];
+    if (pid == 0) {
+      // The other workers' pipes: a copy held here would keep their task pipes from closing.
+      for (Worker& other : workers) close_worker_pipes(other);
+      close(to_child[1]), close(from_child[0]);
+      ServeRuns(plan, registry, to_child[0], from_child[1]);
+    }
+    close(to_child[0]), close(from_child[1]);
+    workers.push_back(Worker{pid, to_child[1], from_child[0], std::nullopt, {}});
+    return true;
+  };
+  const auto assign = [&](Worker& worker) {
+    if (pending.empty()) {
+      close_worker_pipes(worker);  // nothing left: the worker ends
+      return;
+    }
+    const std::uint64_t index = pending.front();
+    if (!WriteAll(worker.tasks, &index, sizeof index)) return;  // it died; its end is seen below
+    pending.pop_front();
+    worker.run = index;
+    worker.start = Clock::now();
+  };
+  const auto finish = [&](Worker& worker, int status) {
+    if (!worker.run) return;
+    const auto& run = plan.runs[*worker.run];
     batch::RunOutcome outcome = OutcomeOf(status, TaskOf(plan, run));
     outcome.seconds = std::chrono::duration<double>(Clock::now() - worker.start).count();
     progress.Finished(run.sweep_run.id, outcome.complete, outcome.seconds, outcome.message);
+    worker.run.reset();
+  };
+
+  while (static_cast<int>(workers.size()) < jobs && workers.size() < pending.size()) {
+    if (!start_worker()) {
+      if (workers.empty()) throw IoError(fmt::format("cannot start a worker process: {}", std::strerror(errno)));
+      break;  // fewer workers than asked for
+    }
+  }
+  for (Worker& worker : workers) assign(worker);
+
+  while (!workers.empty()) {
+    std::vector<pollfd> watched;
+    for (const Worker& worker : workers) watched.push_back({worker.answers, POLLIN, 0});
+    if (poll(watched.data(), watched.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw IoError(fmt::format("waiting for worker processes failed: {}", std::strerror(errno)));
+    }
+    for (std::size_t i = workers.size(); i-- > 0;) {
+      if (watched[i].revents == 0) continue;
+      Worker& worker = workers[i];
+      char status = 0;
+      if (worker.answers >= 0 && ReadAll(worker.answers, &status, 1)) {
+        finish(worker, status == 0 ? 0 : (1 << 8));  // as the exit status 0 or 1 of a worker
+        assign(worker);
+        if (worker.tasks >= 0) continue;
+      }
+      // The worker's answer pipe closed: it ended, after its last run or in the middle of one.
+      close_worker_pipes(worker);
+      int exit_status = 0;
+      while (waitpid(worker.pid, &exit_status, 0) < 0 && errno == EINTR) {
+      }
+      finish(worker, exit_status);
+      workers.erase(workers.begin() + static_cast<std::ptrdiff_t>(i));
+      if (!pending.empty() && start_worker()) assign(workers.back());
+    }
   }
 }
 

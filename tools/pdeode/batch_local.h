@@ -1,7 +1,8 @@
 #pragma once
-// `pdeode batch -j N` on one machine: every run in a worker process of its own (fork), N at a
-// time. Processes rather than threads: a run that crashes or aborts takes only its own process
-// down (the batch records it failed and goes on), and nothing in the run path — plugins,
+// `pdeode batch -j N` on one machine: N worker processes (fork), each carrying out one run after
+// another as the parent hands them out over a pipe (a process per run cost 25 ms a run).
+// Processes rather than threads: a run that crashes or aborts takes only its own worker down (the
+// batch records the run failed, starts another worker and goes on), and nothing in the run path — plugins,
 // expression parsers, the integrator — has to be thread-safe. (HDF5 is built thread-safe on
 // Debian, but behind one global lock, which would serialise every write.)
 
