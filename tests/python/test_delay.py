@@ -57,3 +57,11 @@ def test_characteristic_asked_for_a_loop_without_a_line_names_the_key(scenario):
     with pytest.raises(pdeode.InputError, match=r"simulation\.integrator.*upwind1"):
         pdeode.run(scenario("compare_transport_delay"), overrides={"pde.resolution": 40,
                                                                    "simulation.integrator": "characteristic"})
+
+
+def test_a_max_step_below_the_cell_transit_leaves_characteristic_stepping(scenario):
+    sets = {"pde.resolution": 40, "pde.parameters.scheme": "upwind1", "simulation.max_step": 0.01}
+    ds = pdeode.run(scenario("compare_transport_delay"), overrides={**sets, "simulation.integrator": "auto"})
+    assert ds.attrs["summary"]["integrator"]["method"] == "rk4"
+    with pytest.raises(pdeode.InputError, match=r"max_step = 0\.01 is below its step h/c = 0\.025"):
+        pdeode.run(scenario("compare_transport_delay"), overrides={**sets, "simulation.integrator": "characteristic"})

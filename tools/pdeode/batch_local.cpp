@@ -198,7 +198,7 @@ void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry
       Worker& worker = workers[i];
       char status = 0;
       if (worker.answers >= 0 && ReadAll(worker.answers, &status, 1)) {
-        finish(worker, status == 0 ? 0 : (1 << 8));  // as the exit status 0 or 1 of a worker
+        finish(worker, W_EXITCODE(status == 0 ? 0 : 1, 0));  // as a worker that exited 0 or 1
         assign(worker);
         if (worker.tasks >= 0) continue;
       }

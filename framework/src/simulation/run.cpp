@@ -314,13 +314,18 @@ class TrajectoryRecorder {
   std::vector<std::unique_ptr<H5File::RowAppender>> profiles_;
 };
 
-/// The scenario's tolerances, and for RK4 the fixed step at 90 % of its stability limit (capped by
-/// simulation.max_step). When ρ(A) cannot be estimated, the adaptive ERK pair takes over.
+/// The scenario's tolerances; for characteristic stepping (asked for, or `auto` on a hyperbolic
+/// loop whose PDE blocks are transport lines) the step h/c; for RK4 the fixed step at 90 % of its
+/// stability limit (capped by simulation.max_step). When ρ(A) cannot be estimated, the adaptive
+/// ERK pair takes over.
 IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, const ClosedLoop& loop,
                                       const std::shared_ptr<spdlog::logger>& logger) {
   const numerics::SparsePlusLowRank& a = loop.A;
   IntegratorOptions options;
   options.method = method;
+  options.rtol = scenario.simulation.rtol;
+  options.atol = scenario.simulation.atol;
+  options.max_step = scenario.simulation.max_step;
   // A hyperbolic loop left to `auto` is stepped along its characteristics when its PDE blocks are
   // transport lines (exact for the delay, O(N) a step); otherwise by RK4.
   const bool automatic = scenario.simulation.integrator == SimulationSection::Integrator::kAuto;
@@ -352,9 +357,6 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
     logger->debug("characteristic stepping does not apply ({}); rk4", obstacle);
     options.lines.clear();
   }
-  options.rtol = scenario.simulation.rtol;
-  options.atol = scenario.simulation.atol;
-  options.max_step = scenario.simulation.max_step;
   if (method == Method::kRk4) {
     double rho = 0.0;
     int reductions = 0;
@@ -473,9 +475,15 @@ double SimulatedDecayRate(const Scenario& scenario, const PreparedDesign& prepar
                    : -prepared.verification->spectral_abscissa;
 }
 
+/// The step of a fixed-step method (rk4, characteristic), 0 for the adaptive ones.
+double FixedStepOf(const IntegratorOptions& integrator) {
+  const bool fixed = integrator.method == Method::kRk4 || integrator.method == Method::kCharacteristic;
+  return fixed ? integrator.fixed_step : 0.0;
+}
+
 RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const IntegratorOptions& integrator) {
   return RunHeader{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin,
-                   ToString(integrator.method), integrator.method == Method::kRk4 || integrator.method == Method::kCharacteristic ? integrator.fixed_step : 0.0,
+                   ToString(integrator.method), FixedStepOf(integrator),
                    scenario.storage.compression == StorageSection::Compression::kDeflate, scenario.name};
 }
 
@@ -518,8 +526,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   const IntegratorOptions integrator =
       IntegratorOptionsOf(scenario, ChooseMethod(scenario, prepared.pde->info().stiffness), loop, logger);
   result.method = integrator.method;
-  result.fixed_step =
-      integrator.method == Method::kRk4 || integrator.method == Method::kCharacteristic ? integrator.fixed_step : 0.0;
+  result.fixed_step = FixedStepOf(integrator);
 
   // A plate's profiles get an XDMF description beside the run file (written once it is complete).
   const bool plate_profiles = stored_nodes.axes.size() == 2 && !stored_nodes.index.empty();
