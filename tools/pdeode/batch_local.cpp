@@ -62,30 +62,25 @@ struct Worker {
   Clock::time_point start;
 };
 
-bool WriteAll(int fd, const void* data, std::size_t size) {
-  const auto* bytes = static_cast<const char*>(data);
+/// Moves exactly `size` bytes with `io` (read or write), again after a signal; false at end of
+/// file or on an error.
+template <typename Io, typename Byte>
+bool TransferAll(Io io, int fd, Byte* bytes, std::size_t size) {
   while (size > 0) {
-    const ssize_t written = write(fd, bytes, size);
-    if (written < 0 && errno == EINTR) continue;
-    if (written <= 0) return false;
-    bytes += written;
-    size -= static_cast<std::size_t>(written);
+    const ssize_t moved = io(fd, bytes, size);
+    if (moved < 0 && errno == EINTR) continue;
+    if (moved <= 0) return false;
+    bytes += moved;
+    size -= static_cast<std::size_t>(moved);
   }
   return true;
 }
 
-/// Reads exactly `size` bytes; false at end of file or on an error.
-bool ReadAll(int fd, void* data, std::size_t size) {
-  auto* bytes = static_cast<char*>(data);
-  while (size > 0) {
-    const ssize_t got = read(fd, bytes, size);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return false;
-    bytes += got;
-    size -= static_cast<std::size_t>(got);
-  }
-  return true;
+bool WriteAll(int fd, const void* data, std::size_t size) {
+  return TransferAll(write, fd, static_cast<const char*>(data), size);
 }
+
+bool ReadAll(int fd, void* data, std::size_t size) { return TransferAll(read, fd, static_cast<char*>(data), size); }
 
 [[noreturn]] void ServeRuns(const batch::BatchPlan& plan, PluginRegistry& registry, int tasks, int answers) {
   std::uint64_t index = 0;
