@@ -38,6 +38,12 @@ run_case() {  # name, command...
   "$@" > "$work/$name.out" 2> "$work/$name.err" || { echo "bench_batch.sh: $name failed:" >&2; cat "$work/$name.err" >&2; exit 1; }
   end=$(seconds)
   elapsed[$name]=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", b - a }')
+  # A case writes 1.7 GB of run files. Left in the page cache, they would be written back to
+  # disk while the next case runs, taking a core from it: keep the summary, drop the runs and
+  # wait for the disk before the next case.
+  cp "$work/$name/summary.csv" "$work/$name.summary.csv"
+  rm -rf "${work:?}/$name"
+  sync
 }
 
 echo "100-run sweep of Example 5.1 (N = 1000, t_end = 100), $(nproc) cores"
@@ -59,11 +65,11 @@ done
 
 # The runs are deterministic: every summary must be the same table.
 for name in j2 mpi2; do
-  [[ -f "$work/$name/summary.csv" ]] || continue
-  if cmp -s "$work/j1/summary.csv" "$work/$name/summary.csv"; then
+  [[ -f "$work/$name.summary.csv" ]] || continue
+  if cmp -s "$work/j1.summary.csv" "$work/$name.summary.csv"; then
     echo "summary of $name: identical to -j 1"
   else
     echo "summary of $name: DIFFERS from -j 1" >&2; exit 1
   fi
 done
-grep -c ',complete,' "$work/j1/summary.csv" | awk '{ print "complete runs: " $1 " of 100" }'
+grep -c ',complete,' "$work/j1.summary.csv" | awk '{ print "complete runs: " $1 " of 100" }'

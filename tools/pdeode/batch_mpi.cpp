@@ -160,11 +160,23 @@ class WorkQueue {
   std::deque<Finished> finished_;
 };
 
+/// Open MPI's default point-to-point layer is chosen by probing every transport it was built with
+/// (UCX, libfabric, PSM, ...): 0.2 s a rank on a machine that has none of them. A batch sends a run
+/// index and a record of a few hundred bytes per run, so the plain ob1 layer (shared memory between
+/// ranks of one node, TCP between nodes) serves it as well. A choice the user made (`--mca pml`,
+/// OMPI_MCA_pml, which mpirun passes on to the ranks) is kept. docs/batch.md.
+void PreferPlainPointToPoint() {
+  if (std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr && std::getenv("OMPI_MCA_pml") == nullptr) {
+    setenv("OMPI_MCA_pml", "ob1", 0);
+  }
+}
+
 }  // namespace
 
 bool MpiWorld::Available() { return true; }
 
 MpiWorld::MpiWorld() {
+  PreferPlainPointToPoint();
   int provided = MPI_THREAD_SINGLE;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   threads_ = provided >= MPI_THREAD_FUNNELED;
