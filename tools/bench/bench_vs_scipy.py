@@ -9,7 +9,8 @@ damped-wave string), N = 200, pdeode's automatic rk4; C: the same with pdeode's 
   2. the scipy reference, timed as a whole fresh interpreter (this script with --reference):
      pdeode's discrete closed loop rebuilt in scipy.sparse from the plugins' finite differences
      (plugins/diffusion, plugins/damped_wave) and the run file's /design gains
-     (docs/hdf5-layout.md), solved by solve_ivp (BDF with the sparse Jacobian; B, C: also RK45),
+     (docs/hdf5-layout.md), solved by solve_ivp (BDF with the sparse Jacobian; A: also BDF without
+     a Jacobian, "BDF-fd", as a page of scipy usually calls it; B, C: also RK45),
      rtol 1e-8, atol 1e-10, at pdeode's output times; w (and w_hat) compared with /trajectory.
      A reference run is killed after --limit seconds;
   3. reference / pdeode (median over median), and pdeode's simulation time over the lower bound
@@ -38,7 +39,7 @@ from scipy.integrate import solve_ivp  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CASES = {
     "A": dict(title="Example 5.1, N = 400 (heat-rod actuator, output feedback)",
-              scenario="scenarios/natarajan_ex51.yaml", sets=["pde.resolution=400"], methods=["BDF"]),
+              scenario="scenarios/natarajan_ex51.yaml", sets=["pde.resolution=400"], methods=["BDF", "BDF-fd"]),
     "B": dict(title="Example 5.2, N = 200 (damped-wave sensor, observer; pdeode's auto: rk4, fixed step)",
               scenario="scenarios/natarajan_ex52.yaml", sets=[], methods=["BDF", "RK45"]),
     "C": dict(title="Example 5.2, N = 200, pdeode's adaptive explicit pair at rtol 1e-8",
@@ -121,9 +122,12 @@ def reference(args):
     x0 = np.zeros(m.shape[0])
     x0[:2] = traj["w"][0]
     rhs = (lambda t, x: m @ x) if forcing is None else (lambda t, x: m @ x + forcing * np.sin(5.0 * t))
+    # "BDF-fd": BDF as a page of scipy usually calls it, without a Jacobian: solve_ivp then
+    # estimates a dense one by finite differences (one RHS per state) and factorizes it densely.
     jac = {"jac": m.tocsc()} if args.method == "BDF" else {}
+    method = "BDF" if args.method == "BDF-fd" else args.method
     t_out, t_built = traj["t"][:].reshape(-1), time.perf_counter()
-    sol = solve_ivp(rhs, (t_out[0], t_out[-1]), x0, method=args.method, t_eval=t_out, rtol=1e-8,
+    sol = solve_ivp(rhs, (t_out[0], t_out[-1]), x0, method=method, t_eval=t_out, rtol=1e-8,
                     atol=1e-10, **jac)
     print(json.dumps(dict(ok=bool(sol.success), nfev=int(sol.nfev), nlu=int(sol.nlu),
                           w=sol.y[:2].T.tolist(), w_hat=sol.y[half:half + 2].T.tolist(),
@@ -203,14 +207,14 @@ def bench(key, args, folder):
             REFERENCES[model, method] = run_reference(model, method, run_file, args.repeat, args.limit)
         ref_walls, result = REFERENCES[model, method]
         if result is None:
-            print("  %-5s        capped: a run did not finish in %g s (killed); %d finished"
+            print("  %-6s       capped: a run did not finish in %g s (killed); %d finished"
                   % (method, args.limit, len(ref_walls)))
             continue
         dw = np.abs(np.array(result["w"]) - traj["w"])
         agree = "max |w(t_end) - pdeode's| %.1e, over all output times %.1e" % (dw[-1].max(), dw.max())
         if "w_hat" in traj:
             agree += "; w_hat: %.1e" % np.abs(np.array(result["w_hat"]) - traj["w_hat"]).max()
-        print("  %-5s        %s (whole process%s; solve_ivp alone %.3f s, imports + build %.3f s)%s"
+        print("  %-6s       %s (whole process%s; solve_ivp alone %.3f s, imports + build %.3f s)%s"
               % (method, spread(ref_walls), "" if fresh else ", the runs above", result["solve"],
                  result["build"], "" if result["ok"] else " FAILED"))
         print("               nfev %d, LU %d; %s" % (result["nfev"], result["nlu"], agree))
