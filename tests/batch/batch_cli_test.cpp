@@ -127,12 +127,8 @@ std::vector<pid_t> ChildrenOf(pid_t pid) {
   return children;
 }
 
-// `-j` keeps its worker processes for many runs. One killed in the middle of a run (SIGKILL,
-// as the kernel's OOM killer would) costs that run only: it is recorded failed with the signal,
-// a new worker takes over, and every other run completes.
-TEST(BatchCli, AWorkerKilledInARunFailsThatRunOnly) {
-  const ScratchDir scratch;
-  const fs::path dir = scratch / "out";
+/// Starts `pdeode batch` on the fixture at -j 2 with long runs, output discarded; returns its pid.
+pid_t StartLongBatch(const fs::path& dir) {
   std::vector<std::string> args{PDEODE_CLI, "batch", kScenario, "-o", dir.string(), "-j", "2",
                                 "--set", "simulation.t_end=400"};
   std::vector<char*> argv;
@@ -146,14 +142,35 @@ TEST(BatchCli, AWorkerKilledInARunFailsThatRunOnly) {
     execv(argv[0], argv.data());
     _exit(127);
   }
-  ASSERT_GT(batch, 0);
-  // Once a worker's first run has written its log, that worker is in the middle of it.
-  pid_t victim = -1;
-  for (int attempt = 0; attempt < 2000 && victim < 0; ++attempt) {
+  return batch;
+}
+
+/// A worker of `batch` in the middle of a run (once a first run has written its log), or -1.
+pid_t WorkerInARun(pid_t batch, const fs::path& dir) {
+  for (int attempt = 0; attempt < 2000; ++attempt) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const auto children = ChildrenOf(batch);
-    if (!children.empty() && fs::exists(dir / "logs") && !fs::is_empty(dir / "logs")) victim = children.front();
+    if (!children.empty() && fs::exists(dir / "logs") && !fs::is_empty(dir / "logs")) return children.front();
   }
+  return -1;
+}
+
+/// No such process any more, or a zombie no one reaps (PID 1 in a container need not).
+bool Gone(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string pid_field, name, state;
+  return !(stat >> pid_field >> name >> state) || state == "Z";
+}
+
+// `-j` keeps its worker processes for many runs. One killed in the middle of a run (SIGKILL,
+// as the kernel's OOM killer would) costs that run only: it is recorded failed with the signal,
+// a new worker takes over, and every other run completes.
+TEST(BatchCli, AWorkerKilledInARunFailsThatRunOnly) {
+  const ScratchDir scratch;
+  const fs::path dir = scratch / "out";
+  const pid_t batch = StartLongBatch(dir);
+  ASSERT_GT(batch, 0);
+  const pid_t victim = WorkerInARun(batch, dir);
   ASSERT_GT(victim, 0) << "no worker process seen";
   kill(victim, SIGKILL);
   int status = 0;
@@ -173,6 +190,32 @@ TEST(BatchCli, AWorkerKilledInARunFailsThatRunOnly) {
     EXPECT_EQ(row.status, i == kFailingRun ? "failed" : "complete") << row.id << ": " << row.message;
   }
   EXPECT_EQ(killed, 1);
+}
+
+// The batch alone terminated (SIGTERM to its pid, not to its process group): its workers end
+// with it instead of computing on, holding the folder's lock; the next invocation redoes the
+// runs they were in and completes the batch.
+TEST(BatchCli, WorkersEndWithTheirBatch) {
+  const ScratchDir scratch;
+  const fs::path dir = scratch / "out";
+  const pid_t batch = StartLongBatch(dir);
+  ASSERT_GT(batch, 0);
+  ASSERT_GT(WorkerInARun(batch, dir), 0) << "no worker process seen";
+  const std::vector<pid_t> workers = ChildrenOf(batch);
+  kill(batch, SIGTERM);
+  int status = 0;
+  waitpid(batch, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
+  for (const pid_t worker : workers) {
+    bool gone = false;
+    for (int attempt = 0; attempt < 400 && !gone; ++attempt) {
+      gone = Gone(worker);
+      if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    EXPECT_TRUE(gone) << "worker " << worker << " outlived its batch by 10 s";
+  }
+  BatchWithItsFailure(dir, {"-j", "2", "--set", "simulation.t_end=400"});  // exit 1: the fixture's failing run
+  ExpectFiveCompleteAndTheFailure(ReadSummaryCsv(dir / "summary.csv"));
 }
 
 TEST(BatchCli, FilesOfADifferentScenarioAreRedone) {

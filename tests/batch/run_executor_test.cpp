@@ -34,7 +34,7 @@ class RunExecutorTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(folder_); }
   RunTask Task(const std::string& poles) const {
     return RunTask{"r", kScenario, {"pde.parameters.a=1.2", "design.controller.poles=" + poles},
-                   folder_ / "r.h5", folder_ / "r.log"};
+                   folder_ / "r.h5", folder_ / "r.log", false, ""};
   }
 
   fs::path folder_;
@@ -64,6 +64,33 @@ TEST_F(RunExecutorTest, DesignFailureLeavesAFailureRecordAndALog) {
   std::ifstream log(folder_ / "r.log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_THAT(text, HasSubstr("has 2 poles, expected 3"));
+}
+
+TEST_F(RunExecutorTest, TheTextThePlanHeldIsRunNotTheFileAsItIsNow) {
+  // The batch read the file when it planned; the copy on disk has been emptied since.
+  std::ifstream in(kScenario);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path edited = folder_ / "edited.yaml";
+  std::ofstream(edited) << "name: emptied\n";
+  RunTask task = Task("[-0.5, -1, -1.5]");
+  task.scenario_file = edited;
+  task.scenario_text = text;
+  const RunOutcome outcome = ExecuteRun(task, registry_);
+  EXPECT_TRUE(outcome.complete) << outcome.message;
+  const RunRecord record = ReadRunRecord(folder_ / "r.h5");
+  EXPECT_EQ(record.state, RunRecord::State::kComplete);
+  EXPECT_EQ(record.scenario_yaml, text);
+}
+
+TEST_F(RunExecutorTest, ALogThatCannotBeWrittenFailsTheRunWithTheReason) {
+  RunTask task = Task("[-0.5, -1, -1.5]");
+  fs::create_directories(folder_ / "r.log" / "inside");  // the log's path is a folder
+  const RunOutcome outcome = ExecuteRun(task, registry_);
+  EXPECT_FALSE(outcome.complete);
+  EXPECT_THAT(outcome.message, HasSubstr("r.log: the run's log cannot be written"));
+  const RunRecord record = ReadRunRecord(folder_ / "r.h5");
+  EXPECT_EQ(record.state, RunRecord::State::kFailed);
+  EXPECT_EQ(record.message, outcome.message);
 }
 
 }  // namespace

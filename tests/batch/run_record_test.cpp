@@ -27,7 +27,7 @@ class RunRecordTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(folder_); }
   RunTask Task() const {
-    return RunTask{"r", scenario_, {"a.b=1", "c=[1, 2]"}, folder_ / "r.h5", folder_ / "r.log"};
+    return RunTask{"r", scenario_, {"a.b=1", "c=[1, 2]"}, folder_ / "r.h5", folder_ / "r.log", false, ""};
   }
 
   fs::path folder_, scenario_;

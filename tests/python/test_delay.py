@@ -63,5 +63,27 @@ def test_a_max_step_below_the_cell_transit_leaves_characteristic_stepping(scenar
     sets = {"pde.resolution": 40, "pde.parameters.scheme": "upwind1", "simulation.max_step": 0.01}
     ds = pdeode.run(scenario("compare_transport_delay"), overrides={**sets, "simulation.integrator": "auto"})
     assert ds.attrs["summary"]["integrator"]["method"] == "rk4"
-    with pytest.raises(pdeode.InputError, match=r"max_step = 0\.01 is below its step h/c = 0\.025"):
+    with pytest.raises(pdeode.InputError,
+                       match=r"max_step = 0\.01 is below the step along the characteristics, h/c = 0\.025"):
         pdeode.run(scenario("compare_transport_delay"), overrides={**sets, "simulation.integrator": "characteristic"})
+
+
+@pytest.mark.parametrize("integrator", ["characteristic", "auto"])
+def test_a_line_too_fast_for_its_output_interval_is_refused_before_the_run(scenario, integrator):
+    # h/c = (1/40) / 1e9: 2.5e-11, about 1e9 steps per output interval. Refused like rk4's, at
+    # the integrator key, where stepping would otherwise run for hours; `auto` tries rk4, which
+    # refuses the same loop.
+    sets = {"pde.resolution": 40, "pde.parameters.scheme": "upwind1", "pde.parameters.speed": 1e9,
+            "simulation.integrator": integrator}
+    with pytest.raises(pdeode.InputError, match=r"simulation\.integrator.*steps per output interval"):
+        pdeode.run(scenario("compare_transport_delay"), overrides=sets)
+
+
+def test_a_characteristic_run_that_overflows_fails_instead_of_completing(scenario):
+    # The open cascade with a plant pole at 60: |w| ~ e^(60 t) passes 1e308 near t = 11.8, long
+    # before t_end = 20. Such a run is a failed run, as it is for rk4, BDF and erk.
+    sets = {"pde.resolution": 40, "pde.parameters.scheme": "upwind1", "simulation.integrator": "characteristic",
+            "simulation.loop": "open", "plant.E": "[[60, 0], [0, 1]]", "simulation.t_end": 20,
+            "simulation.dt_output": 0.1}
+    with pytest.raises(pdeode.IntegrationError, match=r"characteristic stepping .*diverged before t = 1[12]\."):
+        pdeode.run(scenario("compare_transport_delay"), overrides=sets)

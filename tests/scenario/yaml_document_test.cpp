@@ -54,6 +54,12 @@ TEST(YamlDocument, SyntaxErrorNamesLineAndColumn) {
   EXPECT_THAT(ErrorOf([] { Parse("plant:\n  E: 1\n  F: : 3\n"); }), HasSubstr("bad.yaml:3:"));
 }
 
+TEST(YamlDocument, ANulByteIsRefusedAtItsLine) {
+  // yaml-cpp itself would read past it inside a comment.
+  EXPECT_EQ(ErrorOf([] { Parse(std::string("plant:\n  E: 1  # a\0b\n", 21)); }),
+            "bad.yaml:2: contains a NUL byte; a scenario is YAML text");
+}
+
 TEST(YamlDocument, UnknownKeyIsAnErrorAtItsLine) {
   const auto root = Parse("plant:\n  E: 1\n  Q: 2\n");
   EXPECT_EQ(ErrorOf([&] { root.Required("plant").ExpectKeys({"E", "F"}); }),

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -114,7 +115,8 @@ class IgnoreBrokenPipes {
 }  // namespace
 
 batch::RunTask TaskOf(const batch::BatchPlan& plan, const batch::PlannedRun& run) {
-  return batch::RunTask{run.sweep_run.id, plan.scenario_file, run.overrides, run.file, run.log, plan.strict};
+  return batch::RunTask{run.sweep_run.id, plan.scenario_file, run.overrides, run.file,
+                        run.log,         plan.strict,        plan.scenario_text};
 }
 
 void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry, BatchProgress& progress) {
@@ -138,12 +140,17 @@ void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry
       return false;
     }
     std::fflush(nullptr);  // or the child would print the parent's buffered output again
+    const pid_t parent = getpid();
     const pid_t pid = fork();
     if (pid < 0) {
       close(to_child[0]), close(to_child[1]), close(from_child[0]), close(from_child[1]);
       return false;
     }
     if (pid == 0) {
+      // A worker ends with the batch, however the batch ends (a SIGTERM to it alone, too): its
+      // run is then left `running`, and the next invocation redoes it.
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (getppid() != parent) _exit(1);  // the parent was gone before the line above
       // The other workers' pipes: a copy held here would keep their task pipes from closing.
       for (Worker& other : workers) close_worker_pipes(other);
       close(to_child[1]), close(from_child[0]);

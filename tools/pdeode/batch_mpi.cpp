@@ -53,7 +53,8 @@ enum Tag : int {
   kStop = 3,     ///< 0 -> rank: no runs left
 };
 
-// Fields are separated by NUL, which no argument, path or YAML value can contain.
+// Fields are separated by NUL, which no argument, path or scenario text can contain (a scenario
+// with a NUL byte is refused when it is read: YAML allows none).
 std::string Join(const std::vector<std::string>& fields) {
   std::string text;
   for (const auto& field : fields) text += field + '\0';
@@ -75,16 +76,16 @@ std::string SerializeTask(std::size_t index, const batch::RunTask& task) {
   std::vector<std::string> fields = {std::to_string(index), task.id,
                                      fs::absolute(task.scenario_file).string(),
                                      fs::absolute(task.output).string(), fs::absolute(task.log).string(),
-                                     task.strict ? "strict" : "lenient"};
+                                     task.strict ? "strict" : "lenient", task.scenario_text};
   fields.insert(fields.end(), task.overrides.begin(), task.overrides.end());
   return Join(fields);
 }
 
 std::pair<std::size_t, batch::RunTask> DeserializeTask(const std::string& text) {
   const auto fields = Split(text);
-  PDEODE_DEMAND(fields.size() >= 6);
-  batch::RunTask task{fields[1], fields[2], {fields.begin() + 6, fields.end()}, fields[3], fields[4],
-                      fields[5] == "strict"};
+  PDEODE_DEMAND(fields.size() >= 7);
+  batch::RunTask task{fields[1], fields[2], {fields.begin() + 7, fields.end()}, fields[3], fields[4],
+                      fields[5] == "strict", fields[6]};
   return {std::stoul(fields[0]), task};
 }
 

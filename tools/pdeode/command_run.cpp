@@ -20,7 +20,9 @@ namespace pdeode::cli {
 
 namespace {
 
-/// Draws progress on stderr: a bar on a terminal, a line every 10% otherwise.
+/// Draws progress on stderr: a bar on a terminal, a line every 10% otherwise. A run that ends
+/// within its first second (Example 5.1 takes a twentieth of one) shows none: ten lines of
+/// progress around a summary of a run that was over at once only hide the summary.
 class Progress {
  public:
   Progress() : terminal_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
@@ -28,6 +30,7 @@ class Progress {
     const double fraction = t_end > 0 ? t / t_end : 1.0;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (elapsed < kQuietSeconds) return;
     if (terminal_) {
       const int width = 40;
       const int filled = static_cast<int>(std::lround(fraction * width));
@@ -44,6 +47,7 @@ class Progress {
   }
 
  private:
+  static constexpr double kQuietSeconds = 1.0;
   bool terminal_;
   std::chrono::steady_clock::time_point start_;
   int last_decile_{0};

@@ -105,8 +105,14 @@ double SpectralRadius(const SparseMatrix& a) {
   // copies in an observer loop).
   Spectra::SparseGenMatProd<double> product(a);
   Spectra::GenEigsSolver<Spectra::SparseGenMatProd<double>> solver(product, 3, std::min<Eigen::Index>(n, 40));
-  solver.init();
-  solver.compute(Spectra::SortRule::LargestMagn, 2000, 1e-4);
+  try {
+    solver.init();
+    solver.compute(Spectra::SortRule::LargestMagn, 2000, 1e-4);
+  } catch (const std::exception&) {
+    // Spectra's small dense Schur steps throw on overflowing entries (a speed of 1e200 over h):
+    // no estimate, as when it does not converge.
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   if (solver.info() != Spectra::CompInfo::Successful) return std::numeric_limits<double>::quiet_NaN();
   return solver.eigenvalues().cwiseAbs().maxCoeff();
 }

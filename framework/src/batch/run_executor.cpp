@@ -24,6 +24,15 @@ std::string ReadText(const std::filesystem::path& file) {
   return text.str();
 }
 
+std::string ScenarioTextOf(const RunTask& task) {
+  return task.scenario_text.empty() ? ReadText(task.scenario_file) : task.scenario_text;
+}
+
+Scenario ScenarioOf(const RunTask& task) {
+  if (task.scenario_text.empty()) return LoadScenario(task.scenario_file, task.overrides);
+  return LoadScenarioText(task.scenario_text, task.scenario_file.string(), task.overrides);
+}
+
 /// The run's messages go to its own log file, not to the terminal the batch reports progress on.
 std::shared_ptr<spdlog::logger> RunLogger(const RunTask& task) {
   auto sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(task.log.string(), /*truncate=*/true);
@@ -55,8 +64,7 @@ std::string FinishFailedRun(const RunTask& task, const std::string& message) {
     case RunRecord::State::kUnreadable:
       break;
   }
-  WriteFailureRecord(task.output, ReadText(task.scenario_file), task.scenario_file.string(), task.overrides,
-                     message);
+  WriteFailureRecord(task.output, ScenarioTextOf(task), task.scenario_file.string(), task.overrides, message);
   return message;
 }
 
@@ -68,24 +76,33 @@ RunOutcome ExecuteRun(const RunTask& task, PluginRegistry& registry) {
   std::filesystem::remove(task.output, ignored);
   std::string message;
   {
-    const auto logger = RunLogger(task);
+    std::shared_ptr<spdlog::logger> logger;
     try {
-      const Scenario scenario = LoadScenario(task.scenario_file, task.overrides);
-      simulation::RunOptions options;
-      options.output = task.output;
-      options.force = true;
-      options.strict = task.strict;
-      options.overrides = task.overrides;
-      simulation::RunScenario(scenario, registry, options, logger);
-      outcome.complete = true;
-    } catch (const Error& error) {
-      message = error.what();
-    } catch (const std::exception& error) {
-      // Not a user error, but one run's bug must not end the other runs of the batch.
-      message = fmt::format("unexpected failure: {}", error.what());
+      logger = RunLogger(task);
+    } catch (const std::exception& error) {  // spdlog's: the log's folder is not writable, say
+      message = fmt::format("{}: the run's log cannot be written ({})", task.log.string(), error.what());
     }
-    if (!outcome.complete) logger->error("{}", message);
-    logger->flush();
+    if (logger) {
+      try {
+        const Scenario scenario = ScenarioOf(task);
+        simulation::RunOptions options;
+        options.output = task.output;
+        options.force = true;
+        options.strict = task.strict;
+        options.overrides = task.overrides;
+        simulation::RunScenario(scenario, registry, options, logger);
+        outcome.complete = true;
+      } catch (const Error& error) {
+        message = error.what();
+      } catch (const std::exception& error) {
+        // Not a user error, but one run's bug must not end the other runs of the batch.
+        message = fmt::format("unexpected failure: {}", error.what());
+      }
+    }
+    if (logger) {
+      if (!outcome.complete) logger->error("{}", message);
+      logger->flush();
+    }
   }
   if (!outcome.complete) {
     try {

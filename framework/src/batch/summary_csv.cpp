@@ -127,6 +127,12 @@ void WriteSummaryCsv(const SummaryTable& table, const std::filesystem::path& fil
 }
 
 SummaryTable ReadSummaryCsv(const std::filesystem::path& file) {
+  std::error_code error;
+  // A FIFO would block the read forever, a device would not end, a folder reads as empty.
+  if (std::filesystem::exists(file, error) && !std::filesystem::is_regular_file(file, error)) {
+    throw InputError(fmt::format("{}: not a regular file (a folder, FIFO or device), expected a pdeode batch summary",
+                                 file.string()));
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in)
     throw InputError(fmt::format("{}: cannot open the summary (written by 'pdeode batch')", file.string()));

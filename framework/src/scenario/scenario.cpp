@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 
 #include "pdeode/core/error.h"
 #include "pdeode/core/expression.h"
@@ -245,6 +246,17 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
     (node.Has("dt_output") ? node.Required("dt_output") : node.Required("t_end"))
         .Fail(fmt::format("t_end / dt_output = {:.3g} output times; at most {:.0e} are stored (raise dt_output)",
                           simulation.t_end / simulation.dt_output, kMaxOutputTimes));
+  }
+  // The stored samples are t = k dt_output, k = 0 … t_end / dt_output, and the last one is t_end:
+  // a horizon between two samples has no sample of its own.
+  const double intervals = simulation.t_end / simulation.dt_output;
+  if (std::abs(intervals - std::round(intervals)) > 1e-9 * intervals) {
+    (node.Has("t_end") ? node.Required("t_end") : node.Required("dt_output"))
+        .Fail(fmt::format("t_end = {:g} is not a whole number of output intervals dt_output = {:g} ({:.6g} of "
+                          "them); the run stores t = k dt_output up to t_end: choose t_end = {:g} or {:g}, or "
+                          "another dt_output",
+                          simulation.t_end, simulation.dt_output, intervals,
+                          std::floor(intervals) * simulation.dt_output, std::ceil(intervals) * simulation.dt_output));
   }
   if (simulation.rtol >= 1.0) {
     node.Required("rtol").Fail(fmt::format("expected a relative tolerance below 1, got {:g}", simulation.rtol));

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -144,6 +145,12 @@ ScenarioNode& ScenarioNode::operator=(const ScenarioNode& other) {
 }
 
 ScenarioNode ScenarioNode::LoadString(const std::string& text, const std::string& source_name) {
+  // yaml-cpp reads past a NUL in a comment; YAML allows none, and a batch sends the text to its
+  // MPI ranks in NUL-separated fields.
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+    throw InputError(fmt::format("{}:{}: contains a NUL byte; a scenario is YAML text", source_name, line));
+  }
   auto source = std::make_shared<Source>(Source{source_name, text, {}});
   try {
     YAML::Node root = LoadOneDocument(text, source_name);

@@ -196,6 +196,10 @@ class CharacteristicStepper final : public Stepper {
     out_ = x_;
     const double partial = t_out - (t0_ + static_cast<double>(steps_) * dt_);
     if (partial > slack) Step(partial, MatricesFor(a_rr_, partial, dt_, forced_), out_);
+    if (!out_.allFinite()) {
+      throw IntegrationError(fmt::format("characteristic stepping (step {:.3g}) diverged before t = {:.6g}: the "
+                                         "state is no longer finite", dt_, t_out));
+    }
     return t_out;
   }
 

@@ -45,6 +45,7 @@ class CvodeStepper final : public Stepper {
     Check(CVodeSStolerances(memory, options.rtol, options.atol), "CVodeSStolerances");
     Check(CVodeSetMaxNumSteps(memory, options.max_steps_per_output), "CVodeSetMaxNumSteps");
     if (options.max_step > 0) Check(CVodeSetMaxStep(memory, options.max_step), "CVodeSetMaxStep");
+    if (options.t_end > 0) Check(CVodeSetStopTime(memory, options.t_end), "CVodeSetStopTime");
 
     if (method_ == Method::kBdf && rhs_.a.rank() > 0) {
       // I − γ(S + P Q): GMRES on it, preconditioned by its exact inverse at the last setup's γ

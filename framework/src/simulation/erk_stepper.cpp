@@ -27,6 +27,7 @@ class ErkStepper final : public Stepper {
     Check(ERKStepSStolerances(memory, options.rtol, options.atol), "ERKStepSStolerances");
     Check(ERKStepSetMaxNumSteps(memory, options.max_steps_per_output), "ERKStepSetMaxNumSteps");
     if (options.max_step > 0) Check(ERKStepSetMaxStep(memory, options.max_step), "ERKStepSetMaxStep");
+    if (options.t_end > 0) Check(ERKStepSetStopTime(memory, options.t_end), "ERKStepSetStopTime");
     // Dormand–Prince 5(4), scipy's RK45: on Example 5.2 at rtol 1e-8 it takes 30,676 steps
     // where ARKODE's default fourth-order pair takes 130,505.
     Check(ERKStepSetTableNum(memory, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");

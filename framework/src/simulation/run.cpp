@@ -326,6 +326,7 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
   options.rtol = scenario.simulation.rtol;
   options.atol = scenario.simulation.atol;
   options.max_step = scenario.simulation.max_step;
+  options.t_end = scenario.simulation.t_end;
   // A hyperbolic loop left to `auto` is stepped along its characteristics when its PDE blocks are
   // transport lines (exact for the delay, O(N) a step); otherwise by RK4.
   const bool automatic = scenario.simulation.integrator == SimulationSection::Integrator::kAuto;
@@ -335,13 +336,19 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
         options.lines.push_back({block.offset, block.size});
       }
     }
-    std::string obstacle;
+    std::string obstacle;  // why the loop has no lines
+    std::string refusal;   // why its lines' step cannot be taken
     double step = CharacteristicStep(a, loop.B_ex, options.lines, &obstacle);
+    const double per_output = step > 0.0 ? scenario.simulation.dt_output / step : 0.0;
     if (step > 0.0 && options.max_step > 0.0 && options.max_step < step) {
-      obstacle = fmt::format("simulation.max_step = {:g} is below its step h/c = {:g}, which is fixed", options.max_step,
-                             step);
-      step = 0.0;
+      refusal = fmt::format("simulation.max_step = {:.10g} is below the step along the characteristics, h/c = "
+                            "{:.10g}, which is fixed", options.max_step, step);
+    } else if (per_output > static_cast<double>(options.max_steps_per_output)) {
+      refusal = fmt::format("its step h/c = {:.3g} means {:.3g} steps per output interval, more than the {} "
+                            "allowed: lower pde.resolution or raise simulation.dt_output",
+                            step, per_output, options.max_steps_per_output);
     }
+    if (!refusal.empty()) step = 0.0;
     if (step > 0.0) {
       options.method = Method::kCharacteristic;
       options.fixed_step = step;
@@ -350,11 +357,13 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
       return options;
     }
     if (method == Method::kCharacteristic) {
-      scenario.simulation.integrator_at.Fail(fmt::format(
-          "integrator characteristic steps transport lines (uniform first-order upwind, pde.parameters.scheme: "
-          "upwind1 for the transport plugin); this loop has none: {}", obstacle));
+      scenario.simulation.integrator_at.Fail(
+          refusal.empty() ? fmt::format("integrator characteristic steps transport lines (uniform first-order "
+                                        "upwind, pde.parameters.scheme: upwind1 for the transport plugin); this "
+                                        "loop has none: {}", obstacle)
+                          : fmt::format("integrator characteristic: {}", refusal));
     }
-    logger->debug("characteristic stepping does not apply ({}); rk4", obstacle);
+    logger->debug("characteristic stepping does not apply ({}); rk4", refusal.empty() ? obstacle : refusal);
     options.lines.clear();
   }
   if (method == Method::kRk4) {

@@ -292,6 +292,11 @@ RunRecord ReadRunRecord(const std::filesystem::path& file) {
   RunRecord record;
   std::error_code error;
   if (!std::filesystem::exists(file, error)) return record;
+  if (!std::filesystem::is_regular_file(file, error)) {  // HDF5 would wait on a FIFO forever
+    record.state = RunRecord::State::kUnreadable;
+    record.message = "not a regular file (a folder, FIFO or device)";
+    return record;
+  }
   Id h5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!h5.valid()) {
     record.state = RunRecord::State::kUnreadable;

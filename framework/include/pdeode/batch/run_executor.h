@@ -23,6 +23,9 @@ struct RunTask {
   std::filesystem::path output;  ///< replaced if it exists
   std::filesystem::path log;     ///< the run's log; its folder must exist; removed if empty
   bool strict{false};            ///< a design that misses its verification fails the run
+  /// The scenario file's text as the batch planned it; empty: read `scenario_file`. A batch
+  /// passes the text, so that a file edited or removed while the batch runs changes no run.
+  std::string scenario_text;
 };
 
 struct RunOutcome {

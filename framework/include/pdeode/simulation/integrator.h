@@ -59,6 +59,9 @@ struct IntegratorOptions {
   double fixed_step{0.0};  ///< kRk4: the step (required); kCharacteristic: h/c, for the record
   std::vector<StateRange> lines;  ///< kCharacteristic: the loop's PDE blocks
   long max_steps_per_output{1000000};
+  /// > 0: the adaptive methods never step past it (CVODE's and ARKODE's stop time), so d(t) is
+  /// not evaluated beyond the horizon, where it need not be defined (sqrt(15 - t)).
+  double t_end{0.0};
 };
 
 struct IntegratorStats {
