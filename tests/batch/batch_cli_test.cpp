@@ -193,12 +193,15 @@ TEST(BatchCli, AWorkerKilledInARunFailsThatRunOnly) {
 }
 
 // The batch alone terminated (SIGTERM to its pid, not to its process group): its workers end
-// with it instead of computing on, holding the folder's lock; the next invocation redoes the
-// runs they were in and completes the batch.
+// with it instead of computing on, holding the folder's lock; the summary of the invocation
+// before is not left to pass for this one's; the next invocation redoes the runs they were in
+// and completes the batch.
 TEST(BatchCli, WorkersEndWithTheirBatch) {
   const ScratchDir scratch;
   const fs::path dir = scratch / "out";
-  const pid_t batch = StartLongBatch(dir);
+  BatchWithItsFailure(dir, {"-j", "2"});  // a complete batch of short runs, with its summary
+  ASSERT_TRUE(fs::exists(dir / "summary.csv"));
+  const pid_t batch = StartLongBatch(dir);  // another t_end: every run is redone
   ASSERT_GT(batch, 0);
   ASSERT_GT(WorkerInARun(batch, dir), 0) << "no worker process seen";
   const std::vector<pid_t> workers = ChildrenOf(batch);
@@ -214,6 +217,8 @@ TEST(BatchCli, WorkersEndWithTheirBatch) {
     }
     EXPECT_TRUE(gone) << "worker " << worker << " outlived its batch by 10 s";
   }
+  EXPECT_FALSE(fs::exists(dir / "summary.csv"));
+  EXPECT_FALSE(fs::exists(dir / "index.h5"));
   BatchWithItsFailure(dir, {"-j", "2", "--set", "simulation.t_end=400"});  // exit 1: the fixture's failing run
   ExpectFiveCompleteAndTheFailure(ReadSummaryCsv(dir / "summary.csv"));
 }

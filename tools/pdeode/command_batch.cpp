@@ -87,6 +87,15 @@ void PrintPlan(const batch::BatchPlan& plan, const std::string& where) {
                where.c_str());
 }
 
+/// Before any run starts: a summary from an earlier invocation would pass for this one's if the
+/// batch were stopped before it writes its own (`pdeode report` then says there is none).
+void RemoveEarlierSummary(const batch::BatchPlan& plan) {
+  if (plan.CountToRun() == 0) return;
+  std::error_code ignored;
+  std::filesystem::remove(plan.directory / "summary.csv", ignored);
+  std::filesystem::remove(plan.directory / "index.h5", ignored);
+}
+
 /// Writes the summary from the run files and prints the result; the exit code of the batch.
 int Finish(const batch::BatchPlan& plan, const BatchProgress& progress) {
   const batch::SummaryTable table = batch::CollectSummary(plan);
@@ -147,6 +156,7 @@ int RunUnderMpi(const BatchCommandOptions& options, HostContext& context) {
     throw;
   }
   PrintPlan(plan, fmt::format("on {} MPI ranks", world.size()));
+  RemoveEarlierSummary(plan);
   BatchProgress progress(plan.CountToRun());
   try {
     world.DistributeRuns(plan, context.Registry(), progress);
@@ -184,7 +194,9 @@ CommandAction AddBatchCommand(CLI::App& app, HostContext& context) {
   return [&context, options]() {
     if (MpiWorld::Launched()) return RunUnderMpi(*options, context);
     const batch::BatchPlan plan = Plan(*options, context);
-    PrintPlan(plan, fmt::format("with {} worker process{}", options->jobs, options->jobs == 1 ? "" : "es"));
+    const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(options->jobs, plan.CountToRun()));
+    PrintPlan(plan, fmt::format("with {} worker process{}", workers, workers == 1 ? "" : "es"));
+    RemoveEarlierSummary(plan);
     BatchProgress progress(plan.CountToRun());
     RunLocally(plan, options->jobs, context.Registry(), progress);
     return Finish(plan, progress);
