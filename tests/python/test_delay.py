@@ -43,6 +43,9 @@ def test_characteristic_stepping_converges_at_first_order_through_the_arriving_j
         assert summary["integrator"]["method"] == "characteristic"
         assert summary["integrator"]["fixed_step"] == pytest.approx(1.0 / cells, rel=1e-12)
         assert summary["verification"].ok
+        # The loop's spectrum is the semi-discrete one; it does not describe what was stepped.
+        assert np.isnan(summary["metrics"]["decay_rate_spectrum"])
+        assert summary["metrics"]["decay_rate_fit"] > 0.5
         errors.append(error)
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert orders.min() >= 0.95, (errors, orders)

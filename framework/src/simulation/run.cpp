@@ -477,8 +477,13 @@ void RefuseOversizedOutput(const Scenario& scenario, const ClosedLoop& loop, con
 
 /// −(spectral abscissa) of the simulated loop: the verification's when the simulated plant and
 /// PDE are the design's, else that of the perturbed loop, computed the same way. NaN open loop.
-double SimulatedDecayRate(const Scenario& scenario, const PreparedDesign& prepared, const ClosedLoop& loop) {
+double SimulatedDecayRate(const Scenario& scenario, const PreparedDesign& prepared, const ClosedLoop& loop,
+                          Method method) {
   if (!prepared.verification || scenario.simulation.loop == SimulationSection::Loop::kOpen) return RunMetrics::kNaN;
+  // Stepping along the characteristics simulates the exact transport of the lines, not the
+  // semi-discrete loop whose spectrum the verification holds (at N = 2 one decays while the
+  // other grows): this figure would describe another loop.
+  if (method == Method::kCharacteristic) return RunMetrics::kNaN;
   const bool perturbed = !scenario.perturb.parameters.empty() || scenario.perturb.generator_scale != 0.0;
   return perturbed ? -analysis::LoopAbscissaLike(loop, *prepared.verification)
                    : -prepared.verification->spectral_abscissa;
@@ -575,7 +580,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     result.simulation_seconds = Seconds(simulation_start);
     result.output_rows = recorder.rows();
     result.metrics = recorder.Metrics();
-    result.metrics.decay_rate_spectrum = SimulatedDecayRate(scenario, prepared, loop);
+    result.metrics.decay_rate_spectrum = SimulatedDecayRate(scenario, prepared, loop, integrator.method);
     file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error()));
     file.MarkComplete();
   } catch (const std::exception& error) {
