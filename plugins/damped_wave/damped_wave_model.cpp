@@ -710,8 +710,8 @@ DiscreteSystem DampedWaveModel::Discretize(int resolution) const {
   system.D.setFromTriplets(d_entries.begin(), d_entries.end());
 
   system.nodes = Eigen::VectorXd::LinSpaced(big_n + 1, 0.0, l);
-  ProfileMap displacement{"displacement", SparseMatrix(big_n + 1, 2 * n)};
-  ProfileMap velocity{"velocity", SparseMatrix(big_n + 1, 2 * n)};
+  ProfileMap displacement{"displacement", SparseMatrix(big_n + 1, 2 * n), {}};
+  ProfileMap velocity{"velocity", SparseMatrix(big_n + 1, 2 * n), {}};
   std::vector<Triplet> z_map, v_map;
   for (int j = j0; j <= j1; ++j) {
     z_map.emplace_back(j, zi(j), 1.0);
@@ -719,6 +719,12 @@ DiscreteSystem DampedWaveModel::Discretize(int resolution) const {
   }
   displacement.map.setFromTriplets(z_map.begin(), z_map.end());
   velocity.map.setFromTriplets(v_map.begin(), v_map.end());
+  if (config_.input == InputKind::kDirichlet) {
+    // z(ℓ) = u. The velocity there is u'(t), which the state does not hold: its row stays 0.
+    displacement.input_map.resize(big_n + 1, 1);
+    displacement.input_map.insert(big_n, 0) = 1.0;
+    displacement.input_map.makeCompressed();
+  }
   system.profiles.push_back(std::move(displacement));
   system.profiles.push_back(std::move(velocity));
   return system;

@@ -959,10 +959,11 @@ DiscreteSystem DiffusionModel::Discretize(int resolution) const {
   system.D.makeCompressed();
 
   system.nodes.resize(n_cells + 1, 1);  // one column: an interval
-  std::vector<Eigen::Triplet<double>> profile_entries, gram_entries;
+  std::vector<Eigen::Triplet<double>> profile_entries, input_entries, gram_entries;
   for (int j = 0; j <= n_cells; ++j) {
     system.nodes(j, 0) = j * h;
     if (index[j] >= 0) profile_entries.emplace_back(j, index[j], 1.0);
+    if (index[j] == -2) input_entries.emplace_back(j, 0, 1.0);  // z = u at the input node
   }
   for (int i = 0; i < states; ++i) gram_entries.emplace_back(i, i, weights(i));
   system.gram.resize(states, states);
@@ -971,6 +972,10 @@ DiscreteSystem DiffusionModel::Discretize(int resolution) const {
   profile.name = "z";
   profile.map.resize(n_cells + 1, states);
   profile.map.setFromTriplets(profile_entries.begin(), profile_entries.end());
+  if (!input_entries.empty()) {
+    profile.input_map.resize(n_cells + 1, 1);
+    profile.input_map.setFromTriplets(input_entries.begin(), input_entries.end());
+  }
   system.profiles.push_back(std::move(profile));
   return system;
 }

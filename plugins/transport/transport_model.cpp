@@ -163,10 +163,13 @@ DiscreteSystem TransportModel::Discretize(int resolution) const {
 
   ProfileMap profile;
   profile.name = "z";
-  profile.map.resize(n + 1, n);  // row N (the inflow, i.e. the input) stays zero
+  profile.map.resize(n + 1, n);  // row N, the inflow z(ℓ) = u, is the input's
   std::vector<Triplet> profile_entries;
   for (int j = 0; j < n; ++j) profile_entries.emplace_back(j, j, 1.0);
   profile.map.setFromTriplets(profile_entries.begin(), profile_entries.end());
+  profile.input_map.resize(n + 1, 1);
+  profile.input_map.insert(n, 0) = 1.0;
+  profile.input_map.makeCompressed();
   system.profiles.push_back(std::move(profile));
   return system;
 }

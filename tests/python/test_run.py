@@ -141,3 +141,23 @@ def test_dict_scenario(scenario):
     spec["plant"]["E"] = [[0, 1]]
     with pytest.raises(pdeode.InputError, match=r"<dict>:\d+:\d+: plant"):
         pdeode.load_scenario(spec)
+
+
+@pytest.mark.parametrize("name, sets, profile, source", [
+    # The transport line's inflow z(1) = u: the node is not a state, its value is the input.
+    ("compare_transport_delay", {"pde.resolution": 40}, "z", "u"),
+    # The heat rod with a value input z(1) = u (behind the Remark 3.8 filter: u is its state).
+    ("natarajan_ex51", {"pde.resolution": 40, "pde.parameters.input_type": "value",
+                        "design.controller.poles": "[-0.5, -1]", "design.observer.poles": "[-0.5, -1]"}, "z", "u"),
+    # The string's end z(1) = G w = w1, driven by the plant (a sensor cascade).
+    ("natarajan_ex52", {"pde.resolution": 40}, "displacement", "w1"),
+])
+def test_a_dirichlet_input_node_stores_the_input(tmp_path, scenario, name, sets, profile, source):
+    path = tmp_path / "run.h5"
+    pdeode.run(scenario(name), output=str(path), overrides={**SMALL, **sets})
+    with h5py.File(path, "r") as f:
+        last_node = f["trajectory/z"][profile][:, -1]
+        expected = f["trajectory/w"][:, 0] if source == "w1" else f["trajectory/u"][:, 0]
+        assert f["trajectory/z/x"][-1] == pytest.approx(1.0)
+    assert np.abs(expected).max() > 0.1  # the input does move
+    np.testing.assert_array_equal(last_node, expected)  # the same number, not an estimate of it

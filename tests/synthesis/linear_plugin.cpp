@@ -127,7 +127,7 @@ class LinearModel final : public pdeode::PdeModel {
     system.D = pdeode::SparseMatrix(data_.c.rows(), data_.b.cols());
     system.nodes = Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
     system.gram = Eigen::MatrixXd::Identity(n, n).sparseView();
-    pdeode::ProfileMap profile{"z", Eigen::MatrixXd::Identity(n, n).sparseView()};
+    pdeode::ProfileMap profile{"z", Eigen::MatrixXd::Identity(n, n).sparseView(), {}};
     system.profiles.push_back(profile);
     return system;
   }

@@ -213,6 +213,14 @@ std::vector<std::string> DiscreteViolations(const ModelInfo& info, const Discret
                                        method, profile.name, ShapeText(profile.map.rows(), profile.map.cols()),
                                        ShapeText(system.node_count(), n), system.node_count(), states));
     }
+    const Eigen::Index inputs = system.B.cols();
+    if (profile.input_map.size() > 0 &&
+        (profile.input_map.rows() != system.node_count() || profile.input_map.cols() != inputs)) {
+      violations.push_back(fmt::format("{}: profile '{}' has a {} input map, expected {} ({} nodes, {} inputs) or none",
+                                       method, profile.name,
+                                       ShapeText(profile.input_map.rows(), profile.input_map.cols()),
+                                       ShapeText(system.node_count(), inputs), system.node_count(), inputs));
+    }
     names.push_back(profile.name);
   }
   std::sort(names.begin(), names.end());

@@ -86,6 +86,10 @@ ClosedLoop AssembleClosedLoop(const synthesis::DiscreteCascade& cascade,
   loop.U_ex.setIdentity();
   loop.Y = synthesis::Embed(cascade.C, cascade.outputs(), size, 0, 0);
   loop.Y_ex = SparseMatrix(cascade.outputs(), inputs);
+  if (cascade.pde_input.size() > 0) {
+    loop.pde_input = synthesis::Embed(cascade.pde_input, cascade.pde_input.rows(), size, 0, 0);
+    loop.pde_input_ex = cascade.pde_input_ex;
+  }
 
   BlockBuilder a(size, size), b_ex(size, inputs);
   a.Add(0, 0, cascade.A);

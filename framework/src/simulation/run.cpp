@@ -251,6 +251,8 @@ class TrajectoryRecorder {
       profile_t_ = file.ProfileAxes(stored_nodes, profile_every_);
       for (const auto& profile : simulated.profiles) {
         profile_maps_.push_back(SelectRows(profile.map, stored_nodes.index));
+        profile_input_maps_.push_back(profile.input_map.size() > 0 ? SelectRows(profile.input_map, stored_nodes.index)
+                                                                   : SparseMatrix());
         profiles_.push_back(file.Profile(profile.name, stored_nodes, profile_every_));
       }
     }
@@ -282,8 +284,19 @@ class TrajectoryRecorder {
     y_->Append((loop_.Y * x + loop_.Y_ex * d_).transpose());
     if (row_ % profile_every_ == 0 && profile_t_) {
       profile_t_->Append(Eigen::RowVectorXd::Constant(1, t));
+      // The PDE's boundary input, for the nodes whose value it is (a Dirichlet input node).
+      Eigen::VectorXd pde_input;
+      if (loop_.role == Role::kActuator) {
+        pde_input = u;
+      } else if (loop_.pde_input.cols() == x.size() && loop_.pde_input_ex.cols() == d_.size()) {
+        pde_input = loop_.pde_input * x + loop_.pde_input_ex * d_;
+      }
       for (std::size_t i = 0; i < profiles_.size(); ++i) {
-        profiles_[i]->Append((profile_maps_[i] * x.segment(z.offset, z.size)).transpose());
+        Eigen::VectorXd values = profile_maps_[i] * x.segment(z.offset, z.size);
+        if (profile_input_maps_[i].size() > 0 && profile_input_maps_[i].cols() == pde_input.size()) {
+          values += profile_input_maps_[i] * pde_input;
+        }
+        profiles_[i]->Append(values.transpose());
       }
     }
     ++row_;
@@ -311,6 +324,7 @@ class TrajectoryRecorder {
   long long row_{0};
   std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, controller_, w_hat_, error_, profile_t_;
   std::vector<SparseMatrix> profile_maps_;  ///< the stored rows of each profile map
+  std::vector<SparseMatrix> profile_input_maps_;  ///< and of its input map (empty: none)
   std::vector<std::unique_ptr<H5File::RowAppender>> profiles_;
 };
 

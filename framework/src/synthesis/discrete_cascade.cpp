@@ -82,6 +82,8 @@ DiscreteCascade BuildDiscreteCascade(const PlantMatrices& plant, const DiscreteS
     cascade.A = a.Build();
     cascade.B = b.Build();
     cascade.C = c.Build();
+    cascade.pde_input = Embed(g, g.rows(), size, 0, 0);
+    cascade.pde_input_ex = h;
   }
   return cascade;
 }

@@ -106,10 +106,14 @@ struct UnstableMode {
   }
 };
 
-/// A physical field reconstructed from the discrete state: values = map · state.
+/// A physical field reconstructed from the discrete state and the boundary input:
+/// values = map · state + input_map · u.
 struct ProfileMap {
   std::string name;  ///< "z", or "displacement" / "velocity" for the wave
   SparseMatrix map;  ///< (number of nodes) × n
+  /// (number of nodes) × m, or empty (no input term): the rows of nodes whose value is the
+  /// input itself, a Dirichlet input node that is not a state (z(ℓ) = u: a 1 in its row).
+  SparseMatrix input_map;
 };
 
 /// The discrete view at one resolution.

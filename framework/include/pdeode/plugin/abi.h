@@ -29,7 +29,8 @@ namespace pdeode {
 /// 2: ParameterSet::Key. 3: ModelInfo::stable_part_abscissa required, schema ranges as Range.
 /// 4: UnstableMode::frequency and the imaginary couplings (complex-conjugate pairs).
 /// 5: DiscreteSystem::nodes is (number of nodes) × d, DiscreteSystem::grid (2-D plates).
-#define PDEODE_PLUGIN_ABI_VERSION 5
+/// 6: ProfileMap::input_map (the value at a Dirichlet input node).
+#define PDEODE_PLUGIN_ABI_VERSION 6
 inline constexpr std::uint32_t kPluginAbiVersion = PDEODE_PLUGIN_ABI_VERSION;
 
 using PluginFactory = PdePlugin*();

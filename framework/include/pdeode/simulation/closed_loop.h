@@ -35,6 +35,9 @@ struct ClosedLoop {
   SparseMatrix U_ex;        ///< m_u × n_d: the part of the input that is d(t)
   SparseMatrix Y;           ///< p × n_x: the measured output (without d feedthrough)
   SparseMatrix Y_ex;        ///< p × n_d
+  /// Sensor: the PDE's boundary input (Ḡ w + H d) = pde_input x + pde_input_ex d; empty for an
+  /// actuator, whose PDE input is the control u.
+  SparseMatrix pde_input, pde_input_ex;
   Eigen::VectorXd x0;
   std::vector<StateBlock> blocks;
   Role role{Role::kActuator};
