@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cerrno>
 #include <cstring>
 #include <cstdio>
@@ -64,6 +65,17 @@ batch::BatchPlan Plan(const BatchCommandOptions& options, HostContext& context) 
                                                       : std::filesystem::path(options.directory);
   batch_options.force = options.force;
   batch_options.strict = options.strict;
+  // A large sweep takes a while to check: say how far it is, every two seconds, after the first.
+  const auto start = std::chrono::steady_clock::now();
+  auto next_report = start + std::chrono::seconds(2);
+  batch_options.progress = [&start, &next_report](std::size_t checked, std::size_t runs) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_report || checked == runs) return;
+    next_report = now + std::chrono::seconds(2);
+    std::fprintf(stderr, "pdeode batch: checking the sweep's runs: %zu of %zu (%.0f%%, %.0f s)\n", checked, runs,
+                 100.0 * static_cast<double>(checked) / static_cast<double>(runs),
+                 std::chrono::duration<double>(now - start).count());
+  };
   batch::BatchPlan plan = batch::PlanBatch(batch_options, context.Registry());
   std::error_code error;
   std::filesystem::create_directories(plan.directory / "logs", error);

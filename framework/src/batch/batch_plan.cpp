@@ -126,6 +126,7 @@ BatchPlan PlanBatch(const BatchOptions& options, PluginRegistry& registry) {
     run.reason = Judge(run, plan, options.force, options.strict);
     run.run = run.reason != "complete";
     plan.runs.push_back(std::move(run));
+    if (options.progress) options.progress(plan.runs.size(), plan.sweep.runs.size());
   }
   return plan;
 }

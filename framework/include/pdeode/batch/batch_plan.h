@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,9 @@ struct BatchOptions {
   std::filesystem::path directory;
   bool force{false};  ///< redo every run
   bool strict{false};  ///< fail runs whose design misses its verification; redo kept ones that did
+  /// Called after each run is checked (checked so far, all runs): a sweep of 10⁵ runs and more
+  /// takes seconds to minutes to check, about 0.2 ms a run.
+  std::function<void(std::size_t checked, std::size_t runs)> progress;
 };
 
 /// Reads the scenario, expands its sweep and checks every generated run before anything runs:
