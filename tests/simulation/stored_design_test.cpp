@@ -96,6 +96,19 @@ TEST(StoredDesign, AScenarioItWasNotMadeForIsRefusedNamingTheKey) {
   }
 }
 
+TEST(StoredDesign, ADesignOfAMuchFinerGridIsRefusedForItsResolution) {
+  // Its realization (a copy of the 401-node cascade) is larger than anything a design of the
+  // scenario's 51 nodes can hold: the resolution is named, not the size of a matrix.
+  const ScratchDir scratch;
+  const auto fine = scratch / "fine.h5";
+  ASSERT_EQ(RunCli({"design", Ex51(), "--set", "pde.resolution=400", "-o", fine.string()}).exit_code, 0);
+  const CliResult refused =
+      RunCli(Args({"run", Ex51(), "-o", (scratch / "refused.h5").string(), "--design", fine.string()}, kSmall51));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("pde.resolution: the design was made for 400; the scenario has 50"), std::string::npos)
+      << refused.err;
+}
+
 /// Replaces one attribute (int64) of a stored design: a file edited or damaged elsewhere. (Deleted
 /// and created again: HDF5 1.10 cannot rewrite an attribute kept in dense storage in place.)
 void SetIntegerAttribute(const fs::path& file, const char* object, const char* name, long long value) {

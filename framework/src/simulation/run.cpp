@@ -119,13 +119,7 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
     }
     // A stored realization is at most a copy of the cascade and a filter: a margin of 4.
     const auto cascade_states = static_cast<std::int64_t>(prepared.pde->discrete().A.rows() + scenario.plant.E.value.rows());
-    prepared.design = stored_design::Read(stored_design, 4 * cascade_states + 64);
-    const std::string difference = stored_design::FirstDifference(prepared.design->made_for, made_for);
-    if (!difference.empty()) {
-      throw InputError(fmt::format("--design {}: {} (a stored design is reused only for the plugin, PDE, plant and "
-                                   "design section it was made for)",
-                                   stored_design.string(), difference));
-    }
+    prepared.design = stored_design::Read(stored_design, made_for, 4 * cascade_states + 64);
     logger->info("design read from {} ({}, made {:.3f} s)", stored_design.string(), prepared.design->law,
                  prepared.design->design_seconds);
   } else if (scenario.simulation.loop != SimulationSection::Loop::kOpen) {

@@ -185,7 +185,8 @@ const char* ToString(ControllerRealization::Output output) {
   return output == ControllerRealization::Output::kControl ? "control" : "plant_estimate";
 }
 
-synthesis::DesignResult Read(const std::filesystem::path& path, std::int64_t max_states) {
+synthesis::DesignResult Read(const std::filesystem::path& path, const synthesis::DesignMadeFor& made_for,
+                             std::int64_t max_states) {
   if (!std::filesystem::is_regular_file(path)) {
     throw InputError(fmt::format("--design {}: no such file", path.string()));
   }
@@ -216,6 +217,11 @@ synthesis::DesignResult Read(const std::filesystem::path& path, std::int64_t max
   design.design_seconds = file.GetRealAttribute(group, "design_seconds");
   design.warnings = SplitLines(file.GetStringAttribute(group, "warnings"));
   design.made_for = ReadMadeFor(file);
+  if (const std::string difference = FirstDifference(design.made_for, made_for); !difference.empty()) {
+    throw InputError(fmt::format("--design {}: {} (a stored design is reused only for the plugin, PDE, plant and "
+                                 "design section it was made for)",
+                                 path.string(), difference));
+  }
   design.realization = ReadRealization(file, max_states);
   design.promise = ReadPromise(file, max_values);
   design.record = ReadRecord(file, max_values);
