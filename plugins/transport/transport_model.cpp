@@ -23,8 +23,8 @@ const ParameterSchema& TransportSchema() {
     s.AddReal("length", 1.0, "m", "length ℓ of the line (0, ℓ); the ODE sits at x = 0", Range::Above(0.0));
     s.AddReal("speed", 1.0, "m/s", "transport speed c, toward x = 0 (delay ℓ/c)", Range::Above(0.0));
     s.AddReal("reaction", 0.0, "1/s",
-              "reaction r in z_t = c z_x + r z (any sign; the spectrum stays empty, G gains "
-              "e^{rℓ/c})");
+              "reaction r in z_t = c z_x + r z (any sign, |r ℓ/c| <= 700; the spectrum stays empty, "
+              "G gains e^{rℓ/c})");
     s.AddChoice("scheme", "upwind2", {"upwind2", "upwind1"},
                 "method of lines: second-order upwind (default) or first-order upwind (whose loop the "
                 "characteristic integrator steps exactly along the characteristics)");
@@ -63,6 +63,12 @@ TransportModel::TransportModel(const TransportConfig& config) : config_(config) 
                       "transport: parameter 'reaction' = {:g} is invalid; expected a finite "
                       "real number",
                       config.reaction);
+  // G(s) = e^{-(s - r) ℓ/c}: its gain e^{rℓ/c} is a double only for |r ℓ/c| below about 709.
+  const double exponent = config.reaction * config.length / config.speed;
+  PDEODE_THROW_UNLESS(std::abs(exponent) <= 700.0,
+                      "transport: parameter 'reaction' = {:g} gives the line the gain e^(r length/speed) = "
+                      "e^{:.4g}, beyond double precision (|r length/speed| <= 700)",
+                      config.reaction, exponent);
 }
 
 ModelInfo TransportModel::Info() const {

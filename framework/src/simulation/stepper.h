@@ -27,6 +27,8 @@ struct VectorDeleter {
 
 /// The name of a solver's return flag from its GetReturnFlagName function (which mallocs it).
 std::string SundialsFlagName(char* (*name_of)(long), long flag);
+/// What a failure flag of CVODE or ARKODE usually means in a pdeode run, as "; ..." ("" if none).
+std::string SundialsFailureHint(const std::string& flag_name);
 
 /// ẋ = A x + B_ex d(t). An exception of d(t) is kept in `pending` (it must not cross SUNDIALS'
 /// C frames) and rethrown by the stepper after the solver call returns.
