@@ -115,15 +115,23 @@ void WriteSummaryCsv(const SummaryTable& table, const std::filesystem::path& fil
     text += CsvLine(fields);
   }
   const auto temporary = std::filesystem::path(file.string() + fmt::format(".tmp-{}", getpid()));
+  std::error_code error;
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out << text;
     out.flush();
-    if (!out) throw IoError(fmt::format("{}: cannot write ({})", temporary.string(), std::strerror(errno)));
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      std::filesystem::remove(temporary, error);  // a full disk must not keep half a summary
+      throw IoError(fmt::format("{}: cannot write ({})", temporary.string(), reason));
+    }
   }
-  std::error_code error;
   std::filesystem::rename(temporary, file, error);
-  if (error) throw IoError(fmt::format("{}: cannot write ({})", file.string(), error.message()));
+  if (error) {
+    const std::string reason = error.message();
+    std::filesystem::remove(temporary, error);
+    throw IoError(fmt::format("{}: cannot write ({})", file.string(), reason));
+  }
 }
 
 SummaryTable ReadSummaryCsv(const std::filesystem::path& file) {
