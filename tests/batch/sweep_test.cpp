@@ -182,6 +182,17 @@ TEST(Sweep, ErrorsNameTheFileLineAndKey) {
   }
 }
 
+TEST(CanonicalYaml, DocumentMarkersAreQuotedAndReadBackAsTheString) {
+  // Plain, "..." ends a YAML document and "---" starts one: a swept name '...' would reach the
+  // run's --set as nothing.
+  for (const std::string text : {"...", "---", "...x", "--- a"}) {
+    const std::string flow = FlowScalar(text);
+    EXPECT_EQ(flow.front(), '"') << text;
+    EXPECT_EQ(ScenarioNode::LoadString("v: " + flow, "x.yaml").Required("v").AsString(), text);
+  }
+  EXPECT_EQ(FlowScalar("-1.5"), "-1.5");  // numbers stay plain
+}
+
 TEST(CanonicalYaml, IgnoresLayoutCommentsAndKeyOrderAndCanSkipAKey) {
   const auto one =
       ScenarioNode::LoadString("b: [1,   2]  # note\na: {y: 1, x: 'q'}\nsweep: {values: {}}\n", "one.yaml");

@@ -14,7 +14,9 @@ std::string FlowScalar(const std::string& text) {
   // A leading '-' is fine for numbers (-1.5), which are the common case.
   const bool negative_number =
       text.size() > 1 && text.front() == '-' && text.find_first_of(",[]{}#:\"'\n\t\\ ") == std::string::npos;
-  if (!needs_quotes || negative_number) return text;
+  // "..." and "---" at the start end or begin a YAML document, wherever they stand.
+  const bool document_marker = text.rfind("...", 0) == 0 || text.rfind("---", 0) == 0;
+  if (!document_marker && (!needs_quotes || negative_number)) return text;
   std::string quoted = "\"";
   for (const char c : text) {
     if (c == '"' || c == '\\') quoted += '\\';
