@@ -310,7 +310,9 @@ class Discretization:
     """A PDE model's discrete view: z' = A z + B u, y = C z + D u (scipy.sparse), `nodes` the
     profile points (1-D for an interval; (number of nodes, 2) for a plate, whose `grid` is then
     [x axis, y axis] with x varying fastest in the node order), `gram` the state-space inner
-    product, `profiles` {name: nodes x n map}."""
+    product, `profiles` {name: nodes x n map} and `profile_inputs` {name: nodes x m map} for
+    the profiles that take the input at a node (a Dirichlet input node): the profile is
+    profiles[name] @ z + profile_inputs[name] @ u."""
     A: object
     B: object
     C: object
@@ -319,6 +321,7 @@ class Discretization:
     gram: object
     profiles: dict = field(default_factory=dict)
     grid: list = field(default_factory=list)
+    profile_inputs: dict = field(default_factory=dict)
 
 
 class Model:

@@ -136,8 +136,11 @@ void BindModel(py::module_& module) {
           const FrameworkCall call;
           system = handle.model->Discretize(static_cast<int>(resolution));
         }
-        py::dict profiles;
-        for (const auto& profile : system.profiles) profiles[profile.name.c_str()] = profile.map;
+        py::dict profiles, profile_inputs;
+        for (const auto& profile : system.profiles) {
+          profiles[profile.name.c_str()] = profile.map;
+          if (profile.input_map.size() > 0) profile_inputs[profile.name.c_str()] = profile.input_map;
+        }
         py::dict out;
         out["A"] = system.A;
         out["B"] = system.B;
@@ -155,6 +158,7 @@ void BindModel(py::module_& module) {
         }
         out["gram"] = system.gram;
         out["profiles"] = profiles;
+        out["profile_inputs"] = profile_inputs;
         return out;
       },
       py::arg("model"), py::arg("resolution"));

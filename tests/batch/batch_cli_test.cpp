@@ -9,6 +9,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -221,6 +222,28 @@ TEST(BatchCli, WorkersEndWithTheirBatch) {
   EXPECT_FALSE(fs::exists(dir / "index.h5"));
   BatchWithItsFailure(dir, {"-j", "2", "--set", "simulation.t_end=400"});  // exit 1: the fixture's failing run
   ExpectFiveCompleteAndTheFailure(ReadSummaryCsv(dir / "summary.csv"));
+}
+
+// A FIFO where a run file or the summary should be: HDF5 and the CSV reader would wait on it
+// forever. The plan calls the run unreadable and redoes it; `report` refuses the summary.
+TEST(BatchCli, AFifoInPlaceOfAFileIsNotWaitedOn) {
+  const ScratchDir scratch;
+  const fs::path dir = scratch / "out";
+  BatchWithItsFailure(dir);
+  const SummaryTable first = ReadSummaryCsv(dir / "summary.csv");
+  const fs::path run_file = dir / (first.rows[0].id + ".h5");
+  fs::remove(run_file);
+  ASSERT_EQ(mkfifo(run_file.c_str(), 0600), 0);
+  const ProgramResult again = BatchWithItsFailure(dir);
+  EXPECT_THAT(again.err, HasSubstr("1 unreadable")) << Describe(again);
+  ExpectFiveCompleteAndTheFailure(ReadSummaryCsv(dir / "summary.csv"));
+  EXPECT_TRUE(fs::is_regular_file(run_file));
+
+  fs::remove(dir / "summary.csv");
+  ASSERT_EQ(mkfifo((dir / "summary.csv").c_str(), 0600), 0);
+  const ProgramResult report = RunCli({"report", dir.string()});
+  EXPECT_EQ(report.exit_code, 2) << Describe(report);
+  EXPECT_THAT(report.err, HasSubstr("summary.csv: not a regular file")) << Describe(report);
 }
 
 TEST(BatchCli, FilesOfADifferentScenarioAreRedone) {

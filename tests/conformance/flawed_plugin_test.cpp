@@ -3,7 +3,8 @@
 // and by `pdeode plugin-check` (with --each where it hides at the defaults), with its reason; an
 // honest first-order scheme declared as order 1 must pass; and a plugin that breaks the contract
 // (a wrongly sized B_h, a non-finite G(s), a non-symmetric Gram matrix) must be refused by the
-// host in every command with exit 2 and a message naming the plugin and the method.
+// host in every command with exit 2 and a message naming the plugin and the method (also a
+// profile input map of the wrong size).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -79,6 +80,8 @@ TEST(FlawedPluginKit, ContractBreachesNameTheMethod) {
       << Joined(Failures("b_shape"));
   EXPECT_TRUE(Names(Failures("nonfinite_g"), "TransferFunction(")) << Joined(Failures("nonfinite_g"));
   EXPECT_TRUE(Names(Failures("asymmetric_gram"), "gram is not symmetric")) << Joined(Failures("asymmetric_gram"));
+  EXPECT_TRUE(Names(Failures("input_map_shape"), "profile 'z' has a 50 x 1 input map, expected 51 x 1"))
+      << Joined(Failures("input_map_shape"));
 }
 
 // ---- plugin-check on the command line ----------------------------------------------------------
@@ -171,7 +174,8 @@ TEST(FlawedPluginHost, EveryCommandRefusesAContractBreachNamingPluginAndMethod) 
   const pdeode::testing::ScratchDir scratch;
   for (const Breach breach : {Breach{"b_shape", "Discretize(200): B_h is"},
                               Breach{"nonfinite_g", "TransferFunction("},
-                              Breach{"asymmetric_gram", "gram is not symmetric"}}) {
+                              Breach{"asymmetric_gram", "gram is not symmetric"},
+                              Breach{"input_map_shape", "Discretize(200): profile 'z' has a 200 x 1 input map"}}) {
     const std::string plugin = std::string("lumped_mass_rod_") + breach.defect;
     const std::vector<std::vector<std::string>> commands = {
         {"design", scenario},

@@ -161,3 +161,34 @@ def test_a_dirichlet_input_node_stores_the_input(tmp_path, scenario, name, sets,
         assert f["trajectory/z/x"][-1] == pytest.approx(1.0)
     assert np.abs(expected).max() > 0.1  # the input does move
     np.testing.assert_array_equal(last_node, expected)  # the same number, not an estimate of it
+
+
+@pytest.mark.parametrize("integrator", ["bdf", "erk", "rk4", "characteristic"])
+def test_no_method_evaluates_the_disturbance_past_t_end(scenario, integrator):
+    # sqrt(0.3 - t) is not defined past t_end = 0.3 (= 3 * 0.1, which rounds to 0.30000000000000004):
+    # the adaptive methods stop at t_end, the fixed-step ones step to it, the last row is t_end.
+    sets = {"pde.resolution": 40, "pde.parameters.scheme": "upwind1", "simulation.integrator": integrator,
+            "simulation.t_end": 0.3, "simulation.dt_output": 0.1, "simulation.disturbance": '["sqrt(0.3 - t)"]'}
+    ds = pdeode.run(scenario("compare_transport_delay"), overrides=sets)
+    assert ds.attrs["summary"]["integrator"]["method"] == integrator
+    assert ds["t"].values[-1] == 0.3
+    assert np.isfinite(ds["u"].values).all()
+
+
+def test_a_horizon_between_two_output_times_is_refused_naming_both_neighbours(scenario):
+    with pytest.raises(pdeode.InputError, match=r"simulation\.t_end.*t_end = 0\.35 is not a whole number of output "
+                                                r"intervals dt_output = 0\.1 \(3\.5 of them\).*t_end = 0\.3 or 0\.4"):
+        pdeode.run(scenario("compare_transport_delay"), overrides={"simulation.t_end": 0.35, "simulation.dt_output": 0.1})
+
+
+def test_a_speed_beyond_double_precision_is_an_error_of_pdeode_not_a_crash(scenario):
+    # v = 1e200 over h = 1/200: the loop's entries overflow the spectral-radius estimate.
+    with pytest.raises(pdeode.Error):
+        pdeode.run(scenario("compare_transport_delay"), overrides={"simulation.integrator": "auto",
+                                                                   "pde.parameters.speed": 1e200})
+
+
+def test_a_solver_that_gives_up_says_what_that_usually_means(scenario):
+    with pytest.raises(pdeode.IntegrationError, match=r"CV_CONV_FAILURE; .*simulation\.disturbance"):
+        pdeode.run(scenario("compare_transport_delay"),
+                   overrides={"simulation.integrator": "bdf", "simulation.disturbance": '["1e308*t*t"]'})

@@ -27,7 +27,7 @@
 //   3 an honest first-order scheme at the mass, (m + h) z_0' = (z_1 − z_0)/h, declared order 1 (no
 //     defect: it must pass)        4 wrong eigenvalues (the roots for the mass m/2)
 //   5 the sign of dG/ds            6 B_h one row short         7 G(s) not finite
-//   8 a non-symmetric Gram matrix
+//   8 a non-symmetric Gram matrix  9 a profile input map one row short (ProfileMap::input_map)
 //
 // Discrete view at N: nodes x_i = i h, h = ℓ/N, i = 0..N, all states,
 //     (m + h/2) z_0' = (z_1 − z_0)/h,   z_i' = (z_{i+1} − 2 z_i + z_{i−1})/h²,
@@ -214,6 +214,7 @@ class LumpedMassRodModel final : public pdeode::PdeModel {
     profile.name = "z";
     profile.map.resize(n, n);
     profile.map.setFromTriplets(identity.begin(), identity.end());
+    if (kDefect == 9) profile.input_map.resize(n - 1, 1);  // every node is a state: none is needed
     system.profiles.push_back(profile);
     return system;
   }

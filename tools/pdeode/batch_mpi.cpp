@@ -163,13 +163,15 @@ class WorkQueue {
 
 /// Open MPI's default point-to-point layer is chosen by probing every transport it was built with
 /// (UCX, libfabric, PSM, ...): 0.2 s a rank on a machine that has none of them. A batch sends a run
-/// index and a record of a few hundred bytes per run, so the plain ob1 layer (shared memory between
-/// ranks of one node, TCP between nodes) serves it as well. A choice the user made (`--mca pml`,
-/// OMPI_MCA_pml, which mpirun passes on to the ranks) is kept. docs/batch.md.
+/// index and a record of a few hundred bytes per run, so when every rank is on this node the plain
+/// ob1 layer over shared memory serves it as well. Across nodes the site's configuration (its
+/// openmpi-mca-params.conf, which an environment variable would override) decides; so does a
+/// choice the user made (`--mca pml`, OMPI_MCA_pml, which mpirun passes on). docs/batch.md.
 void PreferPlainPointToPoint() {
-  if (std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr && std::getenv("OMPI_MCA_pml") == nullptr) {
-    setenv("OMPI_MCA_pml", "ob1", 0);
-  }
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  const char* local_size = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  const bool one_node = size != nullptr && local_size != nullptr && std::string(size) == local_size;
+  if (one_node && std::getenv("OMPI_MCA_pml") == nullptr) setenv("OMPI_MCA_pml", "ob1", 0);
 }
 
 }  // namespace

@@ -206,7 +206,7 @@ CommandAction AddBatchCommand(CLI::App& app, HostContext& context) {
   return [&context, options]() {
     if (MpiWorld::Launched()) return RunUnderMpi(*options, context);
     const batch::BatchPlan plan = Plan(*options, context);
-    const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(options->jobs, plan.CountToRun()));
+    const std::size_t workers = std::min<std::size_t>(options->jobs, plan.CountToRun());
     PrintPlan(plan, fmt::format("with {} worker process{}", workers, workers == 1 ? "" : "es"));
     RemoveEarlierSummary(plan);
     BatchProgress progress(plan.CountToRun());

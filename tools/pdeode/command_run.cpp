@@ -141,7 +141,8 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     const char* tracked = observer ? "|w - w_hat|" : "|w|";
     std::printf("%-28s %.6g -> %.6g\n", fmt::format("{} at t = 0 -> t_end", tracked).c_str(), m.initial_norm, m.final_norm);
     if (std::isnan(m.decay_rate_spectrum)) {
-      const bool characteristic = result.method == simulation::Method::kCharacteristic;
+      const bool characteristic = result.method == simulation::Method::kCharacteristic &&
+                                  scenario.simulation.loop != SimulationSection::Loop::kOpen;
       std::printf("%-28s n/a (%s)\n", "decay rate, spectrum",
                   characteristic ? "stepped along the characteristics, not the semi-discrete loop whose spectrum "
                                    "was verified"

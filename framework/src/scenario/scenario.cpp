@@ -256,7 +256,8 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
                           "them); the run stores t = k dt_output up to t_end: choose t_end = {:g} or {:g}, or "
                           "another dt_output",
                           simulation.t_end, simulation.dt_output, intervals,
-                          std::floor(intervals) * simulation.dt_output, std::ceil(intervals) * simulation.dt_output));
+                          std::max(1.0, std::floor(intervals)) * simulation.dt_output,
+                          std::ceil(intervals) * simulation.dt_output));
   }
   if (simulation.rtol >= 1.0) {
     node.Required("rtol").Fail(fmt::format("expected a relative tolerance below 1, got {:g}", simulation.rtol));

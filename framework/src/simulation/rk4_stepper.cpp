@@ -33,7 +33,11 @@ class Rk4Stepper final : public Stepper {
                                              ? std::max(1.0, std::round(ratio))
                                              : std::ceil(ratio));
     const double h = span / static_cast<double>(steps);
-    for (long k = 0; k < steps; ++k) Step(t_ + static_cast<double>(k) * h, h);
+    // The last step ends at t_out exactly: t_ + steps h may round past it (past t_end, where d
+    // need not be defined).
+    for (long k = 0; k < steps; ++k) {
+      Step(t_ + static_cast<double>(k) * h, h, k + 1 == steps ? t_out : t_ + static_cast<double>(k + 1) * h);
+    }
     steps_ += steps;
     if (!x_.allFinite()) {
       throw IntegrationError(fmt::format("rk4 (step {:.3g}) diverged before t = {:.6g}: the state is no longer finite",
@@ -64,14 +68,15 @@ class Rk4Stepper final : public Stepper {
     }
   }
 
-  void Step(double t, double h) {
+  /// One RK4 step from t by h; `end` is t + h as the grid has it.
+  void Step(double t, double h, double end) {
     Rhs(t, x_, k1_);
     stage_ = x_ + (0.5 * h) * k1_;
     Rhs(t + 0.5 * h, stage_, k2_);
     stage_ = x_ + (0.5 * h) * k2_;
     Rhs(t + 0.5 * h, stage_, k3_);
     stage_ = x_ + h * k3_;
-    Rhs(t + h, stage_, k4_);
+    Rhs(end, stage_, k4_);
     x_ += (h / 6.0) * (k1_ + 2.0 * (k2_ + k3_) + k4_);
   }
 

@@ -247,6 +247,7 @@ class TrajectoryRecorder {
         profile_maps_.push_back(SelectRows(profile.map, stored_nodes.index));
         profile_input_maps_.push_back(profile.input_map.size() > 0 ? SelectRows(profile.input_map, stored_nodes.index)
                                                                    : SparseMatrix());
+        has_input_maps_ = has_input_maps_ || profile.input_map.size() > 0;
         profiles_.push_back(file.Profile(profile.name, stored_nodes, profile_every_));
       }
     }
@@ -278,16 +279,14 @@ class TrajectoryRecorder {
     y_->Append((loop_.Y * x + loop_.Y_ex * d_).transpose());
     if (row_ % profile_every_ == 0 && profile_t_) {
       profile_t_->Append(Eigen::RowVectorXd::Constant(1, t));
-      // The PDE's boundary input, for the nodes whose value it is (a Dirichlet input node).
-      Eigen::VectorXd pde_input;
-      if (loop_.role == Role::kActuator) {
-        pde_input = u;
-      } else if (loop_.pde_input.cols() == x.size() && loop_.pde_input_ex.cols() == d_.size()) {
-        pde_input = loop_.pde_input * x + loop_.pde_input_ex * d_;
-      }
+      // The PDE's boundary input, for the nodes whose value it is (a Dirichlet input node): the
+      // control u of an actuator; Ḡ w + H u of a sensor, u being the plant's input.
+      Eigen::VectorXd pde_input = u;
+      if (loop_.role == Role::kSensor && has_input_maps_) pde_input = loop_.pde_input * x + loop_.pde_input_ex * u;
       for (std::size_t i = 0; i < profiles_.size(); ++i) {
         Eigen::VectorXd values = profile_maps_[i] * x.segment(z.offset, z.size);
-        if (profile_input_maps_[i].size() > 0 && profile_input_maps_[i].cols() == pde_input.size()) {
+        if (profile_input_maps_[i].size() > 0) {
+          PDEODE_DEMAND(profile_input_maps_[i].cols() == pde_input.size());
           values += profile_input_maps_[i] * pde_input;
         }
         profiles_[i]->Append(values.transpose());
@@ -319,6 +318,7 @@ class TrajectoryRecorder {
   std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, controller_, w_hat_, error_, profile_t_;
   std::vector<SparseMatrix> profile_maps_;  ///< the stored rows of each profile map
   std::vector<SparseMatrix> profile_input_maps_;  ///< and of its input map (empty: none)
+  bool has_input_maps_{false};
   std::vector<std::unique_ptr<H5File::RowAppender>> profiles_;
 };
 
@@ -423,7 +423,9 @@ IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, cons
   recorder.Record(0.0, loop.x0);
   auto last_flush = Clock::now();
   for (long k = 1; k <= steps; ++k) {
-    const double t = k * dt;
+    // The last output is t_end itself: k dt may round past it (3 * 0.1), where d(t) need not be
+    // defined (sqrt(0.3 - t)).
+    const double t = k == steps ? t_end : static_cast<double>(k) * dt;
     integrator.AdvanceTo(t);
     recorder.Record(t, integrator.state());
     if (Seconds(last_flush) > 0.5) {

@@ -169,7 +169,22 @@ DiscreteSystem WithInputFilter(const DiscreteSystem& plain, double pole) {
   filtered.D = SparseMatrix(plain.D.rows(), m);
   filtered.gram.resize(n + m, n + m);
   filtered.gram.setFromTriplets(gram.begin(), gram.end());
-  for (auto& profile : filtered.profiles) profile.map.conservativeResize(profile.map.rows(), n + m);
+  for (auto& profile : filtered.profiles) {
+    profile.map.conservativeResize(profile.map.rows(), n + m);
+    if (profile.input_map.size() == 0) continue;
+    // The PDE's input is now the filter state x_u (the system's input is v): a node whose value
+    // the input is reads x_u.
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int k = 0; k < profile.input_map.outerSize(); ++k) {
+      for (SparseMatrix::InnerIterator it(profile.input_map, k); it; ++it) {
+        entries.emplace_back(it.row(), n + it.col(), it.value());
+      }
+    }
+    SparseMatrix from_filter(profile.map.rows(), n + m);
+    from_filter.setFromTriplets(entries.begin(), entries.end());
+    profile.map = SparseMatrix(profile.map + from_filter);
+    profile.input_map = SparseMatrix();
+  }
   return filtered;
 }
 

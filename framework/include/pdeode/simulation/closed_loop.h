@@ -35,8 +35,8 @@ struct ClosedLoop {
   SparseMatrix U_ex;        ///< m_u × n_d: the part of the input that is d(t)
   SparseMatrix Y;           ///< p × n_x: the measured output (without d feedthrough)
   SparseMatrix Y_ex;        ///< p × n_d
-  /// Sensor: the PDE's boundary input (Ḡ w + H d) = pde_input x + pde_input_ex d; empty for an
-  /// actuator, whose PDE input is the control u.
+  /// Sensor: the PDE's boundary input Ḡ w + H u = pde_input x + pde_input_ex u, u the plant's
+  /// input (U x + U_ex d); empty for an actuator, whose PDE input is the control u.
   SparseMatrix pde_input, pde_input_ex;
   Eigen::VectorXd x0;
   std::vector<StateBlock> blocks;

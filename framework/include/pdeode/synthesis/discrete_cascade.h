@@ -31,8 +31,9 @@ struct DiscreteCascade {
   SparseMatrix C;  ///< p × (n + N); no feedthrough (D_h = 0 is required)
   Eigen::Index plant_states{0};  ///< n
   Eigen::Index pde_states{0};    ///< N
-  /// Sensor: the PDE's boundary input Ḡ w + H d as pde_input · x + pde_input_ex · d (the
-  /// profiles' value at a Dirichlet input node). Empty for an actuator, whose input is u.
+  /// Sensor: the PDE's boundary input Ḡ w + H u as pde_input · x + pde_input_ex · u, u the
+  /// cascade's input (the profiles' value at a Dirichlet input node). Empty for an actuator,
+  /// whose PDE input is the cascade's input itself.
   SparseMatrix pde_input, pde_input_ex;
   Eigen::Index states() const { return A.rows(); }
   Eigen::Index inputs() const { return B.cols(); }
