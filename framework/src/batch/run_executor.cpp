@@ -98,8 +98,6 @@ RunOutcome ExecuteRun(const RunTask& task, PluginRegistry& registry) {
         // Not a user error, but one run's bug must not end the other runs of the batch.
         message = fmt::format("unexpected failure: {}", error.what());
       }
-    }
-    if (logger) {
       if (!outcome.complete) logger->error("{}", message);
       logger->flush();
     }

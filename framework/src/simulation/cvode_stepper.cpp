@@ -84,9 +84,7 @@ class CvodeStepper final : public Stepper {
     if (flag < 0) {
       double step = 0.0;
       CVodeGetLastStep(cvode_.get(), &step);
-      const std::string name = FlagName(flag);
-      throw IntegrationError(fmt::format("CVODE ({}) failed at t = {:.6g} (last step {:.3g}): {}{}", ToString(method_),
-                                         reached, step, name, SundialsFailureHint(name)));
+      throw IntegrationError(SundialsFailure("CVODE", method_, reached, step, FlagName(flag)));
     }
     t_ = reached;
     return reached;

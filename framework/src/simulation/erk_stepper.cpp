@@ -40,9 +40,7 @@ class ErkStepper final : public Stepper {
     if (flag < 0) {
       double step = 0.0;
       ERKStepGetLastStep(erk_.get(), &step);
-      const std::string name = FlagName(flag);
-      throw IntegrationError(fmt::format("ARKODE ({}) failed at t = {:.6g} (last step {:.3g}): {}{}", ToString(method_),
-                                         reached, step, name, SundialsFailureHint(name)));
+      throw IntegrationError(SundialsFailure("ARKODE", method_, reached, step, FlagName(flag)));
     }
     t_ = reached;
     return reached;

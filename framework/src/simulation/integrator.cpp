@@ -24,16 +24,17 @@ const char* ToString(Method method) {
 
 namespace detail {
 
-std::string SundialsFailureHint(const std::string& flag_name) {
-  if (flag_name.find("TOO_MUCH_WORK") != std::string::npos) {
-    return "; more steps than allowed in one output interval: a simulation.max_step far below "
+std::string SundialsFailure(const char* solver, Method method, double t, double last_step, const std::string& flag) {
+  std::string hint;
+  if (flag.find("TOO_MUCH_WORK") != std::string::npos) {
+    hint = "; more steps than allowed in one output interval: a simulation.max_step far below "
            "simulation.dt_output, or a stiff loop for an explicit method (integrator bdf)";
-  }
-  if (flag_name.find("CONV_FAILURE") != std::string::npos || flag_name.find("ERR_FAILURE") != std::string::npos) {
-    return "; the step could not meet rtol/atol however small: an input or disturbance that jumps, overflows "
+  } else if (flag.find("CONV_FAILURE") != std::string::npos || flag.find("ERR_FAILURE") != std::string::npos) {
+    hint = "; the step could not meet rtol/atol however small: an input or disturbance that jumps, overflows "
            "or is not finite (simulation.input, simulation.disturbance), or a state beyond double precision";
   }
-  return "";
+  return fmt::format("{} ({}) failed at t = {:.6g} (last step {:.3g}): {}{}", solver, ToString(method), t, last_step,
+                     flag, hint);
 }
 
 std::string SundialsFlagName(char* (*name_of)(long), long flag) {

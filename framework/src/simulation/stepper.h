@@ -27,8 +27,9 @@ struct VectorDeleter {
 
 /// The name of a solver's return flag from its GetReturnFlagName function (which mallocs it).
 std::string SundialsFlagName(char* (*name_of)(long), long flag);
-/// What a failure flag of CVODE or ARKODE usually means in a pdeode run, as "; ..." ("" if none).
-std::string SundialsFailureHint(const std::string& flag_name);
+/// "CVODE (bdf) failed at t = … (last step …): FLAG", with what the flag usually means in a
+/// pdeode run (too many steps per output interval, a tolerance that cannot be met).
+std::string SundialsFailure(const char* solver, Method method, double t, double last_step, const std::string& flag);
 
 /// ẋ = A x + B_ex d(t). An exception of d(t) is kept in `pending` (it must not cross SUNDIALS'
 /// C frames) and rethrown by the stepper after the solver call returns.

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "pdeode/core/error.h"
+#include "pdeode/synthesis/discrete_cascade.h"
 
 namespace pdeode::synthesis {
 
@@ -173,16 +174,8 @@ DiscreteSystem WithInputFilter(const DiscreteSystem& plain, double pole) {
     profile.map.conservativeResize(profile.map.rows(), n + m);
     if (profile.input_map.size() == 0) continue;
     // The PDE's input is now the filter state x_u (the system's input is v): a node whose value
-    // the input is reads x_u.
-    std::vector<Eigen::Triplet<double>> entries;
-    for (int k = 0; k < profile.input_map.outerSize(); ++k) {
-      for (SparseMatrix::InnerIterator it(profile.input_map, k); it; ++it) {
-        entries.emplace_back(it.row(), n + it.col(), it.value());
-      }
-    }
-    SparseMatrix from_filter(profile.map.rows(), n + m);
-    from_filter.setFromTriplets(entries.begin(), entries.end());
-    profile.map = SparseMatrix(profile.map + from_filter);
+    // the input is reads x_u, the columns n … n + m − 1.
+    profile.map = SparseMatrix(profile.map + Embed(profile.input_map, profile.map.rows(), n + m, 0, n));
     profile.input_map = SparseMatrix();
   }
   return filtered;
