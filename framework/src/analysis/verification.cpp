@@ -124,10 +124,17 @@ std::vector<std::string> LikelyCauses(const synthesis::DesignPde& pde, const syn
 std::string Verification::Summary() const {
   double worst = 0.0;
   for (const auto& target : targets) worst = std::max(worst, target.distance / Scale(std::abs(target.target)));
+  std::string regulated;
+  if (!regulation.empty()) {
+    double largest = 0.0;
+    for (const auto& transfer : regulation) largest = std::max(largest, transfer.relative);
+    regulated = fmt::format("; regulation at {} frequenc{}: |T(i omega)| <= {:.1e} (relative)", regulation.size(),
+                            regulation.size() == 1 ? "y" : "ies", largest);
+  }
   return fmt::format("{}: spectral abscissa {:.6g} (promised {:.6g}); {} promised eigenvalue(s), worst "
-                     "relative distance {:.1e} (tolerance {:.0e}); {}",
+                     "relative distance {:.1e} (tolerance {:.0e}); {}{}",
                      verdict, spectral_abscissa, promised_abscissa, targets.size(), worst, tolerance,
-                     spectrum_method);
+                     spectrum_method, regulated);
 }
 
 numerics::SparsePlusLowRank DecisiveMatrix(const simulation::ClosedLoop& loop) {
@@ -229,6 +236,17 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
         "design's eigenvalues and {} at {:.6g})",
         FormatComplex(lambda), promised, promise.pde_what.empty() ? "the PDE part" : promise.pde_what,
         result.pde_abscissa));
+  }
+  if (loop.regulation) {
+    result.regulation = RegulationTransfers(loop);
+    for (const auto& transfer : result.regulation) {
+      if (transfer.relative <= kRegulationTolerance) continue;
+      ok = false;
+      result.findings.push_back(fmt::format(
+          "the transfer from the exosystem to the regulated output at omega = {:g} is {:.3e} (relative {:.1e}, "
+          "tolerance {:.0e}), not zero: the loop does not regulate at that frequency",
+          transfer.omega, transfer.norm, transfer.relative, kRegulationTolerance));
+    }
   }
   result.verdict = ok ? "ok" : "missed";
   if (!ok) {

@@ -388,10 +388,72 @@ StorageSection ReadStorage(const ScenarioNode& node) {
   return storage;
 }
 
+/// Distinct finite frequencies ω ≥ 0 (each exosystem block once).
+std::vector<double> ReadFrequencies(const ScenarioNode& node) {
+  if (node.IsScalar()) node.Fail("expected a list of frequencies, e.g. [0, 1.5] (0: constants, omega > 0: sinusoids)");
+  std::vector<double> frequencies;
+  for (const auto& element : node.Elements()) {
+    const double omega = element.AsReal();
+    if (omega < 0.0) {
+      element.Fail(fmt::format("expected a frequency omega >= 0, got {:g} (a sinusoid of frequency omega has "
+                               "both +omega and -omega; list omega once)", omega));
+    }
+    if (omega > 1e8) element.Fail(fmt::format("a frequency of {:g} rad/s is beyond any model's bandwidth; at most 1e8", omega));
+    for (const double listed : frequencies) {
+      if (listed == omega) element.Fail(fmt::format("the frequency {:g} is listed twice", omega));
+    }
+    frequencies.push_back(omega);
+  }
+  if (frequencies.empty()) node.Fail("expected at least one frequency");
+  return frequencies;
+}
+
+RegulationSection ReadRegulation(const ScenarioNode& node) {
+  node.ExpectKeys({"frequencies", "reference", "output", "disturbance", "Bd"});
+  RegulationSection regulation;
+  regulation.enabled = true;
+  regulation.at = node.Locate();
+  const ScenarioNode frequencies = node.Required("frequencies");
+  regulation.frequencies_at = frequencies.Locate();
+  regulation.frequencies = ReadFrequencies(frequencies);
+  const auto expressions = [&](const char* key, std::vector<std::string>* target, InputLocation* at) {
+    const auto value = node.Optional(key);
+    if (!value) return;
+    *at = value->Locate();
+    const auto add = [target](const ScenarioNode& entry) {
+      const std::string text = entry.AsString();
+      Expression(text, "t", entry.Location() + ": " + entry.path());
+      target->push_back(text);
+    };
+    if (value->IsScalar()) {
+      add(*value);
+    } else {
+      for (const auto& entry : value->Elements()) add(entry);
+    }
+  };
+  expressions("reference", &regulation.reference, &regulation.reference_at);
+  expressions("disturbance", &regulation.disturbance, &regulation.disturbance_at);
+  if (auto output = node.Optional("output")) {
+    output->ExpectKeys({"G", "H"});
+    regulation.G = ReadMatrix(*output, "G", false);
+    regulation.H = ReadMatrix(*output, "H", false);
+    if (!regulation.G.given()) output->Fail("missing required key 'G' (the regulated output e = G w + H y_pde - r)");
+  }
+  regulation.Bd = ReadMatrix(node, "Bd", true);
+  if (!regulation.disturbance.empty() && !regulation.Bd.given()) {
+    node.Required("disturbance").Fail("plant disturbances need 'Bd' (n x number of disturbances): where they enter "
+                                      "the plant; a disturbance at the PDE's input is simulation.disturbance");
+  }
+  if (regulation.Bd.given() && regulation.disturbance.empty()) {
+    regulation.Bd.at->Fail("Bd without 'disturbance': give the disturbances d(t) that enter the plant as Bd d");
+  }
+  return regulation;
+}
+
 Scenario ReadScenario(const ScenarioNode& root) {
   if (root.IsNull()) root.Fail("the scenario file is empty");
   root.ExpectKeys({"name", "description", "plant", "pde", "design", "simulation", "perturb",
-                   "compare", "storage", "sweep"});
+                   "compare", "storage", "regulation", "sweep"});
   Scenario scenario;
   scenario.source_name = root.source_name();
   scenario.text = root.source_text();
@@ -425,6 +487,13 @@ Scenario ReadScenario(const ScenarioNode& root) {
   if (auto perturb = root.Optional("perturb")) scenario.perturb = ReadPerturb(*perturb);
   if (auto compare = root.Optional("compare")) scenario.compare = ReadCompare(*compare);
   if (auto storage = root.Optional("storage")) scenario.storage = ReadStorage(*storage);
+  if (auto regulation = root.Optional("regulation")) {
+    scenario.regulation = ReadRegulation(*regulation);
+    if (!actuator) {
+      regulation->Fail("regulation is for actuator cascades (pde.role: actuator): through a sensor PDE the "
+                       "regulated output is seen only through the sensor");
+    }
+  }
   scenario.sweep = root.Optional("sweep");
   return scenario;
 }

@@ -56,4 +56,43 @@ RunMetrics MetricsAccumulator::Result() const {
   return result;
 }
 
+RegulationMetricsAccumulator::RegulationMetricsAccumulator(const std::vector<double>& frequencies) {
+  double slowest = 0.0;
+  for (const double omega : frequencies) {
+    if (omega > 0.0 && (slowest == 0.0 || omega < slowest)) slowest = omega;
+  }
+  window_period_ = slowest > 0.0 ? 2.0 * M_PI / slowest : 0.0;
+}
+
+void RegulationMetricsAccumulator::Add(double t, double error_norm) { history_.emplace_back(t, error_norm); }
+
+RegulationMetrics RegulationMetricsAccumulator::Result() const {
+  RegulationMetrics result;
+  if (history_.empty()) return result;
+  const double t0 = history_.front().first, t_end = history_.back().first;
+  const double span = t_end - t0;
+  const double window = std::min(window_period_ > 0.0 ? window_period_ : 0.1 * span, 0.5 * span);
+  double steady = 0.0;
+  for (std::size_t i = 0; i < history_.size(); ++i) {
+    const auto [t, e] = history_[i];
+    result.peak_error = std::isfinite(e) ? std::max(result.peak_error, e) : e;
+    if (t >= t_end - window) steady = std::isfinite(e) ? std::max(steady, e) : e;
+    if (i > 0) {
+      const auto [t_prev, e_prev] = history_[i - 1];
+      result.error_energy += 0.5 * (t - t_prev) * (e * e + e_prev * e_prev);
+    }
+  }
+  result.steady_state_error = steady;
+  const double threshold = 0.01 * result.peak_error;
+  if (std::isfinite(result.peak_error) && result.peak_error > 0.0 && history_.back().second < threshold) {
+    for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+      if (it->second >= threshold) {
+        result.time_to_1pct_peak = it->first;
+        break;
+      }
+    }
+  }
+  return result;
+}
+
 }  // namespace pdeode::simulation

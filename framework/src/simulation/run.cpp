@@ -14,6 +14,7 @@
 #include "pdeode/core/memory.h"
 #include "pdeode/simulation/closed_loop.h"
 #include "pdeode/simulation/made_for.h"
+#include "pdeode/simulation/regulation_loop.h"
 #include "pdeode/storage/stored_design.h"
 #include "pdeode/storage/h5_file.h"
 #include "pdeode/storage/run_file.h"
@@ -34,25 +35,48 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-/// The exogenous signals d(t) as expressions in t; missing entries are zero.
+/// The exogenous signals q(t) as expressions in t, each at its entry of q; missing entries are zero.
 struct Signals {
-  std::vector<Expression> expressions;
+  std::vector<std::pair<Eigen::Index, Expression>> expressions;
   Eigen::Index size{0};
   void Evaluate(double t, Eigen::VectorXd& d) const {
     d.setZero(size);
-    for (std::size_t i = 0; i < expressions.size(); ++i) d(static_cast<Eigen::Index>(i)) = expressions[i](t);
+    for (const auto& [entry, expression] : expressions) d(entry) = expression(t);
   }
 };
 
-Signals ReadSignals(const std::vector<std::string>& texts, Eigen::Index size, const std::string& key,
-                    const InputLocation& at) {
-  if (static_cast<Eigen::Index>(texts.size()) > size) {
-    at.Fail(fmt::format("has {} expressions, but there are only {} signals here", texts.size(), size));
+/// Adds `texts` as the entries [offset, offset + count) of `signals`.
+void ReadSignals(const std::vector<std::string>& texts, Eigen::Index count, Eigen::Index offset, const std::string& key,
+                 const InputLocation& at, Signals* signals) {
+  if (static_cast<Eigen::Index>(texts.size()) > count) {
+    at.Fail(fmt::format("has {} expressions, but there are only {} signals here", texts.size(), count));
   }
-  Signals signals;
-  signals.size = size;
   for (std::size_t i = 0; i < texts.size(); ++i) {
-    signals.expressions.emplace_back(texts[i], "t", fmt::format("{}[{}]", key, i));
+    signals->expressions.emplace_back(offset + static_cast<Eigen::Index>(i),
+                                      Expression(texts[i], "t", fmt::format("{}[{}]", key, i)));
+  }
+}
+
+/// The loop's exogenous vector: the actuator's disturbance on u (or the sensor plant's input),
+/// and with regulation the references and plant disturbances after it (simulation/regulation_loop.h).
+Signals ScenarioSignals(const Scenario& scenario, const ClosedLoop& loop) {
+  Signals signals;
+  signals.size = loop.B_ex.cols();
+  const bool actuator = scenario.pde.role == Role::kActuator;
+  const Eigen::Index inputs = loop.regulation ? loop.regulation->input_disturbances : loop.B_ex.cols();
+  if (actuator) {
+    ReadSignals(scenario.simulation.disturbance, inputs, 0, "simulation.disturbance", scenario.simulation.disturbance_at,
+                &signals);
+  } else {
+    ReadSignals(scenario.simulation.input, inputs, 0, "simulation.input", scenario.simulation.input_at, &signals);
+  }
+  if (loop.regulation) {
+    const auto& regulation = *loop.regulation;
+    const auto& section = scenario.regulation;
+    ReadSignals(section.reference, regulation.references, regulation.reference_offset(), "regulation.reference",
+                section.reference_at, &signals);
+    ReadSignals(section.disturbance, regulation.disturbances, regulation.disturbance_offset(),
+                "regulation.disturbance", section.disturbance_at, &signals);
   }
   return signals;
 }
@@ -110,7 +134,7 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
                                                         scenario.pde.resolution, method.needs,
                                                         scenario.design.input_filter);
   prepared.problem = synthesis::BindProblem(scenario.plant, scenario.design, prepared.pde->inputs(),
-                                            prepared.pde->outputs(), scenario.pde.role);
+                                            prepared.pde->outputs(), scenario.pde.role, scenario.regulation);
   const synthesis::DesignMadeFor made_for = DesignMadeForScenario(scenario, registry, resolution);
   if (!stored_design.empty()) {
     if (scenario.simulation.loop == SimulationSection::Loop::kOpen) {
@@ -133,8 +157,11 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
     // The design checked on the loop it drives: the nominal cascade closed by its realization.
     const auto cascade =
         synthesis::BuildDiscreteCascade(prepared.problem.plant, prepared.pde->discrete(), scenario.pde.role);
-    const ClosedLoop nominal =
+    ClosedLoop nominal =
         AssembleClosedLoop(cascade, &prepared.design->realization, Eigen::VectorXd::Zero(cascade.states()));
+    if (prepared.problem.regulation) {
+      nominal = WithRegulation(std::move(nominal), *prepared.problem.regulation, prepared.pde->discrete().C);
+    }
     prepared.verification = analysis::VerifyLoop(nominal, prepared.design->promise, *prepared.pde);
   }
   return prepared;
@@ -176,6 +203,7 @@ ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& 
       InitialPdeState(system, scenario.simulation.initial_profiles, "simulation.initial_profiles");
   const bool open = scenario.simulation.loop == SimulationSection::Loop::kOpen || !prepared.design;
   ClosedLoop loop = AssembleClosedLoop(cascade, open ? nullptr : &prepared.design->realization, x0);
+  if (prepared.problem.regulation) loop = WithRegulation(std::move(loop), *prepared.problem.regulation, system.C);
   if (simulated != nullptr) *simulated = std::move(system);
   return loop;
 }
@@ -226,21 +254,44 @@ SparseMatrix SelectRows(const SparseMatrix& map, const std::vector<std::int64_t>
   return selection * map;
 }
 
+/// The plant's own states (a regulating loop's internal model η follows them in x) and its
+/// measured outputs (a regulating loop's design also reads η).
+Eigen::Index PlantStates(const ClosedLoop& loop) {
+  return loop.regulation ? loop.regulation->plant_states : loop.plant_states;
+}
+Eigen::Index Measurements(const ClosedLoop& loop) {
+  return loop.regulation ? loop.regulation->measurements : loop.Y.rows();
+}
+
 /// The row streams of one run file and what each output time writes into them.
 class TrajectoryRecorder {
  public:
   TrajectoryRecorder(RunFileWriter& file, const ClosedLoop& loop, const DiscreteSystem& simulated,
                      const Signals& signals, bool filtered, double absolute_tolerance,
                      const StorageSection& storage, const StoredNodes& stored_nodes)
-      : loop_(loop), signals_(signals), metrics_(absolute_tolerance), d_(loop.B_ex.cols()),
+      : loop_(loop), signals_(signals), metrics_(absolute_tolerance),
+        regulation_metrics_(loop.regulation ? loop.regulation->frequencies : std::vector<double>{}),
+        d_(loop.B_ex.cols()),
         profile_every_(storage.profile_every) {
     const bool actuator = loop.role == Role::kActuator;
-    const Eigen::Index n = loop.plant_states;
+    const Eigen::Index n = PlantStates(loop);
     const int m = static_cast<int>(loop.U.rows());
     t_ = file.TimeAxis();
     w_ = file.Trajectory("w", static_cast<int>(n), "state", "plant state w");
     u_ = file.Trajectory("u", m, "input", "boundary input of the PDE u");
-    y_ = file.Trajectory("y", static_cast<int>(loop.Y.rows()), "output", "measured output y");
+    y_ = file.Trajectory("y", static_cast<int>(Measurements(loop)), "output", "measured output y");
+    if (loop.regulation) {
+      const auto& regulation = *loop.regulation;
+      const int p_r = static_cast<int>(regulation.references);
+      reference_ = file.Trajectory("reference", p_r, "regulated", "reference r(t)");
+      regulation_error_ = file.Trajectory("regulation_error", p_r, "regulated", "regulated output less reference e = y_reg - r");
+      internal_model_ = file.Trajectory("internal_model", static_cast<int>(regulation.internal_model.size),
+                                        "internal_model_state", "internal model state eta' = G1 eta + G2 e");
+      if (regulation.disturbances > 0) {
+        plant_disturbance_ = file.Trajectory("plant_disturbance", static_cast<int>(regulation.disturbances),
+                                             "disturbance", "plant disturbance d(t), entering as Bd d");
+      }
+    }
     if (!stored_nodes.index.empty() && !simulated.profiles.empty()) {
       profile_t_ = file.ProfileAxes(stored_nodes, profile_every_);
       for (const auto& profile : simulated.profiles) {
@@ -266,7 +317,7 @@ class TrajectoryRecorder {
   }
 
   void Record(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
-    const Eigen::Index n = loop_.plant_states;
+    const Eigen::Index n = PlantStates(loop_);
     const auto& z = loop_.Block("z");
     const Eigen::Index inputs = loop_.U.rows();
     signals_.Evaluate(t, d_);
@@ -276,7 +327,7 @@ class TrajectoryRecorder {
     const Eigen::VectorXd u = filter_ ? Eigen::VectorXd(x.segment(z.offset + z.size - inputs, inputs)) : law;
     u_->Append(u.transpose());
     if (filter_) filter_->Append(law.transpose());
-    y_->Append((loop_.Y * x + loop_.Y_ex * d_).transpose());
+    y_->Append((loop_.Y * x + loop_.Y_ex * d_).head(Measurements(loop_)).transpose());
     if (row_ % profile_every_ == 0 && profile_t_) {
       profile_t_->Append(Eigen::RowVectorXd::Constant(1, t));
       // The PDE's boundary input, for the nodes whose value it is (a Dirichlet input node): the
@@ -301,21 +352,40 @@ class TrajectoryRecorder {
       error_->Append(error.transpose());
       tracked = error.norm();
     }
+    if (loop_.regulation) {
+      const auto& regulation = *loop_.regulation;
+      const Eigen::VectorXd error = regulation.error * x + regulation.error_ex * d_;
+      reference_->Append(d_.segment(regulation.reference_offset(), regulation.references).transpose());
+      regulation_error_->Append(error.transpose());
+      internal_model_->Append(x.segment(regulation.internal_model.offset, regulation.internal_model.size).transpose());
+      if (plant_disturbance_) {
+        plant_disturbance_->Append(d_.segment(regulation.disturbance_offset(), regulation.disturbances).transpose());
+      }
+      tracked = error.norm();
+      regulation_metrics_.Add(t, tracked);
+    }
     metrics_.Add(t, tracked, loop_.role == Role::kActuator ? u : Eigen::VectorXd());
   }
 
   long rows() const { return t_->rows(); }
   bool tracks_error() const { return static_cast<bool>(error_); }
+  bool tracks_regulation() const { return static_cast<bool>(regulation_error_); }
   RunMetrics Metrics() const { return metrics_.Result(); }
+  std::optional<RegulationMetrics> Regulation() const {
+    if (!regulation_error_) return std::nullopt;
+    return regulation_metrics_.Result();
+  }
 
  private:
   const ClosedLoop& loop_;
   const Signals& signals_;
   MetricsAccumulator metrics_;
+  RegulationMetricsAccumulator regulation_metrics_;
   Eigen::VectorXd d_;
   long long profile_every_;
   long long row_{0};
   std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, controller_, w_hat_, error_, profile_t_;
+  std::unique_ptr<H5File::RowAppender> reference_, regulation_error_, internal_model_, plant_disturbance_;
   std::vector<SparseMatrix> profile_maps_;  ///< the stored rows of each profile map
   std::vector<SparseMatrix> profile_input_maps_;  ///< and of its input map (empty: none)
   bool has_input_maps_{false};
@@ -437,7 +507,7 @@ IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, cons
   return integrator.Stats();
 }
 
-RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error) {
+RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error, bool tracks_regulation) {
   const auto& m = result.metrics;
   RunMetricsRecord record;
   record.scalars = {{"decay_rate_spectrum", m.decay_rate_spectrum},
@@ -449,7 +519,14 @@ RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error) {
                     {"time_to_1pct", m.time_to_1pct},
                     {"final_norm", m.final_norm},
                     {"initial_norm", m.initial_norm}};
-  record.tracked_signal = tracks_error ? "error = w - w_hat" : "w";
+  if (result.regulation) {
+    const auto& regulation = *result.regulation;
+    record.scalars.insert(record.scalars.end(), {{"steady_state_error", regulation.steady_state_error},
+                                                 {"error_energy", regulation.error_energy},
+                                                 {"peak_error", regulation.peak_error},
+                                                 {"time_to_1pct_peak", regulation.time_to_1pct_peak}});
+  }
+  record.tracked_signal = tracks_regulation ? "regulation_error = y_reg - r" : tracks_error ? "error = w - w_hat" : "w";
   record.counts = {{"steps", static_cast<std::int64_t>(result.stats.steps)},
                    {"rhs_evaluations", static_cast<std::int64_t>(result.stats.rhs_evaluations)},
                    {"linear_setups", static_cast<std::int64_t>(result.stats.linear_setups)}};
@@ -465,6 +542,10 @@ double ValuesPerRow(const Scenario& scenario, const ClosedLoop& loop, const Disc
   const double controller = scenario.storage.store_controller ? static_cast<double>(loop.controller.size) : 0.0;
   double values = 1.0 + 3.0 * static_cast<double>(loop.plant_states) + 2.0 * static_cast<double>(loop.U.rows()) +
                   static_cast<double>(loop.Y.rows()) + controller;
+  if (loop.regulation) {
+    const auto& regulation = *loop.regulation;
+    values += static_cast<double>(2 * regulation.references + regulation.internal_model.size + regulation.disturbances);
+  }
   values += static_cast<double>(simulated.profiles.size() * stored_nodes) /
             static_cast<double>(scenario.storage.profile_every);
   return values;
@@ -537,12 +618,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   // 3. The simulated closed loop and the exogenous signals.
   DiscreteSystem simulated;
   const ClosedLoop loop = AssembleScenarioLoop(scenario, prepared, registry, &simulated);
-  const bool actuator = scenario.pde.role == Role::kActuator;
-  const Signals signals =
-      actuator ? ReadSignals(scenario.simulation.disturbance, loop.B_ex.cols(), "simulation.disturbance",
-                             scenario.simulation.disturbance_at)
-               : ReadSignals(scenario.simulation.input, loop.B_ex.cols(), "simulation.input",
-                             scenario.simulation.input_at);
+  const Signals signals = ScenarioSignals(scenario, loop);
   result.state_size = loop.A.rows();
   const StoredNodes stored_nodes =
       simulated.profiles.empty() ? StoredNodes{} : StoredProfileNodes(simulated, scenario.storage.profile_nodes);
@@ -590,8 +666,9 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     result.simulation_seconds = Seconds(simulation_start);
     result.output_rows = recorder.rows();
     result.metrics = recorder.Metrics();
+    result.regulation = recorder.Regulation();
     result.metrics.decay_rate_spectrum = SimulatedDecayRate(scenario, prepared, loop, integrator.method);
-    file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error()));
+    file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error(), recorder.tracks_regulation()));
     file.MarkComplete();
   } catch (const std::exception& error) {
     file.MarkFailed(error.what());

@@ -37,6 +37,20 @@ void WriteVerificationGroup(H5File& file, const analysis::Verification& verifica
   file.SetAttribute(group, "tolerance", verification.tolerance);
   file.SetAttribute(group, "spectrum_method", verification.spectrum_method);
   file.SetAttribute(group, "findings", JoinLines(verification.findings));
+  if (!verification.regulation.empty()) {
+    // Regulation: T(i ω_k) from the exogenous signals to e (analysis/regulation_check.h).
+    const Eigen::Index count = static_cast<Eigen::Index>(verification.regulation.size());
+    Eigen::VectorXd omega(count), norm(count), relative(count);
+    for (Eigen::Index i = 0; i < count; ++i) {
+      const auto& transfer = verification.regulation[static_cast<std::size_t>(i)];
+      omega(i) = transfer.omega;
+      norm(i) = transfer.norm;
+      relative(i) = transfer.relative;
+    }
+    file.WriteVector(group + "/regulation_frequencies", omega);
+    file.WriteVector(group + "/regulation_transfer", norm);
+    file.WriteVector(group + "/regulation_transfer_relative", relative);
+  }
 }
 
 namespace {

@@ -4,6 +4,7 @@ target_sources(pdeode_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/cascade.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/discrete_cascade.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/problem.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/regulation.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/realization.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gain.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/design.cpp

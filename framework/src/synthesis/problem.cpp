@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "pdeode/synthesis/regulation.h"
+
 namespace pdeode::synthesis {
 
 PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eigen::Index pde_outputs,
@@ -54,8 +56,14 @@ PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eige
 }
 
 CascadeProblem BindProblem(const PlantSection& plant, const DesignSection& design, Eigen::Index pde_inputs,
-                           Eigen::Index pde_outputs, Role role) {
-  return CascadeProblem{role, BindPlant(plant, pde_inputs, pde_outputs, role), design};
+                           Eigen::Index pde_outputs, Role role, const RegulationSection& regulation) {
+  CascadeProblem problem{role, BindPlant(plant, pde_inputs, pde_outputs, role), design, nullptr};
+  if (regulation.enabled) {
+    auto bound = std::make_shared<Regulation>(BindRegulation(regulation, problem.plant, pde_inputs, pde_outputs));
+    problem.plant = WithInternalModel(problem.plant, *bound);
+    problem.regulation = std::move(bound);
+  }
+  return problem;
 }
 
 }  // namespace pdeode::synthesis

@@ -1,5 +1,7 @@
 #include "pdeode/synthesis/sylvester_design.h"
 
+#include "pdeode/synthesis/regulation.h"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseLU>
@@ -48,12 +50,20 @@ ComplexSparse Bordered(const SparseMatrix& a, Complex t, bool transpose, const E
 
 void CheckMargins(const numerics::PbhMarginResult& margins, const DesignSection& section,
                   bool observer, std::vector<std::string>* warnings,
-                  const std::shared_ptr<spdlog::logger>& logger) {
+                  const std::shared_ptr<spdlog::logger>& logger, const Regulation* regulation = nullptr) {
   for (Eigen::Index i = 0; i < margins.margins.size(); ++i) {
     const double relative = margins.margins(i) / margins.scale;
     const Complex lambda = margins.eigenvalues(i);
+    // An internal-model eigenvalue i ω that the input cannot reach is the non-resonance
+    // condition failing: the cascade's transfer from u to e loses rank at i ω.
+    const double omega = regulation != nullptr && !observer ? regulation->FrequencyOf(lambda, 1e-9) : -1.0;
     const std::string what =
-        observer ? fmt::format("C1Pi + J1 does not see the plant mode at lambda = {} "
+        omega >= 0.0
+            ? fmt::format("the cascade cannot be regulated at the frequency omega = {:g} (regulation.frequencies): "
+                          "its transfer function from u to the regulated output e loses rank at s = i {:g} "
+                          "(a transmission zero; the internal model's mode there is unreachable, "
+                          "Proposition 3.5 on the augmented plant)", omega, omega)
+        : observer ? fmt::format("C1Pi + J1 does not see the plant mode at lambda = {} "
                                "(Proposition 4.5 / Assumption 4.7: G(lambda) G1 v + J1 v = 0)",
                                FormatComplex(lambda))
                  : fmt::format("PiB1 + J1 cannot reach the plant mode at lambda = {} "
@@ -195,7 +205,7 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
     const Eigen::MatrixXd b = design.PiB + design.J1;
     // 3. Solvability (Proposition 3.5 with Remark 3.10).
     design.margins = numerics::PbhMargins(split.e1, b);
-    CheckMargins(design.margins, section, false, &design.warnings, logger);
+    CheckMargins(design.margins, section, false, &design.warnings, logger, problem.regulation.get());
     // 4. K: E1 + (ΠB1 + J1) K Hurwitz.
     design.K = n1 > 0 ? ChooseGain(section.controller, split.e1, b, false, &design.gain_method_K,
                                    &design.condition_K, &design.X_K)

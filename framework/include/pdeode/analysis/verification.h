@@ -13,13 +13,15 @@
 /// PDE part is the backstepping target system's abscissa, or that of the discretised PDE's
 /// stable part (computed here, moved modes excluded). Otherwise "missed", with one finding per
 /// miss naming the eigenvalue and, where the data show it, the likely cause (an unstable-mode
-/// coupling of the plugin that disagrees with the discrete eigenvector projection).
+/// coupling of the plugin that disagrees with the discrete eigenvector projection). A loop with
+/// an internal model (output regulation) must also have T(i ω_k) = 0 at its frequencies.
 
 #include <Eigen/Dense>
 
 #include <string>
 #include <vector>
 
+#include "pdeode/analysis/regulation_check.h"
 #include "pdeode/simulation/closed_loop.h"
 #include "pdeode/synthesis/cascade.h"
 #include "pdeode/synthesis/design.h"
@@ -63,6 +65,9 @@ struct Verification {
   double tolerance{0.0};
   std::vector<TargetCheck> targets;
   std::vector<std::string> findings;  ///< one line per miss
+  /// A regulating loop: T(i ω_k) from the exogenous signals to e at each exosystem frequency
+  /// (analysis/regulation_check.h); a relative value above kRegulationTolerance is a miss.
+  std::vector<RegulationTransfer> regulation;
   bool ok() const { return verdict == "ok"; }
   /// One line for the summary: verdict, abscissa, worst target distance.
   std::string Summary() const;

@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,19 @@
 namespace pdeode::simulation {
 
 using synthesis::StateBlock;
+
+/// What a regulating loop adds (simulation/regulation_loop.h): the exogenous vector is
+/// q = [d_u; r; d_p] and e = error x + error_ex q.
+struct RegulationLoop {
+  std::vector<double> frequencies;  ///< the internal model's ω_k
+  Eigen::Index plant_states{0};     ///< the scenario's n: w is x[0, n), η follows
+  StateBlock internal_model{"internal_model", 0, 0};
+  Eigen::Index measurements{0};     ///< the plant's p: the first rows of Y (the rest read η)
+  Eigen::Index input_disturbances{0}, references{0}, disturbances{0};  ///< m, p_r, n_d
+  Eigen::Index reference_offset() const { return input_disturbances; }
+  Eigen::Index disturbance_offset() const { return input_disturbances + references; }
+  SparseMatrix error, error_ex;     ///< p_r × n_x, p_r × n_q
+};
 
 struct ClosedLoop {
   numerics::SparsePlusLowRank A;  ///< n_x × n_x, sparse plus low rank
@@ -46,6 +60,8 @@ struct ClosedLoop {
   StateBlock controller{"controller", 0, 0};  ///< the realization's states x_c (may be empty)
   /// For observers: e = w − ŵ = E_map x.
   SparseMatrix error_map;
+  /// Output regulation: how r and d enter and what e is; empty for stabilization.
+  std::optional<RegulationLoop> regulation;
   const StateBlock& Block(const std::string& name) const;
 };
 

@@ -56,4 +56,29 @@ class MetricsAccumulator {
   bool above_1pct_at_end_{false};
 };
 
+/// The metrics of a regulating run (docs/regulation.md), of e(t) = y_reg − r:
+///  - steady_state_error: max ‖e‖ over the last period of the slowest sinusoid of the exosystem
+///    (2π / min ω_k over ω_k > 0; the last 10 % of the run when all ω_k = 0), capped at the second
+///    half of the run;
+///  - error_energy: ∫‖e‖² dt (trapezoid on the output grid);
+///  - time_to_1pct_peak: the last output time with ‖e‖ ≥ 1 % of its peak over the run (e(0) is often
+///    0: a plant that starts on its reference); NaN when still above at t_end.
+struct RegulationMetrics {
+  double steady_state_error{RunMetrics::kNaN};
+  double error_energy{0.0};
+  double peak_error{0.0};
+  double time_to_1pct_peak{RunMetrics::kNaN};
+};
+
+class RegulationMetricsAccumulator {
+ public:
+  explicit RegulationMetricsAccumulator(const std::vector<double>& frequencies);
+  void Add(double t, double error_norm);
+  RegulationMetrics Result() const;
+
+ private:
+  double window_period_{0.0};  ///< 0: the last 10 % of the run
+  std::vector<std::pair<double, double>> history_;  ///< (t, ‖e‖), one pair per output row
+};
+
 }  // namespace pdeode::simulation

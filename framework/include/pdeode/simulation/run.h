@@ -78,6 +78,7 @@ struct RunResult {
   std::string law;     ///< what the realization realizes (empty for open-loop runs)
   std::optional<analysis::Verification> verification;  ///< empty for open-loop runs
   RunMetrics metrics;
+  std::optional<RegulationMetrics> regulation;  ///< a regulating run's metrics of e(t)
   IntegratorStats stats;
   Method method{Method::kBdf};
   double fixed_step{0.0};  ///< rk4: the step (0: adaptive)

@@ -14,6 +14,8 @@
 
 #include <Eigen/Dense>
 
+#include <memory>
+
 #include "pdeode/pde/operator.h"
 #include "pdeode/scenario/scenario.h"
 
@@ -33,16 +35,22 @@ struct PlantMatrices {
 PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eigen::Index pde_outputs,
                         Role role);
 
+struct Regulation;  // synthesis/regulation.h
+
 /// What a design method is handed: the cascade's role, its plant with every size checked, and
-/// the scenario's `design:` section (gain requests, tolerances, method options).
+/// the scenario's `design:` section (gain requests, tolerances, method options). With a
+/// `regulation:` section the plant is the scenario's plant with the internal model appended
+/// (synthesis/regulation.h), and `regulation` says how.
 struct CascadeProblem {
   Role role{Role::kActuator};
   PlantMatrices plant;
   DesignSection design;
+  std::shared_ptr<const Regulation> regulation;  ///< null: stabilization only
 };
 
-/// BindPlant, and the design section as read.
+/// BindPlant, and the design section as read; with an enabled `regulation` section, the plant
+/// with its internal model (synthesis/regulation.h).
 CascadeProblem BindProblem(const PlantSection& plant, const DesignSection& design, Eigen::Index pde_inputs,
-                           Eigen::Index pde_outputs, Role role);
+                           Eigen::Index pde_outputs, Role role, const RegulationSection& regulation = {});
 
 }  // namespace pdeode::synthesis

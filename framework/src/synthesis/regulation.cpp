@@ -1,0 +1,118 @@
+#include "pdeode/synthesis/regulation.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace pdeode::synthesis {
+
+InternalModel BuildInternalModel(const std::vector<double>& frequencies, Eigen::Index outputs) {
+  InternalModel model;
+  model.frequencies = frequencies;
+  model.outputs = outputs;
+  Eigen::Index size = 0;
+  for (const double omega : frequencies) size += (omega == 0.0 ? 1 : 2) * outputs;
+  model.G1 = Eigen::MatrixXd::Zero(size, size);
+  model.G2 = Eigen::MatrixXd::Zero(size, outputs);
+  Eigen::Index row = 0;
+  for (const double omega : frequencies) {
+    for (Eigen::Index j = 0; j < outputs; ++j) {
+      if (omega == 0.0) {
+        model.G2(row, j) = 1.0;  // S = [0], b = [1]: the integral of e_j
+        row += 1;
+      } else {
+        // S = [[0, ω], [−ω, 0]], b = [0; 1]: (S, b) controllable for ω ≠ 0.
+        model.G1(row, row + 1) = omega;
+        model.G1(row + 1, row) = -omega;
+        model.G2(row + 1, j) = 1.0;
+        row += 2;
+      }
+    }
+  }
+  return model;
+}
+
+double Regulation::FrequencyOf(Complex lambda, double tolerance) const {
+  for (const double omega : model.frequencies) {
+    if (std::abs(lambda.real()) <= tolerance * std::max(1.0, omega) &&
+        std::abs(std::abs(lambda.imag()) - omega) <= tolerance * std::max(1.0, omega)) {
+      return omega;
+    }
+  }
+  return -1.0;
+}
+
+Regulation BindRegulation(const RegulationSection& section, const PlantMatrices& plant, Eigen::Index pde_inputs,
+                          Eigen::Index pde_outputs) {
+  Regulation regulation;
+  const Eigen::Index n = plant.states();
+  regulation.plant_states = n;
+  regulation.measurements = plant.G.rows();
+  if (section.G.given()) {
+    const Eigen::Index p_r = section.G.value.rows();
+    if (section.G.value.cols() != n) {
+      section.G.Fail(section.at, fmt::format("regulation.output.G must be p_r x n = {} x {} (the plant has {} states), "
+                                             "got {} x {}", p_r, n, n, p_r, section.G.value.cols()));
+    }
+    regulation.G_r = section.G.value;
+    if (section.H.given() && (section.H.value.rows() != p_r || section.H.value.cols() != pde_outputs)) {
+      section.H.Fail(section.at, fmt::format("regulation.output.H must be p_r x q = {} x {} (the PDE has {} "
+                                             "output(s)), got {} x {}", p_r, pde_outputs, pde_outputs,
+                                             section.H.value.rows(), section.H.value.cols()));
+    }
+    regulation.H_r = section.H.given() ? section.H.value : Eigen::MatrixXd(Eigen::MatrixXd::Zero(p_r, pde_outputs));
+  } else {
+    regulation.G_r = plant.G;  // e = y − r: the measured output follows the reference
+    regulation.H_r = plant.H;
+  }
+  const Eigen::Index p_r = regulation.G_r.rows();
+  if (p_r > pde_inputs) {
+    (section.G.given() ? *section.G.at : section.at)
+        .Fail(fmt::format("{} regulated outputs but the PDE has {} input(s): each regulated output needs an "
+                          "input of its own (the transfer from u to e must have full row rank)",
+                          p_r, pde_inputs));
+  }
+  if (static_cast<Eigen::Index>(section.reference.size()) > p_r) {
+    section.reference_at.Fail(fmt::format("{} references for {} regulated output(s)", section.reference.size(), p_r));
+  }
+  if (section.Bd.given()) {
+    const Eigen::Index n_d = static_cast<Eigen::Index>(section.disturbance.size());
+    if (section.Bd.value.rows() != n || section.Bd.value.cols() != n_d) {
+      section.Bd.Fail(section.at, fmt::format("regulation.Bd must be n x (number of disturbances) = {} x {}, got "
+                                              "{} x {}", n, n_d, section.Bd.value.rows(), section.Bd.value.cols()));
+    }
+    regulation.Bd = section.Bd.value;
+  } else {
+    regulation.Bd = Eigen::MatrixXd::Zero(n, 0);
+  }
+  regulation.model = BuildInternalModel(section.frequencies, p_r);
+  return regulation;
+}
+
+PlantMatrices WithInternalModel(const PlantMatrices& plant, const Regulation& regulation) {
+  const InternalModel& model = regulation.model;
+  const Eigen::Index n = plant.states();
+  const Eigen::Index k = model.states();
+  const Eigen::Index p = plant.G.rows();
+  PlantMatrices augmented;
+  augmented.E = Eigen::MatrixXd::Zero(n + k, n + k);
+  augmented.E.topLeftCorner(n, n) = plant.E;
+  augmented.E.bottomLeftCorner(k, n) = model.G2 * regulation.G_r;
+  augmented.E.bottomRightCorner(k, k) = model.G1;
+  augmented.F = Eigen::MatrixXd::Zero(n + k, plant.F.cols());
+  augmented.F.topRows(n) = plant.F;
+  augmented.F.bottomRows(k) = model.G2 * regulation.H_r;
+  augmented.J = Eigen::MatrixXd::Zero(n + k, plant.J.cols());
+  augmented.J.topRows(n) = plant.J;
+  augmented.G = Eigen::MatrixXd::Zero(p + k, n + k);
+  augmented.G.topLeftCorner(p, n) = plant.G;
+  augmented.G.bottomRightCorner(k, k).setIdentity();
+  augmented.H = Eigen::MatrixXd::Zero(p + k, plant.H.cols());
+  augmented.H.topRows(p) = plant.H;
+  augmented.initial_state = Eigen::VectorXd::Zero(n + k);
+  augmented.initial_state.head(n) = plant.initial_state;
+  augmented.has_J = plant.has_J;
+  return augmented;
+}
+
+}  // namespace pdeode::synthesis
