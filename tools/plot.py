@@ -7,7 +7,8 @@
 Panels, from the layout in docs/hdf5-layout.md:
   state    the plant state w(t) (actuator runs: the paper's Figure 2 for Example 5.1) or the
            estimation error e = w - w_hat (observer runs: the paper's Figure 3 for Example 5.2);
-  norm     |w(t)| or |e(t)| on a log scale;
+           for a regulating run each regulated output y_reg(t) against its reference r(t);
+  norm     |w(t)| or |e(t)| on a log scale (a regulating run: its regulation error e = y_reg - r);
   input    the control u(t) (actuator runs) or the measured output y(t) (sensor runs);
   profile  the first PDE profile as a space-time image, its colour scale centred on 0; for a
            plate (a (t, y, x) profile) a row of snapshots z(x, y) at a few times (--times),
@@ -83,7 +84,13 @@ def read_run(path):
             "law": figures.design_label(run["design"].attrs.get("method", ""), run["design"].attrs.get("law", ""))
             if "design" in run else "open loop",
             "profile": None,
+            "regulation": None,
         }
+        if "regulation_error" in trajectory and "reference" in trajectory:
+            error, reference = trajectory["regulation_error"][:], trajectory["reference"][:]
+            rows = min(error.shape[0], reference.shape[0], data["t"].size)
+            data["regulation"] = {"e": error[:rows], "r": reference[:rows],
+                                  "units": trajectory["regulation_error"].attrs.get("units", "")}
         # Layout 2 keeps the profiles' axes t and x (a plate's also y) beside them in the z group.
         names = sorted(set(trajectory["z"].keys()) - {"t", "x", "y"}) if "z" in trajectory else []
         if names and "grid/x" in run:
@@ -112,7 +119,22 @@ def plate_stored(profile):
     return values.shape[0] >= 1 and values.shape[1:] == (profile["y"].size, profile["x"].size)
 
 
+def draw_tracking(axes, run):
+    regulation = run["regulation"]
+    t = run["t"][:regulation["e"].shape[0]]
+    count = regulation["e"].shape[1]
+    for i in range(count):
+        index = f"_{i + 1}" if count > 1 else ""
+        axes.plot(t, regulation["e"][:, i] + regulation["r"][:, i], color=f"C{i}", label=f"$y{index}$")
+        axes.plot(t, regulation["r"][:, i], color=f"C{i}", linestyle="--", linewidth=1.0, label=f"$r{index}$")
+    axes.set_ylabel(figures.with_units("regulated output $y(t)$, reference $r(t)$", regulation["units"]))
+    axes.legend(ncol=min(2 * count, 4))
+
+
 def draw_state(axes, run):
+    if run["regulation"] is not None:
+        draw_tracking(axes, run)
+        return
     symbol = "e" if run["observer"] else "w"
     for i in range(run["tracked"].shape[1]):
         label = f"${symbol}_{i + 1} = w_{i + 1} - \\hat w_{i + 1}$" if run["observer"] else f"$w_{i + 1}$"
@@ -124,6 +146,17 @@ def draw_state(axes, run):
 
 
 def draw_norm(axes, run):
+    if run["regulation"] is not None:
+        norm = np.linalg.norm(run["regulation"]["e"], axis=1)
+        # e(0) is often exactly 0 (a plant that starts on its reference): the axis starts at the
+        # smallest positive value shown, at most twelve decades below the peak.
+        positive = norm[np.isfinite(norm) & (norm > 0)]
+        axes.semilogy(run["t"][:norm.size], np.where(norm > 0, norm, np.nan), color="C0")
+        if positive.size:
+            axes.set_ylim(bottom=max(positive.min(), 1e-12 * positive.max()) / 2)
+        axes.set_ylabel(figures.with_units("$\\|e(t)\\| = \\|y(t) - r(t)\\|$", run["regulation"]["units"]))
+        axes.grid(which="both", alpha=0.3)
+        return
     symbol = "e" if run["observer"] else "w"
     axes.semilogy(run["t"], np.maximum(np.linalg.norm(run["tracked"], axis=1), 1e-300), color="C0")
     axes.set_ylabel(figures.with_units(f"$\\|{symbol}(t)\\|$", run["tracked_units"]))

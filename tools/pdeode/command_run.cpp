@@ -53,6 +53,65 @@ class Progress {
   int last_decile_{0};
 };
 
+/// The tracked signal's decay (|w|, or an observer's |w - w_hat|): norms, rates, time to 1 %.
+void PrintDecayMetrics(const Scenario& scenario, const simulation::RunResult& result, bool observer) {
+  const auto& m = result.metrics;
+  const char* tracked = observer ? "|w - w_hat|" : "|w|";
+  std::printf("%-28s %.6g -> %.6g\n", fmt::format("{} at t = 0 -> t_end", tracked).c_str(), m.initial_norm, m.final_norm);
+  if (std::isnan(m.decay_rate_spectrum)) {
+    const bool characteristic = result.method == simulation::Method::kCharacteristic &&
+                                scenario.simulation.loop != SimulationSection::Loop::kOpen;
+    std::printf("%-28s n/a (%s)\n", "decay rate, spectrum",
+                characteristic ? "stepped along the characteristics, not the semi-discrete loop whose spectrum "
+                                 "was verified"
+                               : "open loop: no design to verify");
+  } else {
+    std::printf("%-28s %.6g\n", "decay rate, spectrum", m.decay_rate_spectrum);
+  }
+  const double floor = std::max(100.0 * scenario.simulation.atol, 1e-12 * m.initial_norm);
+  if (std::isnan(m.decay_rate_fit)) {
+    std::printf("%-28s n/a (%s)\n", "decay rate, fit",
+                m.initial_norm <= floor
+                    ? fmt::format("{} at t = 0 is at or below the integration floor 100 atol = {:.3g}; lower "
+                                  "simulation.atol", tracked, floor).c_str()
+                    : fmt::format("fewer than two output times in the second half of the interval where {} "
+                                  "stays above 100 atol = {:.3g}; lower simulation.atol or dt_output",
+                                  tracked, floor).c_str());
+  } else {
+    std::printf("%-28s %.6g (fit of log%s over t in [%.4g, %.4g])\n", "decay rate, fit", m.decay_rate_fit, tracked,
+                m.fit_start, m.fit_end);
+  }
+  if (std::isnan(m.time_to_1pct)) {
+    std::printf("%-28s not reached by t_end\n", "time to 1%");
+  } else {
+    std::printf("%-28s %.6g\n", "time to 1%", m.time_to_1pct);
+  }
+}
+
+/// A regulating run's metrics of e = y_reg - r (simulation/metrics.h).
+void PrintRegulationMetrics(const simulation::RegulationMetrics& r, const simulation::RunMetrics& m) {
+  std::printf("%-28s %.6g -> %.6g (peak %.6g)\n", "|e| at t = 0 -> t_end", m.initial_norm, m.final_norm, r.peak_error);
+  std::printf("%-28s %.6g\n", "steady-state |e|", r.steady_state_error);
+  std::printf("%-28s %.6g\n", "decay rate, spectrum", m.decay_rate_spectrum);
+  if (std::isnan(r.envelope_decay_rate)) {
+    std::printf("%-28s n/a (fewer than 4 windows of |e| above the integration floor after its peak)\n",
+                "decay rate, |e| envelope");
+  } else {
+    std::printf("%-28s %.6g (fit of the window maxima of |e| over t in [%.4g, %.4g])\n", "decay rate, |e| envelope",
+                r.envelope_decay_rate, r.fit_start, r.fit_end);
+  }
+  if (std::isnan(r.time_to_1pct_peak)) {
+    std::printf("%-28s not reached by t_end\n", "time to 1% of peak |e|");
+  } else {
+    std::printf("%-28s %.6g\n", "time to 1% of peak |e|", r.time_to_1pct_peak);
+  }
+  std::printf("%-28s %.6g\n", "integral of |e|^2", r.error_energy);
+}
+
+// `pdeode run SCENARIO [-o FILE.h5] [--set key.path=value ...] [--force] [--strict]`: design, simulate and
+// store one run. A progress bar on a terminal (plain lines every 10% otherwise), a summary table
+// at the end.
+
 }  // namespace
 
 std::filesystem::path DefaultOutput(const Scenario& scenario) {
@@ -138,35 +197,10 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
                     : "",
                 result.fixed_step > 0 ? fmt::format(", fixed step {:.4g}", result.fixed_step).c_str() : "");
     std::printf("%-28s %.3f s design, %.3f s simulation\n", "time", result.design_seconds, result.simulation_seconds);
-    const char* tracked = observer ? "|w - w_hat|" : "|w|";
-    std::printf("%-28s %.6g -> %.6g\n", fmt::format("{} at t = 0 -> t_end", tracked).c_str(), m.initial_norm, m.final_norm);
-    if (std::isnan(m.decay_rate_spectrum)) {
-      const bool characteristic = result.method == simulation::Method::kCharacteristic &&
-                                  scenario.simulation.loop != SimulationSection::Loop::kOpen;
-      std::printf("%-28s n/a (%s)\n", "decay rate, spectrum",
-                  characteristic ? "stepped along the characteristics, not the semi-discrete loop whose spectrum "
-                                   "was verified"
-                                 : "open loop: no design to verify");
+    if (result.regulation) {
+      PrintRegulationMetrics(*result.regulation, m);
     } else {
-      std::printf("%-28s %.6g\n", "decay rate, spectrum", m.decay_rate_spectrum);
-    }
-    const double floor = std::max(100.0 * scenario.simulation.atol, 1e-12 * m.initial_norm);
-    if (std::isnan(m.decay_rate_fit)) {
-      std::printf("%-28s n/a (%s)\n", "decay rate, fit",
-                  m.initial_norm <= floor
-                      ? fmt::format("{} at t = 0 is at or below the integration floor 100 atol = {:.3g}; lower "
-                                    "simulation.atol", tracked, floor).c_str()
-                      : fmt::format("fewer than two output times in the second half of the interval where {} "
-                                    "stays above 100 atol = {:.3g}; lower simulation.atol or dt_output",
-                                    tracked, floor).c_str());
-    } else {
-      std::printf("%-28s %.6g (fit of log%s over t in [%.4g, %.4g])\n", "decay rate, fit", m.decay_rate_fit, tracked,
-                  m.fit_start, m.fit_end);
-    }
-    if (std::isnan(m.time_to_1pct)) {
-      std::printf("%-28s not reached by t_end\n", "time to 1%");
-    } else {
-      std::printf("%-28s %.6g\n", "time to 1%", m.time_to_1pct);
+      PrintDecayMetrics(scenario, result, observer);
     }
     if (!observer) {
       std::printf("%-28s %.6g\n", "integral of |u|^2", m.control_energy);

@@ -56,12 +56,51 @@ RunMetrics MetricsAccumulator::Result() const {
   return result;
 }
 
-RegulationMetricsAccumulator::RegulationMetricsAccumulator(const std::vector<double>& frequencies) {
+RegulationMetricsAccumulator::RegulationMetricsAccumulator(const std::vector<double>& frequencies, double floor)
+    : floor_(floor) {
   double slowest = 0.0;
   for (const double omega : frequencies) {
     if (omega > 0.0 && (slowest == 0.0 || omega < slowest)) slowest = omega;
   }
   window_period_ = slowest > 0.0 ? 2.0 * M_PI / slowest : 0.0;
+}
+
+void RegulationMetricsAccumulator::FitEnvelope(RegulationMetrics* result) const {
+  std::size_t peak = 0, last = 0;
+  for (std::size_t i = 0; i < history_.size(); ++i) {
+    if (!std::isfinite(history_[i].second)) return;
+    if (history_[i].second > history_[peak].second) peak = i;
+    if (history_[i].second > floor_) last = i;
+  }
+  if (last <= peak) return;
+  constexpr int kWindows = 20;
+  const double t0 = history_[peak].first, length = (history_[last].first - t0) / kWindows;
+  if (!(length > 0.0)) return;
+  std::vector<std::pair<double, double>> maxima(kWindows, {0.0, -1.0});  // (t_j, m_j)
+  for (std::size_t i = peak; i <= last; ++i) {
+    const auto [t, e] = history_[i];
+    auto& window = maxima[std::min(kWindows - 1, static_cast<int>((t - t0) / length))];
+    if (e > window.second) window = {t, e};
+  }
+  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  for (int j = kWindows / 2; j < kWindows; ++j) {
+    const auto [t, m] = maxima[static_cast<std::size_t>(j)];
+    if (!(m > floor_)) continue;
+    const double y = std::log(m);
+    n += 1;
+    st += t;
+    sy += y;
+    stt += t * t;
+    sty += t * y;
+    if (std::isnan(result->fit_start)) result->fit_start = t;
+    result->fit_end = t;
+  }
+  const double denominator = n * stt - st * st;
+  if (n >= 4 && denominator > 0) {
+    result->envelope_decay_rate = -(n * sty - st * sy) / denominator;
+  } else {
+    result->fit_start = result->fit_end = RunMetrics::kNaN;
+  }
 }
 
 void RegulationMetricsAccumulator::Add(double t, double error_norm) { history_.emplace_back(t, error_norm); }
@@ -83,6 +122,7 @@ RegulationMetrics RegulationMetricsAccumulator::Result() const {
     }
   }
   result.steady_state_error = steady;
+  FitEnvelope(&result);
   const double threshold = 0.01 * result.peak_error;
   if (std::isfinite(result.peak_error) && result.peak_error > 0.0 && history_.back().second < threshold) {
     for (auto it = history_.rbegin(); it != history_.rend(); ++it) {

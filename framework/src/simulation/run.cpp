@@ -270,7 +270,8 @@ class TrajectoryRecorder {
                      const Signals& signals, bool filtered, double absolute_tolerance,
                      const StorageSection& storage, const StoredNodes& stored_nodes)
       : loop_(loop), signals_(signals), metrics_(absolute_tolerance),
-        regulation_metrics_(loop.regulation ? loop.regulation->frequencies : std::vector<double>{}),
+        regulation_metrics_(loop.regulation ? loop.regulation->frequencies : std::vector<double>{},
+                            100.0 * absolute_tolerance),
         d_(loop.B_ex.cols()),
         profile_every_(storage.profile_every) {
     const bool actuator = loop.role == Role::kActuator;
@@ -524,7 +525,8 @@ RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error, boo
     record.scalars.insert(record.scalars.end(), {{"steady_state_error", regulation.steady_state_error},
                                                  {"error_energy", regulation.error_energy},
                                                  {"peak_error", regulation.peak_error},
-                                                 {"time_to_1pct_peak", regulation.time_to_1pct_peak}});
+                                                 {"time_to_1pct_peak", regulation.time_to_1pct_peak},
+                                                 {"envelope_decay_rate", regulation.envelope_decay_rate}});
   }
   record.tracked_signal = tracks_regulation ? "regulation_error = y_reg - r" : tracks_error ? "error = w - w_hat" : "w";
   record.counts = {{"steps", static_cast<std::int64_t>(result.stats.steps)},

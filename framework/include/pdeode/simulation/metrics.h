@@ -62,22 +62,31 @@ class MetricsAccumulator {
 ///    half of the run;
 ///  - error_energy: ∫‖e‖² dt (trapezoid on the output grid);
 ///  - time_to_1pct_peak: the last output time with ‖e‖ ≥ 1 % of its peak over the run (e(0) is often
-///    0: a plant that starts on its reference); NaN when still above at t_end.
+///    0: a plant that starts on its reference); NaN when still above at t_end;
+///  - envelope_decay_rate: σ of the least-squares fit log m_j ≈ a − σ t_j of the window maxima
+///    m_j = max ‖e‖ (at t_j) over 20 equal windows from the peak of ‖e‖ to the last output time above
+///    the floor, fitted on the second half of them (a scalar e crosses zero, so log ‖e‖ itself
+///    cannot be fitted); NaN with fewer than 4 windows above the floor.
 struct RegulationMetrics {
   double steady_state_error{RunMetrics::kNaN};
   double error_energy{0.0};
   double peak_error{0.0};
   double time_to_1pct_peak{RunMetrics::kNaN};
+  double envelope_decay_rate{RunMetrics::kNaN};
+  double fit_start{RunMetrics::kNaN}, fit_end{RunMetrics::kNaN};
 };
 
 class RegulationMetricsAccumulator {
  public:
-  explicit RegulationMetricsAccumulator(const std::vector<double>& frequencies);
+  /// `floor`: below this ‖e‖ is integration noise (100 × the integrator's atol).
+  RegulationMetricsAccumulator(const std::vector<double>& frequencies, double floor);
   void Add(double t, double error_norm);
   RegulationMetrics Result() const;
 
  private:
+  void FitEnvelope(RegulationMetrics* result) const;
   double window_period_{0.0};  ///< 0: the last 10 % of the run
+  double floor_{0.0};
   std::vector<std::pair<double, double>> history_;  ///< (t, ‖e‖), one pair per output row
 };
 
