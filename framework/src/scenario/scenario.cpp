@@ -460,6 +460,10 @@ Scenario ReadScenario(const ScenarioNode& root) {
   if (auto name = root.Optional("name")) scenario.name = name->AsString();
   if (auto description = root.Optional("description")) scenario.description = description->AsString();
   scenario.pde = ReadPde(root.Required("pde"));
+  if (auto regulation = root.Optional("regulation"); regulation && scenario.pde.role != Role::kActuator) {
+    regulation->Fail("regulation is for actuator cascades (pde.role: actuator): through a sensor PDE the "
+                     "regulated output is seen only through the sensor");
+  }
   scenario.plant = ReadPlant(root.Required("plant"), scenario.pde.role);
   scenario.design = ReadDesign(root.Required("design"));
   const bool actuator = scenario.pde.role == Role::kActuator;
@@ -489,10 +493,6 @@ Scenario ReadScenario(const ScenarioNode& root) {
   if (auto storage = root.Optional("storage")) scenario.storage = ReadStorage(*storage);
   if (auto regulation = root.Optional("regulation")) {
     scenario.regulation = ReadRegulation(*regulation);
-    if (!actuator) {
-      regulation->Fail("regulation is for actuator cascades (pde.role: actuator): through a sensor PDE the "
-                       "regulated output is seen only through the sensor");
-    }
   }
   scenario.sweep = root.Optional("sweep");
   return scenario;

@@ -60,9 +60,9 @@ void CheckMargins(const numerics::PbhMarginResult& margins, const DesignSection&
     const std::string what =
         omega >= 0.0
             ? fmt::format("the cascade cannot be regulated at the frequency omega = {:g} (regulation.frequencies): "
-                          "its transfer function from u to the regulated output e loses rank at s = i {:g} "
+                          "its transfer function from u to the regulated output e loses rank at s = {} "
                           "(a transmission zero; the internal model's mode there is unreachable, "
-                          "Proposition 3.5 on the augmented plant)", omega, omega)
+                          "Proposition 3.5 on the augmented plant)", omega, omega == 0.0 ? std::string("0") : fmt::format("+-{:g} i", omega))
         : observer ? fmt::format("C1Pi + J1 does not see the plant mode at lambda = {} "
                                "(Proposition 4.5 / Assumption 4.7: G(lambda) G1 v + J1 v = 0)",
                                FormatComplex(lambda))

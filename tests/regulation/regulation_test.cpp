@@ -1,0 +1,216 @@
+// Output regulation: the internal model's structure, the scenario's refusals, the non-resonance
+// refusal, and the regulation transfer T(i omega_k) on nominal, detuned and perturbed loops.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <spdlog/sinks/null_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "pdeode/analysis/regulation_check.h"
+#include "pdeode/core/error.h"
+#include "pdeode/plugin/registry.h"
+#include "pdeode/scenario/scenario.h"
+#include "pdeode/simulation/run.h"
+#include "pdeode/synthesis/regulation.h"
+
+namespace pdeode {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::shared_ptr<spdlog::logger> Quiet() {
+  return std::make_shared<spdlog::logger>("regulation-test", std::make_shared<spdlog::sinks::null_sink_mt>());
+}
+
+PluginRegistry& Plugins() {
+  static PluginRegistry* registry = [] {
+    auto* built = new PluginRegistry(Quiet());  // lives as long as the test process: plugins stay loaded
+    built->ScanFolder(PDEODE_TEST_PLUGIN_DIR);
+    return built;
+  }();
+  return *registry;
+}
+
+std::string ShippedScenario() {
+  std::ifstream in(std::string(PDEODE_SOURCE_DIR) + "/scenarios/regulation_ex51.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The shipped scenario with `from` replaced by `to` (which must occur).
+std::string Edited(const std::string& from, const std::string& to) {
+  std::string text = ShippedScenario();
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+simulation::PreparedDesign Prepare(const Scenario& scenario) {
+  return simulation::PrepareDesign(scenario, Plugins(), Quiet());
+}
+
+TEST(InternalModel, HasTheExosystemsEigenvaluesAndIsControllable) {
+  const auto model = synthesis::BuildInternalModel({0.0, 2.0}, 2);
+  ASSERT_EQ(model.states(), 6);
+  ASSERT_EQ(model.G2.cols(), 2);
+  Eigen::VectorXcd eigenvalues = model.G1.eigenvalues();
+  std::vector<double> imaginary;
+  for (const auto& lambda : eigenvalues) {
+    EXPECT_NEAR(lambda.real(), 0.0, 1e-14);
+    imaginary.push_back(lambda.imag());
+  }
+  std::sort(imaginary.begin(), imaginary.end());
+  const std::vector<double> expected{-2, -2, 0, 0, 2, 2};
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(imaginary[i], expected[i], 1e-12);
+  // (G1, G2) controllable: [G2, G1 G2, ..., G1^5 G2] has rank 6 (a p-copy of the exosystem).
+  Eigen::MatrixXd controllability(6, 12);
+  Eigen::MatrixXd power = model.G2;
+  for (int k = 0; k < 6; ++k) {
+    controllability.middleCols(2 * k, 2) = power;
+    power = model.G1 * power;
+  }
+  EXPECT_EQ(Eigen::FullPivLU<Eigen::MatrixXd>(controllability).rank(), 6);
+}
+
+TEST(Regulation, TheShippedScenarioRegulatesAtBothFrequencies) {
+  const Scenario scenario = LoadScenarioText(ShippedScenario(), "regulation_ex51.yaml");
+  const auto prepared = Prepare(scenario);
+  ASSERT_TRUE(prepared.verification.has_value());
+  EXPECT_TRUE(prepared.verification->ok()) << prepared.verification->Summary();
+  // The promise: the slowest placed pole −0.5 (the rod's stable part is faster, −π²).
+  EXPECT_NEAR(prepared.verification->spectral_abscissa, -0.5, 0.5 * 2e-2);
+  ASSERT_EQ(prepared.verification->regulation.size(), 2u);
+  for (const auto& transfer : prepared.verification->regulation) {
+    EXPECT_LT(transfer.relative, 1e-10) << "omega = " << transfer.omega;
+  }
+  // The augmented ODE the design saw: 2 plant states, 3 internal-model states (0 and 0.5).
+  EXPECT_EQ(prepared.problem.plant.states(), 5);
+  EXPECT_EQ(prepared.problem.plant.G.rows(), 4);  // y and the internal model's state
+}
+
+TEST(Regulation, TheCheckHasTeethAtAFrequencyTheModelDoesNotHold) {
+  const Scenario scenario = LoadScenarioText(ShippedScenario(), "regulation_ex51.yaml");
+  const auto prepared = Prepare(scenario);
+  simulation::ClosedLoop loop = simulation::AssembleScenarioLoop(scenario, prepared, Plugins());
+  ASSERT_TRUE(loop.regulation.has_value());
+  loop.regulation->frequencies = {0.6, 2.0};
+  for (const auto& transfer : analysis::RegulationTransfers(loop)) {
+    EXPECT_GT(transfer.relative, 1e-3) << "omega = " << transfer.omega;
+  }
+}
+
+TEST(Regulation, HoldsOnEveryStablePerturbedLoop) {
+  const Scenario nominal = LoadScenarioText(ShippedScenario(), "regulation_ex51.yaml");
+  const auto prepared = Prepare(nominal);
+  int stable = 0;
+  for (const double delta : {-0.5, -0.2, 0.5, 1.0, 2.0}) {
+    Scenario perturbed = nominal;
+    perturbed.perturb.generator_scale = delta;
+    const simulation::ClosedLoop loop = simulation::AssembleScenarioLoop(perturbed, prepared, Plugins());
+    const double abscissa = analysis::LoopAbscissaLike(loop, *prepared.verification);
+    if (!(abscissa < 0.0)) continue;
+    ++stable;
+    for (const auto& transfer : analysis::RegulationTransfers(loop)) {
+      EXPECT_LT(transfer.relative, 1e-10) << "delta = " << delta << ", omega = " << transfer.omega;
+    }
+  }
+  EXPECT_GE(stable, 3);  // the robustness claim is exercised, not vacuous
+}
+
+TEST(Regulation, RejectsAPlantDisturbanceThroughBd) {
+  const Scenario scenario = LoadScenarioText(
+      Edited("  reference: [\"1 + sin(0.5*t)\"]", "  reference: [\"1 + sin(0.5*t)\"]\n  disturbance: [\"0.3\"]\n  Bd: [0, 1]"),
+      "bd.yaml");
+  const auto prepared = Prepare(scenario);
+  ASSERT_TRUE(prepared.verification->ok()) << prepared.verification->Summary();
+  simulation::ClosedLoop loop = simulation::AssembleScenarioLoop(scenario, prepared, Plugins());
+  ASSERT_EQ(loop.B_ex.cols(), 3);  // d_u, r, d_p
+  for (const auto& transfer : analysis::RegulationTransfers(loop)) EXPECT_LT(transfer.relative, 1e-10);
+}
+
+TEST(Regulation, RefusesAFrequencyAtATransmissionZero) {
+  // A damped string whose output is the velocity z_t(0): G(s) = s N(s)/D(s) vanishes at s = 0, so
+  // no constant reference can be tracked; at omega = 2 it can.
+  const std::string text = R"(
+plant: {E: [[0, 1], [-1, 0]], F: [0, 1], G: [[1, 0]], w0: [1, 0]}
+pde:
+  plugin: damped_wave
+  role: actuator
+  resolution: 100
+  parameters: {length: 1, speed: 1, damping: 0.5, left_boundary: damped, input: dirichlet, output: velocity}
+regulation: {frequencies: [FREQUENCY], reference: ["1"]}
+design: {method: sylvester, type: state, controller: {poles: [POLES]}}
+)";
+  const auto with = [&](const std::string& frequency, const std::string& poles) {
+    std::string scenario = text;
+    scenario.replace(scenario.find("FREQUENCY"), 9, frequency);
+    scenario.replace(scenario.find("POLES"), 5, poles);
+    return LoadScenarioText(scenario, "string.yaml");
+  };
+  try {
+    Prepare(with("0", "-1, -1.5, -2"));
+    FAIL() << "a reference at the transmission zero s = 0 was accepted";
+  } catch (const DesignError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("cannot be regulated at the frequency omega = 0"));
+    EXPECT_THAT(error.what(), HasSubstr("PBH margin"));
+  }
+  const auto regulated = Prepare(with("2", "-1, -1.5, -2, -2.5"));
+  EXPECT_TRUE(regulated.verification->ok()) << regulated.verification->Summary();
+}
+
+struct Refusal {
+  std::string from, to, message;
+};
+
+TEST(Regulation, BadSectionsAreRefusedAtTheirKey) {
+  const std::vector<Refusal> read_time = {
+      {"frequencies: [0, 0.5]", "frequencies: [0, 0.5, 0.5]", "listed twice"},
+      {"frequencies: [0, 0.5]", "frequencies: [-1]", "expected a frequency omega >= 0"},
+      {"frequencies: [0, 0.5]", "frequencies: []", "at least one frequency"},
+      {"frequencies: [0, 0.5]", "frequencies: 0", "expected a list of frequencies"},
+      {"frequencies: [0, 0.5]", "frequencies: [.inf]", "frequencies[0]"},
+      {"reference: [\"1 + sin(0.5*t)\"]", "reference: [\"1 + \"]", "regulation.reference"},
+      {"reference: [\"1 + sin(0.5*t)\"]", "disturbance: [\"1\"]", "need 'Bd'"},
+      {"reference: [\"1 + sin(0.5*t)\"]", "Bd: [0, 1]", "Bd without 'disturbance'"},
+      {"reference: [\"1 + sin(0.5*t)\"]", "gain: 2", "unknown key"},
+      {"role: actuator", "role: sensor", "regulation is for actuator cascades"},
+  };
+  for (const auto& refusal : read_time) {
+    SCOPED_TRACE(refusal.to);
+    try {
+      LoadScenarioText(Edited(refusal.from, refusal.to), "bad.yaml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& error) {
+      EXPECT_THAT(error.what(), HasSubstr(refusal.message));
+      EXPECT_THAT(error.what(), HasSubstr("bad.yaml:"));
+    }
+  }
+  const std::vector<Refusal> bind_time = {
+      {"reference: [\"1 + sin(0.5*t)\"]", "reference: [\"1\", \"2\"]", "2 references for 1 regulated output"},
+      {"reference: [\"1 + sin(0.5*t)\"]", "output: {G: [[1, 0], [0, 1]]}", "2 regulated outputs but the PDE has 1 input"},
+      {"reference: [\"1 + sin(0.5*t)\"]", "output: {G: [[1, 0, 0]]}", "regulation.output.G must be p_r x n = 1 x 2"},
+      {"reference: [\"1 + sin(0.5*t)\"]", "disturbance: [\"1\"]\n  Bd: [[0, 1], [1, 0]]", "regulation.Bd must be"},
+  };
+  for (const auto& refusal : bind_time) {
+    SCOPED_TRACE(refusal.to);
+    const Scenario scenario = LoadScenarioText(Edited(refusal.from, refusal.to), "bad.yaml");
+    try {
+      Prepare(scenario);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& error) {
+      EXPECT_THAT(error.what(), HasSubstr(refusal.message));
+      EXPECT_THAT(error.what(), HasSubstr("bad.yaml:"));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pdeode
