@@ -88,6 +88,16 @@ synthesis::DesignMadeFor DesignMadeForScenario(const Scenario& scenario, const P
   made_for.emplace_back("design.input_filter", FilterText(design.input_filter));
   made_for.emplace_back("design.backstepping",
                         "law " + design.backstepping.law + " string_damping " + Exact(design.backstepping.string_damping));
+  // A regulating design is made for its internal model (frequencies) and regulated output; the
+  // references and disturbances are signals of the run, not of the design.
+  if (scenario.regulation.enabled) {
+    const auto& regulation = scenario.regulation;
+    std::string frequencies;
+    for (const double omega : regulation.frequencies) frequencies += (frequencies.empty() ? "" : " ") + Exact(omega);
+    made_for.emplace_back("regulation.frequencies", frequencies);
+    made_for.emplace_back("regulation.output.G", regulation.G.given() ? Exact(regulation.G.value) : "plant.G");
+    made_for.emplace_back("regulation.output.H", regulation.H.given() ? Exact(regulation.H.value) : "plant.H");
+  }
   return made_for;
 }
 

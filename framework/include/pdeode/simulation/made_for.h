@@ -14,7 +14,8 @@ namespace pdeode::simulation {
 /// plant.E, plant.F, plant.G, plant.H, plant.J, every real as the shortest text that reads back
 /// as the same double, design.method,
 /// design.type, design.controller, design.observer (how the gain is chosen, with its poles,
-/// weights or gain), design.input_filter, design.backstepping.
+/// weights or gain), design.input_filter, design.backstepping, and with a regulation section
+/// regulation.frequencies, regulation.output.G, regulation.output.H.
 /// What may differ between the design and the run reusing it: everything else — simulation,
 /// perturb, storage, the initial state w0.
 synthesis::DesignMadeFor DesignMadeForScenario(const Scenario& scenario, const PluginRegistry& registry,
