@@ -7,7 +7,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -164,6 +167,24 @@ design: {method: sylvester, type: state, controller: {poles: [POLES]}}
   }
   const auto regulated = Prepare(with("2", "-1, -1.5, -2, -2.5"));
   EXPECT_TRUE(regulated.verification->ok()) << regulated.verification->Summary();
+}
+
+TEST(Regulation, AReferenceNotFiniteAtTheStartIsRefusedBeforeAnythingIsWritten) {
+  const Scenario scenario = LoadScenarioText(Edited("[\"1 + sin(0.5*t)\"]", "[\"1/t\"]"), "inf.yaml");
+  const std::filesystem::path output =
+      std::filesystem::temp_directory_path() / ("pdeode_regulation_" + std::to_string(::getpid()) + ".h5");
+  std::filesystem::remove(output);
+  simulation::RunOptions options;
+  options.output = output;
+  try {
+    simulation::RunScenario(scenario, Plugins(), options, Quiet());
+    ADD_FAILURE() << "a reference 1/t was accepted";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("regulation.reference[0]"));
+    EXPECT_THAT(error.what(), HasSubstr("not finite at t = 0"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(output));
+  std::filesystem::remove(output);
 }
 
 struct Refusal {

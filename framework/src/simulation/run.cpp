@@ -621,6 +621,11 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   DiscreteSystem simulated;
   const ClosedLoop loop = AssembleScenarioLoop(scenario, prepared, registry, &simulated);
   const Signals signals = ScenarioSignals(scenario, loop);
+  {
+    // A signal that is not finite at t = 0 is refused before anything is written.
+    Eigen::VectorXd at_start;
+    signals.Evaluate(0.0, at_start);
+  }
   result.state_size = loop.A.rows();
   const StoredNodes stored_nodes =
       simulated.profiles.empty() ? StoredNodes{} : StoredProfileNodes(simulated, scenario.storage.profile_nodes);
