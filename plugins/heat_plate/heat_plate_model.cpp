@@ -116,6 +116,14 @@ const ParameterSchema& HeatPlateSchema() {
                 "edge whose segment the output averages z over (not a dirichlet edge)");
     s.AddReal("output_from", 0.0, "", "start of the output segment (fraction of the edge)", Range::Between(0.0, 1.0));
     s.AddReal("output_to", 1.0, "", "end of the output segment (fraction of the edge)", Range::Between(0.0, 1.0));
+    s.AddChoice("input2_edge", "none", {"none", "left", "right", "bottom", "top"},
+                "edge of a second input segment (a second column of B), or none");
+    s.AddReal("input2_from", 0.0, "", "start of the second input segment (fraction of its edge)", Range::Between(0.0, 1.0));
+    s.AddReal("input2_to", 1.0, "", "end of the second input segment (fraction of its edge)", Range::Between(0.0, 1.0));
+    s.AddChoice("output2_edge", "none", {"none", "left", "right", "bottom", "top"},
+                "edge of a second output segment (the mean of z over it, a second row of C), or none");
+    s.AddReal("output2_from", 0.0, "", "start of the second output segment (fraction of its edge)", Range::Between(0.0, 1.0));
+    s.AddReal("output2_to", 1.0, "", "end of the second output segment (fraction of its edge)", Range::Between(0.0, 1.0));
     s.AddChoice("output", "edge_mean", {"edge_mean", "point"},
                 "the output: the mean of z on the output segment, or z at the point (output_x, output_y)");
     s.AddReal("output_x", 0.5, "", "output: point: x of the point, a fraction of L_x", Range::Between(0.0, 1.0));
@@ -137,78 +145,97 @@ PlateConfig ConfigFromParameters(const ParameterSet& parameters) {
     condition.kind = kind == "dirichlet" ? Kind::kDirichlet : kind == "robin" ? Kind::kRobin : Kind::kNeumann;
     condition.beta = condition.kind == Kind::kRobin ? parameters.GetReal(fmt::format("{}_robin", kEdgeNames[i])) : 0.0;
   }
-  config.input_edge = EdgeFromName(parameters.GetString("input_edge"));
-  config.input_from = parameters.GetReal("input_from");
-  config.input_to = parameters.GetReal("input_to");
-  config.output_edge = EdgeFromName(parameters.GetString("output_edge"));
-  config.output_from = parameters.GetReal("output_from");
-  config.output_to = parameters.GetReal("output_to");
-  config.point_output = parameters.GetString("output") == "point";
-  config.output_x = parameters.GetReal("output_x");
-  config.output_y = parameters.GetReal("output_y");
-  PDEODE_THROW_UNLESS(config.input_to - config.input_from >= 1e-6,
-                      "heat_plate: {} = {:g} must exceed {} = {:g} (by 1e-6 at least): the input segment is empty",
-                      parameters.Key("input_to"), config.input_to, parameters.Key("input_from"), config.input_from);
-  PDEODE_THROW_UNLESS(config.output_to - config.output_from >= 1e-6,
-                      "heat_plate: {} = {:g} must exceed {} = {:g} (by 1e-6 at least): the output segment is empty",
-                      parameters.Key("output_to"), config.output_to, parameters.Key("output_from"), config.output_from);
-  PDEODE_THROW_UNLESS(config.edges[static_cast<std::size_t>(config.input_edge)].kind != Kind::kDirichlet,
-                      "heat_plate: {} = {} is a dirichlet edge (z = 0 there); a flux input needs a neumann or robin edge",
-                      parameters.Key("input_edge"), ToString(config.input_edge));
-  if (!config.point_output) {
-    PDEODE_THROW_UNLESS(config.edges[static_cast<std::size_t>(config.output_edge)].kind != Kind::kDirichlet,
-                        "heat_plate: {} = {} is a dirichlet edge, where z = 0: the output would be identically zero",
-                        parameters.Key("output_edge"), ToString(config.output_edge));
-    return config;
+  config.inputs = {Segment{EdgeFromName(parameters.GetString("input_edge")), parameters.GetReal("input_from"),
+                           parameters.GetReal("input_to")}};
+  PlateOutput first;
+  first.segment = {EdgeFromName(parameters.GetString("output_edge")), parameters.GetReal("output_from"),
+                   parameters.GetReal("output_to")};
+  first.point = parameters.GetString("output") == "point";
+  first.x = parameters.GetReal("output_x");
+  first.y = parameters.GetReal("output_y");
+  config.outputs = {first};
+  if (parameters.GetString("input2_edge") != "none") {
+    config.inputs.push_back({EdgeFromName(parameters.GetString("input2_edge")), parameters.GetReal("input2_from"),
+                             parameters.GetReal("input2_to")});
   }
-  // The point's distance from the input edge, as a fraction of the plate across it: the series
+  if (parameters.GetString("output2_edge") != "none") {
+    PlateOutput second;
+    second.segment = {EdgeFromName(parameters.GetString("output2_edge")), parameters.GetReal("output2_from"),
+                      parameters.GetReal("output2_to")};
+    config.outputs.push_back(second);
+  }
+  for (std::size_t i = 0; i < config.inputs.size(); ++i) {
+    const Segment& input = config.inputs[i];
+    const std::string prefix = i == 0 ? "input" : "input2";
+    PDEODE_THROW_UNLESS(input.to - input.from >= 1e-6,
+                        "heat_plate: {} = {:g} must exceed {} = {:g} (by 1e-6 at least): the input segment is empty",
+                        parameters.Key(prefix + "_to"), input.to, parameters.Key(prefix + "_from"), input.from);
+    PDEODE_THROW_UNLESS(config.edges[static_cast<std::size_t>(input.edge)].kind != Kind::kDirichlet,
+                        "heat_plate: {} = {} is a dirichlet edge (z = 0 there); a flux input needs a neumann or robin edge",
+                        parameters.Key(prefix + "_edge"), ToString(input.edge));
+  }
+  for (std::size_t i = 0; i < config.outputs.size(); ++i) {
+    const PlateOutput& output = config.outputs[i];
+    const std::string prefix = i == 0 ? "output" : "output2";
+    if (output.point) continue;
+    PDEODE_THROW_UNLESS(output.segment.to - output.segment.from >= 1e-6,
+                        "heat_plate: {} = {:g} must exceed {} = {:g} (by 1e-6 at least): the output segment is empty",
+                        parameters.Key(prefix + "_to"), output.segment.to, parameters.Key(prefix + "_from"),
+                        output.segment.from);
+    PDEODE_THROW_UNLESS(config.edges[static_cast<std::size_t>(output.segment.edge)].kind != Kind::kDirichlet,
+                        "heat_plate: {} = {} is a dirichlet edge, where z = 0: the output would be identically zero",
+                        parameters.Key(prefix + "_edge"), ToString(output.segment.edge));
+  }
+  if (!first.point) return config;
+  // The point's distance from each input edge, as a fraction of the plate across it: the series
   // falls off like e^{−κ_k ν}, too slowly on the input edge itself (and on a Dirichlet edge z = 0).
-  const double across = DistanceFromEdge(config.input_edge, config.output_x, config.output_y, 1.0, 1.0);
-  PDEODE_THROW_UNLESS(across >= 1e-3,
-                      "heat_plate: the output point ({}, {}) = ({:g}, {:g}) lies within 0.1 % of the input edge, "
-                      "where the point value of the series converges too slowly; move it off the edge "
-                      "or use output: edge_mean", parameters.Key("output_x"), parameters.Key("output_y"),
-                      config.output_x, config.output_y);
+  for (const Segment& input : config.inputs) {
+    const double across = DistanceFromEdge(input.edge, first.x, first.y, 1.0, 1.0);
+    PDEODE_THROW_UNLESS(across >= 1e-3,
+                        "heat_plate: the output point ({}, {}) = ({:g}, {:g}) lies within 0.1 % of the input edge, "
+                        "where the point value of the series converges too slowly; move it off the edge "
+                        "or use output: edge_mean", parameters.Key("output_x"), parameters.Key("output_y"),
+                        first.x, first.y);
+  }
   const auto on = [&](Edge edge) {
-    return DistanceFromEdge(edge, config.output_x, config.output_y, 1.0, 1.0) == 0.0 &&
+    return DistanceFromEdge(edge, first.x, first.y, 1.0, 1.0) == 0.0 &&
            config.edges[static_cast<std::size_t>(edge)].kind == Kind::kDirichlet;
   };
   for (const Edge edge : {Edge::kLeft, Edge::kRight, Edge::kBottom, Edge::kTop}) {
     PDEODE_THROW_UNLESS(!on(edge), "heat_plate: the output point ({:g}, {:g}) lies on the dirichlet {} edge, where z = 0",
-                        config.output_x, config.output_y, ToString(edge));
+                        first.x, first.y, ToString(edge));
   }
   return config;
 }
 
-HeatPlateModel::HeatPlateModel(PlateConfig config)
-    : config_(config),
-      modes_x_(config.length_x, config.edges[0], config.edges[1]),
-      modes_y_(config.length_y, config.edges[2], config.edges[3]) {
-  const Edge in = config_.input_edge, out = config_.output_edge;
+SeparatedSeries::SeparatedSeries(const PlateConfig& config, const Segment& input, const PlateOutput& output,
+                                 const ModeFamily& modes_x, const ModeFamily& modes_y)
+    : diffusivity_(config.diffusivity), reaction_(config.reaction) {
+  const Edge in = input.edge, out = output.segment.edge;
   const bool vertical = Vertical(in);
-  tangential_ = vertical ? &modes_y_ : &modes_x_;
-  normal_length_ = vertical ? config_.length_x : config_.length_y;
+  tangential_ = vertical ? &modes_y : &modes_x;
+  normal_length_ = vertical ? config.length_x : config.length_y;
   const double tangential_length = tangential_->length();
-  input_condition_ = config_.edges[static_cast<std::size_t>(in)];
-  opposite_condition_ = config_.edges[static_cast<std::size_t>(Opposite(in))];
-  input_low_ = config_.input_from * tangential_length;
-  input_high_ = config_.input_to * tangential_length;
-  if (config_.point_output) {
+  input_condition_ = config.edges[static_cast<std::size_t>(in)];
+  opposite_condition_ = config.edges[static_cast<std::size_t>(Opposite(in))];
+  input_low_ = input.from * tangential_length;
+  input_high_ = input.to * tangential_length;
+  if (output.point) {
     output_place_ = OutputPlace::kPoint;
-    const double x = config_.output_x * config_.length_x, y = config_.output_y * config_.length_y;
+    const double x = output.x * config.length_x, y = output.y * config.length_y;
     side_tau_ = vertical ? y : x;
-    point_nu_ = DistanceFromEdge(in, x, y, config_.length_x, config_.length_y);
+    point_nu_ = DistanceFromEdge(in, x, y, config.length_x, config.length_y);
     decay_distance_ = point_nu_;
   } else if (out == in || out == Opposite(in)) {
     output_place_ = out == in ? OutputPlace::kInputEdge : OutputPlace::kOppositeEdge;
-    output_low_ = config_.output_from * tangential_length;
-    output_high_ = config_.output_to * tangential_length;
+    output_low_ = output.segment.from * tangential_length;
+    output_high_ = output.segment.to * tangential_length;
     decay_distance_ = out == in ? 0.0 : normal_length_;
   } else {
     // A side edge: it runs along ν, the distance from the input edge.
     output_place_ = OutputPlace::kSideEdge;
     side_tau_ = (out == Edge::kLeft || out == Edge::kBottom) ? 0.0 : tangential_length;
-    const double from = config_.output_from * normal_length_, to = config_.output_to * normal_length_;
+    const double from = output.segment.from * normal_length_, to = output.segment.to * normal_length_;
     const bool measured_from_input = in == Edge::kLeft || in == Edge::kBottom;
     output_low_ = measured_from_input ? from : normal_length_ - to;
     output_high_ = measured_from_input ? to : normal_length_ - from;
@@ -216,13 +243,24 @@ HeatPlateModel::HeatPlateModel(PlateConfig config)
   }
   kummer_ = decay_distance_ < 40.0 * tangential_length / (kPi * 2048.0);
   if (kummer_) {
-    const Complex reference = config_.reaction + config_.diffusivity;  // s_ref: m_k = 1 + κ_k²
+    const Complex reference = reaction_ + diffusivity_;  // s_ref: m_k = 1 + κ_k²
     reference_terms_.resize(kReferenceTerms);
     // Smallest terms first, so the rounding of the large ones does not swamp them.
     for (int k = kReferenceTerms - 1; k >= 0; --k) {
       reference_terms_[static_cast<std::size_t>(k)] = Term(k, reference);
     }
     for (int k = kReferenceTerms - 1; k >= 0; --k) reference_sum_ += reference_terms_[static_cast<std::size_t>(k)];
+  }
+}
+
+HeatPlateModel::HeatPlateModel(PlateConfig config)
+    : config_(config),
+      modes_x_(config.length_x, config.edges[0], config.edges[1]),
+      modes_y_(config.length_y, config.edges[2], config.edges[3]) {
+  for (const PlateOutput& output : config_.outputs) {
+    std::vector<SeparatedSeries> row;
+    for (const Segment& input : config_.inputs) row.emplace_back(config_, input, output, modes_x_, modes_y_);
+    series_.push_back(std::move(row));
   }
   const std::vector<PlateMode> leading = LargestModes(kMaxUnstableModes + 1);
   for (const auto& mode : leading) {
@@ -250,12 +288,19 @@ ModelInfo HeatPlateModel::Info() const {
     return fmt::format("{} edge, {} in [{:g}, {:g}]", ToString(edge), Vertical(edge) ? "y" : "x", from * length,
                        to * length);
   };
-  info.input_names = {"dz/dn on the " + segment(config_.input_edge, config_.input_from, config_.input_to)};
-  const std::string output =
-      config_.point_output
-          ? fmt::format("z({:g}, {:g})", config_.output_x * config_.length_x, config_.output_y * config_.length_y)
-          : "mean z on the " + segment(config_.output_edge, config_.output_from, config_.output_to);
-  info.output_names = {output};
+  std::string inputs, outputs;
+  for (const Segment& input : config_.inputs) {
+    info.input_names.push_back("dz/dn on the " + segment(input.edge, input.from, input.to));
+    inputs += (inputs.empty() ? "" : " and on the ") + segment(input.edge, input.from, input.to);
+  }
+  for (const PlateOutput& output : config_.outputs) {
+    info.output_names.push_back(
+        output.point ? fmt::format("z({:g}, {:g})", output.x * config_.length_x, output.y * config_.length_y)
+                     : "mean z on the " + segment(output.segment.edge, output.segment.from, output.segment.to));
+    outputs += (outputs.empty() ? "" : " and ") +
+               (output.point ? info.output_names.back()
+                             : "the mean of z on the " + segment(output.segment.edge, output.segment.from, output.segment.to));
+  }
   info.stiffness = StiffnessClass::kParabolic;
   info.default_resolution = 16;
   info.declared_order = 2.0;
@@ -270,16 +315,14 @@ ModelInfo HeatPlateModel::Info() const {
   info.description = fmt::format(
       "heat plate z_t = {:g} (z_xx + z_yy) + {:g} z on (0, {:g}) x (0, {:g}); {}; input dz/dn = u on the {}; "
       "output {}; 5-point finite differences",
-      config_.diffusivity, config_.reaction, config_.length_x, config_.length_y, edges,
-      segment(config_.input_edge, config_.input_from, config_.input_to),
-      config_.point_output ? output : "the mean of z on the " + segment(config_.output_edge, config_.output_from, config_.output_to));
+      config_.diffusivity, config_.reaction, config_.length_x, config_.length_y, edges, inputs, outputs);
   return info;
 }
 
-Complex HeatPlateModel::Term(int k, Complex s) const {
+Complex SeparatedSeries::Term(int k, Complex s) const {
   const ModeFamily& modes = *tangential_;
   const double kappa = modes.Wavenumber(k);
-  const Complex m = (s - config_.reaction) / config_.diffusivity + kappa * kappa;
+  const Complex m = (s - reaction_) / diffusivity_ + kappa * kappa;
   const double length = normal_length_;
   const double beta_opposite = opposite_condition_.beta;
   // ζ_k(ν) = c_k f(L_ν − ν): f satisfies the opposite edge's condition at ξ = 0, and the input
@@ -326,10 +369,10 @@ Complex HeatPlateModel::Term(int k, Complex s) const {
   return 0.0;
 }
 
-int HeatPlateModel::TermsNeeded(Complex s) const {
+int SeparatedSeries::TermsNeeded(Complex s) const {
   const double tangential_length = tangential_->length();
   // Modes with κ_k² below |m0| do not decay yet; beyond, terms fall off like e^{−κ_k d}.
-  const double slow = std::sqrt(std::abs((s - config_.reaction) / config_.diffusivity)) * tangential_length / kPi;
+  const double slow = std::sqrt(std::abs((s - reaction_) / diffusivity_)) * tangential_length / kPi;
   if (!kummer_) {
     const double terms = 40.0 * tangential_length / (kPi * decay_distance_) + slow + 4.0;
     return static_cast<int>(std::min(terms, static_cast<double>(kReferenceTerms)));
@@ -337,7 +380,7 @@ int HeatPlateModel::TermsNeeded(Complex s) const {
   return static_cast<int>(std::min(2048.0 + 4.0 * slow, static_cast<double>(kReferenceTerms)));
 }
 
-Eigen::MatrixXcd HeatPlateModel::TransferFunction(Complex s) const {
+Complex SeparatedSeries::Evaluate(Complex s) const {
   const int terms = TermsNeeded(s);
   Complex sum = 0.0;
   if (!kummer_) {
@@ -347,8 +390,16 @@ Eigen::MatrixXcd HeatPlateModel::TransferFunction(Complex s) const {
     for (int k = terms - 1; k >= 0; --k) sum += Term(k, s) - reference_terms_[static_cast<std::size_t>(k)];
     sum += reference_sum_;
   }
-  Eigen::MatrixXcd g(1, 1);
-  g(0, 0) = sum;
+  return sum;
+}
+
+Eigen::MatrixXcd HeatPlateModel::TransferFunction(Complex s) const {
+  Eigen::MatrixXcd g(static_cast<Eigen::Index>(series_.size()), static_cast<Eigen::Index>(config_.inputs.size()));
+  for (Eigen::Index i = 0; i < g.rows(); ++i) {
+    for (Eigen::Index j = 0; j < g.cols(); ++j) {
+      g(i, j) = series_[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].Evaluate(s);
+    }
+  }
   return g;
 }
 
@@ -397,27 +448,32 @@ std::vector<UnstableMode> HeatPlateModel::UnstableModes() const {
   for (const auto& plate_mode : unstable_) {
     UnstableMode mode;
     mode.eigenvalue = plate_mode.lambda;
-    const double out_length = (config_.output_to - config_.output_from) * edge_length(config_.output_edge);
-    const double point_x = config_.output_x * config_.length_x, point_y = config_.output_y * config_.length_y;
-    const double in_length = (config_.input_to - config_.input_from) * edge_length(config_.input_edge);
-    if (modes_x_.IsConstant(plate_mode.j) && modes_y_.IsConstant(plate_mode.k)) {
-      // φ = 1, ψ = 1/(L_x L_y), as for the rod of Example 5.1: C φ = 1, ⟨B, ψ⟩ = a |Γ_in| / (L_x L_y).
-      mode.output_coupling = Eigen::VectorXd::Constant(1, 1.0);
-      mode.input_coupling =
-          Eigen::RowVectorXd::Constant(1, config_.diffusivity * in_length / (config_.length_x * config_.length_y));
-      mode.description = "phi = 1 (the constant mode of the all-neumann plate)";
-    } else {
-      // φ = ψ = X_j Y_k (L²-normalised): C φ = mean of φ on Γ_out, ⟨B, ψ⟩ = a ∫_{Γ_in} ψ.
-      mode.output_coupling = Eigen::VectorXd::Constant(
-          1, config_.point_output
-                 ? modes_x_.Value(plate_mode.j, point_x) * modes_y_.Value(plate_mode.k, point_y)
-                 : edge_integral(plate_mode.j, plate_mode.k, config_.output_edge, config_.output_from, config_.output_to) /
-                       out_length);
-      mode.input_coupling = Eigen::RowVectorXd::Constant(
-          1, config_.diffusivity *
-                 edge_integral(plate_mode.j, plate_mode.k, config_.input_edge, config_.input_from, config_.input_to));
-      mode.description = fmt::format("phi = X_{}(x) Y_{}(y), L2-normalised", plate_mode.j, plate_mode.k);
+    const auto q = static_cast<Eigen::Index>(config_.outputs.size());
+    const auto m = static_cast<Eigen::Index>(config_.inputs.size());
+    mode.output_coupling = Eigen::VectorXd::Zero(q);
+    mode.input_coupling = Eigen::RowVectorXd::Zero(m);
+    const bool constant = modes_x_.IsConstant(plate_mode.j) && modes_y_.IsConstant(plate_mode.k);
+    for (Eigen::Index i = 0; i < q; ++i) {
+      const PlateOutput& output = config_.outputs[static_cast<std::size_t>(i)];
+      const Segment& out = output.segment;
+      const double out_length = (out.to - out.from) * edge_length(out.edge);
+      const double point_x = output.x * config_.length_x, point_y = output.y * config_.length_y;
+      // φ = 1 (the constant mode): C φ = 1; else φ = X_j Y_k (L²-normalised): C φ = mean of φ on Γ_out.
+      mode.output_coupling(i) =
+          constant ? 1.0
+          : output.point ? modes_x_.Value(plate_mode.j, point_x) * modes_y_.Value(plate_mode.k, point_y)
+                         : edge_integral(plate_mode.j, plate_mode.k, out.edge, out.from, out.to) / out_length;
     }
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const Segment& in = config_.inputs[static_cast<std::size_t>(j)];
+      const double in_length = (in.to - in.from) * edge_length(in.edge);
+      // ψ = 1/(L_x L_y), as for the rod of Example 5.1: ⟨B, ψ⟩ = a |Γ_in| / (L_x L_y); else ⟨B, ψ⟩ = a ∫_{Γ_in} ψ.
+      mode.input_coupling(j) = constant ? config_.diffusivity * in_length / (config_.length_x * config_.length_y)
+                                        : config_.diffusivity * edge_integral(plate_mode.j, plate_mode.k, in.edge,
+                                                                              in.from, in.to);
+    }
+    mode.description = constant ? "phi = 1 (the constant mode of the all-neumann plate)"
+                                : fmt::format("phi = X_{}(x) Y_{}(y), L2-normalised", plate_mode.j, plate_mode.k);
     modes.push_back(std::move(mode));
   }
   return modes;
@@ -519,49 +575,58 @@ DiscreteSystem HeatPlateModel::Discretize(int resolution) const {
   };
   std::vector<Triplet> b_entries, c_entries;
   // ⟨B u, v⟩ = a ∫_{Γ_in} v u: B_h = W⁻¹ (a ∫ hat_p).
-  edge_weights(config_.input_edge, config_.input_from, config_.input_to,
-               [&](int p, double weight) { b_entries.emplace_back(p, 0, a * weight / area(p)); });
-  if (config_.point_output) {
-    // Cubic Lagrange interpolation in x and y on the 4 × 4 nodes around the point: its error
-    // O(h⁴) stays below the scheme's smooth O(h²) nodal error, so G_h converges at a clean order
-    // 2 (bilinear interpolation adds an O(h²) term that jumps with the point's place in its cell).
-    // Dirichlet nodes hold z = 0 and contribute nothing.
-    const auto cubic = [](double at, int cells, int* first, double weights[4]) {
-      const int count = std::min(cells + 1, 4);
-      *first = std::clamp(static_cast<int>(std::floor(at)) - 1, 0, cells + 1 - count);
-      for (int k = 0; k < 4; ++k) {
-        weights[k] = 0.0;
-        if (k >= count) continue;
-        double w = 1.0;
-        for (int l = 0; l < count; ++l) {
-          if (l != k) w *= (at - (*first + l)) / static_cast<double>(k - l);
-        }
-        weights[k] = w;
-      }
-    };
-    int first_x = 0, first_y = 0;
-    double weight_x[4], weight_y[4];
-    cubic(config_.output_x * nx, nx, &first_x, weight_x);
-    cubic(config_.output_y * ny, ny, &first_y, weight_y);
-    for (int b = 0; b < 4; ++b) {
-      for (int c = 0; c < 4; ++c) {
-        const double weight = weight_x[c] * weight_y[b];
-        if (weight == 0.0) continue;
-        const int p = state[static_cast<std::size_t>(node(first_x + c, first_y + b))];
-        if (p >= 0) c_entries.emplace_back(0, p, weight);
-      }
-    }
-  } else {
-    const double out_length =
-        (config_.output_to - config_.output_from) * (Vertical(config_.output_edge) ? ly : lx);
-    edge_weights(config_.output_edge, config_.output_from, config_.output_to,
-                 [&](int p, double weight) { c_entries.emplace_back(0, p, weight / out_length); });
+  for (std::size_t column = 0; column < config_.inputs.size(); ++column) {
+    const Segment& input = config_.inputs[column];
+    edge_weights(input.edge, input.from, input.to, [&](int p, double weight) {
+      b_entries.emplace_back(p, static_cast<int>(column), a * weight / area(p));
+    });
   }
-  system.B.resize(n, 1);
+  for (std::size_t row = 0; row < config_.outputs.size(); ++row) {
+    const PlateOutput& output = config_.outputs[row];
+    if (output.point) {
+      // Cubic Lagrange interpolation in x and y on the 4 × 4 nodes around the point: its error
+      // O(h⁴) stays below the scheme's smooth O(h²) nodal error, so G_h converges at a clean order
+      // 2 (bilinear interpolation adds an O(h²) term that jumps with the point's place in its cell).
+      // Dirichlet nodes hold z = 0 and contribute nothing.
+      const auto cubic = [](double at, int cells, int* first, double weights[4]) {
+        const int count = std::min(cells + 1, 4);
+        *first = std::clamp(static_cast<int>(std::floor(at)) - 1, 0, cells + 1 - count);
+        for (int k = 0; k < 4; ++k) {
+          weights[k] = 0.0;
+          if (k >= count) continue;
+          double w = 1.0;
+          for (int l = 0; l < count; ++l) {
+            if (l != k) w *= (at - (*first + l)) / static_cast<double>(k - l);
+          }
+          weights[k] = w;
+        }
+      };
+      int first_x = 0, first_y = 0;
+      double weight_x[4], weight_y[4];
+      cubic(output.x * nx, nx, &first_x, weight_x);
+      cubic(output.y * ny, ny, &first_y, weight_y);
+      for (int b = 0; b < 4; ++b) {
+        for (int c = 0; c < 4; ++c) {
+          const double weight = weight_x[c] * weight_y[b];
+          if (weight == 0.0) continue;
+          const int p = state[static_cast<std::size_t>(node(first_x + c, first_y + b))];
+          if (p >= 0) c_entries.emplace_back(static_cast<int>(row), p, weight);
+        }
+      }
+    } else {
+      const Segment& out = output.segment;
+      const double out_length = (out.to - out.from) * (Vertical(out.edge) ? ly : lx);
+      edge_weights(out.edge, out.from, out.to,
+                   [&](int p, double weight) { c_entries.emplace_back(static_cast<int>(row), p, weight / out_length); });
+    }
+  }
+  const auto inputs = static_cast<Eigen::Index>(config_.inputs.size());
+  const auto outputs = static_cast<Eigen::Index>(config_.outputs.size());
+  system.B.resize(n, inputs);
   system.B.setFromTriplets(b_entries.begin(), b_entries.end());
-  system.C.resize(1, n);
+  system.C.resize(outputs, n);
   system.C.setFromTriplets(c_entries.begin(), c_entries.end());
-  system.D.resize(1, 1);
+  system.D.resize(outputs, inputs);
 
   system.grid = {Eigen::VectorXd::LinSpaced(nx + 1, 0.0, lx), Eigen::VectorXd::LinSpaced(ny + 1, 0.0, ly)};
   system.nodes.resize(node_count, 2);

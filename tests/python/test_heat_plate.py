@@ -111,3 +111,28 @@ def test_a_plate_run_writes_an_xdmf_description_of_its_profiles(tmp_path, scenar
     assert refused.returncode == 2
     assert "plate.xdmf: exists" in refused.stderr and "--force" in refused.stderr
     assert not output.exists()
+
+
+HALF_EDGES = [("bottom", 0.0, 0.5), ("top", 0.0, 0.5)]  # RORPack's heat_2d_1: inputs = outputs
+
+
+def test_two_inputs_and_two_outputs_match_the_series_of_each_pair():
+    """G_ij of the plate with two input and two output segments (the regulation problem of
+    scenarios/regulation_plate_alone.yaml) is the double series of input segment j and output i."""
+    (bottom, b_from, b_to), (top, t_from, t_to) = HALF_EDGES
+    plate = pdeode.model("heat_plate", input_edge=bottom, input_from=b_from, input_to=b_to, input2_edge=top,
+                         input2_from=t_from, input2_to=t_to, output_edge=bottom, output_from=b_from, output_to=b_to,
+                         output2_edge=top, output2_from=t_from, output2_to=t_to)
+    for s in reference.S_VALUES:
+        got = plate.transfer_function(s)
+        assert got.shape == (2, 2)
+        for i, (out_edge, out_from, out_to) in enumerate(HALF_EDGES):
+            for j, (in_edge, in_from, in_to) in enumerate(HALF_EDGES):
+                parameters = reference._cfg(input_edge=in_edge, input_from=in_from, input_to=in_to,
+                                            output_edge=out_edge, output_from=out_from, output_to=out_to)
+                expected, error = reference.transfer_function(parameters, s)
+                # The collocated pairs' series converge slowest: the reference's estimate is 1.1e-12.
+                assert error < 1e-11
+                assert abs(complex(got[i, j]) - expected) <= 1e-10 * max(1.0, abs(expected)), (i, j, s)
+        # Collocated and symmetric: the plate is a passive two-port, G(s) = G(s)^T.
+        assert abs(complex(got[0, 1]) - complex(got[1, 0])) <= 1e-12 * abs(complex(got[0, 1]))

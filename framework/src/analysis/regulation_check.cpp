@@ -1,5 +1,7 @@
 #include "pdeode/analysis/regulation_check.h"
 
+#include <cmath>
+
 #include "pdeode/core/error.h"
 #include "pdeode/numerics/shifted_low_rank_solver.h"
 #include "pdeode/synthesis/discrete_cascade.h"
@@ -34,6 +36,17 @@ numerics::SparsePlusLowRank RealForm(const numerics::SparsePlusLowRank& m, doubl
   return real_form;
 }
 
+double MaxAbsRowSum(const SparseMatrix& m) {
+  Eigen::VectorXd sums = Eigen::VectorXd::Zero(m.rows());
+  for (int k = 0; k < m.outerSize(); ++k) {
+    for (SparseMatrix::InnerIterator it(m, k); it; ++it) sums(it.row()) += std::abs(it.value());
+  }
+  return sums.size() > 0 ? sums.maxCoeff() : 0.0;
+}
+
+/// Refinement steps of the shifted solve; at a contraction of 1e-3 five reach rounding.
+constexpr int kRefinements = 12;
+
 }  // namespace
 
 std::vector<RegulationTransfer> RegulationTransfers(const simulation::ClosedLoop& loop) {
@@ -46,17 +59,33 @@ std::vector<RegulationTransfer> RegulationTransfers(const simulation::ClosedLoop
   std::vector<RegulationTransfer> transfers;
   for (const double omega : regulation.frequencies) {
     const numerics::SparsePlusLowRank real_form = RealForm(loop.A, omega);
+    // −[[A, ω I], [−ω I, A]] [x_r; x_i] = [b; 0]  ⇔  (i ω − A)(x_r + i x_i) = b. The sparse part
+    // alone is singular at the exosystem's frequencies whenever the feedback is kept low-rank (the
+    // internal model's blocks, an insulated PDE's eigenvalue 0, are moved only by it), so M − σ I,
+    // σ = 1e-8 ‖S‖, is factored instead and the solve refined against M itself: the error
+    // contracts by σ ‖(M − σ I)⁻¹‖ ≈ σ / dist(σ(A), i ω) per step, 1e-3 for the plate of
+    // docs/regulation.md; a loop with an eigenvalue at i ω (which does not regulate) does not
+    // converge and reports a large T.
+    const double sigma = 1e-8 * (MaxAbsRowSum(real_form.sparse) + 1.0);
     numerics::ShiftedLowRankSolver solver(real_form);
-    // −[[A, ω I], [−ω I, A]] [x_r; x_i] = [b; 0]  ⇔  (i ω − A)(x_r + i x_i) = b.
-    solver.Factor(0.0, -1.0);
+    solver.Factor(sigma, -1.0);
     Eigen::MatrixXd x_re(n, b.cols()), x_im(n, b.cols());
-    Eigen::VectorXd column(2 * n);
+    Eigen::VectorXd rhs(2 * n), x(2 * n), residual(2 * n), step(2 * n);
     for (Eigen::Index j = 0; j < b.cols(); ++j) {
-      column.head(n) = b.col(j);
-      column.tail(n).setZero();
-      solver.Solve(column.data(), true);
-      x_re.col(j) = column.head(n);
-      x_im.col(j) = column.tail(n);
+      rhs.head(n) = b.col(j);
+      rhs.tail(n).setZero();
+      x = rhs;
+      solver.Solve(x.data());
+      for (int refinement = 0; refinement < kRefinements; ++refinement) {
+        real_form.Apply(x.data(), residual.data());  // r = rhs − (−M x)
+        residual += rhs;
+        if (!(residual.norm() > 1e-15 * rhs.norm())) break;
+        step = residual;
+        solver.Solve(step.data());
+        x += step;
+      }
+      x_re.col(j) = x.head(n);
+      x_im.col(j) = x.tail(n);
     }
     const Eigen::MatrixXd t_re = e * x_re + e_ex;
     const Eigen::MatrixXd t_im = e * x_im;

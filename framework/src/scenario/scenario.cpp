@@ -437,7 +437,9 @@ RegulationSection ReadRegulation(const ScenarioNode& node) {
     output->ExpectKeys({"G", "H"});
     regulation.G = ReadMatrix(*output, "G", false);
     regulation.H = ReadMatrix(*output, "H", false);
-    if (!regulation.G.given()) output->Fail("missing required key 'G' (the regulated output e = G w + H y_pde - r)");
+    if (!regulation.G.given() && !regulation.H.given()) {
+      output->Fail("expected 'G' and/or 'H' (the regulated output e = G w + H y_pde - r)");
+    }
   }
   regulation.Bd = ReadMatrix(node, "Bd", true);
   if (!regulation.disturbance.empty() && !regulation.Bd.given()) {
@@ -464,7 +466,13 @@ Scenario ReadScenario(const ScenarioNode& root) {
     regulation->Fail("regulation is for actuator cascades (pde.role: actuator): through a sensor PDE the "
                      "regulated output is seen only through the sensor");
   }
-  scenario.plant = ReadPlant(root.Required("plant"), scenario.pde.role);
+  if (auto plant = root.Optional("plant"); plant || !root.Has("regulation")) {
+    scenario.plant = ReadPlant(root.Required("plant"), scenario.pde.role);
+  } else {
+    // A PDE alone: the regulation's internal model is the whole ODE part.
+    scenario.plant.given = false;
+    scenario.plant.at = root.Locate();
+  }
   scenario.design = ReadDesign(root.Required("design"));
   const bool actuator = scenario.pde.role == Role::kActuator;
   if (actuator && scenario.design.type == DesignType::kObserver) {

@@ -123,6 +123,11 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
   }
   // The method is looked up first: a misspelt name is refused before any work is done.
   const synthesis::DesignMethodEntry& method = synthesis::FindDesignMethod(scenario.design.method);
+  if (!scenario.plant.given && scenario.design.method.name == "backstepping") {
+    const InputLocation& at = scenario.design.method.at.where.empty() ? scenario.design.at : scenario.design.method.at;
+    at.Fail("backstepping compensates a PDE in front of an ODE plant, and this scenario has none (a PDE alone, "
+            "regulated through its internal model): use design.method: sylvester");
+  }
   PreparedDesign prepared;
   const auto design_start = Clock::now();
   prepared.model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
@@ -278,7 +283,7 @@ class TrajectoryRecorder {
     const Eigen::Index n = PlantStates(loop);
     const int m = static_cast<int>(loop.U.rows());
     t_ = file.TimeAxis();
-    w_ = file.Trajectory("w", static_cast<int>(n), "state", "plant state w");
+    if (n > 0) w_ = file.Trajectory("w", static_cast<int>(n), "state", "plant state w");  // none for a PDE alone
     u_ = file.Trajectory("u", m, "input", "boundary input of the PDE u");
     y_ = file.Trajectory("y", static_cast<int>(Measurements(loop)), "output", "measured output y");
     if (loop.regulation) {
@@ -323,7 +328,7 @@ class TrajectoryRecorder {
     const Eigen::Index inputs = loop_.U.rows();
     signals_.Evaluate(t, d_);
     t_->Append(Eigen::RowVectorXd::Constant(1, t));
-    w_->Append(x.head(n).transpose());
+    if (w_) w_->Append(x.head(n).transpose());
     const Eigen::VectorXd law = loop_.U * x + loop_.U_ex * d_;
     const Eigen::VectorXd u = filter_ ? Eigen::VectorXd(x.segment(z.offset + z.size - inputs, inputs)) : law;
     u_->Append(u.transpose());

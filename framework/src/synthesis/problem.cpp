@@ -8,6 +8,18 @@ namespace pdeode::synthesis {
 
 PlantMatrices BindPlant(const PlantSection& plant, Eigen::Index pde_inputs, Eigen::Index pde_outputs,
                         Role role) {
+  if (!plant.given) {
+    // A PDE alone (regulation only): no plant states, and the measured output is the PDE's own,
+    // y = C_Λ z (G is q x 0, H = I).
+    PlantMatrices none;
+    none.E = Eigen::MatrixXd::Zero(0, 0);
+    none.F = Eigen::MatrixXd::Zero(0, pde_outputs);
+    none.J = Eigen::MatrixXd::Zero(0, pde_inputs);
+    none.G = Eigen::MatrixXd::Zero(pde_outputs, 0);
+    none.H = Eigen::MatrixXd::Identity(pde_outputs, pde_outputs);
+    none.initial_state = Eigen::VectorXd::Zero(0);
+    return none;
+  }
   const InputLocation& where = plant.at;
   const Eigen::Index n = plant.E.value.rows();
   const Eigen::Index m = pde_inputs;

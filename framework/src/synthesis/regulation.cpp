@@ -48,32 +48,41 @@ Regulation BindRegulation(const RegulationSection& section, const PlantMatrices&
   const Eigen::Index n = plant.states();
   regulation.plant_states = n;
   regulation.measurements = plant.G.rows();
-  if (section.G.given()) {
-    const Eigen::Index p_r = section.G.value.rows();
-    if (section.G.value.cols() != n) {
+  if (section.G.given() && n == 0) {
+    section.G.at->Fail("regulation.output.G: there is no plant (a PDE alone); its regulated output is "
+                       "H y_pde (regulation.output.H, default: the PDE's outputs)");
+  }
+  if (section.G.given() || section.H.given()) {
+    const Eigen::Index rows = section.G.given() ? section.G.value.rows() : section.H.value.rows();
+    if (section.G.given() && section.G.value.cols() != n) {
       section.G.Fail(section.at, fmt::format("regulation.output.G must be p_r x n = {} x {} (the plant has {} states), "
-                                             "got {} x {}", p_r, n, n, p_r, section.G.value.cols()));
+                                             "got {} x {}", rows, n, n, rows, section.G.value.cols()));
     }
-    regulation.G_r = section.G.value;
-    if (section.H.given() && (section.H.value.rows() != p_r || section.H.value.cols() != pde_outputs)) {
+    if (section.H.given() && (section.H.value.rows() != rows || section.H.value.cols() != pde_outputs)) {
       section.H.Fail(section.at, fmt::format("regulation.output.H must be p_r x q = {} x {} (the PDE has {} "
-                                             "output(s)), got {} x {}", p_r, pde_outputs, pde_outputs,
+                                             "output(s)), got {} x {}", rows, pde_outputs, pde_outputs,
                                              section.H.value.rows(), section.H.value.cols()));
     }
-    regulation.H_r = section.H.given() ? section.H.value : Eigen::MatrixXd(Eigen::MatrixXd::Zero(p_r, pde_outputs));
+    regulation.G_r = section.G.given() ? section.G.value : Eigen::MatrixXd(Eigen::MatrixXd::Zero(rows, n));
+    regulation.H_r = section.H.given() ? section.H.value : Eigen::MatrixXd(Eigen::MatrixXd::Zero(rows, pde_outputs));
   } else {
-    regulation.G_r = plant.G;  // e = y − r: the measured output follows the reference
+    // e = y − r: the measured output follows the reference (a PDE alone: its outputs, y = C_Λ z).
+    regulation.G_r = plant.G;
     regulation.H_r = plant.H;
   }
   const Eigen::Index p_r = regulation.G_r.rows();
   if (p_r > pde_inputs) {
-    (section.G.given() ? *section.G.at : section.at)
+    (section.G.given() ? *section.G.at : section.H.given() ? *section.H.at : section.at)
         .Fail(fmt::format("{} regulated outputs but the PDE has {} input(s): each regulated output needs an "
                           "input of its own (the transfer from u to e must have full row rank)",
                           p_r, pde_inputs));
   }
   if (static_cast<Eigen::Index>(section.reference.size()) > p_r) {
     section.reference_at.Fail(fmt::format("{} references for {} regulated output(s)", section.reference.size(), p_r));
+  }
+  if (section.Bd.given() && n == 0) {
+    section.Bd.at->Fail("regulation.Bd: there is no plant (a PDE alone) for a disturbance to enter; a disturbance at "
+                        "the PDE's input is simulation.disturbance");
   }
   if (section.Bd.given()) {
     const Eigen::Index n_d = static_cast<Eigen::Index>(section.disturbance.size());

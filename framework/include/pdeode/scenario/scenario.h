@@ -30,7 +30,10 @@ struct MatrixEntry {
 
 /// `plant:` — ẇ = Ew + F C_Λ z + J u, y = Gw + H C_Λ z (actuator);
 ///            ẇ = Ew + F u, ż = Az + B(Gw + Hu), y = C_Λ z + J w (sensor).
+/// Absent (`given` false) only with a `regulation:` section: a PDE alone, whose ODE part is the
+/// internal model (docs/regulation.md).
 struct PlantSection {
+  bool given{true};
   MatrixEntry E, F, G, H, J;
   Eigen::VectorXd initial_state;  ///< `w0`, default zero
   InputLocation at;
