@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -185,6 +186,65 @@ TEST(Regulation, AReferenceNotFiniteAtTheStartIsRefusedBeforeAnythingIsWritten) 
   }
   EXPECT_FALSE(std::filesystem::exists(output));
   std::filesystem::remove(output);
+}
+
+std::string PlateAlone() {
+  std::ifstream in(std::string(PDEODE_SOURCE_DIR) + "/scenarios/regulation_plate_alone.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(RegulationOfAPdeAlone, ThePlateTracksItsReferencesFromRest) {
+  // RORPack's heat_2d_1 reaches ||e(16)|| = 2.75e-3 on its 961-state modal model; at 40 x 40
+  // cells (the shipped scenario has 100 x 100) the loop's decay -0.714 leaves far less.
+  const Scenario scenario = LoadScenarioText(PlateAlone(), "regulation_plate_alone.yaml", {"pde.resolution=40"});
+  ASSERT_FALSE(scenario.plant.given);
+  const auto prepared = Prepare(scenario);
+  EXPECT_EQ(prepared.problem.plant.states(), 6);  // the internal model alone: 2 outputs x (1 + 2)
+  ASSERT_TRUE(prepared.verification.has_value());
+  EXPECT_TRUE(prepared.verification->ok()) << prepared.verification->Summary();
+  for (const auto& transfer : prepared.verification->regulation) EXPECT_LT(transfer.relative, 1e-10);
+  const std::filesystem::path output =
+      std::filesystem::temp_directory_path() / ("pdeode_plate_alone_" + std::to_string(::getpid()) + ".h5");
+  simulation::RunOptions options;
+  options.output = output;
+  options.force = true;
+  options.prepared = &prepared;
+  const auto result = simulation::RunScenario(scenario, Plugins(), options, Quiet());
+  std::filesystem::remove(output);
+  ASSERT_TRUE(result.regulation.has_value());
+  EXPECT_NEAR(result.metrics.initial_norm, std::sqrt(2.0), 1e-12);  // e(0) = -r(0) = (1, -1)
+  EXPECT_LT(result.metrics.final_norm, 2.7e-3);
+  EXPECT_LT(result.regulation->peak_error, 1.5);
+}
+
+TEST(RegulationOfAPdeAlone, RefusesWhatNeedsAPlant) {
+  const auto refused = [](const std::string& text, const std::string& message) {
+    SCOPED_TRACE(message);
+    try {
+      const Scenario scenario = LoadScenarioText(text, "alone.yaml");
+      Prepare(scenario);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& error) {
+      EXPECT_THAT(error.what(), HasSubstr(message));
+    }
+  };
+  std::string text = PlateAlone();
+  refused(text.replace(text.find("method: sylvester"), 17, "method: backstepping"), "backstepping compensates a PDE");
+  text = PlateAlone();
+  refused(text.replace(text.find("  reference:"), 0, "  output: {G: [[1]]}\n"), "there is no plant");
+  text = PlateAlone();
+  refused(text.replace(text.find("  reference:"), 0, "  disturbance: [\"1\"]\n  Bd: [1]\n"), "there is no plant");
+  text = PlateAlone();
+  refused(text.replace(text.find("regulation:"), 11, "unregulated:"), "unknown key");
+  // Without a regulation section a plant is required, as before.
+  text = ShippedScenario();
+  const auto plant = text.find("plant:");
+  text.erase(plant, text.find("pde:") - plant);
+  const auto regulation = text.find("regulation:");
+  text.erase(regulation, text.find("design:") - regulation);
+  refused(text, "missing required key 'plant'");
 }
 
 struct Refusal {
