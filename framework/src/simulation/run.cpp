@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "pdeode/analysis/regulation_check.h"
 #include "pdeode/analysis/verification.h"
 #include "pdeode/core/error.h"
 #include "pdeode/core/expression.h"
@@ -532,6 +533,7 @@ RunMetricsRecord MetricsRecordOf(const RunResult& result, bool tracks_error, boo
                                                  {"peak_error", regulation.peak_error},
                                                  {"time_to_1pct_peak", regulation.time_to_1pct_peak},
                                                  {"envelope_decay_rate", regulation.envelope_decay_rate}});
+    record.scalars.emplace_back("regulation_transfer", regulation.transfer);
   }
   record.tracked_signal = tracks_regulation ? "regulation_error = y_reg - r" : tracks_error ? "error = w - w_hat" : "w";
   record.counts = {{"steps", static_cast<std::int64_t>(result.stats.steps)},
@@ -585,6 +587,27 @@ double SimulatedDecayRate(const Scenario& scenario, const PreparedDesign& prepar
   const bool perturbed = !scenario.perturb.parameters.empty() || scenario.perturb.generator_scale != 0.0;
   return perturbed ? -analysis::LoopAbscissaLike(loop, *prepared.verification)
                    : -prepared.verification->spectral_abscissa;
+}
+
+/// The largest relative |T(i ω_k)| of the simulated loop: the verification's when the simulated
+/// plant and PDE are the design's, else that of the perturbed loop, computed the same way (NaN
+/// when its solve fails, e.g. an eigenvalue of the perturbed loop at i ω_k).
+double SimulatedRegulationTransfer(const Scenario& scenario, const PreparedDesign& prepared, const ClosedLoop& loop) {
+  if (!loop.regulation || !prepared.verification || scenario.simulation.loop == SimulationSection::Loop::kOpen) {
+    return RunMetrics::kNaN;
+  }
+  const bool perturbed = !scenario.perturb.parameters.empty() || scenario.perturb.generator_scale != 0.0;
+  std::vector<analysis::RegulationTransfer> transfers = prepared.verification->regulation;
+  if (perturbed) {
+    try {
+      transfers = analysis::RegulationTransfers(loop);
+    } catch (const NumericalError&) {
+      return RunMetrics::kNaN;
+    }
+  }
+  double largest = 0.0;
+  for (const auto& transfer : transfers) largest = std::max(largest, transfer.relative);
+  return largest;
 }
 
 /// The step of a fixed-step method (rk4, characteristic), 0 for the adaptive ones.
@@ -679,6 +702,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     result.output_rows = recorder.rows();
     result.metrics = recorder.Metrics();
     result.regulation = recorder.Regulation();
+    if (result.regulation) result.regulation->transfer = SimulatedRegulationTransfer(scenario, prepared, loop);
     result.metrics.decay_rate_spectrum = SimulatedDecayRate(scenario, prepared, loop, integrator.method);
     file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error(), recorder.tracks_regulation()));
     file.MarkComplete();

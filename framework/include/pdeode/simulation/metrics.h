@@ -66,13 +66,16 @@ class MetricsAccumulator {
 ///  - envelope_decay_rate: σ of the least-squares fit log m_j ≈ a − σ t_j of the window maxima
 ///    m_j = max ‖e‖ (at t_j) over 20 equal windows from the peak of ‖e‖ to the last output time above
 ///    the floor, fitted on the second half of them (a scalar e crosses zero, so log ‖e‖ itself
-///    cannot be fitted); NaN with fewer than 4 windows above the floor.
+///    cannot be fitted); NaN with fewer than 4 windows above the floor;
+///  - regulation_transfer: the simulated (perhaps perturbed) loop's largest relative |T(i ω_k)|.
 struct RegulationMetrics {
   double steady_state_error{RunMetrics::kNaN};
   double error_energy{0.0};
   double peak_error{0.0};
   double time_to_1pct_peak{RunMetrics::kNaN};
   double envelope_decay_rate{RunMetrics::kNaN};
+  /// The simulated loop's largest relative |T(i ω_k)| (analysis/regulation_check.h): set by the run.
+  double transfer{RunMetrics::kNaN};
   double fit_start{RunMetrics::kNaN}, fit_end{RunMetrics::kNaN};
 };
 
