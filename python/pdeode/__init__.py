@@ -101,6 +101,7 @@ class Verification:
     spectrum_method: str
     targets: list                # [{target, what, nearest, distance, met}, ...]
     findings: list
+    regulation: list = field(default_factory=list)  # [{omega, norm, relative}]: T(i omega) to e (docs/regulation.md)
 
     @property
     def ok(self):

@@ -52,6 +52,16 @@ py::dict VerificationDict(const analysis::Verification& v) {
   out["spectrum_method"] = v.spectrum_method;
   out["targets"] = targets;
   out["findings"] = v.findings;
+  // Output regulation (docs/regulation.md): T(i omega_k) from the exogenous signals to e.
+  py::list regulation;
+  for (const auto& transfer : v.regulation) {
+    py::dict at;
+    at["omega"] = transfer.omega;
+    at["norm"] = transfer.norm;
+    at["relative"] = transfer.relative;
+    regulation.append(at);
+  }
+  out["regulation"] = regulation;
   return out;
 }
 

@@ -129,3 +129,13 @@ def test_a_stored_design_is_read_back_and_drives_the_same_run(scenario, tmp_path
         np.testing.assert_array_equal(again[name].values, original[name].values, err_msg=name)
     with pytest.raises(pdeode.InputError, match="pde.resolution: the design was made for 50; the scenario has 200"):
         pdeode.load_design(path, scenario("natarajan_ex51"))
+
+
+def test_a_regulating_design_reports_its_transfer_at_each_frequency(scenario):
+    design = pdeode.design(scenario("regulation_ex51"))
+    assert design.verification.ok
+    assert [at["omega"] for at in design.verification.regulation] == [0.0, 0.5]
+    # T(i omega_k) = 0 to rounding (docs/regulation.md); a missing frequency would leave O(1).
+    assert all(at["relative"] < 1e-10 for at in design.verification.regulation)
+    # The design saw the plant, the internal model (3 states) and the rod's mode 0.
+    assert design.record["K"].shape == (1, 6)
