@@ -184,7 +184,11 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
       comparison.designs.push_back(std::move(result));
       continue;
     }
-    comparison.tracked_signal = scenario.pde.role == Role::kActuator ? "w" : "error = w - w_hat";
+    // A regulating loop's metrics are those of e = y_reg - r (docs/regulation.md); its robustness
+    // margin is also where it regulates, since every stable loop with the internal model does.
+    comparison.tracked_signal = scenario.regulation.enabled               ? "e = y_reg - r"
+                                : scenario.pde.role == Role::kActuator ? "w"
+                                                                        : "error = w - w_hat";
     // The table's spectrum is that of the simulated (perhaps perturbed) loop, like its trajectory.
     result.spectral_abscissa = -result.metrics.decay_rate_spectrum;
     result.verdict = prepared->verification->verdict;
@@ -330,11 +334,15 @@ std::string FormatComparisonMarkdown(const Comparison& comparison) {
       "Robustness margin: the largest |δ| such that the loop with the nominal controller stays "
       "exponentially stable (spectral abscissa < −{1:g}) for all tried perturbations in [−δ, δ] "
       "along `{2}` ({3}); bracketed by doubling from 0.1 up to {4:g}, narrowed to {5:g}; "
-      "\">=\" means the bound was reached.\n",
+      "\">=\" means the bound was reached.{6}\n",
       comparison.tracked_signal.empty() ? "w" : comparison.tracked_signal, comparison.margin_options.threshold,
       comparison.margin_parameter,
       comparison.margin_parameter == kGeneratorScale ? "A_h -> (1 + δ) A_h" : "p -> p0 (1 + δ)",
-      comparison.margin_options.max, comparison.margin_options.tolerance);
+      comparison.margin_options.max, comparison.margin_options.tolerance,
+      comparison.tracked_signal == "e = y_reg - r"
+          ? " With the internal model every stable loop regulates (docs/regulation.md): the robustness margin is "
+            "also the regulation margin."
+          : "");
   return text;
 }
 
