@@ -70,7 +70,8 @@ def read_run(path):
             figures.fail(SCRIPT, f"{path}: no /trajectory group (a design-only file?)")
         trajectory = run["trajectory"]
         observer = "error" in trajectory
-        tracked = trajectory["error" if observer else "w"]
+        # A PDE alone (regulation without a plant) has no plant state: its tracked signal is e.
+        tracked = trajectory["error" if observer else "w" if "w" in trajectory else "regulation_error"]
         signal = trajectory["y" if observer else "u"]
         data = {
             "t": trajectory["t"][:].reshape(-1),  # layout 2: 1-D; layout 1: (T, 1)
@@ -128,7 +129,8 @@ def draw_tracking(axes, run):
         axes.plot(t, regulation["e"][:, i] + regulation["r"][:, i], color=f"C{i}", label=f"$y{index}$")
         axes.plot(t, regulation["r"][:, i], color=f"C{i}", linestyle="--", linewidth=1.0, label=f"$r{index}$")
     axes.set_ylabel(figures.with_units("regulated output $y(t)$, reference $r(t)$", regulation["units"]))
-    axes.legend(ncol=min(2 * count, 4))
+    # y_i above r_i, one column per channel, out of the curves' way where matplotlib finds room.
+    axes.legend(ncol=count, fontsize="small", framealpha=0.9, loc="best")
 
 
 def draw_state(axes, run):

@@ -3,7 +3,8 @@
 
     tools/plot_compare.py RUN.h5 [RUN.h5 ...] -o PREFIX [--format png|pdf|svg]
 
-Writes PREFIX_norm.<format> (|w(t)|, or the observer error |w - w_hat|, log scale) and
+Writes PREFIX_norm.<format> (|w(t)|, the observer error |w - w_hat|, or a regulating run's
+|e(t)| = |y - r|, log scale) and
 PREFIX_u.<format> (the PDE's boundary input u(t) of actuator runs, or the measured output y(t)
 of sensor runs), one curve per design, named by the law it realizes (the file's /design method
 and law) and told apart by colour, line style and marker. The layout of the files is
@@ -30,7 +31,9 @@ def read_run(path):
             figures.fail(SCRIPT, f"{path}: no /trajectory group")
         trajectory = run["trajectory"]
         observer = "error" in trajectory
-        tracked = trajectory["error"][:] if observer else trajectory["w"][:]
+        # A regulating run is compared by its regulation error e = y_reg - r (a PDE alone has no w).
+        regulating = "regulation_error" in trajectory
+        tracked = trajectory["error" if observer else "regulation_error" if regulating else "w"][:]
         design = run["design"].attrs if "design" in run else {}
         return {
             "label": figures.design_label(design.get("method", path), design.get("law", "")),
@@ -39,6 +42,7 @@ def read_run(path):
             "norm": np.linalg.norm(tracked, axis=1),
             "signal": trajectory["y"][:] if observer else trajectory["u"][:],
             "observer": observer,
+            "regulating": regulating,
             "title": figures.title_of(run.attrs, path),
         }
 
@@ -56,8 +60,11 @@ def main():
     figure, axes = plt.subplots(figsize=(6.4, 4.0))
     for index, run in enumerate(runs):
         suffix = "" if run["status"] == "complete" else f" ({run['status']})"
-        figures.plot_design(axes, run["t"], np.maximum(run["norm"], 1e-300), index, run["label"] + suffix, semilog=True)
-    axes.set_ylabel("estimation error $\\|w - \\hat w\\|$" if observer else "plant state $\\|w(t)\\|$")
+        # e(0) = 0 where a plant starts on its reference: such samples are left out of the log scale.
+        norm = np.where(run["norm"] > 0, run["norm"], np.nan) if run["regulating"] else np.maximum(run["norm"], 1e-300)
+        figures.plot_design(axes, run["t"], norm, index, run["label"] + suffix, semilog=True)
+    axes.set_ylabel("estimation error $\\|w - \\hat w\\|$" if observer
+                    else "regulation error $\\|e(t)\\| = \\|y - r\\|$" if runs[0]["regulating"] else "plant state $\\|w(t)\\|$")
     axes.set_xlabel("time $t$")
     axes.set_xlim(runs[0]["t"][0], runs[0]["t"][-1])
     axes.grid(which="both", alpha=0.3)
