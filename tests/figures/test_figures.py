@@ -219,3 +219,18 @@ def test_mp4_animation_or_one_line_refusal(small, tmp_path):
         assert_refused(result, "ffmpeg", ".gif")
         assert not mp4.exists()
     assert_refused(plot_py(small["plate"], "--animate", tmp_path / "plate.avi"), "'avi'", ".gif or .mp4")
+
+
+def test_a_regulating_run_draws_outputs_against_references(tmp_path):
+    """Regulation (docs/regulation.md): y against r per channel, |e| on a log scale; also for a PDE
+    alone, whose run file has no plant state w."""
+    for name, overrides in (("regulation_ex51", ["--set", "pde.resolution=40", "--set", "simulation.t_end=10"]),
+                            ("regulation_plate_alone", ["--set", "pde.resolution=8", "--set", "simulation.t_end=2"])):
+        output = tmp_path / f"{name}.h5"
+        run(CLI, "run", os.path.join(SCENARIOS, f"{name}.yaml"), "-o", str(output), *overrides)
+        svg = tmp_path / f"{name}.svg"
+        run(sys.executable, os.path.join(TOOLS, "plot.py"), str(output), "-o", str(svg))
+        text = svg.read_text()
+        assert "reference" in text and "regulated output" in text, name
+        assert "e(t)" in text, name  # the norm panel draws |e(t)|
+        assert "plant state" not in text, name
