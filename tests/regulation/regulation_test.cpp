@@ -226,7 +226,7 @@ TEST(RegulationOfAPdeAlone, RefusesWhatNeedsAPlant) {
       const Scenario scenario = LoadScenarioText(text, "alone.yaml");
       Prepare(scenario);
       ADD_FAILURE() << "accepted";
-    } catch (const InputError& error) {
+    } catch (const Error& error) {  // InputError at a key, or DesignError for backstepping
       EXPECT_THAT(error.what(), HasSubstr(message));
     }
   };
@@ -247,6 +247,26 @@ TEST(RegulationOfAPdeAlone, RefusesWhatNeedsAPlant) {
   refused(text, "missing required key 'plant'");
 }
 
+TEST(Regulation, AMimoOutputFeedbackRegulates) {
+  // Two inputs, two regulated outputs (the rod as a two-port), output feedback: the observer's
+  // rank-36 update makes the shifted Woodbury capacitance singular at the first shift.
+  const std::string text = R"yaml(
+plant: {E: [[-1, 0], [0, -2]], F: [[1, 0], [0, 1]], G: [[1, 0], [0, 1]]}
+pde: {plugin: heat_two_port, role: actuator, resolution: 60}
+regulation: {frequencies: [0, 1], reference: ["1", "sin(t)"]}
+design:
+  method: sylvester
+  type: output
+  controller: {poles: [-0.5, -0.6, -0.7, -0.8, -0.9, -1, -1.1]}
+  observer: {poles: [-1, -1.1, -1.2, -1.3, -1.4, -1.5, -1.6]}
+)yaml";
+  const auto prepared = Prepare(LoadScenarioText(text, "two_port.yaml"));
+  ASSERT_TRUE(prepared.verification.has_value());
+  EXPECT_TRUE(prepared.verification->ok()) << prepared.verification->Summary();
+  ASSERT_EQ(prepared.verification->regulation.size(), 2u);
+  for (const auto& transfer : prepared.verification->regulation) EXPECT_LT(transfer.relative, 1e-10);
+}
+
 struct Refusal {
   std::string from, to, message;
 };
@@ -257,6 +277,10 @@ TEST(Regulation, BadSectionsAreRefusedAtTheirKey) {
       {"frequencies: [0, 0.5]", "frequencies: [-1]", "expected a frequency omega >= 0"},
       {"frequencies: [0, 0.5]", "frequencies: []", "at least one frequency"},
       {"frequencies: [0, 0.5]", "frequencies: 0", "expected a list of frequencies"},
+      {"frequencies: [0, 0.5]", "frequencies: [0, 0.5, 0.5000000001]", "closer than 1e-6"},
+      {"frequencies: [0, 0.5]", "frequencies: [0, 1e-12]", "closer than 1e-6"},
+      {"frequencies: [0, 0.5]", "frequencies: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24]",
+       "at most 24"},
       {"frequencies: [0, 0.5]", "frequencies: [.inf]", "frequencies[0]"},
       {"reference: [\"1 + sin(0.5*t)\"]", "reference: [\"1 + \"]", "regulation.reference"},
       {"reference: [\"1 + sin(0.5*t)\"]", "disturbance: [\"1\"]", "need 'Bd'"},

@@ -60,6 +60,17 @@ class JsonRecordSink final : public synthesis::RecordSink {
   Json& object_;
 };
 
+/// T(i ω_k) of a regulating loop (docs/regulation.md); empty for stabilization.
+Json RegulationJson(const analysis::Verification& verification) {
+  Json transfers = Json::array();
+  for (const auto& transfer : verification.regulation) {
+    transfers.push_back({{"omega", Number(transfer.omega)},
+                         {"norm", Number(transfer.norm)},
+                         {"relative", Number(transfer.relative)}});
+  }
+  return transfers;
+}
+
 Json VerificationJson(const analysis::Verification& verification) {
   Json targets = Json::array();
   for (const auto& check : verification.targets) {
@@ -77,7 +88,8 @@ Json VerificationJson(const analysis::Verification& verification) {
           {"tolerance", Number(verification.tolerance)},
           {"spectrum_method", verification.spectrum_method},
           {"targets", std::move(targets)},
-          {"findings", verification.findings}};
+          {"findings", verification.findings},
+          {"regulation", RegulationJson(verification)}};
 }
 
 Json MetricsJson(const simulation::RunMetrics& m) {
@@ -140,8 +152,19 @@ std::string RunJson(const Scenario& scenario, const std::filesystem::path& file,
   object["output_rows"] = result.output_rows;
   object["design_seconds"] = Number(result.design_seconds);
   object["simulation_seconds"] = Number(result.simulation_seconds);
-  object["tracked_signal"] = scenario.pde.role == Role::kSensor ? "error = w - w_hat" : "w";
+  object["tracked_signal"] = result.regulation                       ? "regulation_error = y_reg - r"
+                             : scenario.pde.role == Role::kSensor ? "error = w - w_hat"
+                                                                  : "w";
   object["metrics"] = MetricsJson(result.metrics);
+  if (result.regulation) {
+    const auto& r = *result.regulation;
+    object["metrics"]["steady_state_error"] = Number(r.steady_state_error);
+    object["metrics"]["error_energy"] = Number(r.error_energy);
+    object["metrics"]["peak_error"] = Number(r.peak_error);
+    object["metrics"]["time_to_1pct_peak"] = Number(r.time_to_1pct_peak);
+    object["metrics"]["envelope_decay_rate"] = Number(r.envelope_decay_rate);
+    object["metrics"]["regulation_transfer"] = Number(r.transfer);
+  }
   return Dump(object);
 }
 

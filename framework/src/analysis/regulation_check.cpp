@@ -1,6 +1,9 @@
 #include "pdeode/analysis/regulation_check.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <limits>
 
 #include "pdeode/core/error.h"
 #include "pdeode/numerics/shifted_low_rank_solver.h"
@@ -47,6 +50,38 @@ double MaxAbsRowSum(const SparseMatrix& m) {
 /// Refinement steps of the shifted solve; at a contraction of 1e-3 five reach rounding.
 constexpr int kRefinements = 12;
 
+/// x = (−M)⁻¹ b column by column, refined against M with the factored shifted solver; false
+/// when a column's residual does not fall to 1e-12 (‖b‖ + ‖M‖ ‖x‖), a backward error that rounding
+/// reaches (`norm` bounds ‖S‖, which dominates ‖M‖ for a discretized PDE).
+bool SolveRefined(const numerics::ShiftedLowRankSolver& solver, const numerics::SparsePlusLowRank& m, double norm,
+                  const Eigen::MatrixXd& b, Eigen::MatrixXd* x_re, Eigen::MatrixXd* x_im) {
+  const Eigen::Index n = b.rows();
+  Eigen::VectorXd rhs(2 * n), x(2 * n), residual(2 * n), step(2 * n);
+  for (Eigen::Index j = 0; j < b.cols(); ++j) {
+    rhs.head(n) = b.col(j);
+    rhs.tail(n).setZero();
+    x = rhs;
+    solver.Solve(x.data());
+    double last = std::numeric_limits<double>::infinity();
+    for (int refinement = 0; refinement <= kRefinements; ++refinement) {
+      m.Apply(x.data(), residual.data());  // r = rhs − (−M x)
+      residual += rhs;
+      const double now = residual.norm();
+      // Refined to rounding, or no longer gaining (a step that does not halve the residual).
+      const bool stalled = now > 0.5 * last;
+      last = std::min(last, now);
+      if (!(now > 1e-15 * rhs.norm()) || stalled || refinement == kRefinements) break;
+      step = residual;
+      solver.Solve(step.data());
+      x += step;
+    }
+    if (!(last <= 1e-12 * (rhs.norm() + norm * x.norm()))) return false;
+    x_re->col(j) = x.head(n);
+    x_im->col(j) = x.tail(n);
+  }
+  return true;
+}
+
 }  // namespace
 
 std::vector<RegulationTransfer> RegulationTransfers(const simulation::ClosedLoop& loop) {
@@ -61,31 +96,29 @@ std::vector<RegulationTransfer> RegulationTransfers(const simulation::ClosedLoop
     const numerics::SparsePlusLowRank real_form = RealForm(loop.A, omega);
     // −[[A, ω I], [−ω I, A]] [x_r; x_i] = [b; 0]  ⇔  (i ω − A)(x_r + i x_i) = b. The sparse part
     // alone is singular at the exosystem's frequencies whenever the feedback is kept low-rank (the
-    // internal model's blocks, an insulated PDE's eigenvalue 0, are moved only by it), so M − σ I,
-    // σ = 1e-8 ‖S‖, is factored instead and the solve refined against M itself: the error
-    // contracts by σ ‖(M − σ I)⁻¹‖ ≈ σ / dist(σ(A), i ω) per step, 1e-3 for the plate of
-    // docs/regulation.md; a loop with an eigenvalue at i ω (which does not regulate) does not
-    // converge and reports a large T.
-    const double sigma = 1e-8 * (MaxAbsRowSum(real_form.sparse) + 1.0);
-    numerics::ShiftedLowRankSolver solver(real_form);
-    solver.Factor(sigma, -1.0);
+    // internal model's blocks, an insulated PDE's eigenvalue 0, are moved only by it), so M − σ I
+    // is factored instead and the solve refined against M itself: the error contracts by
+    // σ ‖(M − σ I)⁻¹‖ ≈ σ / dist(σ(A), i ω) per step (1e-3 for the plate of docs/regulation.md).
+    // σ starts at 1e-8 ‖S‖ and grows where the Woodbury capacitance of the nearly singular
+    // M − σ I is itself singular (a MIMO observer's rank-36 update) or the refinement stalls.
+    const double norm = MaxAbsRowSum(real_form.sparse) + 1.0;
     Eigen::MatrixXd x_re(n, b.cols()), x_im(n, b.cols());
-    Eigen::VectorXd rhs(2 * n), x(2 * n), residual(2 * n), step(2 * n);
-    for (Eigen::Index j = 0; j < b.cols(); ++j) {
-      rhs.head(n) = b.col(j);
-      rhs.tail(n).setZero();
-      x = rhs;
-      solver.Solve(x.data());
-      for (int refinement = 0; refinement < kRefinements; ++refinement) {
-        real_form.Apply(x.data(), residual.data());  // r = rhs − (−M x)
-        residual += rhs;
-        if (!(residual.norm() > 1e-15 * rhs.norm())) break;
-        step = residual;
-        solver.Solve(step.data());
-        x += step;
+    bool solved = false;
+    for (const double relative_shift : {1e-8, 1e-6, 1e-4, 1e-2}) {
+      numerics::ShiftedLowRankSolver solver(real_form);
+      try {
+        solver.Factor(relative_shift * norm, -1.0);
+      } catch (const NumericalError&) {
+        continue;
       }
-      x_re.col(j) = x.head(n);
-      x_im.col(j) = x.tail(n);
+      solved = SolveRefined(solver, real_form, norm, b, &x_re, &x_im);
+      if (solved) break;
+    }
+    if (!solved) {
+      throw NumericalError(fmt::format(
+          "the regulation check: (i omega - A_cl) x = b at omega = {:g} (regulation.frequencies) could not be "
+          "solved to rounding (the closed loop has an eigenvalue at or very near i omega: it does not regulate there)",
+          omega));
     }
     const Eigen::MatrixXd t_re = e * x_re + e_ex;
     const Eigen::MatrixXd t_im = e * x_im;

@@ -398,13 +398,26 @@ std::vector<double> ReadFrequencies(const ScenarioNode& node) {
       element.Fail(fmt::format("expected a frequency omega >= 0, got {:g} (a sinusoid of frequency omega has "
                                "both +omega and -omega; list omega once)", omega));
     }
-    if (omega > 1e8) element.Fail(fmt::format("a frequency of {:g} rad/s is beyond any model's bandwidth; at most 1e8", omega));
+    if (omega > 1e8) element.Fail(fmt::format("a frequency of {:.9g} rad/s is beyond any model's bandwidth; at most 1e8", omega));
     for (const double listed : frequencies) {
-      if (listed == omega) element.Fail(fmt::format("the frequency {:g} is listed twice", omega));
+      if (listed == omega) element.Fail(fmt::format("the frequency {:g} is listed twice", omega + 0.0));
+      // Two blocks this close make a nearly double eigenvalue of the internal model, which no
+      // input can tell apart (the design would blame a transmission zero).
+      if (std::abs(listed - omega) < 1e-6 * std::max(1.0, std::max(listed, omega))) {
+        element.Fail(fmt::format("the frequencies {:g} and {:g} are closer than 1e-6 (relative): list one of them",
+                                 listed, omega));
+      }
     }
     frequencies.push_back(omega);
   }
   if (frequencies.empty()) node.Fail("expected at least one frequency");
+  // Each frequency adds its eigenvalues on the imaginary axis to the design's E1; beyond a few
+  // dozen, the Π B1 contour quadrature around them needs minutes (35 frequencies: over 3 minutes).
+  constexpr std::size_t kMaxFrequencies = 24;
+  if (frequencies.size() > kMaxFrequencies) {
+    node.Fail(fmt::format("{} frequencies; at most {} are supported (each adds an internal-model block to the "
+                          "design)", frequencies.size(), kMaxFrequencies));
+  }
   return frequencies;
 }
 

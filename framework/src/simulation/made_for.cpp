@@ -95,8 +95,12 @@ synthesis::DesignMadeFor DesignMadeForScenario(const Scenario& scenario, const P
     std::string frequencies;
     for (const double omega : regulation.frequencies) frequencies += (frequencies.empty() ? "" : " ") + Exact(omega);
     made_for.emplace_back("regulation.frequencies", frequencies);
-    made_for.emplace_back("regulation.output.G", regulation.G.given() ? Exact(regulation.G.value) : "plant.G");
-    made_for.emplace_back("regulation.output.H", regulation.H.given() ? Exact(regulation.H.value) : "plant.H");
+    // Neither given: the measured output (plant.G, plant.H); one given: the other is zero.
+    const bool chosen = regulation.G.given() || regulation.H.given();
+    made_for.emplace_back("regulation.output.G",
+                          regulation.G.given() ? Exact(regulation.G.value) : chosen ? "zero" : "plant.G");
+    made_for.emplace_back("regulation.output.H",
+                          regulation.H.given() ? Exact(regulation.H.value) : chosen ? "zero" : "plant.H");
   }
   return made_for;
 }

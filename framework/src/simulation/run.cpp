@@ -125,9 +125,9 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
   // The method is looked up first: a misspelt name is refused before any work is done.
   const synthesis::DesignMethodEntry& method = synthesis::FindDesignMethod(scenario.design.method);
   if (!scenario.plant.given && scenario.design.method.name == "backstepping") {
-    const InputLocation& at = scenario.design.method.at.where.empty() ? scenario.design.at : scenario.design.method.at;
-    at.Fail("backstepping compensates a PDE in front of an ODE plant, and this scenario has none (a PDE alone, "
-            "regulated through its internal model): use design.method: sylvester");
+    // A design the method does not cover (pdeode compare lists it as refused and goes on).
+    throw DesignError("design.method: backstepping compensates a PDE in front of an ODE plant, and this scenario "
+                      "has none (a PDE alone, regulated through its internal model): use design.method: sylvester");
   }
   PreparedDesign prepared;
   const auto design_start = Clock::now();
@@ -610,6 +610,18 @@ double SimulatedRegulationTransfer(const Scenario& scenario, const PreparedDesig
   return largest;
 }
 
+/// A loop that regulates drives e to zero; an e still at a tenth of its peak at t_end has a
+/// reference or disturbance the internal model does not hold, or a horizon too short to tell.
+void WarnIfNotRegulated(const RegulationMetrics& regulation, const RunMetrics& metrics,
+                        const std::shared_ptr<spdlog::logger>& logger) {
+  if (!(metrics.final_norm < 0.1 * regulation.peak_error) && regulation.peak_error > 0.0) {
+    logger->warn("regulation: |e(t_end)| = {:.3g} is still {:.0f} % of its peak {:.3g}: is every frequency of the "
+                 "reference and the disturbances listed in regulation.frequencies (a ramp or a signal of another "
+                 "frequency is not rejected)? Else lengthen simulation.t_end",
+                 metrics.final_norm, 100.0 * metrics.final_norm / regulation.peak_error, regulation.peak_error);
+  }
+}
+
 /// The step of a fixed-step method (rk4, characteristic), 0 for the adaptive ones.
 double FixedStepOf(const IntegratorOptions& integrator) {
   const bool fixed = integrator.method == Method::kRk4 || integrator.method == Method::kCharacteristic;
@@ -702,7 +714,10 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     result.output_rows = recorder.rows();
     result.metrics = recorder.Metrics();
     result.regulation = recorder.Regulation();
-    if (result.regulation) result.regulation->transfer = SimulatedRegulationTransfer(scenario, prepared, loop);
+    if (result.regulation) {
+      result.regulation->transfer = SimulatedRegulationTransfer(scenario, prepared, loop);
+      WarnIfNotRegulated(*result.regulation, result.metrics, logger);
+    }
     result.metrics.decay_rate_spectrum = SimulatedDecayRate(scenario, prepared, loop, integrator.method);
     file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error(), recorder.tracks_regulation()));
     file.MarkComplete();
