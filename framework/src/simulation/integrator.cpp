@@ -28,10 +28,13 @@ std::string SundialsFailure(const char* solver, Method method, double t, double 
   std::string hint;
   if (flag.find("TOO_MUCH_WORK") != std::string::npos) {
     hint = "; more steps than allowed in one output interval: a simulation.max_step far below "
-           "simulation.dt_output, or a stiff loop for an explicit method (integrator bdf)";
+           "simulation.dt_output, a stiff loop for an explicit method (integrator bdf), or an exogenous signal "
+           "that is singular near t (simulation.disturbance, simulation.input, regulation.reference, "
+           "regulation.disturbance)";
   } else if (flag.find("CONV_FAILURE") != std::string::npos || flag.find("ERR_FAILURE") != std::string::npos) {
     hint = "; the step could not meet rtol/atol however small: an input or disturbance that jumps, overflows "
-           "or is not finite (simulation.input, simulation.disturbance), or a state beyond double precision";
+           "or is not finite (simulation.input, simulation.disturbance, regulation.reference, regulation.disturbance), "
+           "or a state beyond double precision";
   }
   return fmt::format("{} ({}) failed at t = {:.6g} (last step {:.3g}): {}{}", solver, ToString(method), t, last_step,
                      flag, hint);
