@@ -267,6 +267,24 @@ design:
   for (const auto& transfer : prepared.verification->regulation) EXPECT_LT(transfer.relative, 1e-10);
 }
 
+TEST(Regulation, APlacementThatLandsElsewhereIsRefusedAtThePoles) {
+  // Five frequencies and one input: E1 has nine eigenvalues on the imaginary axis and twelve
+  // closely spaced poles are asked for; the placement reaches others (up to 0.08 away), which
+  // must not be promised as the requested poles.
+  const Scenario scenario = LoadScenarioText(
+      ShippedScenario(), "many.yaml",
+      {"regulation.frequencies=[0, 0.5, 1, 1.5, 2]",
+       "design.controller.poles=[-0.5,-0.51,-0.52,-0.53,-0.54,-0.55,-0.56,-0.57,-0.58,-0.59,-0.6,-0.61]",
+       "design.observer.poles=[-1,-1.1,-1.2,-1.3,-1.4,-1.5,-1.6,-1.7,-1.8,-1.9,-2,-2.1]"});
+  try {
+    Prepare(scenario);
+    FAIL() << "a placement far from the requested poles was accepted";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("design.controller.poles"));
+    EXPECT_THAT(error.what(), HasSubstr("instead of the requested poles"));
+  }
+}
+
 struct Refusal {
   std::string from, to, message;
 };

@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "pdeode/core/error.h"
@@ -81,6 +83,16 @@ Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
       const auto placed = AtKey(section.value_at, [&] {
         return observer ? numerics::PlaceObserverPoles(a, b, section.poles) : numerics::PlacePoles(a, b, section.poles);
       });
+      // A placement that lands elsewhere (a pair with many repeated eigenvalues, e.g. an internal
+      // model's, and few inputs) must not be promised as the poles asked for.
+      double largest = 1.0;
+      for (const auto& pole : section.poles) largest = std::max(largest, std::abs(pole));
+      if (!(placed.max_pole_error <= 1e-3 * largest)) {
+        section.value_at.Fail(fmt::format(
+            "pole placement reached {} instead of the requested poles (distance up to {:.3g}, eigenvector "
+            "condition {:.3g}): this pair cannot be placed reliably there; choose other poles, or lqr gains",
+            FormatList(placed.achieved), placed.max_pole_error, placed.eigenvector_condition));
+      }
       *method = "poles (" + placed.method + ")";
       *condition = placed.eigenvector_condition;
       return placed.gain;
