@@ -2,8 +2,35 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pdeode::simulation {
+
+namespace {
+
+/// The least-squares fit log v ≈ a − σ t, accumulated sample by sample.
+class LogLinearFit {
+ public:
+  void Add(double t, double value) {
+    const double y = std::log(value);
+    n_ += 1;
+    st_ += t;
+    sy_ += y;
+    stt_ += t * t;
+    sty_ += t * y;
+  }
+  /// σ, or NaN with fewer than `least` samples or all at one time.
+  double Rate(double least) const {
+    const double denominator = n_ * stt_ - st_ * st_;
+    return n_ >= least && denominator > 0 ? -(n_ * sty_ - st_ * sy_) / denominator
+                                          : std::numeric_limits<double>::quiet_NaN();
+  }
+
+ private:
+  double n_{0}, st_{0}, sy_{0}, stt_{0}, sty_{0};
+};
+
+}  // namespace
 
 void MetricsAccumulator::Add(double t, double signal_norm, const Eigen::VectorXd& control) {
   const double u2 = control.squaredNorm();
@@ -36,19 +63,13 @@ RunMetrics MetricsAccumulator::Result() const {
   if (above_floor_.size() < 2) return result;
   // The second half of the interval above the floor: the first half holds the transient.
   const double start = 0.5 * (above_floor_.front().first + above_floor_.back().first);
-  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  LogLinearFit fit;
   for (const auto& [t, norm] : above_floor_) {
-    if (t < start) continue;
-    const double y = std::log(norm);
-    n += 1;
-    st += t;
-    sy += y;
-    stt += t * t;
-    sty += t * y;
+    if (t >= start) fit.Add(t, norm);
   }
-  const double denominator = n * stt - st * st;
-  if (n >= 2 && denominator > 0) {
-    result.decay_rate_fit = -(n * sty - st * sy) / denominator;
+  const double rate = fit.Rate(2);
+  if (!std::isnan(rate)) {
+    result.decay_rate_fit = rate;
     result.fit_start = std::find_if(above_floor_.begin(), above_floor_.end(),
                                     [start](const auto& sample) { return sample.first >= start; })->first;
     result.fit_end = above_floor_.back().first;
@@ -82,23 +103,16 @@ void RegulationMetricsAccumulator::FitEnvelope(RegulationMetrics* result) const 
     auto& window = maxima[std::min(kWindows - 1, static_cast<int>((t - t0) / length))];
     if (e > window.second) window = {t, e};
   }
-  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  LogLinearFit fit;
   for (int j = kWindows / 2; j < kWindows; ++j) {
     const auto [t, m] = maxima[static_cast<std::size_t>(j)];
     if (!(m > floor_)) continue;
-    const double y = std::log(m);
-    n += 1;
-    st += t;
-    sy += y;
-    stt += t * t;
-    sty += t * y;
+    fit.Add(t, m);
     if (std::isnan(result->fit_start)) result->fit_start = t;
     result->fit_end = t;
   }
-  const double denominator = n * stt - st * st;
-  if (n >= 4 && denominator > 0) {
-    result->envelope_decay_rate = -(n * sty - st * sy) / denominator;
-  } else {
+  result->envelope_decay_rate = fit.Rate(4);
+  if (std::isnan(result->envelope_decay_rate)) {
     result->fit_start = result->fit_end = RunMetrics::kNaN;
   }
 }
