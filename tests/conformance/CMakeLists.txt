@@ -6,7 +6,7 @@
 # ---- built-in plugins: one PDEODE_PLUGIN_CONFORMANCE line per configuration -------------------
 # Through the same CMake function an out-of-tree plugin uses (cmake/PdeodePlugin.cmake).
 pdeode_add_conformance_test(NAME builtin_conformance_test SOURCES builtin_conformance_test.cpp
-                            PLUGINS diffusion transport damped_wave heat_two_port)
+                            PLUGINS diffusion transport damped_wave heat_two_port heat_rod)
 
 # ---- the out-of-tree example plugin ------------------------------------------------------------
 set(PDEODE_EXTERNAL_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/external_build)
@@ -135,7 +135,7 @@ set(each_resolutions_damped_wave -N 50 -N 100 -N 200)
 # The plate at N = 6, 12, 24 (up to 625 states) rather than 8, 16, 32: the same orders, a quarter
 # of the time in the dense spectra.
 set(each_resolutions_heat_plate -N 6 -N 12 -N 24)
-foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port heat_plate)
+foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port heat_plate heat_rod)
   add_test(NAME conformance.each.${plugin}
     COMMAND $<TARGET_FILE:pdeode_cli> plugin-check ${plugin} --each ${each_resolutions_${plugin}})
   set_tests_properties(conformance.each.${plugin} PROPERTIES

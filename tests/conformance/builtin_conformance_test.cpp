@@ -92,3 +92,14 @@ PDEODE_PLUGIN_CONFORMANCE(HeatTwoPortDefaults, "heat_two_port", {});
 PDEODE_PLUGIN_CONFORMANCE(HeatTwoPortUnstableMode, "heat_two_port", {{"reaction", "0.5"}});
 PDEODE_PLUGIN_CONFORMANCE(HeatTwoPortStable, "heat_two_port",
                           {{"reaction", "-1"}, {"length", "2"}, {"diffusivity", "0.5"}});
+
+// The rod with distributed inputs and interval outputs: the defaults (RORPack's heat_1d_3 geometry),
+// its variable diffusivity with the boundary flux input, and an insulated rod whose mode λ = r > 0
+// is unstable, with an output interval overlapping an input's.
+PDEODE_PLUGIN_CONFORMANCE(HeatRodDefaults, "heat_rod", {});
+PDEODE_PLUGIN_CONFORMANCE(HeatRodVariableDiffusivity, "heat_rod",
+                          {{"a", "1+0.5*cos(5*_pi*x/2)"}, {"flux_input", "left"}});
+PDEODE_PLUGIN_CONFORMANCE(HeatRodUnstableMode, "heat_rod",
+                          {{"right", "neumann"}, {"r", "0.3"}, {"a", "1+x"}, {"flux_input", "right"},
+                           {"inputs", "1"}, {"input1_from", "0.2"}, {"input1_to", "0.7"},
+                           {"output1_from", "0.5"}, {"output1_to", "0.9"}});
