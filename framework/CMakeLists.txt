@@ -12,6 +12,7 @@ add_library(pdeode_framework SHARED
   src/pde/conformance.cpp
   src/pde/contract.cpp
   src/pde/operator.cpp
+  src/pde/driven_inputs.cpp
   src/plugin/registry.cpp
   src/plugin/checked_model.cpp
   src/scenario/scenario.cpp

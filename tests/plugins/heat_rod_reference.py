@@ -23,44 +23,54 @@ Abar_j(x) = int_x^L phi_R b_j (no separation into disjoint/overlapping cases is 
 at x = xi is built into A_j and Abar_j), and a z_j' = (p_R A_j + p_L Abar_j) / K.  The flux
 column is z = phi_R a(0) / p_R(0) (left flux) or z = phi_L a(L) / p_L(L) (right flux).
 
-Everything is one ODE system integrated with scipy's DOP853 (complex y, rtol 1e-13, atol 1e-300,
-i.e. relative error control per component):
+Both passes are scipy's DOP853 (complex y, rtol 3e-14, piece by piece):
   1. from L to 0: (phi_R, p_R, Abar_j), stored at the nodes;
-  2. from 0 to L: (phi_L, p_L, A_j) and the running integrals int c_i z_j, int c_i phi_L,
-     int c_i phi_R, piece by piece.
+  2. from 0 to L: (phi_L, p_L, A_j), on each piece together with (phi_R, p_R, Abar_j) restarted
+     from pass 1, and the running integrals int c_i K z_j, int c_i phi_L, int c_i phi_R.
 The nodes are every interval end plus a subdivision into pieces of length <= 0.5 / max Re k,
-k = sqrt((s - r) / a): on each piece the forward pass restarts phi_R, p_R, Abar_j from the
-backward pass, so the recessive phi_R is integrated against its stable direction only over
-e^1 of growth.  Every integrand is smooth on every piece (b_j, c_i constant there), so the
-running integrals are as accurate as the ODE.
+k = sqrt((s - r) / a): phi_R is recessive in the forward direction, and over such a piece its
+integration error grows by at most e^1.  On each piece b_j and c_i are constant, so every
+integrand is smooth there and the running integrals are as accurate as the ODE.  Each piece
+starts from states scaled to |(phi, p)| = 1 (atol 1e-30 on that scale: relative error control
+per component, whatever the growth e^{k x} of phi_L and phi_R).
 
-Error estimate: a second run with rtol 1e-12 and 0.7 x the piece length; the estimate is
-    max_ij |G - G_check| / max(1, |G_ij|)
-together with the Wronskian drift max |K(node) - K(0)| / |K(0)| over the nodes (K from the
-forward phi_L and the backward phi_R, i.e. the two passes checked against each other).  Over
-CONFIGS x S_VALUES the estimate is at most 1.0e-12 (largest for 1000j).
+Error estimate: a second run with rtol 3e-13 and 0.7 x the piece length;
+    max( max_ij |G - G_check| / max(1, |G_ij|),  Wronskian drift of either run ),
+the drift being max |K(node) - K(0)| / |K(0)| over the nodes (K from the forward phi_L and the
+backward phi_R: the two passes checked against each other).  Over CONFIGS x S_VALUES the
+estimate is at most 3.8e-13 (for 1000j; <= 3.7e-13 elsewhere).
 
 Coefficients a, r are muparser expressions in x translated to numpy (^ -> **, _pi -> pi,
-_e -> e, ln/log -> natural log, log10, log2, sqrt, exp, sin ... atanh, abs, sign, min, max).
+_e -> e, ln and log -> natural log, log2, log10, sqrt, exp, abs, sign, sin ... atanh, and
+two-argument min, max).
 
-Self-checks (run this file: /usr/bin/python3 tests/plugins/heat_rod_reference.py, ~15 s)
+Self-checks (run this file: /usr/bin/python3 tests/plugins/heat_rod_reference.py, ~25 s)
 ----------------------------------------------------------------------------------------
-(1) Constant a, r: eigenfunction series sum_k <c_i, phi_k><b_j, phi_k> / (s - lambda_k),
-    lambda_k = r - a mu_k^2, phi_k the L2-normalised cos/sin modes of the end conditions
-    (neumann/dirichlet: cos((k + 1/2) pi x / L)), 2^21 terms (tail < 1e-17), for the
-    distributed columns; for the flux columns the closed forms
+Deviations are max_ij |G_ij - G_check_ij| / max(1, |G_check_ij|), the measure of
+tests/python/test_heat_rod.py.
+(1) Constant a, r, against formulas that use no ODE solver: the eigenfunction series
+        G_ij = sum_k <c_i, phi_k><b_j, phi_k> / (s - lambda_k),   lambda_k = r - a mu_k^2,
+    phi_k = sqrt(2/L) cos(mu_k x) or sin(mu_k x) (sqrt(1/L) for mu_0 = 0 of neumann/neumann),
+    mu_k = (k + 1/2) pi / L (mixed ends), (k + 1) pi / L (dirichlet/dirichlet), k pi / L
+    (neumann/neumann), 2^21 terms (terms ~ k^-4, tail < 1e-17), for the distributed columns;
+    closed forms (z'' = k^2 z, k = sqrt((s - r) / a)) for the flux columns:
         left flux, right dirichlet:  z = -sinh(k (L - x)) / (k cosh(k L)),
         right flux, left neumann:    z =  cosh(k x) / (k sinh(k L)),
-    averaged in closed form.  Cases: constant_nd, dd, a neumann/dirichlet rod with a = 1.5,
-    r = 0.3 and left flux, a neumann/neumann rod with a = 0.7, r = -0.5 and right flux, at every
-    s of S_VALUES.  Largest relative deviation max |G - G_exact| / max(1, |G_exact|): 5.6e-14.
-(2) Variable a (rorpack_heat_1d_3, nn_reaction) and all other configurations: a vertex-centred
-    finite-volume scheme (half cells at neumann ends, flux a(x_{i+1/2}) (z_{i+1} - z_i) / h,
-    exact cell integrals of b_j, trapezoid outputs) on grids with every interval end a node,
-    h = L / (20 * 2^n), n = 0..7, extrapolated in h^2 (5 Richardson columns), at
-    s = 1j, 2+1j, -0.3+2.5j, 6j, 50+100j.  Largest relative deviation: 3.5e-12 (the Richardson
-    table's own last correction is of the same size), without the extrapolation it is 4e-6.
-Runtime of one transfer_function call (both runs): 0.1 s at s = 1j, 0.7 s at s = 1000j.
+    averaged exactly.  Cases: constant_nd and dd of CONFIGS, a neumann/dirichlet rod with
+    a = 1.5, r = 0.3 and left flux, a neumann/neumann rod with a = 0.7, r = -0.5, right flux and
+    an output overlapping the input; every s of S_VALUES (36 evaluations).  Largest
+    deviation: 2.6e-15.  This also fixes the sign of g (K = p_L phi_R - phi_L p_R).
+(2) Every configuration of CONFIGS (variable a in rorpack_heat_1d_3 and nn_reaction), every s of
+    S_VALUES: a vertex-centred finite-volume scheme (half cells at neumann ends, fluxes
+    a(x_{i+1/2}) (z_{i+1} - z_i) / h, exact cell integrals of b_j, the flux input in the end
+    cell's balance, trapezoid outputs) with every interval end on a node, h = L / (20 2^n),
+    n = 0..6, solved in extended precision (complex256 Thomas algorithm) and extrapolated in
+    h^2 (4 Richardson columns).  Largest deviation per configuration: rorpack_heat_1d_3 5.1e-14,
+    constant_nd 1.4e-14, nn_reaction 1.8e-13 (its Richardson table's last correction is
+    3.7e-13, so this is the finite volumes' error), dd 2.7e-15.  The finest grid alone deviates
+    by up to 2.0e-7, so the agreement is the extrapolation's, not a coincidence of the grid.
+Runtime of one transfer_function call (both runs): 0.1-0.2 s for |s| <= 6, 0.25-0.35 s at
+50+100j, 0.55-1.2 s at 1000j (the pieces shrink like 1/sqrt|s|).
 """
 import re
 import time
@@ -84,8 +94,7 @@ CONFIGS = [
                      "output2_from": 0.0, "output2_to": 0.1, "flux_input": "right"}),
     ("dd", {"left": "dirichlet", "right": "dirichlet", "a": "2", "length": 2,
             "inputs": 2, "input1_from": 0.6, "input1_to": 0.8, "input2_from": 1.2, "input2_to": 1.4,
-            "outputs": 1, "output1_from": 0.5, "output1_to": 1.5,
-            "output2_from": 1.6, "output2_to": 1.8}),
+            "outputs": 1, "output1_from": 0.5, "output1_to": 1.5}),
 ]
 
 S_VALUES = [1j, -1j, 0.05 + 3j, 1.0, 2 + 1j, -0.3 + 2.5j, 6j, 50 + 100j, 1000j]
@@ -104,7 +113,8 @@ _NAMES = {
     "log": np.log, "log10": np.log10, "log2": np.log2, "abs": np.abs, "sign": np.sign,
     "min": np.minimum, "max": np.maximum,
 }
-_TOKEN = re.compile(r"\s*(?:(\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?)|([A-Za-z_]\w*)|(.))")
+_NUMBER = r"\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?"
+_TOKEN = re.compile(rf"\s*(?:({_NUMBER})|([A-Za-z_]\w*)|(.))")
 
 
 def coefficient(expression):
@@ -179,7 +189,7 @@ def nodes(rod, s, fraction):
 
 def initial(bc):
     """(phi, a phi') at an end: neumann phi' = 0, dirichlet phi = 0."""
-    return np.array([1.0, 0.0], dtype=complex) if bc == "neumann" else np.array([0.0, 1.0], dtype=complex)
+    return np.array([1.0, 0.0] if bc == "neumann" else [0.0, 1.0], dtype=complex)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -238,7 +248,8 @@ def forward_pass(rod, s, x, right, rtol):
         sl, sr = scale(left), scale(right[k])
         y0 = np.concatenate((sl * left, sr * right[k], np.zeros_like(totals)))
         y = integrate(rhs, x[k], x[k + 1], y0, rtol)
-        unscale = np.concatenate((np.full(q * m, 1.0 / (sl * sr)), np.full(q, 1.0 / sl), np.full(q, 1.0 / sr)))
+        unscale = np.concatenate((np.full(q * m, 1.0 / (sl * sr)), np.full(q, 1.0 / sl),
+                                  np.full(q, 1.0 / sr)))
         left, totals = y[:2 + m] / sl, totals + y[4 + 2 * m:] * unscale
         wronskian.append(left[1] * right[k + 1, 0] - left[0] * right[k + 1, 1])
     return totals, left, np.array(wronskian)
@@ -389,36 +400,36 @@ CONSTANT_CHECKS = [
     ("dd", dict(CONFIGS[3][1])),
     ("nd_flux_left", {"a": "1.5", "r": "0.3", "flux_input": "left"}),
     ("nn_flux_right", {"right": "neumann", "a": "0.7", "r": "-0.5", "flux_input": "right",
-                       "input1_from": 0.2, "input1_to": 0.7, "output1_from": 0.5, "output1_to": 0.9}),
+                       "input1_from": 0.2, "input1_to": 0.7,
+                       "output1_from": 0.5, "output1_to": 0.9}),
 ]
+
+
 def relative(g, exact):
     return float(np.max(np.abs(g - exact) / np.maximum(1.0, np.abs(exact))))
 
 
 def main():
     np.set_printoptions(precision=17, linewidth=120)
-    worst = {"estimate": 0.0, "closed form": 0.0, "finite volumes": 0.0, "fv raw": 0.0}
+    worst = {"estimate": 0.0, "closed form": 0.0, "finite volumes": 0.0, "finest grid": 0.0}
     for name, params in CONFIGS:
         for s in S_VALUES:
             start = time.perf_counter()
             g, error = transfer_function(params, s)
             elapsed = time.perf_counter() - start
+            fv, correction, raw = richardson(params, s)
             worst["estimate"] = max(worst["estimate"], error)
-            print(f"{name:18s} s = {s!s:12s} estimate {error:.1e}  {elapsed:.2f} s")
+            worst["finite volumes"] = max(worst["finite volumes"], relative(g, fv))
+            worst["finest grid"] = max(worst["finest grid"], relative(g, raw))
+            print(f"{name:18s} s = {s!s:12s} estimate {error:.1e} ({elapsed:.2f} s), FV "
+                  f"{relative(g, fv):.1e} (last correction {correction:.1e}, finest grid "
+                  f"{relative(g, raw):.1e})")
     for name, params in CONSTANT_CHECKS:
         for s in S_VALUES:
             deviation = relative(transfer_function(params, s)[0], exact_constant(params, s))
             worst["closed form"] = max(worst["closed form"], deviation)
             print(f"closed form  {name:16s} s = {s!s:12s} {deviation:.1e}")
-    for name, params in CONFIGS:
-        for s in S_VALUES:
-            fv, correction, raw = richardson(params, s)
-            g = transfer_function(params, s)[0]
-            worst["finite volumes"] = max(worst["finite volumes"], relative(g, fv))
-            worst["fv raw"] = max(worst["fv raw"], relative(g, raw))
-            print(f"finite volumes {name:18s} s = {s!s:12s} {relative(g, fv):.1e} "
-                  f"(last Richardson correction {correction:.1e}, unextrapolated {relative(g, raw):.1e})")
-    print({k: f"{v:.1e}" for k, v in worst.items()})
+    print("largest:", {k: f"{v:.1e}" for k, v in worst.items()})
     for s in (1j, 2 + 1j):
         print(f"rorpack_heat_1d_3, s = {s}:")
         print(repr(transfer_function(CONFIGS[0][1], s)[0]))

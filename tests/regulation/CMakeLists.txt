@@ -2,7 +2,7 @@
 # the non-resonance refusal at a transmission zero, T(i omega_k) = 0 on the nominal and perturbed
 # loops, and `pdeode run` against an independent modal reference (regulation_modal_reference.py).
 pdeode_add_test(NAME regulation_test SOURCES regulation_test.cpp)
-add_dependencies(regulation_test diffusion damped_wave)
+add_dependencies(regulation_test diffusion damped_wave heat_two_port heat_plate heat_rod)
 
 add_test(NAME regulation.modal_reference
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regulation_run_check.py $<TARGET_FILE:pdeode_cli>

@@ -285,6 +285,129 @@ TEST(Regulation, APlacementThatLandsElsewhereIsRefusedAtThePoles) {
   }
 }
 
+std::string RodScenario() {
+  std::ifstream in(std::string(PDEODE_SOURCE_DIR) + "/scenarios/regulation_rod_rorpack.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(RegulationAtAnUndrivenInput, TheDesignSeesTheDrivenInputsAndTheLoopTheRest) {
+  const auto prepared = Prepare(LoadScenarioText(RodScenario(), "rod.yaml"));
+  // The plugin has three inputs (two intervals, the flux at x = 0); the design sees two.
+  ASSERT_TRUE(prepared.inputs.has_value());
+  EXPECT_EQ(prepared.plugin_model->Info().input_names.size(), 3u);
+  EXPECT_EQ(prepared.pde->inputs(), 2);
+  EXPECT_EQ(prepared.model->TransferFunction({0, 1}).cols(), 2);
+  const Eigen::MatrixXcd full = prepared.plugin_model->TransferFunction({0, 1});
+  EXPECT_EQ((prepared.model->TransferFunction({0, 1}) - full.leftCols(2)).norm(), 0.0);
+  // The loop: q = [d_u (2); r (2); d_z (1)], d_z entering the PDE's rows through B_h's third column.
+  ASSERT_TRUE(prepared.verification.has_value());
+  EXPECT_TRUE(prepared.verification->ok()) << prepared.verification->Summary();
+  ASSERT_EQ(prepared.verification->regulation.size(), 5u);
+  for (const auto& transfer : prepared.verification->regulation) EXPECT_LT(transfer.relative, 1e-10);
+  DiscreteSystem simulated;
+  const auto loop = simulation::AssembleScenarioLoop(LoadScenarioText(RodScenario(), "rod.yaml"), prepared, Plugins(),
+                                                     &simulated);
+  ASSERT_TRUE(loop.regulation.has_value());
+  EXPECT_EQ(loop.regulation->pde_disturbances, 1);
+  ASSERT_EQ(loop.B_ex.cols(), 5);
+  const Eigen::VectorXd expected = Eigen::MatrixXd(prepared.plugin_model->Discretize(100).B).col(2);
+  const auto& z = loop.Block("z");
+  const Eigen::VectorXd column = Eigen::MatrixXd(loop.B_ex).col(4);
+  EXPECT_EQ((column.segment(z.offset, expected.size()) - expected).norm(), 0.0);
+  EXPECT_EQ(column.norm(), expected.norm());  // nowhere else: the controller does not see d_z
+}
+
+TEST(RegulationAtAnUndrivenInput, TheFluxIsRejectedOnlyWithItsFrequency) {
+  // Over 24 s (the closed loop decays at 1.5): with the frequency 1 of the flux 6 cos t in the
+  // internal model the error's last period is below 1e-5 (measured 5.5e-7); without it the loop
+  // is as stable but the error stays of the disturbance's size (measured 12.9).
+  const auto steady_state_error = [](const std::vector<std::string>& overrides) {
+    const Scenario scenario = LoadScenarioText(RodScenario(), "rod.yaml", overrides);
+    const auto dir = std::filesystem::temp_directory_path() / ("pdeode_rod_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    simulation::RunOptions options;
+    options.output = dir / "rod.h5";
+    options.force = true;
+    const auto result = simulation::RunScenario(scenario, Plugins(), options, Quiet());
+    std::filesystem::remove_all(dir);
+    EXPECT_TRUE(result.verification.has_value() && result.verification->ok());
+    return result.regulation ? result.regulation->steady_state_error : -1.0;
+  };
+  EXPECT_LT(steady_state_error({"simulation.t_end=24"}), 1e-5);
+  EXPECT_GT(steady_state_error(
+                {"simulation.t_end=24", "regulation.frequencies=[0, 2, 3, 6]",
+                 "design.controller.poles=[-1.5, -1.6, [-1.5, 2], [-1.5, -2], [-1.6, 2], [-1.6, -2], [-1.5, 3], "
+                 "[-1.5, -3], [-1.6, 3], [-1.6, -3], [-1.5, 6], [-1.5, -6], [-1.6, 6], [-1.6, -6]]",
+                 "design.observer.poles=[-3, -3.2, [-3, 2], [-3, -2], [-3.2, 2], [-3.2, -2], [-3, 3], [-3, -3], "
+                 "[-3.2, 3], [-3.2, -3], [-3, 6], [-3, -6], [-3.2, 6], [-3.2, -6]]"}),
+            1.0);
+}
+
+TEST(RegulationAtAnUndrivenInput, BadListsAreRefusedAtTheirKey) {
+  const auto refused_at_read = [](const std::string& from, const std::string& to, const std::string& message) {
+    std::string text = RodScenario();
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    try {
+      LoadScenarioText(text, "bad.yaml");
+      ADD_FAILURE() << to << ": accepted";
+    } catch (const InputError& error) {
+      EXPECT_THAT(error.what(), HasSubstr(message)) << to;
+      EXPECT_THAT(error.what(), HasSubstr("bad.yaml:")) << to;
+    }
+  };
+  refused_at_read("inputs: [3]", "inputs: [3, 3]", "listed twice");
+  refused_at_read("inputs: [3]", "inputs: [0]", "expected the number of a PDE input");
+  refused_at_read("inputs: [3]", "inputs: [2, 3]", "1 signal(s) for 2 input(s)");
+  refused_at_read("inputs: [3]", "input: [3]", "unknown key");
+  const auto refused_at_design = [](const std::vector<std::string>& overrides, const std::string& message) {
+    const Scenario scenario = LoadScenarioText(RodScenario(), "bad.yaml", overrides);
+    try {
+      Prepare(scenario);
+      ADD_FAILURE() << message << ": accepted";
+    } catch (const InputError& error) {
+      EXPECT_THAT(error.what(), HasSubstr(message));
+      EXPECT_THAT(error.what(), HasSubstr("regulation.pde_disturbance.inputs"));
+    }
+  };
+  refused_at_design({"regulation.pde_disturbance.inputs=[4]"}, "there is no input 4");
+  refused_at_design({"regulation.pde_disturbance.inputs=[1, 2, 3]", "regulation.pde_disturbance.signals=[\"0\", \"0\", \"0\"]"},
+                    "the controller needs one to drive");
+}
+
+TEST(Regulation, AnLqrWeightGivenAsANumberIsThatMultipleOfTheIdentity) {
+  const std::string identity7 = "[[1,0,0,0,0,0,0],[0,1,0,0,0,0,0],[0,0,1,0,0,0,0],[0,0,0,1,0,0,0],[0,0,0,0,1,0,0],"
+                                "[0,0,0,0,0,1,0],[0,0,0,0,0,0,1]]";
+  const auto gain = [&](const std::string& q) {
+    const Scenario scenario = LoadScenarioText(
+        R"yaml(
+plant: {E: [[-1, 0], [0, -2]], F: [[1, 0], [0, 1]], G: [[1, 0], [0, 1]]}
+pde: {plugin: heat_two_port, role: actuator, resolution: 40}
+regulation: {frequencies: [0, 1], reference: ["1", "sin(t)"]}
+design: {method: sylvester, type: state, controller: {lqr: {Q: )yaml" + q + R"yaml(, R: 2}}}
+)yaml",
+        "lqr.yaml");
+    const auto prepared = Prepare(scenario);
+    // State feedback: u = D x with x = [w; η; z_h], the gain's image in the cascade's coordinates.
+    return Eigen::MatrixXd(prepared.design->realization.Input(synthesis::Signal::kCascadeState)->D);
+  };
+  const std::string scaled = "[[3,0,0,0,0,0,0],[0,3,0,0,0,0,0],[0,0,3,0,0,0,0],[0,0,0,3,0,0,0],[0,0,0,0,3,0,0],"
+                             "[0,0,0,0,0,3,0],[0,0,0,0,0,0,3]]";
+  const Eigen::MatrixXd from_number = gain("3");
+  ASSERT_EQ(from_number.rows(), 2);
+  EXPECT_EQ((from_number - gain(scaled)).norm(), 0.0);
+  EXPECT_GT((from_number - gain(identity7)).norm(), 1e-3);  // and the number is not ignored
+  try {
+    gain("-1");
+    ADD_FAILURE() << "a negative weight was accepted";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("must be >= 0"));
+  }
+}
+
 struct Refusal {
   std::string from, to, message;
 };

@@ -136,8 +136,19 @@ GainSection ReadGain(const ScenarioNode& node) {
     ++given;
     lqr->ExpectKeys({"Q", "R"});
     gain.kind = GainSection::Kind::kLqr;
-    gain.q = lqr->Required("Q").AsMatrix();
-    gain.r = lqr->Required("R").AsMatrix();
+    // A number c stands for c I of the size the design needs (checked when the sizes are known).
+    const auto weight = [](const ScenarioNode& value, bool* scaled, bool positive) {
+      if (!value.IsScalar()) return value.AsMatrix();
+      const double c = value.AsReal();
+      if (positive ? !(c > 0.0) : !(c >= 0.0)) {
+        value.Fail(fmt::format("a weight given as a number c stands for c I and must be {} 0, got {:g}",
+                               positive ? ">" : ">=", c));
+      }
+      *scaled = true;
+      return Eigen::MatrixXd(Eigen::MatrixXd::Constant(1, 1, c));
+    };
+    gain.q = weight(lqr->Required("Q"), &gain.q_scaled_identity, false);
+    gain.r = weight(lqr->Required("R"), &gain.r_scaled_identity, true);
     gain.value_at = lqr->Required("Q").Locate();
     gain.r_at = lqr->Required("R").Locate();
   }
@@ -421,8 +432,39 @@ std::vector<double> ReadFrequencies(const ScenarioNode& node) {
   return frequencies;
 }
 
+/// `pde_disturbance: {inputs: [k, ...], signals: [d_k(t), ...]}`: PDE inputs (numbered from 1) that
+/// the controller leaves alone, each driven by its signal.
+void ReadPdeDisturbance(const ScenarioNode& node, RegulationSection* regulation) {
+  node.ExpectKeys({"inputs", "signals"});
+  const ScenarioNode inputs = node.Required("inputs");
+  regulation->pde_disturbance_inputs_at = inputs.Locate();
+  const auto elements = inputs.IsScalar() ? std::vector<ScenarioNode>{inputs} : inputs.Elements();
+  for (const auto& element : elements) {
+    const long long input = element.AsInteger();
+    if (input < 1 || input > 1024) {
+      element.Fail(fmt::format("expected the number of a PDE input (1 for the first), got {}", input));
+    }
+    for (const Eigen::Index listed : regulation->pde_disturbance_inputs) {
+      if (listed == input - 1) element.Fail(fmt::format("the input {} is listed twice", input));
+    }
+    regulation->pde_disturbance_inputs.push_back(static_cast<Eigen::Index>(input - 1));
+  }
+  if (elements.empty()) inputs.Fail("expected at least one PDE input");
+  const ScenarioNode signals = node.Required("signals");
+  regulation->pde_disturbance_at = signals.Locate();
+  for (const auto& entry : signals.IsScalar() ? std::vector<ScenarioNode>{signals} : signals.Elements()) {
+    const std::string text = entry.AsString();
+    Expression(text, "t", entry.Location() + ": " + entry.path());
+    regulation->pde_disturbance.push_back(text);
+  }
+  if (regulation->pde_disturbance.size() != regulation->pde_disturbance_inputs.size()) {
+    signals.Fail(fmt::format("{} signal(s) for {} input(s): one signal d(t) per listed input",
+                             regulation->pde_disturbance.size(), regulation->pde_disturbance_inputs.size()));
+  }
+}
+
 RegulationSection ReadRegulation(const ScenarioNode& node) {
-  node.ExpectKeys({"frequencies", "reference", "output", "disturbance", "Bd"});
+  node.ExpectKeys({"frequencies", "reference", "output", "disturbance", "Bd", "pde_disturbance"});
   RegulationSection regulation;
   regulation.enabled = true;
   regulation.at = node.Locate();
@@ -462,6 +504,7 @@ RegulationSection ReadRegulation(const ScenarioNode& node) {
   if (regulation.Bd.given() && regulation.disturbance.empty()) {
     regulation.Bd.at->Fail("Bd without 'disturbance': give the disturbances d(t) that enter the plant as Bd d");
   }
+  if (auto pde = node.Optional("pde_disturbance")) ReadPdeDisturbance(*pde, &regulation);
   return regulation;
 }
 

@@ -42,7 +42,8 @@ std::string GainText(const GainSection& gain) {
     case GainSection::Kind::kNone: return "none";
     case GainSection::Kind::kPoles: return "poles " + ComplexList(gain.poles);
     case GainSection::Kind::kLqr:
-      return "lqr Q " + Exact(gain.q) + " R " + Exact(gain.r);
+      return "lqr Q " + Exact(gain.q) + (gain.q_scaled_identity ? " I" : "") + " R " + Exact(gain.r) +
+             (gain.r_scaled_identity ? " I" : "");
     case GainSection::Kind::kExplicit: return "gain " + Exact(gain.gain);
   }
   return "?";
@@ -101,6 +102,12 @@ synthesis::DesignMadeFor DesignMadeForScenario(const Scenario& scenario, const P
                           regulation.G.given() ? Exact(regulation.G.value) : chosen ? "zero" : "plant.G");
     made_for.emplace_back("regulation.output.H",
                           regulation.H.given() ? Exact(regulation.H.value) : chosen ? "zero" : "plant.H");
+    // The inputs left to disturbances are not in the design's B (their signals are the run's).
+    std::string undriven;
+    for (const Eigen::Index input : regulation.pde_disturbance_inputs) {
+      undriven += (undriven.empty() ? "" : " ") + std::to_string(input + 1);
+    }
+    made_for.emplace_back("regulation.pde_disturbance.inputs", undriven.empty() ? "none" : undriven);
   }
   return made_for;
 }

@@ -78,14 +78,17 @@ Signals ScenarioSignals(const Scenario& scenario, const ClosedLoop& loop) {
                 section.reference_at, &signals);
     ReadSignals(section.disturbance, regulation.disturbances, regulation.disturbance_offset(),
                 "regulation.disturbance", section.disturbance_at, &signals);
+    ReadSignals(section.pde_disturbance, regulation.pde_disturbances, regulation.pde_disturbance_offset(),
+                "regulation.pde_disturbance.signals", section.pde_disturbance_at, &signals);
   }
   return signals;
 }
 
-/// The discrete PDE as simulated: the designed-for model, or the perturbed one.
-DiscreteSystem SimulatedSystem(const Scenario& scenario, const PdeModel& designed,
-                               const synthesis::DesignPde& pde, PluginRegistry& registry,
-                               PdeModelPtr* perturbed_model) {
+/// The discrete PDE as simulated (the designed-for model, or the perturbed one) with the driven
+/// inputs in B, and B_h's undriven columns (regulation.pde_disturbance) in `undriven`.
+DiscreteSystem SimulatedSystem(const Scenario& scenario, const PreparedDesign& prepared, PluginRegistry& registry,
+                               PdeModelPtr* perturbed_model, SparseMatrix* undriven) {
+  const synthesis::DesignPde& pde = *prepared.pde;
   const int resolution = scenario.pde.resolution > 0 ? scenario.pde.resolution : pde.info().default_resolution;
   DiscreteSystem system;
   if (!scenario.perturb.parameters.empty()) {
@@ -94,13 +97,32 @@ DiscreteSystem SimulatedSystem(const Scenario& scenario, const PdeModel& designe
     *perturbed_model = registry.CreateModel(scenario.pde.plugin, parameters, "perturb.parameters");
     system = (*perturbed_model)->Discretize(resolution);
   } else {
-    system = designed.Discretize(resolution);
+    system = (prepared.inputs ? *prepared.plugin_model : *prepared.model).Discretize(resolution);
+  }
+  if (prepared.inputs) {
+    *undriven = prepared.inputs->Undriven(system.B);
+    system = prepared.inputs->Restrict(std::move(system));
   }
   if (scenario.perturb.generator_scale != 0.0) {
     // Theorem 3.4's perturbation A + δA: the PDE generator scaled, B and C kept.
     system.A *= 1.0 + scenario.perturb.generator_scale;
   }
   return pde.filtered() ? synthesis::WithInputFilter(system, pde.filter_pole()) : system;
+}
+
+/// With regulation.pde_disturbance, the plugin's model seen through the inputs the controller
+/// drives.
+void RestrictToDrivenInputs(const Scenario& scenario, PreparedDesign* prepared) {
+  const auto& section = scenario.regulation;
+  if (section.pde_disturbance_inputs.empty()) return;
+  const ModelInfo info = prepared->model->Info();
+  const std::string key = section.pde_disturbance_inputs_at.where;
+  InputSplit split = InputSplit::Of(static_cast<Eigen::Index>(info.input_names.size()), section.pde_disturbance_inputs,
+                                    key.empty() ? "regulation.pde_disturbance.inputs" : key);
+  const std::shared_ptr<const PdeModel> plugin_model(std::move(prepared->model));
+  prepared->plugin_model = plugin_model.get();
+  prepared->model = PdeModelPtr(new DrivenInputs(plugin_model, split), LibraryHoldingDeleter{});
+  prepared->inputs = std::move(split);
 }
 
 }  // namespace
@@ -132,6 +154,7 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
   PreparedDesign prepared;
   const auto design_start = Clock::now();
   prepared.model = registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
+  RestrictToDrivenInputs(scenario, &prepared);
   const int resolution = scenario.pde.resolution > 0 ? scenario.pde.resolution : prepared.model->Info().default_resolution;
   RefuseBeyondMemory(kBytesPerNode * resolution, fmt::format("pde.resolution = {}", resolution),
                      "measured: 4.4 kB per discrete state for the design, its verification and the run, "
@@ -166,7 +189,17 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
     ClosedLoop nominal =
         AssembleClosedLoop(cascade, &prepared.design->realization, Eigen::VectorXd::Zero(cascade.states()));
     if (prepared.problem.regulation) {
-      nominal = WithRegulation(std::move(nominal), *prepared.problem.regulation, prepared.pde->discrete().C);
+      SparseMatrix undriven;
+      if (prepared.inputs) {
+        const DiscreteSystem full = prepared.plugin_model->Discretize(prepared.pde->resolution());
+        if (prepared.inputs->Undriven(full.D).nonZeros() > 0) {
+          scenario.regulation.pde_disturbance_inputs_at.Fail(
+              "a listed input reaches the PDE's output directly (D != 0); pdeode adds only inputs without "
+              "feedthrough to the loop as disturbances");
+        }
+        undriven = prepared.inputs->Undriven(full.B);
+      }
+      nominal = WithRegulation(std::move(nominal), *prepared.problem.regulation, prepared.pde->discrete().C, undriven);
     }
     prepared.verification = analysis::VerifyLoop(nominal, prepared.design->promise, *prepared.pde);
   }
@@ -194,7 +227,8 @@ void ReportVerification(const PreparedDesign& prepared, bool strict, const std::
 ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& prepared,
                                 PluginRegistry& registry, DiscreteSystem* simulated) {
   PdeModelPtr perturbed_model;
-  DiscreteSystem system = SimulatedSystem(scenario, *prepared.model, *prepared.pde, registry, &perturbed_model);
+  SparseMatrix undriven;
+  DiscreteSystem system = SimulatedSystem(scenario, prepared, registry, &perturbed_model, &undriven);
   if (prepared.design && system.A.rows() != prepared.pde->discrete().A.rows()) {
     throw InputError(fmt::format(
         "perturb: the simulated PDE has {} discrete states, the designed-for one {}; a "
@@ -209,7 +243,9 @@ ClosedLoop AssembleScenarioLoop(const Scenario& scenario, const PreparedDesign& 
       InitialPdeState(system, scenario.simulation.initial_profiles, "simulation.initial_profiles");
   const bool open = scenario.simulation.loop == SimulationSection::Loop::kOpen || !prepared.design;
   ClosedLoop loop = AssembleClosedLoop(cascade, open ? nullptr : &prepared.design->realization, x0);
-  if (prepared.problem.regulation) loop = WithRegulation(std::move(loop), *prepared.problem.regulation, system.C);
+  if (prepared.problem.regulation) {
+    loop = WithRegulation(std::move(loop), *prepared.problem.regulation, system.C, undriven);
+  }
   if (simulated != nullptr) *simulated = std::move(system);
   return loop;
 }
@@ -298,6 +334,10 @@ class TrajectoryRecorder {
         plant_disturbance_ = file.Trajectory("plant_disturbance", static_cast<int>(regulation.disturbances),
                                              "disturbance", "plant disturbance d(t), entering as Bd d");
       }
+      if (regulation.pde_disturbances > 0) {
+        pde_disturbance_ = file.Trajectory("pde_disturbance", static_cast<int>(regulation.pde_disturbances),
+                                           "undriven_input", "signal d_z(t) at the PDE inputs the controller does not drive");
+      }
     }
     if (!stored_nodes.index.empty() && !simulated.profiles.empty()) {
       profile_t_ = file.ProfileAxes(stored_nodes, profile_every_);
@@ -368,6 +408,10 @@ class TrajectoryRecorder {
       if (plant_disturbance_) {
         plant_disturbance_->Append(d_.segment(regulation.disturbance_offset(), regulation.disturbances).transpose());
       }
+      if (pde_disturbance_) {
+        pde_disturbance_->Append(
+            d_.segment(regulation.pde_disturbance_offset(), regulation.pde_disturbances).transpose());
+      }
       tracked = error.norm();
       regulation_metrics_.Add(t, tracked);
     }
@@ -392,7 +436,8 @@ class TrajectoryRecorder {
   long long profile_every_;
   long long row_{0};
   std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, controller_, w_hat_, error_, profile_t_;
-  std::unique_ptr<H5File::RowAppender> reference_, regulation_error_, internal_model_, plant_disturbance_;
+  std::unique_ptr<H5File::RowAppender> reference_, regulation_error_, internal_model_, plant_disturbance_,
+      pde_disturbance_;
   std::vector<SparseMatrix> profile_maps_;  ///< the stored rows of each profile map
   std::vector<SparseMatrix> profile_input_maps_;  ///< and of its input map (empty: none)
   bool has_input_maps_{false};

@@ -98,16 +98,21 @@ Eigen::MatrixXd ChooseGain(const GainSection& section, const Eigen::MatrixXd& a,
       return placed.gain;
     }
     case GainSection::Kind::kLqr: {
-      if (section.q.rows() != n || section.q.cols() != n) {
+      // A weight given as a number c is c I of the size needed here.
+      const Eigen::MatrixXd q =
+          section.q_scaled_identity ? Eigen::MatrixXd(section.q(0, 0) * Eigen::MatrixXd::Identity(n, n)) : section.q;
+      const Eigen::MatrixXd r =
+          section.r_scaled_identity ? Eigen::MatrixXd(section.r(0, 0) * Eigen::MatrixXd::Identity(m, m)) : section.r;
+      if (q.rows() != n || q.cols() != n) {
         section.value_at.Fail(fmt::format("Q must be {} x {}", n, n));
       }
-      if (section.r.rows() != m || section.r.cols() != m) {
+      if (r.rows() != m || r.cols() != m) {
         section.r_at.Fail(fmt::format("R must be {} x {}", m, m));
       }
       *method = "lqr";
       return AtKey(section.at, [&]() -> Eigen::MatrixXd {
-        const numerics::LqrSolution lqr = observer ? numerics::Lqr(a.transpose(), b.transpose(), section.q, section.r)
-                                                   : numerics::Lqr(a, b, section.q, section.r);
+        const numerics::LqrSolution lqr =
+            observer ? numerics::Lqr(a.transpose(), b.transpose(), q, r) : numerics::Lqr(a, b, q, r);
         if (riccati != nullptr) *riccati = lqr.x;
         return observer ? Eigen::MatrixXd(lqr.k.transpose()) : lqr.k;
       });

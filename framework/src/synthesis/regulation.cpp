@@ -94,6 +94,7 @@ Regulation BindRegulation(const RegulationSection& section, const PlantMatrices&
   } else {
     regulation.Bd = Eigen::MatrixXd::Zero(n, 0);
   }
+  regulation.pde_disturbances = static_cast<Eigen::Index>(section.pde_disturbance_inputs.size());
   regulation.model = BuildInternalModel(section.frequencies, p_r);
   return regulation;
 }

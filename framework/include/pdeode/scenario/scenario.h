@@ -55,6 +55,7 @@ struct GainSection {
   Kind kind{Kind::kNone};
   Eigen::VectorXcd poles;
   Eigen::MatrixXd q, r;     ///< LQR weights
+  bool q_scaled_identity{false}, r_scaled_identity{false};  ///< given as a number c: c I (q, r are 1 × 1)
   Eigen::MatrixXd gain;     ///< explicit K (m × n1) or L (n1 × p)
   InputLocation at;        ///< the section
   InputLocation value_at;  ///< its `poles`, `lqr.Q` or `gain` key
@@ -174,7 +175,11 @@ struct RegulationSection {
   MatrixEntry G, H;                      ///< `output.G` (p_r × n), `output.H` (p_r × q); default plant.G, plant.H
   std::vector<std::string> disturbance;  ///< plant disturbances d(t), entering as Bd d
   MatrixEntry Bd;                        ///< n × (number of disturbances)
-  InputLocation at, frequencies_at, reference_at, disturbance_at;
+  /// `pde_disturbance`: PDE inputs the controller does not drive (0-based here, numbered from 1 in
+  /// the file) and the signals d_z(t) that drive them; the design sees the PDE through the others.
+  std::vector<Eigen::Index> pde_disturbance_inputs;
+  std::vector<std::string> pde_disturbance;
+  InputLocation at, frequencies_at, reference_at, disturbance_at, pde_disturbance_at, pde_disturbance_inputs_at;
 };
 
 struct Scenario {

@@ -37,8 +37,10 @@ struct RegulationLoop {
   StateBlock internal_model{"internal_model", 0, 0};
   Eigen::Index measurements{0};     ///< the plant's p: the first rows of Y (the rest read η)
   Eigen::Index input_disturbances{0}, references{0}, disturbances{0};  ///< m, p_r, n_d
+  Eigen::Index pde_disturbances{0};  ///< n_z: signals at PDE inputs the controller does not drive
   Eigen::Index reference_offset() const { return input_disturbances; }
   Eigen::Index disturbance_offset() const { return input_disturbances + references; }
+  Eigen::Index pde_disturbance_offset() const { return disturbance_offset() + disturbances; }
   SparseMatrix error, error_ex;     ///< p_r × n_x, p_r × n_q
 };
 

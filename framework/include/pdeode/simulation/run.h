@@ -11,6 +11,7 @@
 #include <string>
 
 #include "pdeode/analysis/verification.h"
+#include "pdeode/pde/driven_inputs.h"
 #include "pdeode/plugin/registry.h"
 #include "pdeode/simulation/closed_loop.h"
 #include "pdeode/scenario/scenario.h"
@@ -27,7 +28,11 @@ namespace pdeode::simulation {
 /// The design half of a run: the plugin's model, the PDE as the design sees it, the bound
 /// problem and the design (its record, realization and promise).
 struct PreparedDesign {
+  /// The PDE as the design sees it: with regulation.pde_disturbance a DrivenInputs over the
+  /// plugin's model (pde/driven_inputs.h), whose other inputs the loop adds back as exogenous.
   PdeModelPtr model;
+  std::optional<InputSplit> inputs;                   ///< set with regulation.pde_disturbance
+  const PdeModel* plugin_model{nullptr};              ///< the plugin's model, all its inputs
   std::unique_ptr<synthesis::DesignPde> pde;         ///< refers to *model (declared after it)
   synthesis::CascadeProblem problem;                ///< the scenario's plant and design, bound
   std::optional<synthesis::DesignResult> design;    ///< empty for open-loop runs

@@ -43,6 +43,9 @@ struct Regulation {
   Eigen::MatrixXd G_r;           ///< p_r × n
   Eigen::MatrixXd H_r;           ///< p_r × q
   Eigen::MatrixXd Bd;            ///< n × n_d (plant disturbances; 0 columns when none)
+  /// Disturbances at PDE inputs the controller does not drive (regulation.pde_disturbance); they
+  /// enter the loop through those columns of B_h (pde/driven_inputs.h).
+  Eigen::Index pde_disturbances{0};
   Eigen::Index references() const { return G_r.rows(); }
   Eigen::Index disturbances() const { return Bd.cols(); }
   /// The frequency whose internal-model block has the eigenvalue λ (±i ω_k), or a negative value.
