@@ -13,8 +13,11 @@ matrix is used for it):
     C_h = (int c_i phi_k)_k with the hat functions phi_k, integrated exactly (closed forms per
     element), the flux input z_x(0) = u entering as the column -a(0)/W_00 at node 0 (a(l)/W_NN at
     a right end); the initial state is the profile's nodal values at the state nodes;
-  - the internal model G1, G2 (docs/regulation.md: blockdiag S_k (x) I, b_k (x) I, in the listed
-    order of frequencies);
+  - the internal model G1, G2 (docs/regulation.md: per frequency S_k = [[0, w], [-w, 0]], b_k = [0; 1],
+    [0], [1] for w = 0, one copy per regulated output, in the listed order). Only the order of the
+    copies inside a frequency is read from the file: the doc writes S_k (x) I_p (all cosine states,
+    then all sine states), pdeode's coordinates are I_p (x) S_k (the pair of output 1, then of
+    output 2); the ordering whose G1 equals /design/E (= E_a = G1 for a PDE alone) is used;
   - the loop assembly: z' = A_h z + B_h[:, driven] u + B_h[:, undriven] d_z(t),
     eta' = G1 eta + G2 (C_h z - r(t)), the controller's ports fed with the signals its realization
     names (y -> y_a = [C_h z; eta], x -> [eta; z]), u from its output, e = C_h z - r; the
@@ -28,19 +31,22 @@ What is TAKEN from pdeode: the controller realization /design/realization (A + A
 B_s, C, D_s: the designed gains K, L and the controller's copy of the cascade) and its initial
 state x_c(0) = 0.
 
-Cross-checks against the run file (they must hold, but nothing of the file enters the reference's
-discretization): A_h against the controller's copy of the PDE (the realization's sparse
+Cross-checks against the run file (each to 1e-9 relative; nothing of the file enters the
+reference's discretization): A_h against the controller's copy of the PDE (the realization's sparse
 controller_z block); G2 C_h against its controller_w <- controller_z block; G1 against /design/E;
-the discrete Sylvester residual of /design/Pi_h with this A_h, C_h and Pi_h B_h against
-/design/PiB_h; the initial nodal state against /trajectory/z/z[0] and C_h z(0) against y(0).
+the discrete Sylvester equation E Pi - Pi A_h = G2 C_h for /design/Pi_h with this A_h, C_h, and
+Pi_h B_h against /design/PiB_h (B_h's driven columns); the initial nodal state against
+/trajectory/z/z[0] and C_h z(0) against y(0); x_c(0) = 0 in /trajectory/controller. The flux
+column (the undriven input, which no design quantity contains) is checked only through e(t).
 
-Tolerance: the run's BDF integrates at rtol 1e-8, atol 1e-10; its global error on this loop
-(stable, decaying at rate 1.5, forced by sinusoids) is a few 1e-8 to 1e-7 of max|e|. The reference
-is ~1e-9 (it is checked against the exact solution). A bound of 1e-5 of max|e| (and of max|u|)
-leaves a factor >= 10 above that, while every modelling slip that was tried (the disturbance's
-sign, a(x) at the nodes instead of the midpoints, the midpoint rule for B_h and C_h, the input
-order) moves e by 1e-3 or more of max|e| -- so the bound passes pdeode's integration error and
-catches any difference in the model.
+Tolerance: the run's BDF integrates at rtol 1e-8, atol 1e-10; against the exact-in-time solution
+its e(t) is off by 7e-8 of max|e| on scenarios/regulation_rod_rorpack.yaml. The Radau reference is
+off by 7e-12. The bound 1e-5 of max|e| (and of max|u|) is >= 100 times the run's integration error,
+and below every modelling slip that was tried, each of which moves e by at least 4e-4 of max|e|:
+z(0) = 0 at the last state node 4e-4, a(x) as the element average of its nodal values instead of
+the midpoint value 7e-4, the nodal rule for B_h and C_h 0.23, the flux column -a(0)/h instead of
+-a(0)/(h/2) 0.59, the disturbance's sign flipped 2.4, the two inputs or the internal model's
+copies in the other order O(1e3) or more (the loop is then unstable).
 
 Prints one summary line; exit 0 on agreement, 1 otherwise (2 for an unsupported scenario).
 """
@@ -157,7 +163,7 @@ def discretize(parameters, N, a_at="midpoints", quadrature="exact"):
             raise Unsupported(f"end condition {end}")
     weight = np.full(N + 1, h)
     weight[0] = weight[N] = h / 2
-    a_element = a(x[:-1] + h / 2) if a_at == "midpoints" else 0.5 * (a(x[:-1]) + a(x[1:]))
+    a_element = a(x[:-1] + h / 2) if a_at == "midpoints" else 0.5 * (a(x[:-1]) + a(x[1:]))  # else: average
     if np.any(a(np.linspace(0, length, 1001)) <= 0):
         raise Unsupported("a <= 0")
     K = np.zeros((N + 1, N + 1))                # stiffness int a phi_j' phi_k'
@@ -224,7 +230,7 @@ def internal_model(frequencies, p, order="per_output"):
     return la.block_diag(*blocks1), np.vstack(blocks2)
 
 
-def choose_internal_model(frequencies, p, run, C_h):
+def choose_internal_model(frequencies, p, run):
     """The ordering whose G1 is /design/E (the PDE alone: E_a = G1) and whose G2 C_h is the
     controller's copy of it; per_output when the file cannot tell."""
     for order in ("kron", "per_output"):
@@ -443,7 +449,7 @@ def main(argv):
         run = read_run(argv[1])
         disc = discretize(scenario["parameters"], scenario["N"])
         p = disc["C"].shape[0]
-        G1, G2, order = choose_internal_model(scenario["frequencies"], p, run, disc["C"])
+        G1, G2, order = choose_internal_model(scenario["frequencies"], p, run)
         loop = assemble(disc, G1, G2, run, scenario["undriven"])
     except Unsupported as error:
         print(f"rod_loop_reference: unsupported: {error}")
