@@ -14,10 +14,10 @@ matrix is used for it):
     element), the flux input z_x(0) = u entering as the column -a(0)/W_00 at node 0 (a(l)/W_NN at
     a right end); the initial state is the profile's nodal values at the state nodes;
   - the internal model G1, G2 (docs/regulation.md: per frequency S_k = [[0, w], [-w, 0]], b_k = [0; 1],
-    [0], [1] for w = 0, one copy per regulated output, in the listed order). Only the order of the
-    copies inside a frequency is read from the file: the doc writes S_k (x) I_p (all cosine states,
-    then all sine states), pdeode's coordinates are I_p (x) S_k (the pair of output 1, then of
-    output 2); the ordering whose G1 equals /design/E (= E_a = G1 for a PDE alone) is used;
+    [0], [1] for w = 0, one copy per regulated output, in the listed order: I_p (x) S_k, the pair
+    of output 1, then of output 2). The order of the copies is a convention the controller shares
+    (it reads eta), so it is confirmed against the file: of the orderings I_p (x) S_k and
+    S_k (x) I_p the one whose G1 equals /design/E (= E_a = G1 for a PDE alone) is used;
   - the loop assembly: z' = A_h z + B_h[:, driven] u + B_h[:, undriven] d_z(t),
     eta' = G1 eta + G2 (C_h z - r(t)), the controller's ports fed with the signals its realization
     names (y -> y_a = [C_h z; eta], x -> [eta; z]), u from its output, e = C_h z - r; the
@@ -40,13 +40,16 @@ Pi_h B_h against /design/PiB_h (B_h's driven columns); the initial nodal state a
 column (the undriven input, which no design quantity contains) is checked only through e(t).
 
 Tolerance: the run's BDF integrates at rtol 1e-8, atol 1e-10; against the exact-in-time solution
-its e(t) is off by 7e-8 of max|e| on scenarios/regulation_rod_rorpack.yaml. The Radau reference is
-off by 7e-12. The bound 1e-5 of max|e| (and of max|u|) is >= 100 times the run's integration error,
-and below every modelling slip that was tried, each of which moves e by at least 4e-4 of max|e|:
-z(0) = 0 at the last state node 4e-4, a(x) as the element average of its nodal values instead of
-the midpoint value 7e-4, the nodal rule for B_h and C_h 0.23, the flux column -a(0)/h instead of
--a(0)/(h/2) 0.59, the disturbance's sign flipped 2.4, the two inputs or the internal model's
-copies in the other order O(1e3) or more (the loop is then unstable).
+its e(t) is off by 7e-8 of max|e| on scenarios/regulation_rod_rorpack.yaml, and the difference
+is that integration error alone: with --set simulation.rtol/atol = 1e-6/1e-8, 1e-10/1e-12,
+1e-12/1e-14 it is 9.4e-6, 2.5e-9, 3.2e-11 (the models agree to ~1e-11). The Radau reference is
+off by 7e-12. The bound 1e-5 of max|e| (and of max|u|) assumes the run's default rtol 1e-8 or
+tighter: it is >= 100 times the run's integration error there, and below every modelling slip
+that was tried, each of which moves e by at least 4e-4 of max|e|: z(0) = 0 at the last state
+node 4e-4, a(x) as the element average of its nodal values instead of the midpoint value 7e-4,
+the nodal rule for B_h and C_h 0.23, the flux column -a(0)/h instead of -a(0)/(h/2) 0.59, the
+disturbance's sign flipped 2.4, the two inputs or the internal model's copies in the other order
+O(1e3) or more (the loop is then unstable).
 
 Prints one summary line; exit 0 on agreement, 1 otherwise (2 for an unsupported scenario).
 """
@@ -214,10 +217,10 @@ def internal_model(frequencies, p, order="per_output"):
     """G1, G2 of eta' = G1 eta + G2 e (docs/regulation.md): per frequency S_k = [0], b_k = [1] for
     w_k = 0 and S_k = [[0, w_k], [-w_k, 0]], b_k = [0; 1] otherwise, one copy per regulated output.
     The copies' order inside a frequency is a convention the controller shares (it reads eta):
-      order = "kron"        G1 block S_k (x) I_p, G2 block b_k (x) I_p (stacked), as the doc writes;
+      order = "kron"        G1 block S_k (x) I_p, G2 block b_k (x) I_p (stacked);
       order = "per_output"  G1 block I_p (x) S_k, G2 block I_p (x) b_k: the pair of output 1, then
-                            of output 2 (what the realization's coordinates turn out to use).
-    G2 is n_eta x p (the doc calls it a blockdiag; synthesis/regulation.h: n_eta x p_r)."""
+                            of output 2 (docs/regulation.md).
+    G2 is n_eta x p."""
     blocks1, blocks2 = [], []
     I = np.eye(p)
     for w in frequencies:

@@ -6,7 +6,8 @@
 /// (Francis & Wonham 1976; for regular linear systems Hämäläinen & Pohjolainen 2010, Paunonen 2016)
 /// a stabilizing controller that contains a p_r-copy of the exosystem, driven by e, does it,
 /// robustly. The copy is appended to the plant,
-///     η' = G1 η + G2 e,   G1 = blockdiag_k(S_k ⊗ I), G2 = blockdiag_k(b_k ⊗ I),
+///     η' = G1 η + G2 e,   G1 = blockdiag_k(I ⊗ S_k), G2 = [I ⊗ b_1; I ⊗ b_2; …] (frequency by
+///     frequency, within one output by output),
 ///     S_k = [0], b_k = [1] for ω_k = 0;   S_k = [[0, ω_k], [−ω_k, 0]], b_k = [0; 1] for ω_k > 0,
 /// so the ODE the design sees is
 ///     x_a = [w; η],  E_a = [[E, 0], [G2 G_r, G1]],  F_a = [F; G2 H_r],  J_a = [J; 0],
