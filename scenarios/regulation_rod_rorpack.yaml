@@ -27,19 +27,19 @@ regulation:
     signals: ["-6*cos(t)"]   # z_x(0) = -6 cos t: the heat flux -a(0) z_x(0) = 6 a(0) cos t flows in
 
 # The rod is stable (abscissa -2.47); the ODE part is the internal model alone (18 states) with two
-# inputs. Placed poles give the decay rate of RORPack's design of this problem (stability margin
-# 1.3): the internal model's eigenvalues 0, ±i, ±2i, ±3i, ±6i (each twice, one per output) moved
-# to real parts -1.5 and -1.6 for K, to -3 and -3.2 for the observer of Theorem 3.7. LQR gains
-# with identity weights reach only a rate of 0.15 to 0.5 here.
+# inputs. Placed poles: the internal model's eigenvalues 0, ±i, ±2i, ±3i, ±6i (each twice, one per
+# output) moved to real parts -2 and -2.1 for K (a decay rate above RORPack's 1.3 for this problem,
+# below the rod's 2.47), to -4 and -4.2 for the observer of Theorem 3.7. LQR gains with identity
+# weights reach only a rate of 0.15 to 0.5 here.
 design:
   method: sylvester
   type: output
   controller:
-    poles: [-1.5, -1.6, [-1.5, 1], [-1.5, -1], [-1.6, 1], [-1.6, -1], [-1.5, 2], [-1.5, -2], [-1.6, 2], [-1.6, -2],
-            [-1.5, 3], [-1.5, -3], [-1.6, 3], [-1.6, -3], [-1.5, 6], [-1.5, -6], [-1.6, 6], [-1.6, -6]]
+    poles: [-2, -2.1, [-2, 1], [-2, -1], [-2.1, 1], [-2.1, -1], [-2, 2], [-2, -2], [-2.1, 2], [-2.1, -2],
+            [-2, 3], [-2, -3], [-2.1, 3], [-2.1, -3], [-2, 6], [-2, -6], [-2.1, 6], [-2.1, -6]]
   observer:
-    poles: [-3, -3.2, [-3, 1], [-3, -1], [-3.2, 1], [-3.2, -1], [-3, 2], [-3, -2], [-3.2, 2], [-3.2, -2],
-            [-3, 3], [-3, -3], [-3.2, 3], [-3.2, -3], [-3, 6], [-3, -6], [-3.2, 6], [-3.2, -6]]
+    poles: [-4, -4.2, [-4, 1], [-4, -1], [-4.2, 1], [-4.2, -1], [-4, 2], [-4, -2], [-4.2, 2], [-4.2, -2],
+            [-4, 3], [-4, -3], [-4.2, 3], [-4.2, -3], [-4, 6], [-4, -6], [-4.2, 6], [-4.2, -6]]
 
 simulation:
   t_end: 8

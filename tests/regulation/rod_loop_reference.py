@@ -40,10 +40,10 @@ Pi_h B_h against /design/PiB_h (B_h's driven columns); the initial nodal state a
 column (the undriven input, which no design quantity contains) is checked only through e(t).
 
 Tolerance: the run's BDF integrates at rtol 1e-8, atol 1e-10; against the exact-in-time solution
-its e(t) is off by 7e-8 of max|e| on scenarios/regulation_rod_rorpack.yaml, and the difference
-is that integration error alone: with --set simulation.rtol/atol = 1e-6/1e-8, 1e-10/1e-12,
-1e-12/1e-14 it is 9.4e-6, 2.5e-9, 3.2e-11 (the models agree to ~1e-11). The Radau reference is
-off by 7e-12. The bound 1e-5 of max|e| (and of max|u|) assumes the run's default rtol 1e-8 or
+its e(t) is off by 1.1e-7 of max|e| on scenarios/regulation_rod_rorpack.yaml, and the difference
+is that integration error alone: with --set simulation.rtol/atol = 1e-10/1e-12 it is 2.3e-9
+(for the scenario's earlier poles at -1.5: 1e-6/1e-8, 1e-10/1e-12, 1e-12/1e-14 gave 9.4e-6,
+2.5e-9, 3.2e-11: the models agree to ~1e-11). The Radau reference is off by 2e-11. The bound 1e-5 of max|e| (and of max|u|) assumes the run's default rtol 1e-8 or
 tighter: it is >= 100 times the run's integration error there, and below every modelling slip
 that was tried, each of which moves e by at least 4e-4 of max|e|: z(0) = 0 at the last state
 node 4e-4, a(x) as the element average of its nodal values instead of the midpoint value 7e-4,
