@@ -105,10 +105,13 @@ const ParameterSchema& DampedWaveSchema() {
                 "input at x = ℓ: z(ℓ) = u (dirichlet) or z_x(ℓ) = u (neumann)");
     s.AddChoice("output", "displacement", {"displacement", "velocity", "slope"},
                 "output at x = 0: z(0), z_t(0) or z_x(0)");
+    // ν = 0 (plain central differences) is not offered: its grid modes are almost undamped
+    // (max Re σ(A_h) → 0 as N grows), so σ(A_h) would break the declared abscissa of the stable
+    // part, which plugin-check --each finds at this range end.
     s.AddReal("numerical_viscosity", 0.5, "",
-              "ν ≥ 0: numerical grid-mode damping β_num z_xxt, β_num = ν c h²/ℓ (O(h²) on smooth "
-              "modes; added to kelvin_voigt); 0 = plain central differences",
-              Range::AtLeast(0.0));
+              "ν > 0: numerical grid-mode damping β_num z_xxt, β_num = ν c h²/ℓ (O(h²) on smooth "
+              "modes; added to kelvin_voigt), which keeps the grid's highest modes damped",
+              Range::Above(0.0));
     s.AddReal("kelvin_voigt", 0.0, "m²/s",
               "β ≥ 0: physical Kelvin–Voigt damping β z_xxt (added to the numerical one); β > 0 "
               "needs left_boundary = fixed and input = neumann, which is then the force "

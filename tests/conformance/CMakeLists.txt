@@ -155,3 +155,26 @@ add_test(NAME conformance.each.galloping_cable
 set_tests_properties(conformance.each.galloping_cable PROPERTIES
   PASS_REGULAR_EXPRESSION "configurations: [0-9]+ passed, 0 failed, 0 not supported"
   TIMEOUT 600)
+
+# ---- planted author mistakes (tests/conformance/planted): each must be named by plugin-check ---
+set(PLANTED_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/planted)
+pdeode_add_plugin(NAME planted_rod SOURCES planted/planted_rod.cpp OUTPUT_DIRECTORY ${PLANTED_PLUGIN_DIR})
+set(planted_none_args --each)
+set(planted_none_expect "configurations: [0-9]+ passed, 0 failed")
+set(planted_sign_off_default_args --each)
+set(planted_sign_off_default_expect "reaction=-[0-9.]+[^\n]*\n([^\n]*\n)*[^\n]*observed order")
+set(planted_ill_posed_args --each)
+set(planted_ill_posed_expect "diffusivity=-[0-9.]+[^\n]*\n([^\n]*\n)*[^\n]*well-posedness: max Re sigma\\(A_h\\) grows with the resolution")
+set(planted_abscissa_twice_args)
+set(planted_abscissa_twice_expect "spectrum: max Re sigma\\(A_h\\) = [^\n]* exceeds the declared abscissa")
+set(planted_eigenvalue_typo_args)
+set(planted_eigenvalue_typo_expect "eigenvalue -2\\.46[0-9]*[^\n]*converges at order [-0-9.]+, below the declared 2")
+set(planted_coupling_doubled_args --each)
+set(planted_coupling_doubled_expect "reaction=10[^\n]*\n([^\n]*\n)*[^\n]*unstable mode [0-9.]+: the residue of G there differs")
+foreach(mistake none sign_off_default ill_posed abscissa_twice eigenvalue_typo coupling_doubled)
+  add_test(NAME conformance.planted.${mistake}
+    COMMAND $<TARGET_FILE:pdeode_cli> --plugin-path ${PLANTED_PLUGIN_DIR} plugin-check planted_rod
+            --set mistake=${mistake} ${planted_${mistake}_args} -N 25 -N 50 -N 100)
+  set_tests_properties(conformance.planted.${mistake} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${planted_${mistake}_expect}" TIMEOUT 120)
+endforeach()

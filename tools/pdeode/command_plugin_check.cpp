@@ -1,10 +1,12 @@
 // `pdeode plugin-check NAME [--set key=value ...] [--each] [--json] [-N n ...]`: the conformance
-// check of one plugin configuration, or with --each of every choice value and of each real
-// parameter off its default (framework/include/pdeode/pde/conformance.h). Exit status 0 when every
+// check of one plugin configuration, or with --each of every choice value, every pair of choice
+// changes, and each real or integer parameter off its default, sign-changed and at its range ends
+// (framework/include/pdeode/pde/conformance.h). Exit status 0 when every
 // check passes, 1 when one fails, 2 for bad input or a plugin that breaks the contract.
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -38,6 +40,37 @@ double OffDefault(const ParameterSpec& spec, double value) {
   const bool below = spec.minimum && (spec.minimum_exclusive ? candidate <= *spec.minimum : candidate < *spec.minimum);
   if (below) candidate = 0.5 * (value + *spec.minimum);
   return candidate;
+}
+
+/// Whether `value` is inside the spec's range.
+bool Allowed(const ParameterSpec& spec, double value) {
+  if (spec.minimum && (spec.minimum_exclusive ? value <= *spec.minimum : value < *spec.minimum)) return false;
+  return !(spec.maximum && value > *spec.maximum);
+}
+
+/// The values --each tries for a real parameter with default `value`: one off the default, the
+/// sign change of each of the two (a branch for negative values, e.g. a damping of either sign),
+/// and the finite ends of the range the schema allows (a range end is where an ill-posed or
+/// degenerate operator hides when the schema is too wide). Integers: their range ends. Ends more
+/// than 100 times the default's size (or 100 for a zero default) away are left out: they test the
+/// arithmetic of the check (G_h at round-off), not the plugin's contract.
+std::vector<double> TriedValues(const ParameterSpec& spec, double value) {
+  std::vector<double> tried;
+  const double reach = 100.0 * std::max(1.0, std::abs(value));
+  const auto add = [&](double candidate) {
+    if (!std::isfinite(candidate) || candidate == value || !Allowed(spec, candidate)) return;
+    if (std::abs(candidate - value) > reach) return;
+    if (std::find(tried.begin(), tried.end(), candidate) == tried.end()) tried.push_back(candidate);
+  };
+  if (spec.type != ParameterType::kInteger) {
+    const double off = OffDefault(spec, value);
+    add(off);
+    add(-value);
+    add(-off);
+  }
+  if (spec.minimum && !spec.minimum_exclusive) add(*spec.minimum);
+  if (spec.maximum) add(*spec.maximum);
+  return tried;
 }
 
 /// One configuration of --each: the user's --set values plus the varied ones.
@@ -79,12 +112,22 @@ std::vector<Configuration> EachConfiguration(const ParameterSchema& schema,
     }
     configurations.push_back(std::move(configuration));
   }
+  // Every pair of changes of two different choices: a branch that only two changes reach (the
+  // input at the other end with a flux output there) is exercised too.
+  for (std::size_t i = 0; i < choice_changes.size(); ++i) {
+    for (std::size_t j = i + 1; j < choice_changes.size(); ++j) {
+      if (choice_changes[i].first == choice_changes[j].first) continue;
+      configurations.push_back({with({choice_changes[i].second, choice_changes[j].second}), {}});
+    }
+  }
   for (const auto& spec : schema.specs()) {
     if (set_by_user(spec.name)) continue;
     // Reals, and expressions whose default is a plain number (a constant coefficient).
     double value = 0.0;
     if (spec.type == ParameterType::kReal) {
       value = std::get<double>(spec.default_value);
+    } else if (spec.type == ParameterType::kInteger) {
+      value = static_cast<double>(std::get<long long>(spec.default_value));
     } else if (spec.type == ParameterType::kExpression) {
       const std::string text = spec.DefaultText();
       char* end = nullptr;
@@ -93,10 +136,12 @@ std::vector<Configuration> EachConfiguration(const ParameterSchema& schema,
     } else {
       continue;
     }
-    const std::string assignment = fmt::format("{}={:g}", spec.name, OffDefault(spec, value));
-    Configuration configuration{with({assignment}), {}};
-    for (const auto& change : choice_changes) configuration.fallbacks.push_back(with({assignment, change.second}));
-    configurations.push_back(std::move(configuration));
+    for (const double tried : TriedValues(spec, value)) {
+      const std::string assignment = fmt::format("{}={:.10g}", spec.name, tried);
+      Configuration configuration{with({assignment}), {}};
+      for (const auto& change : choice_changes) configuration.fallbacks.push_back(with({assignment, change.second}));
+      configurations.push_back(std::move(configuration));
+    }
   }
   return configurations;
 }
@@ -129,8 +174,9 @@ CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context) {
   command->add_option("-N,--resolution", options->resolutions,
                       "resolutions to compare (default: N/2, N, 2N of the plugin's default N)");
   command->add_flag("--each", options->each,
-                    "also check every choice value and each real parameter off its default (one "
-                    "change at a time from the --set configuration)");
+                    "also check every choice value, every pair of changes of two choices, and each "
+                    "real or integer parameter off its default, with its sign changed and at the ends "
+                    "of its range (from the --set configuration)");
   command->add_flag("--json", options->json, "print the report as JSON (one object per line with --each)");
   return [&context, options]() {
     ConformanceOptions conformance;

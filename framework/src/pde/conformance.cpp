@@ -247,10 +247,12 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   };
 
   // 3. Eigenvalues at the declared order. A discrete eigenvalue that is exact (the Neumann rod's
-  // λ = 0) is found only up to the dense eigensolver's round-off, which grows with ‖A_h‖: below
-  // this it counts as exact.
+  // λ = 0) is found only up to the dense eigensolver's round-off, about ε ‖A_h‖ (backward
+  // stable QR; the plugins' A_h are similar to symmetric or close to it): below ten times that,
+  // or 1e-12 relative to |λ|, the error counts as round-off. The floor does not grow faster than
+  // the round-off itself, so a stiff operator (‖A_h‖ ∝ N⁴) cannot hide an error of its scheme.
   const double a_norm = Eigen::MatrixXd(systems.back().A).cwiseAbs().colwise().sum().maxCoeff();
-  const double exact_threshold = std::max(1e-10, 1e3 * std::numeric_limits<double>::epsilon() * a_norm);
+  const double round_off = 10.0 * std::numeric_limits<double>::epsilon() * a_norm;
   double leading_error = 0.0;  // discrete error of the known eigenvalue nearest the axis
   double leading_real = -std::numeric_limits<double>::infinity();
   for (std::size_t index = 0; index < known.size(); ++index) {
@@ -270,6 +272,7 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
       leading_real = lambda.real();
       leading_error = fine;
     }
+    const double exact_threshold = std::max(1e-12 * std::max(1.0, std::abs(lambda)), round_off);
     check.observed_order = ObservedOrder(check.errors, report.resolutions, exact_threshold);
     check.passed = check.observed_order >= info.declared_order - slack;
     if (!check.passed) {
@@ -371,13 +374,45 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   }
   report.max_real_part = max_real;
   // A correct scheme's leading eigenvalue may sit O(h^p) right of the exact one: that error,
-  // measured above on the leading known eigenvalue, is allowed on top of round-off.
-  report.spectrum_passed =
-      max_real <= info.stable_part_abscissa + 1e-8 * std::max(1.0, radius) + leading_error;
+  // measured above on the leading known eigenvalue, is allowed on top of the dense solver's
+  // round-off (ε times the spectral radius, with a margin of 100), not on top of a fraction of
+  // the radius: for a stiff operator that would be O(1).
+  report.spectrum_passed = max_real <= info.stable_part_abscissa +
+                                           100.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, radius) +
+                                           leading_error;
   if (!report.spectrum_passed) {
     Fail(&report, fmt::format(
         "spectrum: max Re sigma(A_h) = {:.6g} at N = {} exceeds the declared abscissa {:.6g} of "
         "the stable part", max_real, report.resolutions.back(), info.stable_part_abscissa));
+  }
+
+  // 6. Well-posedness: the abscissa of A_h converges as N grows. An ill-posed operator (a
+  // diffusivity or stiffness of the wrong sign) has eigenvalues whose real parts grow like a power
+  // of N; a schema that admits such a value must refuse it.
+  std::vector<double> abscissae;
+  for (const auto& each : spectra) {
+    double largest = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < each.size(); ++i) largest = std::max(largest, each(i).real());
+    abscissae.push_back(largest);
+  }
+  double bound = info.stable_part_abscissa;
+  for (const auto& mode : modes) bound = std::max(bound, mode.eigenvalue);
+  if (abscissae.size() >= 2) {
+    const double last = abscissae.back(), previous = abscissae[abscissae.size() - 2];
+    const bool growing = last > bound + 1.0 + std::abs(bound) && last > 1.5 * std::max(previous, 0.0) &&
+                         last > abscissae.front();
+    if (growing) {
+      std::string values, at;
+      for (std::size_t i = 0; i < abscissae.size(); ++i) {
+        values += fmt::format("{}{:.4g}", i == 0 ? "" : ", ", abscissae[i]);
+        at += fmt::format("{}{}", i == 0 ? "" : ", ", report.resolutions[i]);
+      }
+      Fail(&report, fmt::format(
+          "well-posedness: max Re sigma(A_h) grows with the resolution ({} at N = {}) instead of converging "
+          "below {:.6g}: the operator is ill-posed for these parameters (a coefficient of the wrong sign?); "
+          "the plugin's schema or CreateModel should refuse them",
+          values, at, bound));
+    }
   }
   return report;
 }
