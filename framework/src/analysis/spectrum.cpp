@@ -62,12 +62,12 @@ class ShiftInvert {
 }  // namespace
 
 Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
-                                     Eigen::Index dense_limit, std::string* how) {
-  return DecisiveEigenvalues(numerics::SparsePlusLowRank(a), count, shift, dense_limit, how);
+                                     Eigen::Index dense_limit, std::string* how, const std::string& what) {
+  return DecisiveEigenvalues(numerics::SparsePlusLowRank(a), count, shift, dense_limit, how, what);
 }
 
 Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen::Index count, double shift,
-                                     Eigen::Index dense_limit, std::string* how) {
+                                     Eigen::Index dense_limit, std::string* how, const std::string& what) {
   const Eigen::Index n = a.rows();
   if (n <= dense_limit) {
     if (how != nullptr) *how = fmt::format("dense: all {} eigenvalues", n);
@@ -75,25 +75,41 @@ Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen
   }
   const Eigen::Index nev = std::max<Eigen::Index>(1, std::min(count, n - 2));
   const Eigen::Index ncv = std::min(n, std::max<Eigen::Index>(2 * nev + 1, 30));
-  try {
-    ShiftInvert op(a);
-    Spectra::GenEigsRealShiftSolver<ShiftInvert> solver(op, nev, ncv, shift);
-    solver.init();
-    solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10);
-    if (solver.info() != Spectra::CompInfo::Successful) {
-      throw NumericalError(fmt::format(
-          "the closed-loop spectrum ({} states): shift-invert Arnoldi for {} eigenvalues near {:g} "
-          "did not converge; lower pde.resolution below {} states for a dense spectrum",
-          n, nev, shift, dense_limit));
+  struct Attempt {
+    double shift;
+    Eigen::Index ncv;
+  };
+  const double moved = shift + 10.0 * std::max(1.0, std::abs(shift));
+  const std::vector<Attempt> attempts{{shift, ncv}, {shift, std::min(n, 2 * ncv)}, {moved, std::min(n, 2 * ncv)}};
+  std::string tried;
+  for (const auto& attempt : attempts) {
+    try {
+      ShiftInvert op(a);
+      Spectra::GenEigsRealShiftSolver<ShiftInvert> solver(op, nev, attempt.ncv, attempt.shift);
+      solver.init();
+      solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10);
+      if (solver.info() == Spectra::CompInfo::Successful) {
+        if (how != nullptr) {
+          *how = fmt::format("shift-invert Arnoldi: the {} eigenvalues nearest to {:g} of {}{}", nev, attempt.shift, n,
+                             a.rank() > 0 ? fmt::format(" (a rank-{} part by Woodbury)", a.rank()) : "");
+        }
+        return solver.eigenvalues();
+      }
+    } catch (const std::invalid_argument& error) {
+      tried += fmt::format(" ({})", error.what());
     }
-    if (how != nullptr) {
-      *how = fmt::format("shift-invert Arnoldi: the {} eigenvalues nearest to {:g} of {}{}", nev, shift, n,
-                         a.rank() > 0 ? fmt::format(" (a rank-{} part by Woodbury)", a.rank()) : "");
-    }
-    return solver.eigenvalues();
-  } catch (const std::invalid_argument& error) {
-    throw NumericalError(fmt::format("the closed-loop spectrum ({} states): {} (shift {:g})", n, error.what(), shift));
+    tried += fmt::format("{}shift {:g} with {} Krylov vectors", tried.empty() ? "" : "; ", attempt.shift, attempt.ncv);
   }
+  const Eigen::Index dense_fallback = 4 * dense_limit;
+  if (n <= dense_fallback) {
+    if (how != nullptr) *how = fmt::format("dense: all {} eigenvalues (shift-invert Arnoldi did not converge)", n);
+    return ClosedLoopEigenvalues(a.Assembled(), dense_fallback);
+  }
+  throw NumericalError(fmt::format(
+      "the spectrum of {} ({} states): shift-invert Arnoldi for its {} eigenvalues nearest to {:g} did not converge "
+      "({}); its spectrum accumulates near the shift, as a Kelvin-Voigt beam's does at -1/beta. Try another "
+      "pde.resolution, or at most {} states for a dense spectrum",
+      what, n, nev, shift, tried, dense_fallback));
 }
 
 double SpectralRadius(const SparseMatrix& a) {

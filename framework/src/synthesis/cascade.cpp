@@ -313,22 +313,33 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
     right *= scale;
     left /= scale;
     if (mode.pair()) {
+      // The pair's real form needs yᵀ r̄ = 0 (λ_h ≠ λ̄_h), which the computed vectors meet only to
+      // their accuracy: about the residual over the gap 2|Im λ_h|, i.e. ε ‖A_h‖ / |Im λ_h| for a
+      // stiff operator (1e-7 for a beam whose ‖A_h‖ grows like N⁴). A small ε = yᵀ r̄ is such an
+      // error and is removed exactly, y ← (y − ε ȳ)/(1 − |ε|²) (then yᵀ r = 1, yᵀ r̄ = 0); a large one
+      // means the discrete pair is nearly real or double, and no projection is well conditioned.
+      const Complex epsilon = left.transpose() * right.conjugate();
+      if (!(std::abs(epsilon) < 1e-4) || !(std::abs(lambda_h.imag()) > 1e-6 * std::abs(lambda_h))) {
+        throw NumericalError(fmt::format(
+            "moving the unstable PDE pair at {} into the ODE: its discrete eigenvalue {} at {} states is "
+            "(nearly) real or double (|y^T conj(r)| = {:.1e} for y^T r = 1), so the pair has no "
+            "well-conditioned real form; move the plugin's parameters away from a double eigenvalue, or "
+            "check UnstableModes() against Discretize()",
+            FormatComplex(mode.lambda()), FormatComplex(lambda_h), n, std::abs(epsilon)));
+      }
+      left = (left - epsilon * left.conjugate()) / (1.0 - std::norm(epsilon));
       mode_right_.col(at) = right.real();
       mode_right_.col(at + 1) = right.imag();
       mode_left_.col(at) = 2.0 * left.real();
       mode_left_.col(at + 1) = -2.0 * left.imag();
-      // Uᵀ V = I needs yᵀ r̄ = 0, i.e. λ_h ≠ λ̄_h: a nearly double pair (or one the grid has
-      // split into two real eigenvalues) has [Re r, Im r] of rank ≈ 1 and no usable projection.
-      const Eigen::MatrixXd identity =
-          mode_left_.middleCols(at, 2).transpose() * mode_right_.middleCols(at, 2);
-      if (!(std::abs(lambda_h.imag()) > 1e-6 * std::abs(lambda_h)) ||
-          !((identity - Eigen::Matrix2d::Identity()).norm() < 1e-8)) {
+      // Uᵀ V = I now holds to rounding (yᵀ r = 1, yᵀ r̄ = 0 by construction).
+      const double off_identity =
+          (mode_left_.middleCols(at, 2).transpose() * mode_right_.middleCols(at, 2) - Eigen::Matrix2d::Identity()).norm();
+      if (!(off_identity < 1e-6)) {
         throw NumericalError(fmt::format(
-            "moving the unstable PDE pair at {} into the ODE: its discrete eigenvalue {} at {} "
-            "states is (nearly) real or double (|U^T V - I| = {:.1e}), so the pair has no "
-            "well-conditioned real form; the pair is too close to a double eigenvalue (move the "
-            "plugin's parameters away from it) or the grid is too coarse (raise pde.resolution)",
-            FormatComplex(mode.lambda()), FormatComplex(lambda_h), n, (identity - Eigen::Matrix2d::Identity()).norm()));
+            "moving the unstable PDE pair at {} into the ODE: its real-form projection at {} states is off by "
+            "|U^T V - I| = {:.1e} after biorthogonalization; the discrete eigenvectors are too ill-conditioned",
+            FormatComplex(mode.lambda()), n, off_identity));
       }
       discrete_mode_eigenvalues_(at) = lambda_h;
       discrete_mode_eigenvalues_(at + 1) = std::conj(lambda_h);

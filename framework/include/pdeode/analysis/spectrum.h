@@ -24,11 +24,18 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
 /// shift-invert Arnoldi (Spectra; A − shift·I solved by numerics::ShiftedLowRankSolver: a sparse
 /// LU of its sparse part and Woodbury for a low-rank part); with `shift` right of every
 /// eigenvalue that matters, these are the rightmost ones. `how` receives a one-line account.
-/// @throws NumericalError when the factorization or the Arnoldi iteration fails (named).
+/// A spectrum that accumulates near the shift (a Kelvin–Voigt beam's at −1/β) can stall Arnoldi:
+/// it is retried with twice the Krylov space, then with the shift moved right by 10 max(1, |shift|)
+/// (still right of the spectrum: its nearest eigenvalues are still the rightmost), then densely
+/// up to 4 `dense_limit` states. `what` names the matrix in messages.
+/// @throws NumericalError when the factorization or every attempt fails, naming `what`, the
+///         size, the attempts and what to try.
 Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen::Index count, double shift,
-                                     Eigen::Index dense_limit, std::string* how = nullptr);
+                                     Eigen::Index dense_limit, std::string* how = nullptr,
+                                     const std::string& what = "the closed loop");
 Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
-                                     Eigen::Index dense_limit, std::string* how = nullptr);
+                                     Eigen::Index dense_limit, std::string* how = nullptr,
+                                     const std::string& what = "the closed loop");
 
 /// max |λ| of the sparse A: the largest-magnitude Ritz values of Arnoldi on A (Spectra, matrix–
 /// vector products only, relative residual 1e-4), dense below 64 states. NaN when Arnoldi does not
