@@ -6,7 +6,7 @@
 # ---- built-in plugins: one PDEODE_PLUGIN_CONFORMANCE line per configuration -------------------
 # Through the same CMake function an out-of-tree plugin uses (cmake/PdeodePlugin.cmake).
 pdeode_add_conformance_test(NAME builtin_conformance_test SOURCES builtin_conformance_test.cpp
-                            PLUGINS diffusion transport damped_wave heat_two_port heat_rod)
+                            PLUGINS diffusion transport damped_wave heat_two_port heat_rod beam)
 
 # ---- the out-of-tree example plugin ------------------------------------------------------------
 set(PDEODE_EXTERNAL_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/external_build)
@@ -135,7 +135,7 @@ set(each_resolutions_damped_wave -N 50 -N 100 -N 200)
 # The plate at N = 6, 12, 24 (up to 625 states) rather than 8, 16, 32: the same orders, a quarter
 # of the time in the dense spectra.
 set(each_resolutions_heat_plate -N 6 -N 12 -N 24)
-foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port heat_plate heat_rod)
+foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port heat_plate heat_rod beam)
   add_test(NAME conformance.each.${plugin}
     COMMAND $<TARGET_FILE:pdeode_cli> plugin-check ${plugin} --each ${each_resolutions_${plugin}})
   set_tests_properties(conformance.each.${plugin} PROPERTIES
@@ -177,4 +177,17 @@ foreach(mistake none sign_off_default ill_posed abscissa_twice eigenvalue_typo c
             --set mistake=${mistake} ${planted_${mistake}_args} -N 25 -N 50 -N 100)
   set_tests_properties(conformance.planted.${mistake} PROPERTIES
     PASS_REGULAR_EXPRESSION "${planted_${mistake}_expect}" TIMEOUT 120)
+endforeach()
+
+# ---- the beam's designs at the resolutions a stiff operator used to break (docs/writing-a-plugin.md):
+# the appendage at N = 100, 200, 400 and the fluttering beam, whose pair is moved, at 100, 200.
+foreach(case IN ITEMS appendage:100 appendage:200 appendage:400 flutter:100 flutter:200)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 scenario)
+  list(GET parts 1 resolution)
+  add_test(NAME conformance.beam_${scenario}.N${resolution}
+    COMMAND $<TARGET_FILE:pdeode_cli> design ${PROJECT_SOURCE_DIR}/scenarios/beam_${scenario}.yaml
+            --set pde.resolution=${resolution} --strict)
+  set_tests_properties(conformance.beam_${scenario}.N${resolution} PROPERTIES
+    PASS_REGULAR_EXPRESSION "verification: ok" TIMEOUT 120)
 endforeach()

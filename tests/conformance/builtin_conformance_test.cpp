@@ -103,3 +103,9 @@ PDEODE_PLUGIN_CONFORMANCE(HeatRodUnstableMode, "heat_rod",
                           {{"right", "neumann"}, {"r", "0.3"}, {"a", "1+x"}, {"flux_input", "right"},
                            {"inputs", "1"}, {"input1_from", "0.2"}, {"input1_to", "0.7"},
                            {"output1_from", "0.5"}, {"output1_to", "0.9"}});
+
+// The Kelvin-Voigt cantilever (fourth order, A_h ∝ h⁻⁴): the defaults, a fluttering beam whose first
+// pair is unstable (d < 0: the residue and the discrete projection of the pair), the velocity output.
+PDEODE_PLUGIN_CONFORMANCE(BeamDefaults, "beam", {});
+PDEODE_PLUGIN_CONFORMANCE(BeamFlutter, "beam", {{"damping", "-0.5"}});
+PDEODE_PLUGIN_CONFORMANCE(BeamVelocity, "beam", {{"output", "velocity"}, {"kelvin_voigt", "0.05"}, {"stiffness", "2"}});

@@ -161,7 +161,7 @@ set(pdeode ${prefix}/${BINDIR}/pdeode)
 
 # ---- 3. the installed host finds the built-in plugins inside the prefix ------------------------
 run_step("pdeode plugins" ${pdeode} plugins)
-foreach(plugin diffusion transport damped_wave heat_two_port heat_rod)
+foreach(plugin diffusion transport damped_wave heat_two_port heat_rod beam)
   if(NOT output MATCHES "(^|\n)${plugin} +[^ ]+ +${prefix_pattern}/${LIBDIR}/pdeode/plugins/${plugin}\\.so")
     fail("'pdeode plugins' does not list ${plugin} from ${real_prefix}/${LIBDIR}/pdeode/plugins:\n"
          "${output}")

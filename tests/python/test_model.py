@@ -31,7 +31,7 @@ def discrete_transfer(system, s):
 
 def test_plugins_lists_the_built_in_ones():
     found = {p.name: p for p in pdeode.plugins()}
-    for name in ("diffusion", "transport", "damped_wave", "heat_two_port", "heat_rod"):
+    for name in ("diffusion", "transport", "damped_wave", "heat_two_port", "heat_rod", "beam"):
         assert name in found, name
         assert os.path.isfile(found[name].file)
         assert found[name].version

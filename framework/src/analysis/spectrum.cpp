@@ -75,22 +75,34 @@ Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen
   }
   const Eigen::Index nev = std::max<Eigen::Index>(1, std::min(count, n - 2));
   const Eigen::Index ncv = std::min(n, std::max<Eigen::Index>(2 * nev + 1, 30));
+  // The later attempts also accept a Ritz residual of 1e-8 instead of 1e-10: the solves with
+  // A − σI of a stiff operator (‖A‖ ∝ N⁴) carry ε cond(A − σI) and cannot reach 1e-10; an
+  // eigenvalue to 1e-8 |λ − σ| is ample for the verification (tolerance 2e-2).
+  // Second, half as many eigenvalues: the count-th nearest may sit in the accumulating cluster
+  // (hundreds of a beam's overdamped grid modes near −1/β), where no Krylov space separates it;
+  // the verification looks for a promised eigenvalue the list lacks with a shift of its own.
   struct Attempt {
     double shift;
-    Eigen::Index ncv;
+    Eigen::Index nev, ncv;
+    double tolerance;
   };
   const double moved = shift + 10.0 * std::max(1.0, std::abs(shift));
-  const std::vector<Attempt> attempts{{shift, ncv}, {shift, std::min(n, 2 * ncv)}, {moved, std::min(n, 2 * ncv)}};
+  const Eigen::Index wider = std::min(n, 2 * ncv);
+  const Eigen::Index fewer = std::max<Eigen::Index>(1, nev / 2);
+  const std::vector<Attempt> attempts{{shift, nev, ncv, 1e-10},
+                                      {shift, fewer, std::min(n, std::max<Eigen::Index>(2 * fewer + 1, 30)), 1e-8},
+                                      {shift, nev, wider, 1e-8},
+                                      {moved, nev, wider, 1e-8}};
   std::string tried;
   for (const auto& attempt : attempts) {
     try {
       ShiftInvert op(a);
-      Spectra::GenEigsRealShiftSolver<ShiftInvert> solver(op, nev, attempt.ncv, attempt.shift);
+      Spectra::GenEigsRealShiftSolver<ShiftInvert> solver(op, attempt.nev, attempt.ncv, attempt.shift);
       solver.init();
-      solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10);
+      solver.compute(Spectra::SortRule::LargestMagn, &attempt == &attempts.front() ? 1000 : 300, attempt.tolerance);
       if (solver.info() == Spectra::CompInfo::Successful) {
         if (how != nullptr) {
-          *how = fmt::format("shift-invert Arnoldi: the {} eigenvalues nearest to {:g} of {}{}", nev, attempt.shift, n,
+          *how = fmt::format("shift-invert Arnoldi: the {} eigenvalues nearest to {:g} of {}{}", attempt.nev, attempt.shift, n,
                              a.rank() > 0 ? fmt::format(" (a rank-{} part by Woodbury)", a.rank()) : "");
         }
         return solver.eigenvalues();
@@ -98,7 +110,8 @@ Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen
     } catch (const std::invalid_argument& error) {
       tried += fmt::format(" ({})", error.what());
     }
-    tried += fmt::format("{}shift {:g} with {} Krylov vectors", tried.empty() ? "" : "; ", attempt.shift, attempt.ncv);
+    tried += fmt::format("{}{} eigenvalues at shift {:g} with {} Krylov vectors to {:g}", tried.empty() ? "" : "; ",
+                         attempt.nev, attempt.shift, attempt.ncv, attempt.tolerance);
   }
   const Eigen::Index dense_fallback = 4 * dense_limit;
   if (n <= dense_fallback) {

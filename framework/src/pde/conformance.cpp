@@ -224,11 +224,25 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     }
   });
 
-  // 3 and 5 need the spectrum of A_h; dense, which is fine at conformance resolutions.
+  // 3 and 5 need the spectrum of A_h; dense, which is fine at conformance resolutions. It is
+  // computed for Lᵀ A_h L⁻ᵀ with W = L Lᵀ (the Gram matrix): the same eigenvalues, but in the state
+  // space's own norm, where a plugin's operator is (close to) normal, so the dense solver's error
+  // is ε ‖A_h‖_W instead of that times the eigenvector condition in the Euclidean norm (10⁴ for a
+  // beam at N = 200, whose velocity and H² displacement scale apart).
   std::vector<Eigen::VectorXcd> spectra;
+  double a_norm = 0.0;  // ‖·‖₁ of the finest matrix whose spectrum was computed
   for (const auto& system : systems) {
     try {
-      spectra.push_back(numerics::DenseEigenvalues(Eigen::MatrixXd(system.A)));
+      Eigen::MatrixXd a = Eigen::MatrixXd(system.A);
+      const Eigen::LLT<Eigen::MatrixXd> cholesky{Eigen::MatrixXd(system.gram)};
+      if (cholesky.info() == Eigen::Success) {
+        const Eigen::MatrixXd lower = cholesky.matrixL();
+        // Lᵀ A L⁻ᵀ = (L⁻¹ (Lᵀ A)ᵀ)ᵀ … written with triangular solves.
+        const Eigen::MatrixXd left = lower.transpose() * a;
+        a = lower.triangularView<Eigen::Lower>().solve(left.transpose()).transpose();
+      }
+      a_norm = a.cwiseAbs().colwise().sum().maxCoeff();
+      spectra.push_back(numerics::DenseEigenvalues(a));
     } catch (const Error& error) {
       Fail(&report, fmt::format("spectrum of A_h ({} states): {}", system.A.rows(), error.what()));
       return report;
@@ -251,7 +265,6 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   // stable QR; the plugins' A_h are similar to symmetric or close to it): below ten times that,
   // or 1e-12 relative to |λ|, the error counts as round-off. The floor does not grow faster than
   // the round-off itself, so a stiff operator (‖A_h‖ ∝ N⁴) cannot hide an error of its scheme.
-  const double a_norm = Eigen::MatrixXd(systems.back().A).cwiseAbs().colwise().sum().maxCoeff();
   const double round_off = 10.0 * std::numeric_limits<double>::epsilon() * a_norm;
   double leading_error = 0.0;  // discrete error of the known eigenvalue nearest the axis
   double leading_real = -std::numeric_limits<double>::infinity();

@@ -91,9 +91,17 @@ void DiscreteModeVectors(const SparseMatrix& a, Complex lambda, Eigen::VectorXcd
     l = y.normalized();
     const Complex overlap = l.transpose() * r;
     if (std::abs(overlap) < 1e-12) break;
+    const Complex previous = estimate;
     estimate = Complex(l.transpose() * (a * r)) / overlap;
     residual = (a * r - estimate * r).norm();
-    if (residual <= 1e-13 * std::max(1.0, a_norm)) break;
+    // Done when the residual is at the rounding of A_h, or small and the eigenvalue settled: for a
+    // stiff operator (‖A_h‖ ∝ N⁴) a residual of 1e-13 ‖A_h‖ alone leaves the eigenvector, and so the
+    // mode's projection, far less accurate than the eigenvalue (1e-5 at N = 200 for a beam).
+    const bool settled = std::abs(estimate - previous) <= 1e-14 * std::max(1.0, std::abs(estimate));
+    if (residual <= 8.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, a_norm) ||
+        (residual <= 1e-13 * std::max(1.0, a_norm) && settled && iteration >= kFixedShiftIterations)) {
+      break;
+    }
     if (iteration + 1 >= kFixedShiftIterations) sigma = estimate;
   }
   const Complex scale = l.transpose() * r;

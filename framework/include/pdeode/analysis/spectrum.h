@@ -24,8 +24,10 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
 /// shift-invert Arnoldi (Spectra; A − shift·I solved by numerics::ShiftedLowRankSolver: a sparse
 /// LU of its sparse part and Woodbury for a low-rank part); with `shift` right of every
 /// eigenvalue that matters, these are the rightmost ones. `how` receives a one-line account.
-/// A spectrum that accumulates near the shift (a Kelvin–Voigt beam's at −1/β) can stall Arnoldi:
-/// it is retried with twice the Krylov space, then with the shift moved right by 10 max(1, |shift|)
+/// A spectrum that accumulates near the shift (a Kelvin–Voigt beam's at −1/β) or a stiff operator
+/// can stall Arnoldi: it is retried for half as many eigenvalues (the last of them may sit in the
+/// cluster) and a Ritz tolerance of 1e-8, with twice the Krylov space, then with the shift moved
+/// right by 10 max(1, |shift|)
 /// (still right of the spectrum: its nearest eigenvalues are still the rightmost), then densely
 /// up to 4 `dense_limit` states. `what` names the matrix in messages.
 /// @throws NumericalError when the factorization or every attempt fails, naming `what`, the
