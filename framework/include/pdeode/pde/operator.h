@@ -131,7 +131,9 @@ struct DiscreteSystem {
   /// files store 2-D profiles as n_y × n_x arrays on these axes.
   std::vector<Eigen::VectorXd> grid;
   /// n × n, symmetric positive definite: ⟨z_h, v_h⟩ = z_hᵀ W v_h, the discrete state-space inner
-  /// product (L², or energy H¹ × L² for the wave). The run files' state norms use it.
+  /// product (L², or energy H¹ × L² for the wave). plugin-check computes σ(A_h) in this norm
+  /// (Lᵀ A_h L⁻ᵀ, W = L Lᵀ), where the dense eigensolver's round-off is ε ‖A_h‖_W, and the
+  /// contract checks that it is symmetric positive definite.
   SparseMatrix gram;
   std::vector<ProfileMap> profiles;
   int state_size() const { return static_cast<int>(A.rows()); }
@@ -149,7 +151,8 @@ class __attribute__((visibility("default"))) PdeModel {
   /// G(s) = C_Λ (sI − A)^{-1} B + D, a q × m matrix, for s ∈ ρ(A). Includes the unstable modes.
   virtual Eigen::MatrixXcd TransferFunction(Complex s) const = 0;
 
-  /// dG/ds where the plugin has it in closed form; empty matrix otherwise. plugin-check
+  /// dG/ds where the plugin has it in closed form; empty matrix otherwise. No design uses it
+  /// (the designs need G only); plugin-check
   /// compares it with a central difference of TransferFunction.
   virtual Eigen::MatrixXcd TransferFunctionDerivative(Complex /*s*/) const { return {}; }
 
