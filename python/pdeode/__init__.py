@@ -349,6 +349,13 @@ class Model:
             raise InputError(f"eigenvalues: count {count!r}: expected an integer in [0, 100000]")
         return _pdeode._known_eigenvalues(self._handle, checked)
 
+    def unstable_modes(self):
+        """The eigenvalues with Re >= 0 that the framework moves into the ODE, as a list of dicts:
+        `eigenvalue` (complex; for a pair, the one with Im > 0, its conjugate implied), `pair`,
+        `output_coupling` C phi (q complex entries), `input_coupling` <B, psi> (m complex
+        entries; their product is the residue of G at the eigenvalue) and `description`."""
+        return _pdeode._unstable_modes(self._handle)
+
     def discretize(self, resolution=None):
         """The discrete view at `resolution` (default: the plugin's)."""
         if resolution is None:

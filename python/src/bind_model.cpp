@@ -124,6 +124,28 @@ void BindModel(py::module_& module) {
       py::arg("model"), py::arg("count"));
 
   module.def(
+      "_unstable_modes",
+      [](const ModelHandle& handle) {
+        std::vector<UnstableMode> modes;
+        {
+          const FrameworkCall call;
+          modes = handle.model->UnstableModes();
+        }
+        py::list out;
+        for (const auto& mode : modes) {
+          py::dict entry;
+          entry["eigenvalue"] = mode.lambda();
+          entry["pair"] = mode.pair();
+          entry["output_coupling"] = Eigen::VectorXcd(mode.OutputCoupling());
+          entry["input_coupling"] = Eigen::RowVectorXcd(mode.InputCoupling());
+          entry["description"] = mode.description;
+          out.append(entry);
+        }
+        return out;
+      },
+      py::arg("model"));
+
+  module.def(
       "_discretize",
       [](const ModelHandle& handle, long long resolution) {
         // The bound of a scenario's pde.resolution (scenario/scenario.cpp).

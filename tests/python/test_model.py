@@ -85,3 +85,23 @@ def test_model_errors_are_input_errors():
     for bad in (1, 0, -5, 2.5, 10**8):
         with pytest.raises(pdeode.InputError, match="resolution"):
             rod.discretize(bad)
+
+
+def test_unstable_modes_carry_the_residue_of_g():
+    # Example 5.1's rod: lambda = 0 with C phi <B, psi> = 1 (the residue of 1/(sqrt(s) sinh sqrt(s)) at 0).
+    rod = pdeode.model("diffusion")
+    modes = rod.unstable_modes()
+    assert len(modes) == 1 and not modes[0]["pair"]
+    assert modes[0]["eigenvalue"] == 0
+    residue = modes[0]["output_coupling"][0] * modes[0]["input_coupling"][0]
+    assert abs(residue - 1.0) < 1e-12
+    # A fluttering beam's pair: C phi <B, psi> against a contour integral of G around it.
+    beam = pdeode.model("beam", damping=-0.5)
+    (pair,) = beam.unstable_modes()
+    assert pair["pair"] and pair["eigenvalue"].real > 0
+    lam = pair["eigenvalue"]
+    circle = lam + 0.05 * np.exp(2j * np.pi * (np.arange(256) + 0.5) / 256)
+    contour = np.mean([complex(beam.transfer_function(s)[0, 0]) * (s - lam) for s in circle])
+    claimed = complex(pair["output_coupling"][0] * pair["input_coupling"][0])
+    assert abs(contour - claimed) < 1e-10 * abs(claimed)
+    assert pdeode.model("heat_two_port", reaction=-1).unstable_modes() == []
