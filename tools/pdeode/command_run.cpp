@@ -91,7 +91,10 @@ void PrintDecayMetrics(const Scenario& scenario, const simulation::RunResult& re
 /// A regulating run's metrics of e = y_reg - r (simulation/metrics.h).
 void PrintRegulationMetrics(const simulation::RegulationMetrics& r, const simulation::RunMetrics& m) {
   std::printf("%-28s %.6g -> %.6g (peak %.6g)\n", "|e| at t = 0 -> t_end", m.initial_norm, m.final_norm, r.peak_error);
-  std::printf("%-28s %.6g\n", "steady-state |e|", r.steady_state_error);
+  // The window is the last period of the slowest sinusoid (at most the second half of the run):
+  // a run shorter than a few periods still holds its transient there, which the window shows.
+  std::printf("%-28s %.6g (max over t >= %.4g)\n", "steady-state |e|", r.steady_state_error,
+              r.steady_from);
   std::printf("%-28s %.6g\n", "decay rate, spectrum", m.decay_rate_spectrum);
   if (std::isnan(r.envelope_decay_rate)) {
     std::printf("%-28s n/a (fewer than 4 windows of |e| above the integration floor after its peak)\n",

@@ -136,6 +136,7 @@ RegulationMetrics RegulationMetricsAccumulator::Result() const {
     }
   }
   result.steady_state_error = steady;
+  result.steady_from = t_end - window;
   FitEnvelope(&result);
   const double threshold = 0.01 * result.peak_error;
   if (std::isfinite(result.peak_error) && result.peak_error > 0.0 && history_.back().second < threshold) {

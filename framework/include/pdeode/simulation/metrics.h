@@ -77,6 +77,8 @@ struct RegulationMetrics {
   /// The simulated loop's largest relative |T(i ω_k)| (analysis/regulation_check.h): set by the run.
   double transfer{RunMetrics::kNaN};
   double fit_start{RunMetrics::kNaN}, fit_end{RunMetrics::kNaN};
+  /// The window of steady_state_error: [steady_from, t_end].
+  double steady_from{RunMetrics::kNaN};
 };
 
 class RegulationMetricsAccumulator {
