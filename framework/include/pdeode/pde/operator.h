@@ -158,6 +158,9 @@ class __attribute__((visibility("default"))) PdeModel {
 
   /// The first `count` eigenvalues of A in order of decreasing real part, those with Re ≥ 0
   /// (the unstable modes) included; empty if unknown. plugin-check compares them with σ(A_h).
+  /// Where the spectrum accumulates (a Kelvin–Voigt beam's at −1/β), return only the eigenvalues
+  /// right of a line to whose right the list is complete (the beam: Re λ > −1/(2β)), fewer than
+  /// `count` if need be: every returned eigenvalue must be the one of σ(A) it claims to be.
   virtual std::vector<Complex> KnownEigenvalues(int /*count*/) const { return {}; }
 
   /// Eigenvalues with Re ≥ 0, with coupling data (empty when A is exponentially stable).
