@@ -73,11 +73,15 @@ class BeamModel final : public pdeode::PdeModel {
  public:
   BeamModel(double length, double stiffness, double beta, double damping, Output output)
       : length_(length), ei_(stiffness), beta_(beta), d_(damping), output_(output) {
-    PDEODE_THROW_UNLESS(std::isfinite(length_) && length_ > 0.0 && length_ < 1e4, "beam: length must be in (0, 1e4), got {}", length_);
-    PDEODE_THROW_UNLESS(std::isfinite(ei_) && ei_ > 0.0 && ei_ < 1e9, "beam: stiffness EI must be in (0, 1e9), got {}", ei_);
-    PDEODE_THROW_UNLESS(std::isfinite(beta_) && beta_ > 0.0 && beta_ < 1e3,
-                        "beam: kelvin_voigt beta must be in (0, 1e3), got {} (without it every mode of a d < 0 beam grows "
-                        "and none decays faster than d/2)", beta_);
+    // The schema's ranges, again for a model built from a configuration directly.
+    PDEODE_THROW_UNLESS(std::isfinite(length_) && length_ >= 1e-2 && length_ <= 1e2,
+                        "beam: length must be in [0.01, 100] m, got {}", length_);
+    PDEODE_THROW_UNLESS(std::isfinite(ei_) && ei_ >= 1e-3 && ei_ <= 1e3, "beam: stiffness EI must be in [1e-3, 1e3], got {}",
+                        ei_);
+    PDEODE_THROW_UNLESS(std::isfinite(beta_) && beta_ > 0.0 && beta_ <= 1.0,
+                        "beam: kelvin_voigt beta must be in (0, 1], got {} (beta = 0 leaves a d < 0 beam with every mode "
+                        "growing)", beta_);
+    PDEODE_THROW_UNLESS(std::isfinite(d_) && std::abs(d_) <= 20.0, "beam: damping d must be in [-20, 20], got {}", d_);
     BuildSpectrum();
   }
 
@@ -255,10 +259,13 @@ class BeamModel final : public pdeode::PdeModel {
 class BeamPlugin final : public pdeode::PdePlugin {
  public:
   BeamPlugin() {
-    schema_.AddReal("length", 1.0, "m", "beam length l", pdeode::Range::AboveUpTo(0.0, 1e4));
-    schema_.AddReal("stiffness", 1.0, "N m^2", "bending stiffness EI per unit mass", pdeode::Range::AboveUpTo(0.0, 1e9));
-    schema_.AddReal("kelvin_voigt", 0.01, "s", "beta in EI (w + beta w_t)_xxxx (> 0)", pdeode::Range::AboveUpTo(0.0, 1e3));
-    schema_.AddReal("damping", 0.1, "1/s", "d in w_tt + d w_t: either sign (d < 0: flutter)", pdeode::Range::Between(-100.0, 100.0));
+    // Ranges where the exact view and the h⁻⁴ discrete view stay within double precision at the
+    // resolutions plugin-check uses (a beam of 1e-6 m has ‖A_h‖ ≈ 1e40; d = −100 makes eigenvector
+    // couplings that stop converging at their rounding, 1e-6).
+    schema_.AddReal("length", 1.0, "m", "beam length l", pdeode::Range::Between(1e-2, 1e2));
+    schema_.AddReal("stiffness", 1.0, "N m^2", "bending stiffness EI per unit mass", pdeode::Range::Between(1e-3, 1e3));
+    schema_.AddReal("kelvin_voigt", 0.01, "s", "beta in EI (w + beta w_t)_xxxx (> 0)", pdeode::Range::AboveUpTo(0.0, 1.0));
+    schema_.AddReal("damping", 0.1, "1/s", "d in w_tt + d w_t: either sign (d < 0: flutter)", pdeode::Range::Between(-20.0, 20.0));
     schema_.AddChoice("output", "displacement", {"displacement", "velocity"}, "the tip displacement w(l) or velocity w_t(l)");
   }
   std::string Description() const override {

@@ -224,10 +224,13 @@ HeatRodModel::HeatRodModel(HeatRodConfig config)
     ++resolved;
   }
   modes_.resize(resolved);
+  double shortest = length;
+  for (std::size_t k = 0; k + 1 < cuts_.size(); ++k) shortest = std::min(shortest, cuts_[k + 1] - cuts_[k]);
   PDEODE_THROW_UNLESS(!modes_.empty() && modes_.back().eigenvalue < 0.0,
-                      "heat_rod: the leading eigenvalues of ({}) do not converge under collocation; "
-                      "is a = '{}' smooth on [0, {:g}]?",
-                      config_.key_path, config_.a, length);
+                      "heat_rod: {}: the leading eigenvalues do not converge under collocation: the interval ends cut "
+                      "the rod into pieces down to {:.3g} m (at least 1e-4 of the rod works), or a = '{}' or r = '{}' "
+                      "varies too fast on a piece",
+                      config_.key_path, shortest, config_.a, config_.r);
 }
 
 double HeatRodModel::A(double x) const {

@@ -82,6 +82,75 @@ bool SolveRefined(const numerics::ShiftedLowRankSolver& solver, const numerics::
   return true;
 }
 
+/// The same solve by GMRES right-preconditioned with the shifted solver, where the stationary
+/// refinement stalls: the loop's gain terms (B_h K, with ‖B_h‖ ∝ 1/h) make the Woodbury solve of
+/// M − σ I lose digits as N grows (a contraction above 1/2 at N = 2000), which a Krylov method
+/// on the preconditioned operator −M P still resolves. Restarted every 40 steps, at most 400.
+bool SolveGmres(const numerics::ShiftedLowRankSolver& solver, const numerics::SparsePlusLowRank& m, double norm,
+                const Eigen::MatrixXd& b, Eigen::MatrixXd* x_re, Eigen::MatrixXd* x_im) {
+  const Eigen::Index n = b.rows(), size = 2 * n;
+  constexpr int kRestart = 40, kMaxSteps = 400;
+  // y ↦ −M P y
+  const auto op = [&](const Eigen::VectorXd& y, Eigen::VectorXd* out) {
+    Eigen::VectorXd p = y;
+    solver.Solve(p.data());
+    out->resize(size);
+    m.Apply(p.data(), out->data());
+    *out = -*out;
+  };
+  for (Eigen::Index j = 0; j < b.cols(); ++j) {
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
+    rhs.head(n) = b.col(j);
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(size), x = Eigen::VectorXd::Zero(size);
+    bool converged = false;
+    for (int steps = 0; steps < kMaxSteps && !converged;) {
+      Eigen::VectorXd r(size), ay(size);
+      op(y, &ay);
+      r = rhs - ay;
+      const double beta = r.norm();
+      x = y;
+      solver.Solve(x.data());
+      if (!(beta > 1e-13 * (rhs.norm() + norm * x.norm()))) {
+        converged = true;
+        break;
+      }
+      Eigen::MatrixXd basis(size, kRestart + 1);
+      Eigen::MatrixXd hessenberg = Eigen::MatrixXd::Zero(kRestart + 1, kRestart);
+      basis.col(0) = r / beta;
+      int k = 0;
+      for (; k < kRestart && steps < kMaxSteps; ++k, ++steps) {
+        Eigen::VectorXd w(size);
+        op(basis.col(k), &w);
+        for (int i = 0; i <= k; ++i) {  // modified Gram–Schmidt
+          hessenberg(i, k) = basis.col(i).dot(w);
+          w -= hessenberg(i, k) * basis.col(i);
+        }
+        hessenberg(k + 1, k) = w.norm();
+        if (!(hessenberg(k + 1, k) > 0.0)) {
+          ++k;
+          break;
+        }
+        basis.col(k + 1) = w / hessenberg(k + 1, k);
+      }
+      // min ‖β e1 − H c‖ by a QR least-squares solve.
+      Eigen::VectorXd target = Eigen::VectorXd::Zero(k + 1);
+      target(0) = beta;
+      const Eigen::VectorXd c = hessenberg.topLeftCorner(k + 1, k).colPivHouseholderQr().solve(target);
+      y += basis.leftCols(k) * c;
+    }
+    if (!converged) {
+      Eigen::VectorXd ay(size);
+      op(y, &ay);
+      x = y;
+      solver.Solve(x.data());
+      if (!((rhs - ay).norm() <= 1e-12 * (rhs.norm() + norm * x.norm()))) return false;
+    }
+    x_re->col(j) = x.head(n);
+    x_im->col(j) = x.tail(n);
+  }
+  return true;
+}
+
 }  // namespace
 
 std::vector<RegulationTransfer> RegulationTransfers(const simulation::ClosedLoop& loop) {
@@ -111,7 +180,8 @@ std::vector<RegulationTransfer> RegulationTransfers(const simulation::ClosedLoop
       } catch (const NumericalError&) {
         continue;
       }
-      solved = SolveRefined(solver, real_form, norm, b, &x_re, &x_im);
+      solved = SolveRefined(solver, real_form, norm, b, &x_re, &x_im) ||
+               SolveGmres(solver, real_form, norm, b, &x_re, &x_im);
       if (solved) break;
     }
     if (!solved) {

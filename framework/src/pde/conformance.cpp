@@ -115,9 +115,14 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   report.plugin = plugin_name;
   report.order_slack = options.order_slack;
   report.resolutions = options.resolutions;
-  for (int resolution : report.resolutions) {
-    PDEODE_THROW_UNLESS(resolution >= 2, "plugin-check: resolution {} is below 2", resolution);
+  for (std::size_t i = 0; i < report.resolutions.size(); ++i) {
+    PDEODE_THROW_UNLESS(report.resolutions[i] >= 2, "plugin-check: resolution {} is below 2", report.resolutions[i]);
+    PDEODE_THROW_UNLESS(i == 0 || report.resolutions[i] > report.resolutions[i - 1],
+                        "plugin-check: -N {} after -N {}: the resolutions must increase (an order needs two of them)",
+                        report.resolutions[i], report.resolutions[i - 1]);
   }
+  PDEODE_THROW_UNLESS(report.resolutions.empty() || report.resolutions.size() >= 2,
+                      "plugin-check: one resolution (-N {}); an observed order needs at least two", report.resolutions.front());
   ModelInfo info;
   try {
     info = model.Info();
@@ -231,6 +236,13 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   // beam at N = 200, whose velocity and H² displacement scale apart).
   std::vector<Eigen::VectorXcd> spectra;
   double a_norm = 0.0;  // ‖·‖₁ of the finest matrix whose spectrum was computed
+  // Dense spectra cost O(n³): 4 s at 2,000 states, hours at 40,000.
+  constexpr Eigen::Index kMaxDenseStates = 4000;
+  if (!systems.empty() && systems.back().A.rows() > kMaxDenseStates) {
+    throw InputError(fmt::format("plugin-check: N = {} gives {} states; the check computes dense spectra, at most {} "
+                                 "states (choose smaller -N)", report.resolutions.back(), systems.back().A.rows(),
+                                 kMaxDenseStates));
+  }
   for (const auto& system : systems) {
     try {
       Eigen::MatrixXd a = Eigen::MatrixXd(system.A);

@@ -324,10 +324,11 @@ DesignPde::DesignPde(const PdeModel& model, Role role, int resolution, const Pde
       // The pair's real form needs yᵀ r̄ = 0 (λ_h ≠ λ̄_h), which the computed vectors meet only to
       // their accuracy: about the residual over the gap 2|Im λ_h|, i.e. ε ‖A_h‖ / |Im λ_h| for a
       // stiff operator (1e-7 for a beam whose ‖A_h‖ grows like N⁴). A small ε = yᵀ r̄ is such an
-      // error and is removed exactly, y ← (y − ε ȳ)/(1 − |ε|²) (then yᵀ r = 1, yᵀ r̄ = 0); a large one
-      // means the discrete pair is nearly real or double, and no projection is well conditioned.
+      // error and is removed exactly, y ← (y − ε ȳ)/(1 − |ε|²) (then yᵀ r = 1, yᵀ r̄ = 0), up to 1e-2
+      // (a beam at N = 3000 reaches 7.5e-4); beyond, the discrete pair is nearly real or double,
+      // and no projection is well conditioned.
       const Complex epsilon = left.transpose() * right.conjugate();
-      if (!(std::abs(epsilon) < 1e-4) || !(std::abs(lambda_h.imag()) > 1e-6 * std::abs(lambda_h))) {
+      if (!(std::abs(epsilon) < 1e-2) || !(std::abs(lambda_h.imag()) > 1e-6 * std::abs(lambda_h))) {
         throw NumericalError(fmt::format(
             "moving the unstable PDE pair at {} into the ODE: its discrete eigenvalue {} at {} states is "
             "(nearly) real or double (|y^T conj(r)| = {:.1e} for y^T r = 1), so the pair has no "
