@@ -134,7 +134,9 @@ add_dependencies(flawed_plugin_test ${PDEODE_FLAWED_PLUGINS} pdeode_cli)
 set(each_resolutions_damped_wave -N 50 -N 100 -N 200)
 # The plate at N = 6, 12, 24 (up to 625 states) rather than 8, 16, 32: the same orders, a quarter
 # of the time in the dense spectra.
-set(each_resolutions_heat_plate -N 6 -N 12 -N 24)
+# Without the pairs of choice changes: the plate's four edges, two inputs and two outputs make
+# 220 pairs (50 s in release, over 10 minutes under ASan); the 1-D plugins keep them.
+set(each_resolutions_heat_plate -N 6 -N 12 -N 24 --no-pairs)
 foreach(plugin IN ITEMS diffusion transport damped_wave heat_two_port heat_plate heat_rod beam)
   add_test(NAME conformance.each.${plugin}
     COMMAND $<TARGET_FILE:pdeode_cli> plugin-check ${plugin} --each ${each_resolutions_${plugin}})

@@ -83,7 +83,7 @@ struct Configuration {
 /// its default, with the choice changes as fallbacks for a value that only applies with some
 /// choice; one change away from the user's configuration. Parameters the user set stay as set.
 std::vector<Configuration> EachConfiguration(const ParameterSchema& schema,
-                                             const std::vector<std::string>& base) {
+                                             const std::vector<std::string>& base, bool pairs) {
   const auto set_by_user = [&base](const std::string& name) {
     for (const auto& assignment : base) {
       if (assignment.rfind(name + "=", 0) == 0) return true;
@@ -114,7 +114,7 @@ std::vector<Configuration> EachConfiguration(const ParameterSchema& schema,
   }
   // Every pair of changes of two different choices: a branch that only two changes reach (the
   // input at the other end with a flux output there) is exercised too.
-  for (std::size_t i = 0; i < choice_changes.size(); ++i) {
+  for (std::size_t i = 0; pairs && i < choice_changes.size(); ++i) {
     for (std::size_t j = i + 1; j < choice_changes.size(); ++j) {
       if (choice_changes[i].first == choice_changes[j].first) continue;
       configurations.push_back({with({choice_changes[i].second, choice_changes[j].second}), {}});
@@ -160,6 +160,7 @@ CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context) {
     std::vector<std::string> assignments;
     std::vector<int> resolutions;
     bool each{false};
+    bool no_pairs{false};
     bool json{false};
   };
   auto options = std::make_shared<Options>();
@@ -177,6 +178,9 @@ CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context) {
                     "also check every choice value, every pair of changes of two choices, and each "
                     "real or integer parameter off its default, with its sign changed and at the ends "
                     "of its range (from the --set configuration)");
+  command->add_flag("--no-pairs", options->no_pairs,
+                    "with --each, leave out the pairs of choice changes (a plugin with many choices, "
+                    "e.g. heat_plate's 282 configurations, checks in a fifth of the time)");
   command->add_flag("--json", options->json, "print the report as JSON (one object per line with --each)");
   return [&context, options]() {
     ConformanceOptions conformance;
@@ -189,7 +193,8 @@ CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context) {
 
     std::vector<Configuration> configurations{{options->assignments, {}}};
     if (options->each) {
-      configurations = EachConfiguration(context.Registry().Get(options->plugin).Schema(), options->assignments);
+      configurations = EachConfiguration(context.Registry().Get(options->plugin).Schema(), options->assignments,
+                                         !options->no_pairs);
     }
     int passed = 0, failed = 0, unsupported = 0;
     std::string contract_error;
