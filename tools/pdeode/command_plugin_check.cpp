@@ -33,13 +33,17 @@ std::map<std::string, RawParameter> ParseAssignments(const std::vector<std::stri
 namespace {
 
 /// A value of a real parameter away from its default and inside its range: 1.5 times the
-/// default (0.5 for a zero default), pulled halfway back toward the default at a bound.
+/// default (0.5 for a zero default), pulled halfway back toward the default at a bound; for a
+/// default on its upper bound (a sensor at the tip, 1 in (0, 1]), the default over 1.5.
 double OffDefault(const ParameterSpec& spec, double value) {
-  double candidate = value != 0.0 ? 1.5 * value : 0.5;
-  if (spec.maximum && candidate > *spec.maximum) candidate = 0.5 * (value + *spec.maximum);
-  const bool below = spec.minimum && (spec.minimum_exclusive ? candidate <= *spec.minimum : candidate < *spec.minimum);
-  if (below) candidate = 0.5 * (value + *spec.minimum);
-  return candidate;
+  const auto pulled_in = [&](double candidate) {
+    if (spec.maximum && candidate > *spec.maximum) candidate = 0.5 * (value + *spec.maximum);
+    const bool below = spec.minimum && (spec.minimum_exclusive ? candidate <= *spec.minimum : candidate < *spec.minimum);
+    if (below) candidate = 0.5 * (value + *spec.minimum);
+    return candidate;
+  };
+  const double candidate = pulled_in(value != 0.0 ? 1.5 * value : 0.5);
+  return candidate != value ? candidate : pulled_in(value != 0.0 ? value / 1.5 : -0.5);
 }
 
 /// Whether `value` is inside the spec's range.

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <Eigen/SparseLU>
 #include <fmt/format.h>
 
@@ -20,6 +21,27 @@
 namespace pdeode {
 
 namespace {
+
+// The largest eigenvalue condition number that may excuse a discrete eigenvalue error as round-off.
+constexpr double kMaxEigenvalueCondition = 1e3;
+
+// ‖x‖ ‖y‖ / |yᴴ x| for the right and left eigenvectors of `a` at its eigenvalue `mu`, by two steps
+// of inverse iteration each from a shift just off mu (the dense LU of a − σI).
+double EigenvalueCondition(const Eigen::MatrixXd& a, Complex mu) {
+  const Eigen::Index n = a.rows();
+  Eigen::MatrixXcd shifted = a.cast<Complex>();
+  const Complex sigma = mu + 1e-10 * std::max(1.0, std::abs(mu)) * Complex(1.0, 0.5);
+  shifted.diagonal().array() -= sigma;
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(shifted);
+  Eigen::VectorXcd x = Eigen::VectorXcd::Ones(n), y = Eigen::VectorXcd::Ones(n);
+  for (Eigen::Index i = 0; i < n; ++i) x(i) = y(i) = 1.0 + 0.5 * std::sin(0.7 * static_cast<double>(i) + 0.3);
+  for (int step = 0; step < 3; ++step) {
+    x = lu.solve(x).normalized();
+    y = lu.adjoint().solve(y).normalized();
+  }
+  const double overlap = std::abs(Complex(y.adjoint() * x));
+  return overlap > 0.0 && x.allFinite() && y.allFinite() ? 1.0 / overlap : std::numeric_limits<double>::infinity();
+}
 
 constexpr double kExactThreshold = 1e-10;
 
@@ -235,7 +257,8 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   // is ε ‖A_h‖_W instead of that times the eigenvector condition in the Euclidean norm (10⁴ for a
   // beam at N = 200, whose velocity and H² displacement scale apart).
   std::vector<Eigen::VectorXcd> spectra;
-  double a_norm = 0.0;  // ‖·‖₁ of the finest matrix whose spectrum was computed
+  double a_norm = 0.0;    // ‖·‖₁ of the finest matrix whose spectrum was computed
+  Eigen::MatrixXd finest;  // that matrix (in the Gram norm), for eigenvalue condition numbers
   // Dense spectra cost O(n³): 4 s at 2,000 states, hours at 40,000.
   constexpr Eigen::Index kMaxDenseStates = 4000;
   if (!systems.empty() && systems.back().A.rows() > kMaxDenseStates) {
@@ -255,6 +278,7 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
       }
       a_norm = a.cwiseAbs().colwise().sum().maxCoeff();
       spectra.push_back(numerics::DenseEigenvalues(a));
+      finest = std::move(a);
     } catch (const Error& error) {
       Fail(&report, fmt::format("spectrum of A_h ({} states): {}", system.A.rows(), error.what()));
       return report;
@@ -297,9 +321,21 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
       leading_real = lambda.real();
       leading_error = fine;
     }
-    const double exact_threshold = std::max(1e-12 * std::max(1.0, std::abs(lambda)), round_off);
+    double exact_threshold = std::max(1e-12 * std::max(1.0, std::abs(lambda)), round_off);
     check.observed_order = ObservedOrder(check.errors, report.resolutions, exact_threshold);
     check.passed = check.observed_order >= info.declared_order - slack;
+    if (!check.passed && fine <= kMaxEigenvalueCondition * round_off) {
+      // The solver's error is the round-off times the eigenvalue's condition ‖x‖‖y‖/|yᴴx|, which the
+      // Gram norm makes about 1 for most operators but not near a double eigenvalue (a pinned
+      // beam's rigid rotation has 0 and −d, condition 10 at d = 0.1). Capped, so that an
+      // ill-conditioned claim cannot hide a wrong eigenvalue.
+      Eigen::Index where = 0;
+      nearest(spectra.back(), lambda, &where);
+      const double condition = EigenvalueCondition(finest, spectra.back()(where));
+      exact_threshold = std::max(exact_threshold, std::min(condition, kMaxEigenvalueCondition) * round_off);
+      check.observed_order = ObservedOrder(check.errors, report.resolutions, exact_threshold);
+      check.passed = check.observed_order >= info.declared_order - slack;
+    }
     if (!check.passed) {
       const std::size_t last = check.errors.size() - 1;
       Fail(&report, fmt::format(
