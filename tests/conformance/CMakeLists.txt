@@ -182,8 +182,10 @@ foreach(mistake none sign_off_default ill_posed abscissa_twice eigenvalue_typo c
 endforeach()
 
 # ---- the beam's designs at the resolutions a stiff operator used to break (docs/writing-a-plugin.md):
-# the appendage at N = 100, 200, 400 and the fluttering beam, whose pair is moved, at 100, 200.
-foreach(case IN ITEMS appendage:100 appendage:200 appendage:400 flutter:100 flutter:200)
+# the appendage at N = 100, 200, 400, the fluttering beam, whose pair is moved, at 100, 200, and the
+# hinged arm, whose rigid rotation (eigenvalue 0) is moved, at 100, 200, 400.
+foreach(case IN ITEMS appendage:100 appendage:200 appendage:400 flutter:100 flutter:200 hinged:100 hinged:200
+                      hinged:400)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 scenario)
   list(GET parts 1 resolution)

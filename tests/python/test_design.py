@@ -87,8 +87,9 @@ def test_backstepping_design(scenario):
 
 def test_strict_refuses_a_missed_promise(scenario):
     # Repeated poles: the Schur placement is accurate, but a triple pole of a non-normal loop is
-    # ill-conditioned, and the discrete loop's eigenvalues scatter ~2e-2 around it.
-    repeated = {"design.controller.poles": [-1, -1, -1], "design.observer.poles": [-1, -1, -1]}
+    # ill-conditioned: the discretization's O(h^2) splits it by O(h^(2/3)), 5e-2 at N = 50.
+    repeated = {"design.controller.poles": [-1, -1, -1], "design.observer.poles": [-1, -1, -1],
+                "pde.resolution": 50}
     loose = pdeode.design(scenario("natarajan_ex51"), overrides=repeated)
     assert not loose.verification.ok and loose.verification.findings
     with pytest.raises(pdeode.DesignError, match="verification"):

@@ -66,12 +66,50 @@ Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, 
   return DecisiveEigenvalues(numerics::SparsePlusLowRank(a), count, shift, dense_limit, how, what);
 }
 
+GramSimilarity GramSimilarity::For(const SparseMatrix& gram,
+                                   const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks) {
+  GramSimilarity similarity;
+  for (const auto& [offset, size] : blocks) {
+    if (size == gram.rows() && size > 0) similarity.offsets.push_back(offset);
+  }
+  if (similarity.offsets.empty()) return similarity;
+  const Eigen::LLT<Eigen::MatrixXd> cholesky{Eigen::MatrixXd(gram)};
+  if (cholesky.info() != Eigen::Success) return {};
+  similarity.lower = cholesky.matrixL();
+  return similarity;
+}
+
+namespace {
+
+// All eigenvalues of S A S⁻¹ (the blocks' rows times Lᵀ, their columns times L⁻ᵀ).
+Eigen::VectorXcd DenseEigenvaluesIn(const SparseMatrix& a, Eigen::Index max_size, const GramSimilarity& similarity) {
+  if (similarity.empty()) return ClosedLoopEigenvalues(a, max_size);
+  if (a.rows() > max_size) return ClosedLoopEigenvalues(a, max_size);  // its refusal
+  Eigen::MatrixXd m(a);
+  const Eigen::Index nz = similarity.lower.rows();
+  const auto lower = similarity.lower.triangularView<Eigen::Lower>();
+  for (const Eigen::Index offset : similarity.offsets) {
+    PDEODE_DEMAND(offset >= 0 && offset + nz <= m.rows());
+    m.middleRows(offset, nz) = similarity.lower.transpose() * m.middleRows(offset, nz);
+    // X L⁻ᵀ = (L⁻¹ Xᵀ)ᵀ
+    m.middleCols(offset, nz) = lower.solve(m.middleCols(offset, nz).transpose()).transpose();
+  }
+  try {
+    return numerics::DenseEigenvalues(m);
+  } catch (const NumericalError& error) {
+    throw NumericalError(fmt::format("the closed-loop spectrum: {}", error.what()));
+  }
+}
+
+}  // namespace
+
 Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen::Index count, double shift,
-                                     Eigen::Index dense_limit, std::string* how, const std::string& what) {
+                                     Eigen::Index dense_limit, std::string* how, const std::string& what,
+                                     const GramSimilarity& similarity) {
   const Eigen::Index n = a.rows();
   if (n <= dense_limit) {
-    if (how != nullptr) *how = fmt::format("dense: all {} eigenvalues", n);
-    return ClosedLoopEigenvalues(a.Assembled(), dense_limit);
+    if (how != nullptr) *how = fmt::format("dense{}: all {} eigenvalues", similarity.empty() ? "" : " (Gram norm)", n);
+    return DenseEigenvaluesIn(a.Assembled(), dense_limit, similarity);
   }
   const Eigen::Index nev = std::max<Eigen::Index>(1, std::min(count, n - 2));
   const Eigen::Index ncv = std::min(n, std::max<Eigen::Index>(2 * nev + 1, 30));
@@ -115,8 +153,11 @@ Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen
   }
   const Eigen::Index dense_fallback = 4 * dense_limit;
   if (n <= dense_fallback) {
-    if (how != nullptr) *how = fmt::format("dense: all {} eigenvalues (shift-invert Arnoldi did not converge)", n);
-    return ClosedLoopEigenvalues(a.Assembled(), dense_fallback);
+    if (how != nullptr) {
+      *how = fmt::format("dense{}: all {} eigenvalues (shift-invert Arnoldi did not converge)",
+                         similarity.empty() ? "" : " (Gram norm)", n);
+    }
+    return DenseEigenvaluesIn(a.Assembled(), dense_fallback, similarity);
   }
   throw NumericalError(fmt::format(
       "the spectrum of {} ({} states): shift-invert Arnoldi for its {} eigenvalues nearest to {:g} did not converge "

@@ -150,6 +150,17 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
   result.pde_what = promise.pde_what;
   const numerics::SparsePlusLowRank decisive = DecisiveMatrix(loop);
   const Eigen::Index count = static_cast<Eigen::Index>(promise.targets.size()) + 12;
+  // The PDE's blocks (its own and the controller's copy) in the decisive matrix's coordinates.
+  const Eigen::Index first = decisive.rows() == loop.A.rows() ? 0 : loop.controller.offset;
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> pde_blocks;
+  for (const auto& block : loop.blocks) {
+    const bool pde_states = block.name == "z" || block.name == "controller_z" || block.name == "z_hat";
+    if (pde_states && block.offset >= first && block.offset + block.size <= first + decisive.rows()) {
+      pde_blocks.emplace_back(block.offset - first, block.size);
+    }
+  }
+  const GramSimilarity similarity =
+      decisive.rows() <= 4 * options.dense_limit ? GramSimilarity::For(pde.discrete().gram, pde_blocks) : GramSimilarity{};
   // Two spectra, the discrete PDE's and the loop's: when the loop's is dense (all eigenvalues,
   // so the shift, which needs the PDE's abscissa, is not used) the two run at once.
   std::future<Eigen::VectorXcd> dense_loop;
@@ -157,7 +168,8 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
   if (pde_spectrum && decisive.rows() <= options.dense_limit && std::thread::hardware_concurrency() > 1) {
     try {
       dense_loop = std::async(std::launch::async, [&] {
-        return DecisiveEigenvalues(decisive, count, 0.0, options.dense_limit, &result.spectrum_method);
+        return DecisiveEigenvalues(decisive, count, 0.0, options.dense_limit, &result.spectrum_method,
+                                   "the closed loop", similarity);
       });
     } catch (const std::system_error&) {  // no thread: one after the other
     }
@@ -170,7 +182,8 @@ Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::Des
 
   result.eigenvalues = dense_loop.valid() ? dense_loop.get()
                                           : DecisiveEigenvalues(decisive, count, DecisiveShift(promised),
-                                                                options.dense_limit, &result.spectrum_method);
+                                                                options.dense_limit, &result.spectrum_method,
+                                                                "the closed loop", similarity);
   result.spectral_abscissa = SpectralAbscissa(result.eigenvalues);
 
   // One computed eigenvalue per promised one (a double pole needs two), nearest first.

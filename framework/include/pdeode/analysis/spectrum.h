@@ -6,6 +6,8 @@
 #include <Eigen/Dense>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "pdeode/numerics/sparse_plus_low_rank.h"
 #include "pdeode/pde/operator.h"
@@ -19,6 +21,20 @@ namespace pdeode::analysis {
 /// @throws InputError when A is larger than `max_size` (lower pde.resolution).
 Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_size = 3000);
 
+/// A similarity S A S⁻¹ for dense spectra: S = Lᵀ on each listed block of states and I elsewhere,
+/// W = L Lᵀ the PDE's Gram matrix. The eigenvalues are A's; the dense solver's error becomes
+/// ε ‖A‖ in the state space's own norm, where a PDE's operator is (close to) normal, instead of
+/// that times the eigenvectors' condition in the Euclidean one: 10 % for a beam's loop at N = 200
+/// (displacement and velocity scale apart by h⁻²), 1e-4 with S.
+struct GramSimilarity {
+  Eigen::MatrixXd lower;                 ///< L, the Cholesky factor of W (n_z × n_z)
+  std::vector<Eigen::Index> offsets;     ///< first state of each block of n_z PDE states
+  bool empty() const { return offsets.empty(); }
+  /// W's factor and those of `blocks` (offset, size) that have W's size; empty where W is
+  /// not positive definite.
+  static GramSimilarity For(const SparseMatrix& gram, const std::vector<std::pair<Eigen::Index, Eigen::Index>>& blocks);
+};
+
 /// The eigenvalues of the sparse A that decide its decay. Up to `dense_limit` states: all of
 /// them (ClosedLoopEigenvalues). Above: the `count` eigenvalues nearest to the real `shift`, by
 /// shift-invert Arnoldi (Spectra; A − shift·I solved by numerics::ShiftedLowRankSolver: a sparse
@@ -29,12 +45,14 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
 /// cluster) and a Ritz tolerance of 1e-8, with twice the Krylov space, then with the shift moved
 /// right by 10 max(1, |shift|)
 /// (still right of the spectrum: its nearest eigenvalues are still the rightmost), then densely
-/// up to 4 `dense_limit` states. `what` names the matrix in messages.
+/// up to 4 `dense_limit` states. `what` names the matrix in messages; a dense spectrum is taken of
+/// S A S⁻¹ with `similarity` where it is given.
 /// @throws NumericalError when the factorization or every attempt fails, naming `what`, the
 ///         size, the attempts and what to try.
 Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen::Index count, double shift,
                                      Eigen::Index dense_limit, std::string* how = nullptr,
-                                     const std::string& what = "the closed loop");
+                                     const std::string& what = "the closed loop",
+                                     const GramSimilarity& similarity = {});
 Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
                                      Eigen::Index dense_limit, std::string* how = nullptr,
                                      const std::string& what = "the closed loop");
