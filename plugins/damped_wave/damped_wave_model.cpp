@@ -275,8 +275,9 @@ DampedWaveModel::Evaluation DampedWaveModel::Evaluate(Complex s) const {
   const Complex q = (s * s + d * s) / modulus;
   const Complex dq = (2.0 * s + d - beta * q) / modulus;
   const EntirePair p = EvaluatePair(q, config_.length);
-  // φ solves the condition at x = 0; values φ(ℓ), φ'(ℓ), φ(0), φ'(0) and their s-derivatives.
-  Complex phi_l, dphi_l, phi_x_l, dphi_x_l, phi_0 = 1.0, phi_x_0 = 0.0, dphi_x_0 = 0.0;
+  // φ solves the condition at x = 0; values φ(ℓ), φ'(ℓ), φ(0), φ'(0), and the s-derivatives of
+  // φ(ℓ), φ'(ℓ) (the characteristic function's, for Newton steps and residues).
+  Complex phi_l, dphi_l, phi_x_l, dphi_x_l, phi_0 = 1.0, phi_x_0 = 0.0;
   switch (config_.left_boundary) {
     case LeftBoundary::kFree:  // φ = Ch
       phi_l = p.c;
@@ -298,7 +299,6 @@ DampedWaveModel::Evaluation DampedWaveModel::Evaluate(Complex s) const {
       phi_x_l = q * p.s + k * s * p.c;
       dphi_x_l = dq * (p.s + q * p.ds) + k * p.c + k * s * p.dc * dq;
       phi_x_0 = k * s;
-      dphi_x_0 = k;
       break;
   }
   Evaluation e;
@@ -310,20 +310,16 @@ DampedWaveModel::Evaluation DampedWaveModel::Evaluate(Complex s) const {
     e.denominator = phi_x_l;
     e.d_denominator = dphi_x_l;
     e.factor = c2 / modulus;
-    e.d_factor = -beta * e.factor / modulus;
   }
   switch (config_.output) {
     case OutputKind::kDisplacement:
       e.numerator = phi_0;
-      e.d_numerator = 0.0;
       break;
     case OutputKind::kVelocity:
       e.numerator = s * phi_0;
-      e.d_numerator = phi_0;
       break;
     case OutputKind::kSlope:
       e.numerator = phi_x_0;
-      e.d_numerator = dphi_x_0;
       break;
   }
   return e;
@@ -381,14 +377,6 @@ Eigen::MatrixXcd DampedWaveModel::TransferFunction(Complex s) const {
   Eigen::MatrixXcd g(1, 1);
   g(0, 0) = e.factor * e.numerator / e.denominator;
   return g;
-}
-
-Eigen::MatrixXcd DampedWaveModel::TransferFunctionDerivative(Complex s) const {
-  const Evaluation e = Evaluate(s);
-  Eigen::MatrixXcd dg(1, 1);
-  dg(0, 0) = (e.d_factor * e.numerator + e.factor * e.d_numerator) / e.denominator -
-             e.factor * e.numerator * e.d_denominator / (e.denominator * e.denominator);
-  return dg;
 }
 
 std::vector<Complex> DampedWaveModel::KnownEigenvalues(int count) const {

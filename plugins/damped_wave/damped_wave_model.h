@@ -127,7 +127,6 @@ class DampedWaveModel final : public PdeModel {
 
   ModelInfo Info() const override;
   Eigen::MatrixXcd TransferFunction(Complex s) const override;
-  Eigen::MatrixXcd TransferFunctionDerivative(Complex s) const override;
   std::vector<Complex> KnownEigenvalues(int count) const override;
   std::vector<UnstableMode> UnstableModes() const override;
   DiscreteSystem Discretize(int resolution) const override;
@@ -140,8 +139,8 @@ class DampedWaveModel final : public PdeModel {
  private:
   /// G = factor · numerator/denominator; factor = c²/(c² + β s) for a Neumann input, else 1.
   struct Evaluation {
-    Complex numerator, denominator, d_numerator, d_denominator;
-    Complex factor{1.0}, d_factor{0.0};
+    Complex numerator, denominator, d_denominator;  ///< d_denominator: dD/ds (Newton, residues)
+    Complex factor{1.0};
   };
   Evaluation Evaluate(Complex s) const;
   /// Free/fixed ends: the mode cos/sin(κ_n x) and its quadratic λ² + b λ + p = 0.

@@ -27,51 +27,42 @@ constexpr int kMinStartLevel = 3;
 constexpr double kMuStep = 0.25;
 
 // The fundamental solutions of w'' = m w (′ = d/dξ), m = μ²:
-//   c(ξ) = cosh(μξ), s(ξ) = sinh(μξ)/μ,   c' = m s, s' = c,
-// and their m-derivatives c_m = ξ s / 2, s_m = (ξ c − s)/(2m). Both are entire in m, so the
-// branch of μ does not matter; with Re μ ≥ 0 (principal root) every value is multiplied by
-// e^{−μ·scale} so that nothing overflows for large |μ| (ratios are unchanged).
+//   c(ξ) = cosh(μξ), s(ξ) = sinh(μξ)/μ,   c' = m s, s' = c.
+// Both are entire in m, so the branch of μ does not matter; with Re μ ≥ 0 (principal root) every
+// value is multiplied by e^{−μ·scale} so that nothing overflows for large |μ| (ratios are unchanged).
 struct Fundamental {
   Complex c;
   Complex s;
-  Complex c_m;
-  Complex s_m;
 };
 
 Fundamental EvaluateFundamental(Complex m, Complex mu, double xi, double scale) {
   Fundamental f;
   if (std::abs(mu) * xi <= 1.0) {
-    // Taylor series in z = m ξ²: c = Σ z^k/(2k)!, s = ξ Σ z^k/(2k+1)!,
-    // s_m = ξ³ Σ_{k≥1} k z^{k−1}/(2k+1)!. |z| ≤ 1, so 16 terms reach 1/33! ≈ 1e-37.
+    // Taylor series in z = m ξ²: c = Σ z^k/(2k)!, s = ξ Σ z^k/(2k+1)!. |z| ≤ 1, so 16 terms reach
+    // 1/33! ≈ 1e-37.
     const Complex z = m * xi * xi;
-    Complex power(1.0, 0.0);       // z^k
-    Complex power_prev(0.0, 0.0);  // z^{k−1}
-    double inv_even = 1.0;         // 1/(2k)!
-    double inv_odd = 1.0;          // 1/(2k+1)!
-    Complex c_sum(0.0), s_sum(0.0), sm_sum(0.0);
+    Complex power(1.0, 0.0);  // z^k
+    double inv_even = 1.0;    // 1/(2k)!
+    double inv_odd = 1.0;     // 1/(2k+1)!
+    Complex c_sum(0.0), s_sum(0.0);
     for (int k = 0; k < 16; ++k) {
       if (k > 0) {
         inv_even = inv_odd / (2.0 * k);
         inv_odd = inv_even / (2.0 * k + 1.0);
-        power_prev = power;
         power *= z;
       }
       c_sum += power * inv_even;
       s_sum += power * inv_odd;
-      if (k > 0) sm_sum += static_cast<double>(k) * power_prev * inv_odd;
     }
     const Complex scaling = scale > 0.0 ? std::exp(-mu * scale) : Complex(1.0);
     f.c = c_sum * scaling;
     f.s = xi * s_sum * scaling;
-    f.s_m = xi * xi * xi * sm_sum * scaling;
   } else {
     const Complex grow = std::exp(mu * (xi - scale));
     const Complex decay = std::exp(-mu * (xi + scale));
     f.c = 0.5 * (grow + decay);
     f.s = (grow - decay) / (2.0 * mu);
-    f.s_m = (xi * f.c - f.s) / (2.0 * m);
   }
-  f.c_m = 0.5 * xi * f.s;
   return f;
 }
 
@@ -373,29 +364,6 @@ Eigen::MatrixXcd DiffusionModel::TransferFunction(Complex s) const {
   Eigen::MatrixXcd g(1, 1);
   g(0, 0) = constant_coefficients_ ? ClosedFormTransferFunction(s) : ShootingTransferFunction(s);
   return g;
-}
-
-// dG/ds = (N_m D − N D_m)/D² · dm/ds with dm/ds = 1/a, from c_m = ξ s/2, s_m = (ξ c − s)/(2m)
-// and (w_ξ)_m = w0 (s + m s_m) + w1 c_m.
-Eigen::MatrixXcd DiffusionModel::TransferFunctionDerivative(Complex s) const {
-  if (!constant_coefficients_) return {};
-  const double length = config_.length;
-  const Complex m = (s - r0_) / a0_;
-  const Complex mu = std::sqrt(m);
-  const double scale = std::abs(mu) * length > 1.0 ? length : 0.0;
-  const Fundamental at_out = EvaluateFundamental(m, mu, xi_out_, scale);
-  const Fundamental at_in = EvaluateFundamental(m, mu, length, scale);
-  const double w0 = FreeW0(), w1 = FreeW1(), sigma = Sigma();
-  // Value and m-derivative of the trace selected by `flux`.
-  auto trace = [&](const Fundamental& f, bool flux) -> std::pair<Complex, Complex> {
-    if (!flux) return {w0 * f.c + w1 * f.s, w0 * f.c_m + w1 * f.s_m};
-    return {sigma * (w0 * m * f.s + w1 * f.c), sigma * (w0 * (f.s + m * f.s_m) + w1 * f.c_m)};
-  };
-  const auto [n, n_m] = trace(at_out, config_.output_type == OutputType::kFlux);
-  const auto [d, d_m] = trace(at_in, config_.input_type == InputType::kFlux);
-  Eigen::MatrixXcd derivative(1, 1);
-  derivative(0, 0) = (n_m * d - n * d_m) / (d * d) / a0_;
-  return derivative;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -89,7 +89,6 @@ class DiffusionModel final : public PdeModel {
   ModelInfo Info() const override;
   Eigen::MatrixXcd TransferFunction(Complex s) const override;
   /// Closed form for constant coefficients; empty matrix for variable ones.
-  Eigen::MatrixXcd TransferFunctionDerivative(Complex s) const override;
   /// Closed forms (Dirichlet/Neumann), characteristic-function roots (Robin) for constant
   /// coefficients; for variable ones Richardson-extrapolated eigenvalues of A_h refined by a
   /// secant iteration on the shooting characteristic function.

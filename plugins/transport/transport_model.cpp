@@ -100,12 +100,6 @@ Eigen::MatrixXcd TransportModel::TransferFunction(Complex s) const {
   return g;
 }
 
-Eigen::MatrixXcd TransportModel::TransferFunctionDerivative(Complex s) const {
-  Eigen::MatrixXcd dg = TransferFunction(s);
-  dg(0, 0) *= -config_.length / config_.speed;
-  return dg;
-}
-
 std::vector<Complex> TransportModel::KnownEigenvalues(int /*count*/) const {
   return {};  // the point spectrum is empty: (sI − A)^{-1} is entire (a Volterra operator)
 }

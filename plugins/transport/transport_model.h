@@ -8,7 +8,7 @@
 /// BCs        inflow z(ℓ, t) = u(t) (the input); no condition at the outflow x = 0.
 /// I/O        one input "z(ℓ)", one output y = z(0) ("z(0)"); D = 0.
 /// Transfer   ẑ_x = ((s − r)/c) ẑ, ẑ(ℓ) = û  ⇒  G(s) = e^{−(s − r)ℓ/c},
-///            dG/ds = −(ℓ/c) G(s). Entire: A has empty spectrum (no eigenvalues at all).
+///            entire: A has empty spectrum (no eigenvalues at all).
 /// Semigroup  (T(t)z)(x) = e^{rt} z(x + ct) for x + ct < ℓ, else 0: nilpotent (T(t) = 0 for
 ///            t ≥ ℓ/c), so exponentially stable for every r; ‖T(t)‖ ≤ e^{rt} for t < ℓ/c.
 ///            Info().stable_part_abscissa: every real number bounds the empty spectrum; we
@@ -68,7 +68,6 @@ class TransportModel final : public PdeModel {
 
   ModelInfo Info() const override;
   Eigen::MatrixXcd TransferFunction(Complex s) const override;
-  Eigen::MatrixXcd TransferFunctionDerivative(Complex s) const override;
   /// Empty: the point spectrum of A is empty (not "unknown").
   std::vector<Complex> KnownEigenvalues(int count) const override;
   /// Empty: there are no eigenvalues, hence none with Re ≥ 0.

@@ -103,7 +103,7 @@ set_tests_properties(conformance.install.relocatable PROPERTIES
 set(PDEODE_FLAWED_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/flawed_plugins)
 set(PDEODE_FLAWED_PLUGINS)
 foreach(defect IN ITEMS 1:mass_in_g 2:reaction_sign 3:first_order 4:eigenvalues
-                        5:derivative_sign 6:b_shape 7:nonfinite_g 8:asymmetric_gram 9:input_map_shape)
+                        5:abscissa_doubled 6:b_shape 7:nonfinite_g 8:asymmetric_gram 9:input_map_shape)
   string(REPLACE ":" ";" parts ${defect})
   list(GET parts 0 number)
   list(GET parts 1 name)

@@ -1,7 +1,7 @@
 // Conformance of the built-in plugins: one line per configuration (pdeode/testing/
 // conformance_suite.h). Each loads the plugin from the build's plugin folder through the host and
 // runs every check of plugin-check (the contract, G_h -> G and eigenvalues at the declared order,
-// dG/ds, the unstable modes, the spectrum).
+// the unstable modes, the spectrum).
 // `ctest -V -R PluginConformance` prints every report with the observed orders.
 #include "pdeode/testing/conformance_suite.h"
 

@@ -57,8 +57,8 @@ TEST(FlawedPluginKit, EachDefectIsCaughtWithItsReason) {
   EXPECT_TRUE(Names(mass, "G_h(s) at s =")) << Joined(mass);
   const auto eigenvalues = Failures("eigenvalues");
   EXPECT_TRUE(Names(eigenvalues, "eigenvalue -")) << Joined(eigenvalues);
-  const auto derivative = Failures("derivative_sign");
-  EXPECT_TRUE(Names(derivative, "dG/ds at s =")) << Joined(derivative);
+  const auto abscissa = Failures("abscissa_doubled");
+  EXPECT_TRUE(Names(abscissa, "spectrum: max Re sigma(A_h)")) << Joined(abscissa);
   const auto coupling = Failures("correct", {{"wrong_coupling", "true"}});
   EXPECT_TRUE(Names(coupling, "unstable mode 0: the residue of G")) << Joined(coupling);
   EXPECT_TRUE(Names(coupling, "discrete input coupling")) << Joined(coupling);
@@ -102,9 +102,9 @@ TEST(FlawedPluginCheck, TextOutputGivesEveryReason) {
   EXPECT_EQ(mass.exit_code, 1) << mass.out << mass.err;
   EXPECT_NE(mass.out.find("    - G_h(s) at s = "), std::string::npos) << mass.out;
 
-  const CliResult derivative = PluginCheck("derivative_sign");
-  EXPECT_EQ(derivative.exit_code, 1);
-  EXPECT_NE(derivative.out.find("    - dG/ds at s = "), std::string::npos) << derivative.out;
+  const CliResult abscissa = PluginCheck("abscissa_doubled");
+  EXPECT_EQ(abscissa.exit_code, 1);
+  EXPECT_NE(abscissa.out.find("    - spectrum: max Re sigma(A_h)"), std::string::npos) << abscissa.out;
 
   const CliResult coupling = PluginCheck("correct", {"--set", "wrong_coupling=true"});
   EXPECT_EQ(coupling.exit_code, 1);

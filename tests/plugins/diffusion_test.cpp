@@ -226,21 +226,6 @@ TEST(DiffusionClosedForm, LargeSDoesNotOverflow) {
   EXPECT_LT(std::abs(collocated.TransferFunction(s)(0, 0) * std::sqrt(s) - 1.0), 1e-12);
 }
 
-TEST(DiffusionClosedForm, DerivativeMatchesCentralDifferences) {
-  for (const DiffusionConfig& c : AllConfigurations(1.3, "0.7", "0.4")) {
-    const DiffusionModel model(c);
-    for (Complex s : {Complex(0.3, 2), Complex(-3, 1), Complex(1e-9, 0)}) {
-      const double h = 1e-5;
-      const Complex numeric = (model.TransferFunction(s + h)(0, 0) -
-                               model.TransferFunction(s - h)(0, 0)) / (2.0 * h);
-      const Eigen::MatrixXcd exact = model.TransferFunctionDerivative(s);
-      ASSERT_EQ(exact.rows(), 1);
-      EXPECT_LT(std::abs(exact(0, 0) - numeric), 1e-7 * (1.0 + std::abs(numeric)))
-          << Label(c) << " s = " << s;
-    }
-  }
-}
-
 // ---------------------------------------------------------------------------------------------
 // Variable coefficients: the shooting solve
 // ---------------------------------------------------------------------------------------------

@@ -85,12 +85,6 @@ TEST(TransportClosedForm, ReactionAndSpeedEnterAsDelayAndGain) {
   // G(s) = e^{rℓ/c} e^{−sℓ/c}: at s = 2i, e^{0.3} (cos 1 − i sin 1).
   const Complex expected = std::exp(0.3) * Complex(std::cos(1.0), -std::sin(1.0));
   EXPECT_NEAR(std::abs(model.TransferFunction({0, 2})(0, 0) - expected), 0.0, 1e-14);
-  // dG/ds against a central difference.
-  const Complex s(0.3, 1.7);
-  const double step = 1e-5;
-  const Complex fd = (model.TransferFunction(s + step)(0, 0) - model.TransferFunction(s - step)(0, 0)) /
-                     (2 * step);
-  EXPECT_NEAR(std::abs(model.TransferFunctionDerivative(s)(0, 0) - fd), 0.0, 1e-9);
 }
 
 TEST(TransportInfo, DeclaresRolesNamesAndEmptySpectrum) {

@@ -26,7 +26,7 @@
 //   1 the mass doubled in G        2 the sign of r in G (invisible at the default r = 0)
 //   3 an honest first-order scheme at the mass, (m + h) z_0' = (z_1 − z_0)/h, declared order 1 (no
 //     defect: it must pass)        4 wrong eigenvalues (the roots for the mass m/2)
-//   5 the sign of dG/ds            6 B_h one row short         7 G(s) not finite
+//   5 the stable abscissa doubled  6 B_h one row short         7 G(s) not finite
 //   8 a non-symmetric Gram matrix  9 a profile input map one row short (ProfileMap::input_map)
 //
 // Discrete view at N: nodes x_i = i h, h = ℓ/N, i = 0..N, all states,
@@ -54,11 +54,11 @@ constexpr int kDefect = LUMPED_MASS_ROD_DEFECT;
 
 using pdeode::Complex;
 
-// D(s) and D'(s) scaled by a common factor f (G = f / Ds, G' = −f D's / Ds²), evaluated so they
-// neither overflow nor cancel: a Taylor series in z = s ℓ² for |z| < 1 (f = 1), otherwise
-// cosh, sinh written with E = exp(−wℓ), Re w ≥ 0, and f = 2E.
+// D(s) scaled by a factor f (G = f / D), evaluated so that it neither overflows nor cancels: a
+// Taylor series in z = s ℓ² for |z| < 1 (f = 1), otherwise cosh, sinh written with
+// E = exp(−wℓ), Re w ≥ 0, and f = 2E.
 struct ScaledDenominator {
-  Complex f, d, dprime;
+  Complex f, d;
 };
 
 ScaledDenominator Denominator(Complex s, double length, double mass) {
@@ -74,15 +74,12 @@ ScaledDenominator Denominator(Complex s, double length, double mass) {
     }
     out.f = 1.0;
     out.d = s * (length * sum_s + mass * sum_c);
-    out.dprime = 0.5 * length * (1.0 + mass * length * s) * sum_s + (0.5 * length + mass) * sum_c;
   } else {
     const Complex w = std::sqrt(s);  // principal: Re w ≥ 0
     const Complex e2 = std::exp(-2.0 * w * length);
     out.f = 2.0 * std::exp(-w * length);
     // e^{wℓ}/2 factored out: sinh → (1 − E²), cosh → (1 + E²)
     out.d = w * (1.0 - e2) + mass * s * (1.0 + e2);
-    out.dprime = 0.5 * (1.0 + mass * length * s) * (1.0 - e2) / w +
-                 (0.5 * length + mass) * (1.0 + e2);
   }
   return out;
 }
@@ -132,6 +129,7 @@ class LumpedMassRodModel final : public pdeode::PdeModel {
     const double mu1 = Root(1, length_, mass_);
     // Without an unstable mode (r < 0) the shifted constant mode is the rightmost eigenvalue.
     info.stable_part_abscissa = reaction_ < 0.0 ? reaction_ : reaction_ - mu1 * mu1;
+    if (kDefect == 5) info.stable_part_abscissa *= 2.0;  // declared twice too far left
     info.input_admissible = true;
     info.description = "heat rod z_t = z_xx on (0, " + Number(length_) + "), lumped mass m = " +
                        Number(mass_) + " at x = 0 (m z_t(0) = z_x(0)), z_x(" + Number(length_) +
@@ -143,12 +141,6 @@ class LumpedMassRodModel final : public pdeode::PdeModel {
     if (kDefect == 7) return Eigen::MatrixXcd::Constant(1, 1, Complex(std::nan(""), 0.0));
     const ScaledDenominator den = Denominator(Shifted(s), length_, kDefect == 1 ? 2.0 * mass_ : mass_);
     return Eigen::MatrixXcd::Constant(1, 1, den.f / den.d);
-  }
-
-  Eigen::MatrixXcd TransferFunctionDerivative(Complex s) const override {
-    const ScaledDenominator den = Denominator(Shifted(s), length_, kDefect == 1 ? 2.0 * mass_ : mass_);
-    const double sign = kDefect == 5 ? 1.0 : -1.0;
-    return Eigen::MatrixXcd::Constant(1, 1, sign * den.f * den.dprime / (den.d * den.d));
   }
 
   std::vector<Complex> KnownEigenvalues(int count) const override {

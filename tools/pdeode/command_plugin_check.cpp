@@ -171,7 +171,7 @@ CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context) {
   auto* command = app.add_subcommand(
       "plugin-check",
       "check a plugin against its contract and its discrete view against its exact view: shapes, "
-      "G_h(s) -> G(s) and eigenvalues at the declared order, dG/ds, the unstable modes' residue "
+      "G_h(s) -> G(s) and eigenvalues at the declared order, the unstable modes' residue "
       "and projection, the spectrum");
   command->add_option("plugin", options->plugin, "plugin name (see `pdeode plugins`)")->required();
   command->add_option("--set", options->assignments,

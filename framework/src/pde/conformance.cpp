@@ -226,32 +226,7 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     }
   });
 
-  // 2. dG/ds against the central difference of G.
-  Attempt(&report, "TransferFunctionDerivative", [&] {
-    for (const Complex s : points) {
-      const Eigen::MatrixXcd derivative = model.TransferFunctionDerivative(s);
-      if (derivative.size() == 0) continue;
-      for (auto& line : TransferViolations(info, derivative, s, "TransferFunctionDerivative")) {
-        Fail(&report, line);
-        return;
-      }
-      const double delta = 1e-4 * std::max(1.0, std::abs(s));
-      const Eigen::MatrixXcd difference =
-          (model.TransferFunction(s + delta) - model.TransferFunction(s - delta)) / (2.0 * delta);
-      DerivativeCheck check;
-      check.s = s;
-      check.error = RelativeError(derivative, difference);
-      check.passed = check.error <= 1e-5;
-      if (!check.passed) {
-        Fail(&report, fmt::format(
-            "dG/ds at s = {}: TransferFunctionDerivative differs from the central difference of "
-            "TransferFunction by {:.3e} (relative; allowed 1e-5)", FormatComplex(s), check.error));
-      }
-      report.derivative.push_back(check);
-    }
-  });
-
-  // 3 and 5 need the spectrum of A_h; dense, which is fine at conformance resolutions. It is
+  // 2 and 4 need the spectrum of A_h; dense, which is fine at conformance resolutions. It is
   // computed for Lᵀ A_h L⁻ᵀ with W = L Lᵀ (the Gram matrix): the same eigenvalues, but in the state
   // space's own norm, where a plugin's operator is (close to) normal, so the dense solver's error
   // is ε ‖A_h‖_W instead of that times the eigenvector condition in the Euclidean norm (10⁴ for a
@@ -296,7 +271,7 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     return best;
   };
 
-  // 3. Eigenvalues at the declared order. A discrete eigenvalue that is exact (the Neumann rod's
+  // 2. Eigenvalues at the declared order. A discrete eigenvalue that is exact (the Neumann rod's
   // λ = 0) is found only up to the dense eigensolver's round-off, about ε ‖A_h‖ (backward
   // stable QR; the plugins' A_h are similar to symmetric or close to it): below ten times that,
   // or 1e-12 relative to |λ|, the error counts as round-off. The floor does not grow faster than
@@ -349,7 +324,7 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     report.eigenvalues.push_back(check);
   }
 
-  // 4. Unstable modes: the exact residue, and the framework's projection at each resolution.
+  // 3. Unstable modes: the exact residue, and the framework's projection at each resolution.
   for (const auto& mode : modes) {
     UnstableModeCheck check;
     check.eigenvalue = mode.eigenvalue;
@@ -414,7 +389,7 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     report.unstable_modes.push_back(check);
   }
 
-  // 5. The stable part of σ(A_h) lies left of the declared abscissa.
+  // 4. The stable part of σ(A_h) lies left of the declared abscissa.
   Eigen::VectorXcd spectrum = spectra.back();
   std::vector<bool> removed(static_cast<std::size_t>(spectrum.size()), false);
   for (const auto& mode : modes) {
@@ -447,7 +422,7 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
         "the stable part", max_real, report.resolutions.back(), info.stable_part_abscissa));
   }
 
-  // 6. Well-posedness: the abscissa of A_h converges as N grows. An ill-posed operator (a
+  // 5. Well-posedness: the abscissa of A_h converges as N grows. An ill-posed operator (a
   // diffusivity or stiffness of the wrong sign) has eigenvalues whose real parts grow like a power
   // of N; a schema that admits such a value must refuse it.
   std::vector<double> abscissae;
@@ -491,14 +466,6 @@ std::string ConformanceReport::ToText() const {
     text += std::isinf(check.observed_order) ? "    exact"
                                              : fmt::format(" {:>8.2f}", check.observed_order);
     text += check.passed ? "  ok\n" : "  FAIL\n";
-  }
-  if (!derivative.empty()) {
-    double worst = 0.0;
-    for (const auto& check : derivative) worst = std::max(worst, check.error);
-    bool ok = true;
-    for (const auto& check : derivative) ok = ok && check.passed;
-    text += fmt::format("  dG/ds against the central difference of G: max relative error {:.3e}  {}\n",
-                        worst, ok ? "ok" : "FAIL");
   }
   if (!eigenvalues.empty()) {
     text += "  eigenvalues of A_h, distance to the known ones:\n";
@@ -549,7 +516,6 @@ std::string ConformanceReport::ToJson() const {
                  {"resolutions", resolutions},
                  {"transfer", json::array()},
                  {"eigenvalues", json::array()},
-                 {"derivative", json::array()},
                  {"unstable_modes", json::array()},
                  {"max_real_part", number(max_real_part)},
                  {"stable_part_abscissa", number(stable_part_abscissa)},
@@ -567,10 +533,6 @@ std::string ConformanceReport::ToJson() const {
                                      {"errors", numbers(check.errors)},
                                      {"observed_order", number(check.observed_order)},
                                      {"passed", check.passed}});
-  }
-  for (const auto& check : derivative) {
-    report["derivative"].push_back(
-        {{"s", complex(check.s)}, {"error", number(check.error)}, {"passed", check.passed}});
   }
   for (const auto& check : unstable_modes) {
     report["unstable_modes"].push_back({{"eigenvalue", number(check.eigenvalue)},

@@ -240,7 +240,6 @@ std::vector<std::string> TransferViolations(const ModelInfo& info, const Eigen::
   std::vector<std::string> violations;
   const Eigen::Index m = static_cast<Eigen::Index>(info.input_names.size());
   const Eigen::Index q = static_cast<Eigen::Index>(info.output_names.size());
-  if (value.size() == 0 && std::string(method) == "TransferFunctionDerivative") return violations;
   if (value.rows() == q && value.cols() == m && value.allFinite()) return violations;  // the usual case, cheap
   const std::string call = fmt::format("{}({:g}{:+g}i)", method, s.real(), s.imag());
   if (value.rows() != q || value.cols() != m) {

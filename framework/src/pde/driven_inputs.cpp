@@ -65,10 +65,6 @@ ModelInfo DrivenInputs::Info() const {
 
 Eigen::MatrixXcd DrivenInputs::TransferFunction(Complex s) const { return Columns(full_->TransferFunction(s)); }
 
-Eigen::MatrixXcd DrivenInputs::TransferFunctionDerivative(Complex s) const {
-  return Columns(full_->TransferFunctionDerivative(s));
-}
-
 std::vector<Complex> DrivenInputs::KnownEigenvalues(int count) const { return full_->KnownEigenvalues(count); }
 
 std::vector<UnstableMode> DrivenInputs::UnstableModes() const {

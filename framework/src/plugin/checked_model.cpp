@@ -48,13 +48,6 @@ Eigen::MatrixXcd CheckedModel::TransferFunction(Complex s) const {
   return value;
 }
 
-Eigen::MatrixXcd CheckedModel::TransferFunctionDerivative(Complex s) const {
-  Eigen::MatrixXcd value =
-      Guarded("TransferFunctionDerivative", [&] { return inner_->TransferFunctionDerivative(s); });
-  Demand(TransferViolations(info_, value, s, "TransferFunctionDerivative"));
-  return value;
-}
-
 std::vector<Complex> CheckedModel::KnownEigenvalues(int count) const {
   auto eigenvalues = Guarded("KnownEigenvalues", [&] { return inner_->KnownEigenvalues(count); });
   Demand(KnownEigenvalueViolations(eigenvalues, count));

@@ -6,29 +6,29 @@
 ///
 /// Checks, for resolutions N0 < N1 < N2 (each twice the previous):
 ///  0. the contract (pde/contract.h): Info(), the shapes and entries of every Discretize(N), of
-///     G(s), dG/ds and the unstable modes. Nothing else runs when the shapes are wrong.
+///     G(s) and the unstable modes. Nothing else runs when the shapes are wrong.
 ///  1. transfer function: e(N) = |G_h(s) − G(s)| / max(|G(s)|, 1) (max over entries) at six or
 ///     more complex points, including s = ±i and points near the imaginary axis; the observed
 ///     order log(e(N1)/e(N2)) / log(N2/N1) must reach declared_order − order_slack (slack 0.3:
 ///     the asymptotic regime is entered from above, and the estimate from two levels is noisy).
 ///     Errors below 1e-10 count as exact (the scheme is exact there, or round-off dominates).
-///  2. derivative: where the plugin gives dG/ds, it must agree with the central difference
-///     (G(s + δ) − G(s − δ)) / 2δ, δ = 1e-4 max(1, |s|), to 1e-5 relative (the difference's own
-///     error is O(δ²) ≈ 1e-8).
-///  3. eigenvalues: each known eigenvalue λ is matched by the nearest eigenvalue of A_h; its
-///     error must fall at the declared order − slack between the two finest resolutions, like
-///     G_h, or be at round-off level, max(1e-10, 1e3·eps·‖A_h‖₁) (an eigenvalue the scheme has
-///     exactly).
-///  4. unstable modes: for each mode λ, the residue of the exact G at λ (a trapezoidal contour
+///  2. eigenvalues: each known eigenvalue λ is matched by the nearest eigenvalue of A_h (dense,
+///     in the Gram norm: Lᵀ A_h L⁻ᵀ with W = L Lᵀ); its error must fall at the declared order −
+///     slack between the two finest resolutions, like G_h, or be at round-off level: below
+///     max(1e-12 max(1, |λ|), 10 ε ‖A_h‖₁ c), c the eigenvalue's condition number (computed only
+///     where it decides, and at most 1e3) — an eigenvalue the scheme has exactly.
+///  3. unstable modes: for each mode λ, the residue of the exact G at λ (a trapezoidal contour
 ///     integral on a circle around λ that encloses no other known eigenvalue) must equal
 ///     Cφ ⟨B, ψ⟩ to 1e-6; and the framework's own projection onto the mode (the discrete right
 ///     and left eigenvectors of A_h that the designs use, scaled so that C_h φ_h = Cφ) must give
 ///     input couplings ψ_hᵀ B_h that converge to the plugin's ⟨B, ψ⟩ at the declared order − slack
 ///     (or agree to 1e-8).
-///  5. spectrum: max Re σ(A_h), after removing the eigenvalues nearest to the declared unstable
-///     modes, must not exceed stable_part_abscissa + 1e-8·max(1, ρ(A_h)) + e_lead, where e_lead
+///  4. spectrum: max Re σ(A_h), after removing the eigenvalues nearest to the declared unstable
+///     modes, must not exceed stable_part_abscissa + 100 ε max(1, ρ(A_h)) + e_lead, where e_lead
 ///     is the discrete error of the known eigenvalue nearest the imaginary axis (a correct
 ///     scheme's leading eigenvalue may sit O(h^p) to its right).
+///  5. well-posedness: max Re σ(A_h) converges as N grows; one that grows past the declared
+///     bound (an ill-posed operator: a coefficient of the wrong sign) fails, naming the values.
 /// A check that cannot run (a plugin call throws) is a failure that says why.
 
 #include <string>
@@ -55,12 +55,6 @@ struct TransferCheck {
   bool passed{false};
 };
 
-struct DerivativeCheck {
-  Complex s;
-  double error{0.0};  ///< relative, against the central difference of G
-  bool passed{false};
-};
-
 struct EigenvalueCheck {
   Complex exact;
   std::vector<double> errors;  ///< |λ_h − λ| per resolution
@@ -83,7 +77,6 @@ struct ConformanceReport {
   double order_slack{0.0};
   std::vector<int> resolutions;
   std::vector<TransferCheck> transfer;
-  std::vector<DerivativeCheck> derivative;  ///< empty when the plugin gives no dG/ds
   std::vector<EigenvalueCheck> eigenvalues;
   std::vector<UnstableModeCheck> unstable_modes;
   double stable_part_abscissa{0.0};

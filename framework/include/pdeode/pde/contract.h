@@ -28,8 +28,7 @@ std::vector<std::string> InfoViolations(const ModelInfo& info);
 std::vector<std::string> DiscreteViolations(const ModelInfo& info, const DiscreteSystem& system,
                                             int resolution);
 
-/// TransferFunction(s) or TransferFunctionDerivative(s) (`method` names which): q × m and
-/// finite. An empty derivative is allowed (the plugin has none in closed form).
+/// The value of TransferFunction(s) (`method` names the call in messages): q × m and finite.
 std::vector<std::string> TransferViolations(const ModelInfo& info, const Eigen::MatrixXcd& value,
                                             Complex s, const char* method);
 

@@ -34,7 +34,6 @@ class DrivenInputs final : public PdeModel {
 
   ModelInfo Info() const override;
   Eigen::MatrixXcd TransferFunction(Complex s) const override;
-  Eigen::MatrixXcd TransferFunctionDerivative(Complex s) const override;
   std::vector<Complex> KnownEigenvalues(int count) const override;
   std::vector<UnstableMode> UnstableModes() const override;
   DiscreteSystem Discretize(int resolution) const override;

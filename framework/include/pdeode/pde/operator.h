@@ -151,11 +151,6 @@ class __attribute__((visibility("default"))) PdeModel {
   /// G(s) = C_Λ (sI − A)^{-1} B + D, a q × m matrix, for s ∈ ρ(A). Includes the unstable modes.
   virtual Eigen::MatrixXcd TransferFunction(Complex s) const = 0;
 
-  /// dG/ds where the plugin has it in closed form; empty matrix otherwise. No design uses it
-  /// (the designs need G only); plugin-check
-  /// compares it with a central difference of TransferFunction.
-  virtual Eigen::MatrixXcd TransferFunctionDerivative(Complex /*s*/) const { return {}; }
-
   /// The first `count` eigenvalues of A in order of decreasing real part, those with Re ≥ 0
   /// (the unstable modes) included; empty if unknown. plugin-check compares them with σ(A_h).
   /// Where the spectrum accumulates (a Kelvin–Voigt beam's at −1/β), return only the eigenvalues

@@ -30,7 +30,7 @@ namespace pdeode {
 /// 4: UnstableMode::frequency and the imaginary couplings (complex-conjugate pairs).
 /// 5: DiscreteSystem::nodes is (number of nodes) × d, DiscreteSystem::grid (2-D plates).
 /// 6: ProfileMap::input_map (the value at a Dirichlet input node).
-#define PDEODE_PLUGIN_ABI_VERSION 6
+#define PDEODE_PLUGIN_ABI_VERSION 7
 inline constexpr std::uint32_t kPluginAbiVersion = PDEODE_PLUGIN_ABI_VERSION;
 
 using PluginFactory = PdePlugin*();

@@ -20,7 +20,6 @@ class CheckedModel final : public PdeModel {
 
   ModelInfo Info() const override { return info_; }
   Eigen::MatrixXcd TransferFunction(Complex s) const override;
-  Eigen::MatrixXcd TransferFunctionDerivative(Complex s) const override;
   std::vector<Complex> KnownEigenvalues(int count) const override;
   std::vector<UnstableMode> UnstableModes() const override;
   DiscreteSystem Discretize(int resolution) const override;

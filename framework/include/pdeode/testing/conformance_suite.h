@@ -14,7 +14,7 @@
 ///  2. creates the model with the given parameters (strings, exactly as on `--set k=v`) through
 ///     the host, which checks every result against the plugin contract (pde/contract.h);
 ///  3. runs the checks of `pdeode plugin-check` (pde/conformance.h): the contract, G_h → G at
-///     the declared order, dG/ds, eigenvalues at the declared order, the unstable modes' residue
+///     the declared order, eigenvalues at the declared order, the unstable modes' residue
 ///     and projection, the spectrum; each failure is one test failure with its reason.
 /// The report (with the observed orders) is always printed, so `ctest -V` shows it.
 /// Out of tree, `pdeode_add_conformance_test(...)` (the installed CMake package) builds such a
