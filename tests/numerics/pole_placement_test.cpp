@@ -75,6 +75,22 @@ TEST(PlacePoles, MimoRealPolesIsWellConditioned) {
   EXPECT_GE(p.iterations, 1);
 }
 
+// Poles of 1e155 overflow every |λ − p| in the matching of achieved to requested eigenvalues
+// (inf or NaN): that was an index of −1 written through (double free). Now a DesignError or a
+// placement whose error says so; never memory corruption (the ASan build runs this too).
+TEST(PlacePoles, HugePolesNeverCorruptMemory) {
+  const Eigen::MatrixXd a = testing::RandomMatrix(4, 4, 11u);
+  const Eigen::MatrixXd b = testing::RandomMatrix(4, 2, 12u);
+  for (const double huge : {-1e155, -1e200, -1e300}) {
+    try {
+      const PolePlacement p = PlacePoles(a, b, Poles({huge, -1, -2, -3}));
+      EXPECT_FALSE(p.max_pole_error <= 1e-8 * std::abs(huge)) << huge;
+    } catch (const DesignError&) {
+    } catch (const InputError&) {
+    }
+  }
+}
+
 // KNV0 improves on its random start; with m = n (B = I) the optimum is an orthogonal X: κ = 1.
 TEST(PlacePoles, FullInputGivesOrthogonalEigenvectors) {
   const Eigen::MatrixXd a = testing::RandomMatrix(3, 3, 7u);

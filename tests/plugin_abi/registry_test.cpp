@@ -146,6 +146,48 @@ TEST(PluginRegistry, ScanOfTheBrokenPluginFolderWarnsButDoesNotThrow) {
   EXPECT_THAT(capture.log.str(), HasSubstr("plugin ABI version 999"));
 }
 
+// ---- hostile plugin code (hostile_plugin.cpp): refused by name, never an abort of the host ------
+
+const fs::path kHostileDir = HOSTILE_PLUGIN_DIR;
+
+fs::path HostileFile(int kind) { return kHostileDir / ("abi_hostile_" + std::to_string(kind) + ".so"); }
+
+TEST(HostilePlugin, ADuplicateParameterIsRefusedByNameAndSkippedWhenScanning) {
+  EXPECT_THAT(LoadError(HostileFile(1)),
+              AllOf(HasSubstr("plugin 'abi_hostile_1'"), HasSubstr("declares parameter 'rate' twice")));
+  CapturingRegistry capture;
+  EXPECT_NO_THROW(capture.registry->ScanFolder(kHostileDir));
+  EXPECT_NO_THROW(capture.registry->ScanFolder(kPluginDir));
+  EXPECT_FALSE(capture.registry->Has("abi_hostile_1"));
+  EXPECT_TRUE(capture.registry->Has("abi_hostile_2"));
+  EXPECT_TRUE(capture.registry->Has("abi_good"));  // one broken plugin does not stop the others
+  EXPECT_THAT(capture.log.str(), HasSubstr("declares parameter 'rate' twice"));
+}
+
+TEST(HostilePlugin, NonStandardExceptionsAndUndeclaredParametersArePluginErrors) {
+  CapturingRegistry capture;
+  capture.registry->ScanFolder(kHostileDir);
+  const auto create_error = [&](const std::string& name) -> std::string {
+    try {
+      capture.registry->CreateModel(name, {}, "pde.parameters");
+    } catch (const PluginError& error) {
+      return error.what();
+    }
+    ADD_FAILURE() << name << ": CreateModel did not fail";
+    return "";
+  };
+  EXPECT_THAT(create_error("abi_hostile_2"), AllOf(HasSubstr("plugin 'abi_hostile_2'"), HasSubstr("non-standard exception")));
+  EXPECT_THAT(create_error("abi_hostile_3"),
+              AllOf(HasSubstr("plugin 'abi_hostile_3'"), HasSubstr("parameter 'undeclared' is read but not declared")));
+  const PdeModelPtr model = capture.registry->CreateModel("abi_hostile_4", {}, "pde.parameters");
+  try {
+    model->TransferFunction(Complex(0.0, 1.0));
+    ADD_FAILURE() << "TransferFunction did not fail";
+  } catch (const PluginError& error) {
+    EXPECT_THAT(std::string(error.what()), AllOf(HasSubstr("plugin 'abi_hostile_4'"), HasSubstr("non-standard exception")));
+  }
+}
+
 TEST(PluginRegistry, SameNameTwiceIsReportedWithBothFiles) {
   TempFolder first("dup1");
   TempFolder second("dup2");

@@ -148,6 +148,24 @@ TEST(Refusal, UnstablePoleIsRefusedByTheLoader) {
                               {"design.observer.poles", "negative real part"});
 }
 
+TEST(Refusal, HugePolesAreRefusedByTheLoader) {
+  const std::string yaml = Ex51(kEx51Plant, "  type: state\n  controller:\n    poles: [-1, -1e155, -3]\n");
+  ExpectThrowWith<InputError>([&] { LoadScenarioText(yaml, "bad.yaml"); },
+                              {"bad.yaml:", "design.controller.poles", "|pole| = 1e+155 is beyond 1e+12"});
+  const std::string observer = Ex52(kEx52Plant, "  type: observer\n  observer:\n    poles: [[-1, 1e13], [-1, -1e13]]\n");
+  ExpectThrowWith<InputError>([&] { LoadScenarioText(observer, "bad.yaml"); }, {"design.observer.poles", "beyond"});
+}
+
+TEST(Refusal, AScenarioNameIsOneFileName) {
+  // The name names the default output (out/<name>.h5): nothing may lead outside out/.
+  for (const std::string name : {"../escaped", "/tmp/absolute", "sub/dir", "..", "back\\slash"}) {
+    const std::string yaml = "name: '" + name + "'\n" + Ex51(kEx51Plant, "  type: state\n  controller:\n    poles: [-1, -2, -3]\n");
+    ExpectThrowWith<InputError>([&] { LoadScenarioText(yaml, "bad.yaml"); }, {"bad.yaml:1:", "name", "one file name"});
+  }
+  const std::string good = "name: run-1.2_a\n" + Ex51(kEx51Plant, "  type: state\n  controller:\n    poles: [-1, -2, -3]\n");
+  EXPECT_EQ(LoadScenarioText(good, "good.yaml").name, "run-1.2_a");
+}
+
 TEST(Refusal, WrongNumberOfPoles) {
   // n1 = 3 (the moved mode included): two poles.
   const std::string yaml = Ex51(kEx51Plant, "  type: state\n  controller:\n    poles: [-1, -2]\n");

@@ -327,9 +327,16 @@ Eigen::VectorXcd MatchEigenvalues(const Eigen::VectorXcd& achieved,
         best = j;
       }
     }
+    if (best < 0) {  // every distance inf or NaN (a pole of 1e155 overflows |λ − p|): no match
+      max_error = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (!used[static_cast<size_t>(j)]) best = j;
+      }
+    } else {
+      max_error = std::max(max_error, best_dist);
+    }
     used[static_cast<size_t>(best)] = true;
     out(i) = achieved(best);
-    max_error = std::max(max_error, best_dist);
   }
   return out;
 }

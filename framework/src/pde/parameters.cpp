@@ -49,7 +49,11 @@ std::string ParameterSpec::AllowedText() const {
 std::string ParameterSpec::DefaultText() const { return ToString(default_value); }
 
 ParameterSchema& ParameterSchema::Add(ParameterSpec spec) {
-  PDEODE_DEMAND_MSG(Find(spec.name) == nullptr, "parameter '{}' declared twice", spec.name);
+  // Plugin code calls the schema and parameter API: its mistakes are plugin errors that the host
+  // reports by the plugin's name (plugin/registry.cpp), never an abort of the host.
+  if (Find(spec.name) != nullptr) {
+    throw PluginError(fmt::format("the schema declares parameter '{}' twice", spec.name));
+  }
   specs_.push_back(std::move(spec));
   return *this;
 }
@@ -125,14 +129,14 @@ namespace {
 const ParameterValue& Lookup(const std::map<std::string, ParameterValue>& values,
                              const std::string& name) {
   const auto it = values.find(name);
-  PDEODE_DEMAND_MSG(it != values.end(), "parameter '{}' is not declared in the schema", name);
+  if (it == values.end()) throw PluginError(fmt::format("parameter '{}' is read but not declared in the schema", name));
   return it->second;
 }
 
 template <typename T>
 const T& GetAs(const std::map<std::string, ParameterValue>& values, const std::string& name) {
   const auto* typed = std::get_if<T>(&Lookup(values, name));
-  PDEODE_DEMAND_MSG(typed != nullptr, "parameter '{}' read with the wrong type", name);
+  if (typed == nullptr) throw PluginError(fmt::format("parameter '{}' is read with a type other than its schema's", name));
   return *typed;
 }
 
@@ -232,7 +236,7 @@ const std::string& ParameterSet::GetString(const std::string& name) const {
 }
 bool ParameterSet::IsSet(const std::string& name) const {
   const auto it = user_given_.find(name);
-  PDEODE_DEMAND_MSG(it != user_given_.end(), "parameter '{}' is not declared", name);
+  if (it == user_given_.end()) throw PluginError(fmt::format("parameter '{}' is asked about but not declared", name));
   return it->second;
 }
 void ParameterSet::Set(const std::string& name, ParameterValue value, bool user_given) {

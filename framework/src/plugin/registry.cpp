@@ -219,8 +219,18 @@ std::shared_ptr<const LoadedPlugin> PluginRegistry::Instantiate(boost::dll::shar
   if (!plugin) {
     throw PluginError(fmt::format("{}: the factory of plugin '{}' returned null", where, name));
   }
-  // The schema is static data: a broken one is refused at load, before any scenario uses it.
-  const std::vector<std::string> schema_violations = SchemaViolations(plugin->Schema(), name);
+  // The schema is static data: a broken one is refused at load, before any scenario uses it. Its
+  // construction and the description are plugin code too: whatever they throw names the plugin.
+  std::vector<std::string> schema_violations;
+  try {
+    schema_violations = SchemaViolations(plugin->Schema(), name);
+    static_cast<void>(plugin->Description());
+  } catch (const std::exception& error) {
+    throw PluginError(fmt::format("{}: plugin '{}' broke its contract: {}", where, name, error.what()));
+  } catch (...) {
+    throw PluginError(fmt::format("{}: plugin '{}' broke its contract: its schema or description threw a "
+                                  "non-standard exception", where, name));
+  }
   if (!schema_violations.empty()) {
     throw PluginError(fmt::format("{}: plugin '{}' broke its contract: {}", where, name,
                                   fmt::join(schema_violations, "; ")));
@@ -326,11 +336,17 @@ PdeModelPtr PluginRegistry::CreateModel(const std::string& name,
   std::unique_ptr<PdeModel> model;
   try {
     model = loaded->plugin().CreateModel(parameters, services);
+  } catch (const PluginError& error) {  // e.g. a parameter read that the schema does not declare
+    throw PluginError(fmt::format("plugin '{}' ({}) failed to create a model: {}", name, loaded->file().string(),
+                                  error.what()));
   } catch (const Error&) {
     throw;  // already a user-facing message
   } catch (const std::exception& error) {
     throw PluginError(fmt::format("plugin '{}' ({}) failed to create a model: {}", name,
                                   loaded->file().string(), error.what()));
+  } catch (...) {
+    throw PluginError(fmt::format("plugin '{}' ({}) failed to create a model: it threw a non-standard exception",
+                                  name, loaded->file().string()));
   }
   if (!model) {
     throw PluginError(fmt::format("plugin '{}' ({}): CreateModel returned no model", name,

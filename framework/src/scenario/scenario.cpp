@@ -28,6 +28,8 @@ const char* ToString(DesignType type) {
 
 namespace {
 
+constexpr double kMaxPoleMagnitude = 1e12;  // design.*.poles
+
 /// A matrix key; a flat list [a, b, c] is read as a column when the key names a column-shaped
 /// matrix by convention (F, J in the actuator case are n × 1 for one input), otherwise as a row.
 MatrixEntry ReadMatrix(const ScenarioNode& parent, const std::string& key, bool flat_is_column) {
@@ -126,9 +128,17 @@ GainSection ReadGain(const ScenarioNode& node) {
     gain.poles.resize(static_cast<Eigen::Index>(elements.size()));
     for (std::size_t i = 0; i < elements.size(); ++i) {
       gain.poles(static_cast<Eigen::Index>(i)) = ReadPole(elements[i]);
-      if (gain.poles(static_cast<Eigen::Index>(i)).real() >= 0) {
+      const Complex pole = gain.poles(static_cast<Eigen::Index>(i));
+      if (pole.real() >= 0) {
         elements[i].Fail("a placed pole must have a negative real part (the closed loop must be "
                          "exponentially stable)");
+      }
+      if (!(std::abs(pole) <= kMaxPoleMagnitude)) {
+        // The gains grow like |pole|^n and the loop's time scale is 1/|pole|: beyond this the
+        // placement's arithmetic overflows (from about 1e155 for two inputs) long before.
+        elements[i].Fail(fmt::format("|pole| = {:.3g} is beyond {:g}: the gains grow like |pole|^n and no integrator "
+                                     "resolves a time scale of 1/|pole|; place poles within a few decades of the "
+                                     "plant's and the PDE's rates", std::abs(pole), kMaxPoleMagnitude));
       }
     }
   }
@@ -508,6 +518,35 @@ RegulationSection ReadRegulation(const ScenarioNode& node) {
   return regulation;
 }
 
+// `text` for a message: control bytes as '?', at most 60 bytes.
+std::string Printable(const std::string& text) {
+  std::string shown = text.substr(0, 60);
+  for (char& c : shown) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) c = '?';
+  }
+  return text.size() > 60 ? shown + "..." : shown;
+}
+
+// The scenario's name names its default output (out/<name>.h5, out/<name>-compare/): one file
+// name, so that no scenario writes outside the output folder.
+std::string ReadName(const ScenarioNode& node) {
+  const std::string name = node.AsString();
+  const auto fail = [&](const std::string& why) {
+    node.Fail(fmt::format("name '{}' {}; expected one file name (letters, digits, '.', '_', '-', ...; at most 200 "
+                          "bytes, no '/')", Printable(name), why));
+  };
+  if (name.empty()) fail("is empty");
+  if (name.size() > 200) fail(fmt::format("has {} bytes", name.size()));
+  if (name == "." || name == "..") fail("is a folder reference");
+  for (const char c : name) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '/' || c == '\\') fail("contains a path separator");
+    if (byte < 0x20 || byte == 0x7f) fail("contains a control character");
+  }
+  return name;
+}
+
 Scenario ReadScenario(const ScenarioNode& root) {
   if (root.IsNull()) root.Fail("the scenario file is empty");
   root.ExpectKeys({"name", "description", "plant", "pde", "design", "simulation", "perturb",
@@ -515,7 +554,7 @@ Scenario ReadScenario(const ScenarioNode& root) {
   Scenario scenario;
   scenario.source_name = root.source_name();
   scenario.text = root.source_text();
-  if (auto name = root.Optional("name")) scenario.name = name->AsString();
+  if (auto name = root.Optional("name")) scenario.name = ReadName(*name);
   if (auto description = root.Optional("description")) scenario.description = description->AsString();
   scenario.pde = ReadPde(root.Required("pde"));
   if (auto regulation = root.Optional("regulation"); regulation && scenario.pde.role != Role::kActuator) {
