@@ -65,9 +65,24 @@ def read_run(path):
         run = h5py.File(path, "r")
     except OSError as error:
         figures.fail(SCRIPT, f"{path}: cannot open as HDF5 ({error})")
+    try:
+        return read_open_run(run, path)
+    except (OSError, RuntimeError, KeyError, ValueError) as error:
+        # A full disk or a killed writer leaves metadata that points past the end of the file.
+        try:
+            status = figures.text(run.attrs.get("status", "?"))
+        except (OSError, RuntimeError, KeyError, ValueError):
+            status = "unreadable"
+        figures.fail(SCRIPT, f"{path}: damaged or incomplete run file (status '{status}'; "
+                             f"{str(error).splitlines()[0]}); run the scenario again")
+
+
+def read_open_run(run, path):
     with run:
         if "trajectory" not in run:
-            figures.fail(SCRIPT, f"{path}: no /trajectory group (a design-only file?)")
+            status = figures.text(run.attrs.get("status", "?"))
+            figures.fail(SCRIPT, f"{path}: no /trajectory group (status '{status}': " +
+                         ("a design-only file?)" if status == "complete" else "the run was cut short; run it again)"))
         trajectory = run["trajectory"]
         observer = "error" in trajectory
         # A PDE alone (regulation without a plant) has no plant state: its tracked signal is e.

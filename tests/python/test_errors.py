@@ -1,6 +1,8 @@
 """Errors reach Python as pdeode exceptions with the command line's own one-line message; bad
 input is a ValueError (pdeode.InputError), and nothing is written for a refused run."""
+import os
 import subprocess
+import sys
 
 import pytest
 
@@ -103,6 +105,34 @@ def test_paths_and_files(scenario, tmp_path):
         pdeode.open_run(None)
     with pytest.raises(pdeode.InputError, match="more than 1048576 bytes"):
         pdeode.load_scenario("/dev/zero")
+
+
+def test_a_run_cut_short_by_a_full_disk_is_reported_not_a_traceback(scenario, tmp_path):
+    """A file-size limit (RLIMIT_FSIZE, its signal ignored, so writes fail like on a full disk) leaves
+    run files whose metadata points past their end: h5py raises RuntimeError on them. open_run must
+    raise pdeode.IoError or InputError and tools/plot.py exit 2 with one line, at every cut."""
+    import resource
+    import signal
+    plot = os.path.join(os.environ["PDEODE_SOURCE_DIR"], "tools", "plot.py")
+    for limit in (20_000, 60_000, 160_000):
+        path = tmp_path / f"cut{limit}.h5"
+
+        def limited(limit=limit):
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+            resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+        ran = subprocess.run([os.environ["PDEODE_CLI"], "run", scenario("natarajan_ex51"), "-o", str(path),
+                              "--set", "pde.resolution=10", "--set", "simulation.t_end=200"],
+                             preexec_fn=limited, capture_output=True, text=True, timeout=120)
+        assert ran.returncode == 2 and "File too large" in ran.stderr, ran.stderr
+        with pytest.raises((pdeode.IoError, pdeode.InputError)) as caught:
+            pdeode.open_run(path)
+        assert str(path.name) in str(caught.value)
+        drawn = subprocess.run([sys.executable, plot, str(path), "-o", str(tmp_path / "x.png")],
+                               capture_output=True, text=True, timeout=120)
+        assert drawn.returncode == 2, drawn.stderr
+        assert "Traceback" not in drawn.stderr and drawn.stderr.count("\n") == 1, drawn.stderr
+        assert "cut short" in drawn.stderr or "damaged or incomplete" in drawn.stderr, drawn.stderr
 
 
 def test_bad_numbers_are_input_errors(scenario):
