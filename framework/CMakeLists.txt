@@ -22,6 +22,7 @@ add_library(pdeode_framework SHARED
   src/storage/stored_design.cpp
   src/storage/h5_file.cpp
   src/storage/run_file.cpp
+  src/storage/isolated_read.cpp
   src/storage/xdmf.cpp
   src/storage/batch_index.cpp
   src/scenario/yaml_document.cpp

@@ -150,8 +150,13 @@ pid_t StartLongBatch(const fs::path& dir) {
 pid_t WorkerInARun(pid_t batch, const fs::path& dir) {
   for (int attempt = 0; attempt < 2000; ++attempt) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // While it plans, the batch reads each run file's record in a short-lived child of its own;
+    // its workers start after the plan, which removes an earlier batch's summary.
     const auto children = ChildrenOf(batch);
-    if (!children.empty() && fs::exists(dir / "logs") && !fs::is_empty(dir / "logs")) return children.front();
+    if (!children.empty() && !fs::exists(dir / "summary.csv") && fs::exists(dir / "logs") &&
+        !fs::is_empty(dir / "logs")) {
+      return children.front();
+    }
   }
   return -1;
 }

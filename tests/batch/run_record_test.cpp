@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "pdeode/batch/run_executor.h"
 #include "pdeode/storage/h5_file.h"
@@ -43,6 +46,36 @@ TEST_F(RunRecordTest, MissingFileGetsAFailureRecord) {
   EXPECT_EQ(record.scenario_file, scenario_.string());
   EXPECT_EQ(record.overrides, (std::vector<std::string>{"a.b=1", "c=[1, 2]"}));
   EXPECT_TRUE(record.metrics.empty());
+}
+
+// Byte damage can make libhdf5 itself crash (its global-heap reader, on a variable-length string
+// attribute) or loop; the record is read in a child process, so any damage is an unreadable (or a
+// readable) record and this process goes on. Fixed seeds: with this file's layout some of them
+// crashed libhdf5 when the record was read in-process (1 of the 120 with Debian's HDF5 1.10.8).
+TEST_F(RunRecordTest, DamagedFilesAreUnreadableRecordsNeverACrash) {
+  ASSERT_EQ(FinishFailedRun(Task(), std::string(300, 'x')), std::string(300, 'x'));
+  std::ifstream in(Task().output, std::ios::binary);
+  const std::string original((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(original.size(), 1000u);
+  int unreadable = 0, crashed = 0;
+  for (unsigned seed = 1; seed <= 120; ++seed) {
+    std::string damaged = original;
+    std::uint32_t state = seed * 2654435761u;
+    for (int k = 0; k < 3; ++k) {  // 3 random bytes anywhere in the file
+      state = state * 1664525u + 1013904223u;
+      damaged[state % damaged.size()] = static_cast<char>(state >> 24);
+    }
+    std::ofstream(Task().output, std::ios::binary | std::ios::trunc) << damaged;
+    const RunRecord record = ReadRunRecord(Task().output);
+    if (record.state == RunRecord::State::kUnreadable) {
+      ++unreadable;
+      EXPECT_FALSE(record.message.empty()) << seed;
+      if (record.message.find("crashed libhdf5") != std::string::npos) ++crashed;
+    }
+  }
+  std::printf("120 damaged files: %d unreadable, %d of them crashed libhdf5 in the reading process\n", unreadable,
+              crashed);
+  EXPECT_GT(unreadable, 0);
 }
 
 TEST_F(RunRecordTest, RunningFileIsMarkedFailedAndKeepsItsData) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include <chrono>
 #include <sstream>
 
 #include "pdeode/core/error.h"
@@ -11,6 +12,7 @@
 #include "pdeode/storage/design_record.h"
 #include "pdeode/storage/h5_handle.h"
 #include "pdeode/storage/text_lines.h"
+#include "isolated_read.h"
 
 namespace pdeode {
 
@@ -287,7 +289,10 @@ const char* ToString(RunRecord::State state) {
   return "?";
 }
 
-RunRecord ReadRunRecord(const std::filesystem::path& file) {
+namespace {
+
+// The record, read in this process (ReadRunRecord runs it in a child).
+RunRecord ReadRunRecordHere(const std::filesystem::path& file) {
   static const QuietHdf5 quiet;
   RunRecord record;
   std::error_code error;
@@ -341,6 +346,70 @@ RunRecord ReadRunRecord(const std::filesystem::path& file) {
       H5Literate(metrics.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectScalar, &record.metrics);
     }
   }
+  return record;
+}
+
+std::string Serialized(const RunRecord& record) {
+  using storage_detail::PutNumber;
+  using storage_detail::PutString;
+  std::string out;
+  PutNumber(&out, static_cast<double>(record.state));
+  PutString(&out, record.message);
+  PutString(&out, record.verification);
+  PutNumber(&out, static_cast<double>(record.metrics.size()));
+  for (const auto& [name, value] : record.metrics) {
+    PutString(&out, name);
+    PutNumber(&out, value);
+  }
+  PutString(&out, record.scenario_yaml);
+  PutString(&out, record.scenario_file);
+  PutNumber(&out, static_cast<double>(record.overrides.size()));
+  for (const auto& text : record.overrides) PutString(&out, text);
+  return out;
+}
+
+bool Deserialized(const std::string& in, RunRecord* record) {
+  using storage_detail::GetNumber;
+  using storage_detail::GetString;
+  std::size_t at = 0;
+  double state = 0.0, count = 0.0;
+  if (!GetNumber(in, &at, &state) || !GetString(in, &at, &record->message) ||
+      !GetString(in, &at, &record->verification) || !GetNumber(in, &at, &count)) {
+    return false;
+  }
+  record->state = static_cast<RunRecord::State>(static_cast<int>(state));
+  for (int i = 0; i < static_cast<int>(count); ++i) {
+    std::string name;
+    double value = 0.0;
+    if (!GetString(in, &at, &name) || !GetNumber(in, &at, &value)) return false;
+    record->metrics.emplace_back(std::move(name), value);
+  }
+  if (!GetString(in, &at, &record->scenario_yaml) || !GetString(in, &at, &record->scenario_file) ||
+      !GetNumber(in, &at, &count)) {
+    return false;
+  }
+  for (int i = 0; i < static_cast<int>(count); ++i) {
+    std::string text;
+    if (!GetString(in, &at, &text)) return false;
+    record->overrides.push_back(std::move(text));
+  }
+  return at == in.size();
+}
+
+}  // namespace
+
+RunRecord ReadRunRecord(const std::filesystem::path& file) {
+  RunRecord record;
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) return record;
+  // The file may be damaged so that libhdf5 crashes or loops on it (a batch folder after a full
+  // disk): it is read in a child process, and such a file is unreadable, not the end of the batch.
+  const auto isolated = storage_detail::RunIsolated([&] { return Serialized(ReadRunRecordHere(file)); },
+                                                    std::chrono::seconds(60));
+  if (isolated.ok && Deserialized(isolated.payload, &record)) return record;
+  record = RunRecord{};
+  record.state = RunRecord::State::kUnreadable;
+  record.message = isolated.ok ? "its record could not be passed back from the reading process" : isolated.failure;
   return record;
 }
 
