@@ -66,13 +66,13 @@ def read_run(path):
     except OSError as error:
         figures.fail(SCRIPT, f"{path}: cannot open as HDF5 ({error})")
     try:
+        status = figures.text(run.attrs.get("status", "?"))
+    except (OSError, RuntimeError, KeyError, ValueError):
+        status = "unreadable"
+    try:
         return read_open_run(run, path)
     except (OSError, RuntimeError, KeyError, ValueError) as error:
         # A full disk or a killed writer leaves metadata that points past the end of the file.
-        try:
-            status = figures.text(run.attrs.get("status", "?"))
-        except (OSError, RuntimeError, KeyError, ValueError):
-            status = "unreadable"
         figures.fail(SCRIPT, f"{path}: damaged or incomplete run file (status '{status}'; "
                              f"{str(error).splitlines()[0]}); run the scenario again")
 

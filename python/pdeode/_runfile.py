@@ -38,13 +38,15 @@ def open_run(path):
     except OSError as error:
         raise IoError(f"open_run: {path}: not an HDF5 file, or it cannot be read ({str(error).splitlines()[0]})") from None
     try:
+        status = _string(raw.attrs.get("status", "?"))
+    except (OSError, RuntimeError, KeyError, ValueError):
+        status = "unreadable"
+    try:
         return _read_run(raw, path)
+    except (InputError, IoError):
+        raise
     except (OSError, RuntimeError, KeyError, ValueError) as error:
         # A full disk or a killed writer leaves metadata that points past the end of the file.
-        try:
-            status = _string(raw.attrs.get("status", "?"))
-        except (OSError, RuntimeError, KeyError, ValueError):
-            status = "unreadable"
         raise IoError(f"open_run: {path}: damaged or incomplete run file (status '{status}'; "
                       f"{str(error).splitlines()[0]}); run the scenario again") from None
 
