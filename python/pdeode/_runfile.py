@@ -1,5 +1,6 @@
 """Run files (docs/hdf5-layout.md, layout 2) as xarray Datasets."""
 import os
+import signal
 
 import h5py
 import numpy as np
@@ -15,6 +16,31 @@ def _read_scalars(group):
 
 def _string(value):
     return value.decode() if isinstance(value, bytes) else value
+
+
+def _reading_crashes(path):
+    """Byte damage can make libhdf5 itself crash (a segmentation fault in its global heap, reading a
+    string attribute), which would take the interpreter down: a forked child reads every attribute
+    and the first and last element of every dataset first. The signal's name if it died, else ""."""
+    if not hasattr(os, "fork"):
+        return ""
+    child = os.fork()
+    if child == 0:
+        try:
+            with h5py.File(path, "r") as probe:
+                def visit(_name, item):
+                    for key in item.attrs:
+                        item.attrs[key]
+                    if isinstance(item, h5py.Dataset) and item.size:
+                        item[(0,) * item.ndim]
+                        item[tuple(n - 1 for n in item.shape)]
+                visit("/", probe)
+                probe.visititems(visit)
+        except BaseException:  # Python-level errors are the real read's to report
+            pass
+        os._exit(0)
+    _, status = os.waitpid(child, 0)
+    return signal.Signals(os.WTERMSIG(status)).name if os.WIFSIGNALED(status) else ""
 
 
 def open_run(path):
@@ -33,6 +59,10 @@ def open_run(path):
     if not os.path.isfile(path):
         raise InputError(f"open_run: {path}: no such file" if not os.path.exists(path)
                          else f"open_run: {path}: not a file")
+    crash = _reading_crashes(path)
+    if crash:
+        raise IoError(f"open_run: {path}: damaged run file: reading its metadata crashed libhdf5 ({crash}) in a "
+                      "child process; run the scenario again")
     try:
         raw = h5py.File(path, "r")
     except OSError as error:
@@ -45,8 +75,9 @@ def open_run(path):
         return _read_run(raw, path)
     except (InputError, IoError):
         raise
-    except (OSError, RuntimeError, KeyError, ValueError) as error:
-        # A full disk or a killed writer leaves metadata that points past the end of the file.
+    except Exception as error:  # noqa: BLE001 -- whatever h5py, h5netcdf or xarray raise on it
+        # A full disk or a killed writer leaves metadata that points past the end of the file;
+        # byte damage makes the readers fail in any of their ways.
         raise IoError(f"open_run: {path}: damaged or incomplete run file (status '{status}'; "
                       f"{str(error).splitlines()[0]}); run the scenario again") from None
 

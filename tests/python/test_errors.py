@@ -135,6 +135,31 @@ def test_a_run_cut_short_by_a_full_disk_is_reported_not_a_traceback(scenario, tm
         assert "cut short" in drawn.stderr or "damaged or incomplete" in drawn.stderr, drawn.stderr
 
 
+def test_byte_damage_never_takes_the_interpreter_down(scenario, tmp_path):
+    """Three random bytes changed anywhere in a run file, 120 fixed seeds: some make libhdf5 itself
+    crash on a string attribute (1 in 40 in our measurements); open_run reads the metadata in a
+    forked child first, so each is a Dataset or a pdeode error, never a dead interpreter."""
+    import random
+    good = tmp_path / "good.h5"
+    pdeode.run(scenario("natarajan_ex51"), output=good, overrides={"pde.resolution": 10, "simulation.t_end": 2})
+    original = good.read_bytes()
+    outcomes = {"read": 0, "refused": 0, "crash caught": 0}
+    for seed in range(1, 121):
+        damaged = bytearray(original)
+        generator = random.Random(seed)
+        for _ in range(3):
+            damaged[generator.randrange(len(damaged))] = generator.randrange(256)
+        path = tmp_path / "damaged.h5"
+        path.write_bytes(bytes(damaged))
+        try:
+            pdeode.open_run(path)
+            outcomes["read"] += 1
+        except pdeode.Error as error:
+            outcomes["crash caught" if "crashed libhdf5" in str(error) else "refused"] += 1
+    print(outcomes)
+    assert sum(outcomes.values()) == 120
+
+
 def test_bad_numbers_are_input_errors(scenario):
     rod = pdeode.model("diffusion")
     with pytest.raises(pdeode.InputError, match="pole"):
