@@ -138,6 +138,29 @@ void OverwriteIndices(const fs::path& file, const char* dataset, long long value
   H5Fclose(h5);
 }
 
+// An index pointer that starts at 0 and ends at the number of values but runs past them in between
+// (each column checked only once its end is known used to read past the row indices).
+void OverwriteIndptrPastTheValues(const fs::path& file, const char* group) {
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(h5, 0);
+  const hid_t data = H5Dopen2(h5, (std::string(group) + "/data").c_str(), H5P_DEFAULT);
+  const hid_t data_space = H5Dget_space(data);
+  const long long values = H5Sget_simple_extent_npoints(data_space);
+  H5Sclose(data_space);
+  H5Dclose(data);
+  const hid_t set = H5Dopen2(h5, (std::string(group) + "/indptr").c_str(), H5P_DEFAULT);
+  ASSERT_GE(set, 0);
+  const hid_t space = H5Dget_space(set);
+  std::vector<long long> pointer(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)), values + 100000);
+  ASSERT_GE(pointer.size(), 3u);
+  pointer.front() = 0;
+  pointer.back() = values;
+  ASSERT_GE(H5Dwrite(set, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, pointer.data()), 0);
+  H5Sclose(space);
+  H5Dclose(set);
+  H5Fclose(h5);
+}
+
 TEST(StoredDesign, BrokenOrHostileFilesAreRefusedWithOneLine) {
   const ScratchDir scratch;
   const auto original = scratch / "original.h5";
@@ -158,7 +181,10 @@ TEST(StoredDesign, BrokenOrHostileFilesAreRefusedWithOneLine) {
   OverwriteIndices(out_of_range, "/design/realization/A/indices", 1LL << 40);
   const auto bad_indptr = copy("bad_indptr.h5");
   OverwriteIndices(bad_indptr, "/design/realization/C/indptr", 7);
+  const auto past_values = copy("past_values.h5");
+  OverwriteIndptrPastTheValues(past_values, "/design/realization/A");
   const std::vector<std::pair<fs::path, std::string>> cases = {
+      {past_values, "/design/realization/A: not a stored sparse matrix: indptr runs past the"},
       {scratch / "missing.h5", "no such file"},
       {text, "cannot open the HDF5 file"},
       {open_loop, "no /design group"},

@@ -59,6 +59,7 @@ Eigen::SparseMatrix<double> ReadSparseMatrix(const H5File& file, const std::stri
     const std::int64_t begin = indptr[static_cast<std::size_t>(j)];
     const std::int64_t end = indptr[static_cast<std::size_t>(j) + 1];
     if (end < begin) fail(fmt::format("indptr decreases at column {}", j));
+    if (end > nonzeros) fail(fmt::format("indptr runs past the {} values at column {}", nonzeros, j));
     for (std::int64_t k = begin; k < end; ++k) {
       const std::int64_t row = indices[static_cast<std::size_t>(k)];
       if (row < 0 || row >= rows) fail(fmt::format("row index {} out of range in column {}", row, j));
