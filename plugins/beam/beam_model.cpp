@@ -17,6 +17,15 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kKrylovRadius = 1.5;     // |κ| up to which the Krylov basis is used
 constexpr double kMinPinnedDamping = 1e-3;  // the rigid rotation's 0 and −d stay apart
+// The rotation's eigenvalues 0 and −d are computed to about ε ‖A_h‖ / |d|, ‖A_h‖ ≈ 16 EI (1 + β)
+// (N/ℓ)⁴: the pinned beam needs ℓ⁴ |d| / (EI (1 + β)) at least this for plugin-check's N = 200 to
+// see its eigenvalues converge (measured: 0.025 passes, 0.015 fails).
+constexpr double kMinPinnedMargin = 0.02;
+
+// ℓ⁴ |d| / (EI (1 + β)).
+double PinnedMargin(const BeamConfig& c) {
+  return std::pow(c.length, 4) * std::abs(c.damping) / (c.stiffness * (1.0 + c.kelvin_voigt));
+}
 
 // The four basis functions' derivative of `order` at ξ, for W'''' = κ⁴ W (see beam_model.h).
 using Basis = Eigen::Matrix<Complex, 1, 4>;
@@ -96,13 +105,16 @@ BeamModel::BeamModel(BeamConfig config) : config_(config) {
                       "beam: length must be in [0.01, 100] m, got {}", c.length);
   PDEODE_THROW_UNLESS(std::isfinite(c.stiffness) && c.stiffness >= 1e-3 && c.stiffness <= 1e3,
                       "beam: stiffness EI must be in [1e-3, 1e3], got {}", c.stiffness);
-  PDEODE_THROW_UNLESS(std::isfinite(c.kelvin_voigt) && c.kelvin_voigt > 0.0 && c.kelvin_voigt <= 1.0,
-                      "beam: kelvin_voigt beta must be in (0, 1], got {} (beta = 0 leaves a d < 0 beam with every mode "
-                      "growing)", c.kelvin_voigt);
+  PDEODE_THROW_UNLESS(std::isfinite(c.kelvin_voigt) && c.kelvin_voigt >= 1e-6 && c.kelvin_voigt <= 1.0,
+                      "beam: kelvin_voigt beta must be in [1e-6, 1], got {} (beta -> 0 leaves a d < 0 beam with every "
+                      "mode growing, and the spectrum's list right of -1/(2 beta) without end)", c.kelvin_voigt);
   PDEODE_THROW_UNLESS(std::isfinite(c.damping) && std::abs(c.damping) <= 20.0, "beam: damping d must be in [-20, 20], got {}",
                       c.damping);
   PDEODE_THROW_UNLESS(std::isfinite(c.sensor_position) && c.sensor_position > 0.0 && c.sensor_position <= 1.0,
                       "beam: sensor_position must be in (0, 1], got {}", c.sensor_position);
+  PDEODE_THROW_UNLESS(c.root != Root::kPinned || PinnedMargin(c) >= kMinPinnedMargin,
+                      "beam: a pinned beam needs length^4 |damping| / (stiffness (1 + kelvin_voigt)) >= {:g}, got {:.3g}",
+                      kMinPinnedMargin, PinnedMargin(c));
   PDEODE_THROW_UNLESS(c.root != Root::kPinned || std::abs(c.damping) >= kMinPinnedDamping,
                       "beam: a pinned root needs |damping| >= {:g}, got {}: the rigid rotation w ~ x has the eigenvalues 0 "
                       "and -d, a Jordan block at d = 0 that no design can move into the ODE",
@@ -155,7 +167,19 @@ Eigen::MatrixXcd BeamModel::TransferFunction(Complex s) const {
     rhs(2) = l * l / p / std::pow(row_scale, 2);
   }
   const Eigen::Vector4cd coefficients = m.fullPivLu().solve(rhs);
-  Complex g = Complex(basis(c.sensor_position, 0) * coefficients);
+  Complex g;
+  const double xi = c.sensor_position;
+  if (std::abs(kappa) * xi <= kKrylovRadius) {
+    // Near the root, W(ξ) = Σ_i W⁽ⁱ⁾(0) K_i(ξ) from its derivatives at 0, the root's two exactly 0:
+    // a sum of the four basis functions there would cancel to O(ξ²) (ξ₀ = 1e-6 lost 5 digits).
+    const Basis taylor = KrylovBasis(quartic, xi, 0);
+    for (int i = 0; i < 4; ++i) {
+      if (i == root_orders[0] || i == root_orders[1]) continue;
+      g += taylor(i) * Complex(basis(0.0, i) * coefficients);
+    }
+  } else {
+    g = Complex(basis(xi, 0) * coefficients);
+  }
   if (c.output == Output::kVelocity) g *= s;
   return Eigen::MatrixXcd::Constant(1, 1, g);
 }
@@ -215,6 +239,9 @@ void BeamModel::BuildSpectrum() {
   const BeamConfig& c = config_;
   const double cut = -0.5 / c.kelvin_voigt;
   std::vector<Complex> all;
+  // The stable part's abscissa: the largest stable real part, also of the roots left of the cut
+  // (with d > 1/β the first mode's slow root lies in (−1/β, −1/(2β))), and −1/β itself.
+  abscissa_ = -1.0 / c.kelvin_voigt;
   const int first = c.root == Root::kPinned ? 0 : 1;  // j = 0: the pinned beam's rigid rotation
   for (int j = first; j <= 100000; ++j) {
     const double kappa_l = j == 0 ? 0.0 : FrequencyRoot(c.root, j);
@@ -232,6 +259,7 @@ void BeamModel::BuildSpectrum() {
     }
     bool any_right = false;
     for (const Complex lambda : roots) {
+      if (lambda.real() < 0.0) abscissa_ = std::max(abscissa_, lambda.real());
       if (!(lambda.real() > cut)) continue;
       all.push_back(lambda);
       any_right = true;
@@ -252,20 +280,16 @@ void BeamModel::BuildSpectrum() {
         mode.description = j == 0 ? std::string("the rigid rotation of the pinned beam")
                                   : fmt::format("mode {} of the beam (kappa l = {:.6f})", j, kappa_l);
         unstable_.push_back(mode);
+        PDEODE_THROW_UNLESS(unstable_.size() <= 8, "beam: more than 8 unstable modes (damping d = {:g}, kelvin_voigt {:g}); "
+                            "at most 8 are supported", c.damping, c.kelvin_voigt);
       }
     }
     if (j > 0 && !any_right && b > 0.0 && discriminant >= 0.0) break;  // overdamped from here on
   }
-  PDEODE_THROW_UNLESS(unstable_.size() <= 8, "beam: {} unstable modes (damping d = {:g}); at most 8 are supported",
-                      unstable_.size(), c.damping);
   std::sort(all.begin(), all.end(), [](Complex x, Complex y) {
     return x.real() != y.real() ? x.real() > y.real() : x.imag() > y.imag();
   });
   known_ = all;
-  abscissa_ = -1.0 / c.kelvin_voigt;
-  for (const Complex lambda : all) {
-    if (lambda.real() < 0.0) abscissa_ = std::max(abscissa_, lambda.real());
-  }
 }
 
 DiscreteSystem BeamModel::Discretize(int resolution) const {
@@ -316,14 +340,18 @@ DiscreteSystem BeamModel::Discretize(int resolution) const {
     system.B.insert(2 * n - 2, 0) = -1.0 / (h * h);  // the moment's ghost m_{N+1}, m_{N+2} terms
     system.B.insert(2 * n - 1, 0) = 2.0 / (h * h);
   }
-  // The output at x₀ = ξ₀ ℓ, linear between the nodes around it (node 0 is w = 0, not a state).
+  // The output at x₀ = ξ₀ ℓ, quadratic through the nodes k − 1, k, k + 1 nearest to it (node 0 is
+  // w = 0, not a state): exact for the clamped root's w ≈ c x², where a linear one is off by h/x₀.
   system.C.resize(1, 2 * n);
   const int offset = c.output == Output::kDisplacement ? 0 : n;
   const double at = c.sensor_position * n;
-  const int left = std::min(n - 1, static_cast<int>(std::floor(at)));
-  const double fraction = at - left;
-  if (left >= 1 && fraction < 1.0) system.C.insert(0, offset + left - 1) = 1.0 - fraction;
-  if (fraction > 0.0) system.C.insert(0, offset + left) = fraction;
+  const int k = std::clamp(static_cast<int>(std::lround(at)), 1, n - 1);
+  const double t = at - k;
+  const double weights[3] = {0.5 * t * (t - 1.0), 1.0 - t * t, 0.5 * t * (t + 1.0)};
+  for (int i = 0; i < 3; ++i) {
+    const int node = k - 1 + i;
+    if (node >= 1 && weights[i] != 0.0) system.C.insert(0, offset + node - 1) = weights[i];
+  }
   system.D.resize(1, 1);
   system.gram.resize(2 * n, 2 * n);
   system.gram.setFromTriplets(gram.begin(), gram.end());
@@ -354,6 +382,11 @@ BeamConfig BeamConfig::FromParameters(const ParameterSet& parameters) {
   PDEODE_THROW_UNLESS(config.root != Root::kPinned || std::abs(config.damping) >= kMinPinnedDamping,
                       "{}: a pinned beam needs |damping| >= {:g}, got {} (its rigid rotation has the eigenvalues 0 and "
                       "-d, a Jordan block at d = 0)", parameters.Key("damping"), kMinPinnedDamping, config.damping);
+  PDEODE_THROW_UNLESS(config.root != Root::kPinned || PinnedMargin(config) >= kMinPinnedMargin,
+                      "{}: a pinned beam needs length^4 |damping| / (stiffness (1 + kelvin_voigt)) >= {:g}, got {:.3g}: "
+                      "its rigid rotation's eigenvalues 0 and -d are computed only to about eps ||A_h|| / |d|, and "
+                      "||A_h|| grows like stiffness (N / length)^4; lengthen the beam, soften it or raise |damping|",
+                      parameters.Key("damping"), kMinPinnedMargin, PinnedMargin(config));
   return config;
 }
 
@@ -365,7 +398,7 @@ const ParameterSchema& BeamSchema() {
     ParameterSchema s;
     s.AddReal("length", 1.0, "m", "beam length l", Range::Between(1e-2, 1e2));
     s.AddReal("stiffness", 1.0, "N m^2", "bending stiffness EI per unit mass", Range::Between(1e-3, 1e3));
-    s.AddReal("kelvin_voigt", 0.01, "s", "beta in EI (w + beta w_t)_xxxx (> 0)", Range::AboveUpTo(0.0, 1.0));
+    s.AddReal("kelvin_voigt", 0.01, "s", "beta in EI (w + beta w_t)_xxxx", Range::Between(1e-6, 1.0));
     s.AddReal("damping", 0.1, "1/s", "d in w_tt + d w_t: either sign (d < 0: flutter); |d| >= 1e-3 when pinned",
               Range::Between(-20.0, 20.0));
     s.AddChoice("root", "clamped", {"clamped", "pinned"},

@@ -5,7 +5,7 @@
 /// like h⁻⁴).
 ///
 /// PDE      w_tt + d w_t + EI (w + β w_t)_xxxx = 0 on (0, ℓ) (unit mass per length), EI > 0,
-///          0 < β ≤ 1, d of either sign (d < 0: a fluttering beam whose low modes grow).
+///          1e-6 ≤ β ≤ 1, d of either sign (d < 0: a fluttering beam whose low modes grow).
 /// Root     clamped: w = w_x = 0; pinned: w = 0, (w + β w_t)_xx = 0 at x = 0.
 /// Tip      free at ℓ; with m = w + β w_t the load u enters as
 ///            force:  EI m_xx(ℓ) = 0, EI m_xxx(ℓ) = −u   (u > 0 pushes the tip toward w > 0),
@@ -27,7 +27,8 @@
 ///          beyond, one toward −∞ and one toward the accumulation point −1/β. KnownEigenvalues
 ///          returns only eigenvalues right of −1/(2β), where the list is complete; the stable
 ///          part's abscissa is the largest of their real parts and −1/β. The pinned beam's
-///          rotation gives 0 and −d: a Jordan block at d = 0, so |d| ≥ 1e-3 is required.
+///          rotation gives 0 and −d: a Jordan block at d = 0, so |d| ≥ 1e-3 is required, and since
+///          they are computed to about ε ‖A_h‖ / |d| (‖A_h‖ ∝ EI (1 + β) (N/ℓ)⁴), ℓ⁴ |d| / (EI (1 + β)) ≥ 0.02.
 /// Modes    With Y the mode shape normalised by ∫₀ℓ Y² dx = 1, the modal equation is
 ///          a'' + (d + β EI κ⁴) a' + EI κ⁴ a = b u, b = Y(ℓ) (force) or Y'(ℓ) (moment), so the
 ///          residue of G at a root λ is b c / (2λ + d + β EI κ⁴) with c = Y(x₀) (× λ for the
@@ -39,7 +40,9 @@
 ///          the force enters as 2u/h on v_N, the moment as −u/h² on v_{N−1} and 2u/h² on v_N.
 ///          W = diag(h, …, h, h/2) makes W D4 symmetric; the Gram matrix is the energy inner
 ///          product blockdiag(EI W D4, W) (pinned: EI W D4 + W, since D4 has the rotation in its
-///          kernel). The output interpolates linearly between nodes. |G_h − G| = O(h²).
+///          kernel). The output interpolates quadratically through the three nodes nearest x₀ (exact
+///          for the clamped root's w ≈ c x²). |G_h − G| = O(h²). G at a sensor within 1.5/|κ| of the
+///          root is summed from W's derivatives there (no cancellation for tiny ξ₀).
 #include <Eigen/Dense>
 
 #include <vector>

@@ -40,7 +40,7 @@ struct BatchCommandOptions {
 };
 
 std::filesystem::path DefaultDirectory(const std::string& scenario) {
-  return std::filesystem::path("out") / std::filesystem::path(scenario).stem();
+  return std::filesystem::path("out") / DefaultOutputStem("", scenario);
 }
 
 /// Holds DIR/batch.lock (flock) for the rest of the process: a second batch into the same folder

@@ -65,10 +65,8 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
     }
     if (options->output.empty()) {
       const Scenario scenario = LoadScenario(options->scenario, options->overrides);
-      const std::string stem = scenario.name.empty()
-                                   ? std::filesystem::path(options->scenario).stem().string()
-                                   : scenario.name;
-      compare.output_dir = std::filesystem::path("out") / (stem + "-compare");
+      compare.output_dir =
+          std::filesystem::path("out") / (DefaultOutputStem(scenario.name, options->scenario) + "-compare");
     } else {
       compare.output_dir = options->output;
     }

@@ -18,6 +18,12 @@
 
 namespace pdeode::cli {
 
+std::string DefaultOutputStem(const std::string& scenario_name, const std::string& scenario_file) {
+  if (!scenario_name.empty()) return scenario_name;
+  const std::string stem = std::filesystem::path(scenario_file).stem().string();
+  return stem.empty() || stem == "." || stem == ".." ? std::string("scenario") : stem;
+}
+
 namespace {
 
 /// Draws progress on stderr: a bar on a terminal, a line every 10% otherwise. A run that ends
@@ -118,10 +124,7 @@ void PrintRegulationMetrics(const simulation::RegulationMetrics& r, const simula
 }  // namespace
 
 std::filesystem::path DefaultOutput(const Scenario& scenario) {
-  const std::string stem = scenario.name.empty()
-                               ? std::filesystem::path(scenario.source_name).stem().string()
-                               : scenario.name;
-  return std::filesystem::path("out") / (stem + ".h5");
+  return std::filesystem::path("out") / (DefaultOutputStem(scenario.name, scenario.source_name) + ".h5");
 }
 
 CommandAction AddRunCommand(CLI::App& app, HostContext& context) {

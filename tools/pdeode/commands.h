@@ -38,4 +38,9 @@ CommandAction AddReportCommand(CLI::App& app, HostContext& context);
 /// Parses `key=value` strings (from --set) into raw parameters for a schema.
 std::map<std::string, RawParameter> ParseAssignments(const std::vector<std::string>& assignments);
 
+/// The stem of a command's default output under out/: the scenario's name (one file name, as the
+/// loader checks) or else its file's stem, never "", "." or ".." (a file named "...yaml"), so
+/// that the default output stays in out/.
+std::string DefaultOutputStem(const std::string& scenario_name, const std::string& scenario_file);
+
 }  // namespace pdeode::cli

@@ -114,6 +114,12 @@ int main(int argc, char** argv) {
   } catch (const std::exception& error) {
     std::fprintf(stderr, "pdeode: unexpected failure: %s\n", error.what());
     return 3;
+  } catch (...) {
+    // Only plugin code throws what is no std::exception (the host wraps its calls into models and
+    // factories; this catches the rest, e.g. a schema that throws when asked again).
+    std::fprintf(stderr, "pdeode: error: a plugin threw something that is not a std::exception (a defect of the "
+                         "plugin; `pdeode plugins -v` lists the loaded ones)\n");
+    return 2;
   }
   return 1;
 }

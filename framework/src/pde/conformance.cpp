@@ -233,6 +233,7 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
   // beam at N = 200, whose velocity and H² displacement scale apart).
   std::vector<Eigen::VectorXcd> spectra;
   double a_norm = 0.0;    // ‖·‖₁ of the finest matrix whose spectrum was computed
+  std::vector<double> a_norms;  // … of each resolution's
   Eigen::MatrixXd finest;  // that matrix (in the Gram norm), for eigenvalue condition numbers
   // Dense spectra cost O(n³): 4 s at 2,000 states, hours at 40,000.
   constexpr Eigen::Index kMaxDenseStates = 4000;
@@ -252,6 +253,7 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
         a = lower.triangularView<Eigen::Lower>().solve(left.transpose()).transpose();
       }
       a_norm = a.cwiseAbs().colwise().sum().maxCoeff();
+      a_norms.push_back(a_norm);
       spectra.push_back(numerics::DenseEigenvalues(a));
       finest = std::move(a);
     } catch (const Error& error) {
@@ -296,20 +298,27 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
       leading_real = lambda.real();
       leading_error = fine;
     }
-    double exact_threshold = std::max(1e-12 * std::max(1.0, std::abs(lambda)), round_off);
+    const double exact_threshold = std::max(1e-12 * std::max(1.0, std::abs(lambda)), round_off);
     check.observed_order = ObservedOrder(check.errors, report.resolutions, exact_threshold);
     check.passed = check.observed_order >= info.declared_order - slack;
     if (!check.passed && fine <= kMaxEigenvalueCondition * round_off) {
       // The solver's error is the round-off times the eigenvalue's condition ‖x‖‖y‖/|yᴴx|, which the
       // Gram norm makes about 1 for most operators but not near a double eigenvalue (a pinned
-      // beam's rigid rotation has 0 and −d, condition 10 at d = 0.1). Capped, so that an
-      // ill-conditioned claim cannot hide a wrong eigenvalue.
+      // beam's rigid rotation has 0 and −d, condition 10 at d = 0.1). Round-off grows with ‖A_h‖,
+      // so each resolution's error must lie below its own floor: an error that does not shrink
+      // where the floor does (a wrong eigenvalue) is never excused. The condition is capped.
       Eigen::Index where = 0;
       nearest(spectra.back(), lambda, &where);
-      const double condition = EigenvalueCondition(finest, spectra.back()(where));
-      exact_threshold = std::max(exact_threshold, std::min(condition, kMaxEigenvalueCondition) * round_off);
-      check.observed_order = ObservedOrder(check.errors, report.resolutions, exact_threshold);
-      check.passed = check.observed_order >= info.declared_order - slack;
+      const double condition = std::min(EigenvalueCondition(finest, spectra.back()(where)), kMaxEigenvalueCondition);
+      bool within = check.errors.size() == a_norms.size();
+      for (std::size_t i = 0; within && i < check.errors.size(); ++i) {
+        const double floor_i = 10.0 * std::numeric_limits<double>::epsilon() * a_norms[i] * condition;
+        within = check.errors[i] <= std::max(1e-12 * std::max(1.0, std::abs(lambda)), floor_i);
+      }
+      if (within) {
+        check.observed_order = std::numeric_limits<double>::infinity();
+        check.passed = true;
+      }
     }
     if (!check.passed) {
       const std::size_t last = check.errors.size() - 1;

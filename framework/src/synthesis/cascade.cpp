@@ -35,18 +35,10 @@ ComplexSparse BorderedShift(const SparseMatrix& a, Complex sigma, const Eigen::V
   for (int col = 0; col < a.outerSize(); ++col) {
     for (SparseMatrix::InnerIterator it(a, col); it; ++it) entries.emplace_back(it.row(), it.col(), it.value());
   }
-  // The borders scaled to A's entries, as in the Sylvester solves (sylvester_design.cpp): the
-  // iterate is the same, and the LU keeps what an O(1) border carries beside ‖A_h‖ ∝ N⁴.
-  double scale = std::abs(sigma);
-  for (int col = 0; col < a.outerSize(); ++col) {
-    for (SparseMatrix::InnerIterator it(a, col); it; ++it) scale = std::max(scale, std::abs(it.value()));
-  }
-  const double col_max = border_col.cwiseAbs().maxCoeff(), row_max = border_row.cwiseAbs().maxCoeff();
-  const Complex col_scale = col_max > 0.0 ? scale / col_max : 1.0, row_scale = row_max > 0.0 ? scale / row_max : 1.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     entries.emplace_back(i, i, -sigma);
-    entries.emplace_back(i, n, col_scale * border_col(i));
-    entries.emplace_back(n, i, row_scale * border_row(i));
+    entries.emplace_back(i, n, border_col(i));
+    entries.emplace_back(n, i, border_row(i));
   }
   ComplexSparse bordered(n + 1, n + 1);
   bordered.setFromTriplets(entries.begin(), entries.end());

@@ -36,19 +36,10 @@ ComplexSparse Bordered(const SparseMatrix& a, Complex t, bool transpose, const E
     }
   }
   for (Eigen::Index i = 0; i < n; ++i) entries.emplace_back(i, i, t);
-  // The borders scaled to the size of A's entries (the solution is the same; only the multipliers
-  // scale): a stiff operator's ‖A_h‖ (1e12 for a beam at N = 800) beside O(1) borders makes the
-  // LU's pivots lose what the border carries.
-  double a_scale = std::abs(t);
-  for (int col = 0; col < a.outerSize(); ++col) {
-    for (SparseMatrix::InnerIterator it(a, col); it; ++it) a_scale = std::max(a_scale, std::abs(it.value()));
-  }
   for (Eigen::Index j = 0; j < k; ++j) {
-    const double col_max = border_col.col(j).cwiseAbs().maxCoeff(), row_max = border_row.col(j).cwiseAbs().maxCoeff();
-    const double col_scale = col_max > 0.0 ? a_scale / col_max : 1.0, row_scale = row_max > 0.0 ? a_scale / row_max : 1.0;
     for (Eigen::Index i = 0; i < n; ++i) {
-      if (border_col(i, j) != 0.0) entries.emplace_back(i, n + j, col_scale * border_col(i, j));
-      if (border_row(i, j) != 0.0) entries.emplace_back(n + j, i, row_scale * border_row(i, j));
+      if (border_col(i, j) != 0.0) entries.emplace_back(i, n + j, border_col(i, j));
+      if (border_row(i, j) != 0.0) entries.emplace_back(n + j, i, border_row(i, j));
     }
   }
   ComplexSparse matrix(n + k, n + k);

@@ -25,7 +25,8 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
 /// W = L Lᵀ the PDE's Gram matrix. The eigenvalues are A's; the dense solver's error becomes
 /// ε ‖A‖ in the state space's own norm, where a PDE's operator is (close to) normal, instead of
 /// that times the eigenvectors' condition in the Euclidean one: 10 % for a beam's loop at N = 200
-/// (displacement and velocity scale apart by h⁻²), 1e-4 with S.
+/// (displacement and velocity scale apart by h⁻²); with S its eigenvalues agree with shift-invert
+/// Arnoldi's to 1e-6.
 struct GramSimilarity {
   Eigen::MatrixXd lower;                 ///< L, the Cholesky factor of W (n_z × n_z)
   std::vector<Eigen::Index> offsets;     ///< first state of each block of n_z PDE states
