@@ -17,6 +17,7 @@ add_library(pdeode_framework SHARED
   src/plugin/checked_model.cpp
   src/scenario/scenario.cpp
   src/storage/chunk_codec.cpp
+  src/storage/design_checksum.cpp
   src/storage/design_record.cpp
   src/storage/sparse_dataset.cpp
   src/storage/stored_design.cpp

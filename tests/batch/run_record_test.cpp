@@ -101,7 +101,7 @@ TEST_F(RunRecordTest, FailedAndCompleteFilesAreLeftAlone) {
   {
     H5File file(Task().output, H5File::Mode::kTruncate);
     file.SetAttribute("/", "status", std::string("complete"));
-    file.WriteMatrix("/trajectory/t", Eigen::MatrixXd::Constant(3, 1, 0.5));
+    file.WriteVector("/trajectory/t", Eigen::VectorXd::Constant(3, 0.5));
     file.WriteScalar("/metrics/peak_control", 2.5);
     file.WriteScalar("/metrics/decay_rate", 0.25);
   }
@@ -111,6 +111,29 @@ TEST_F(RunRecordTest, FailedAndCompleteFilesAreLeftAlone) {
   ASSERT_EQ(record.metrics.size(), 2u);  // in name order
   EXPECT_EQ(record.metrics[0], (std::pair<std::string, double>{"decay_rate", 0.25}));
   EXPECT_EQ(record.metrics[1], (std::pair<std::string, double>{"peak_control", 2.5}));
+}
+
+TEST_F(RunRecordTest, ACompleteStatusOverAShortOrMissingTrajectoryIsUnreadable) {
+  // A file edited or damaged after the run: w shorter than the time axis, or no time axis at all.
+  {
+    H5File file(Task().output, H5File::Mode::kCreateNew);
+    file.SetAttribute("/", "status", std::string("complete"));
+    file.WriteVector("/trajectory/t", Eigen::VectorXd::LinSpaced(4, 0, 3));
+    file.WriteMatrix("/trajectory/w", Eigen::MatrixXd::Zero(3, 2));
+    file.WriteScalar("/metrics/decay_rate", 0.25);
+  }
+  RunRecord record = ReadRunRecord(Task().output);
+  EXPECT_EQ(record.state, RunRecord::State::kUnreadable);
+  EXPECT_EQ(record.message, "marked complete, but /trajectory/w has 3 rows for the 4 output times");
+  {
+    H5File file(Task().output, H5File::Mode::kTruncate);
+    file.SetAttribute("/", "status", std::string("complete"));
+    file.WriteMatrix("/trajectory/w", Eigen::MatrixXd::Zero(3, 2));
+    file.WriteScalar("/metrics/decay_rate", 0.25);
+  }
+  record = ReadRunRecord(Task().output);
+  EXPECT_EQ(record.state, RunRecord::State::kUnreadable);
+  EXPECT_EQ(record.message, "marked complete, but /trajectory has no time axis t");
 }
 
 TEST_F(RunRecordTest, ACompleteStatusOverMissingDataIsUnreadable) {

@@ -21,20 +21,12 @@
 #include <thread>
 #include <vector>
 
-#include "tests/simulation/sim_test_util.h"
+#include "tests/fuzz/fuzz_util.h"
 
 namespace pdeode::testing {
 namespace {
 
-namespace fs = std::filesystem;
-using simulation::testing::LinesStartingWith;
 using simulation::testing::ReadText;
-using simulation::testing::SpawnCli;
-
-long EnvOr(const char* name, long fallback) {
-  const char* value = std::getenv(name);
-  return value != nullptr ? std::atol(value) : fallback;
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -107,30 +99,8 @@ std::string Mutate(const std::string& text, std::mt19937& random) {
   return Joined(lines);
 }
 
-struct Outcome {
-  int exit_code{-1};  ///< -1: a signal; -2: the time limit
-  int signal{0};
-  std::string err;
-};
-
 Outcome Design(const fs::path& scenario, const fs::path& scratch, double limit_seconds) {
-  const pid_t pid = SpawnCli({"design", scenario.string()}, scratch / "out", scratch / "err");
-  Outcome outcome;
-  const auto start = std::chrono::steady_clock::now();
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > limit_seconds) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      outcome.exit_code = -2;
-      return outcome;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  if (WIFEXITED(status)) outcome.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) outcome.signal = WTERMSIG(status);
-  outcome.err = ReadText(scratch / "err");
-  return outcome;
+  return RunCliWithin({"design", scenario.string()}, scratch, limit_seconds);
 }
 
 void RunShard(int shard) {
@@ -152,10 +122,7 @@ void RunShard(int shard) {
     const fs::path mutant = scratch / source.filename();
     std::ofstream(mutant, std::ios::binary) << text;
     const Outcome outcome = Design(mutant, scratch.path(), 120.0);
-    const auto errors = LinesStartingWith(outcome.err, "pdeode: error:");
-    const bool clean_refusal = outcome.exit_code == 2 && errors.size() == 1 &&
-                               outcome.err.find("unexpected failure") == std::string::npos &&
-                               outcome.err.find("internal invariant") == std::string::npos;
+    const bool clean_refusal = outcome.CleanRefusal();
     if (outcome.exit_code == 0) ++accepted;
     if (clean_refusal) ++refused;
     if (outcome.exit_code != 0 && !clean_refusal) {
@@ -163,9 +130,7 @@ void RunShard(int shard) {
                                                          std::to_string(i) + ".yaml");
       std::ofstream(kept, std::ios::binary) << text;
       ADD_FAILURE() << "mutant " << i << " of " << source.filename() << " (kept as " << kept << "): "
-                    << (outcome.exit_code == -2 ? "timed out"
-                        : outcome.signal != 0   ? "killed by signal " + std::to_string(outcome.signal)
-                                                : "exit " + std::to_string(outcome.exit_code))
+                    << outcome.Describe()
                     << "\nstderr:\n" << outcome.err;
     }
   }

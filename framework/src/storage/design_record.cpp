@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "design_checksum.h"
+
 #include "pdeode/storage/run_file.h"
 #include "pdeode/storage/sparse_dataset.h"
 #include "pdeode/storage/stored_design.h"
@@ -177,6 +179,7 @@ void WriteDesignGroup(H5File& file, const synthesis::DesignResult& design) {
   WriteRealization(file, design.realization);
   WritePromise(file, design.promise);
   if (!design.made_for.empty()) WriteMadeFor(file, design.made_for);
+  file.SetAttribute(group, "payload_checksum", storage_detail::DesignChecksum(design));
 }
 
 }  // namespace pdeode

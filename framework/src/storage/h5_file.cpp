@@ -111,6 +111,10 @@ void H5File::Fail(const std::string& object, const std::string& what) const {
   throw IoError(fmt::format("{}: {}: {}", path_.string(), object, what));
 }
 
+bool H5File::HasAttribute(const std::string& object, const std::string& name) const {
+  return Exists(object) && H5Aexists_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
 bool H5File::Exists(const std::string& path) const {
   // Walk the path so that a missing intermediate group is "no", not an error.
   std::string partial;

@@ -1,6 +1,8 @@
 #include "pdeode/storage/run_file.h"
 
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <hdf5.h>
 
 #include <chrono>
@@ -62,7 +64,19 @@ std::string LastRowUnreadable(hid_t dataset, const std::string& path) {
   return "";
 }
 
-/// What of the group `path` does not read back, recursively ("" when everything does).
+/// The extent of a dataset's axes (empty when it has none that can be read).
+std::vector<hsize_t> Extent(hid_t dataset) {
+  Id space(H5Dget_space(dataset), H5Sclose);
+  const int rank = space.valid() ? H5Sget_simple_extent_ndims(space.get()) : -1;
+  if (rank < 1 || rank > 3) return {};
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0) return {};
+  return dims;
+}
+
+/// What of the group `path` does not read back, recursively ("" when everything does). In a group
+/// with a time axis `t` (/trajectory, /trajectory/z), every dataset of two or more axes has a row
+/// per time: a complete run's datasets are as long as its time axis.
 std::string UnreadableGroup(hid_t file, const std::string& path) {
   Id group(H5Gopen2(file, path.c_str(), H5P_DEFAULT), H5Gclose);
   if (!group.valid()) return path + " cannot be opened";
@@ -70,6 +84,15 @@ std::string UnreadableGroup(hid_t file, const std::string& path) {
   hsize_t index = 0;
   if (H5Literate(group.get(), H5_INDEX_NAME, H5_ITER_INC, &index, CollectDatasetName, &names) < 0) {
     return path + " cannot be listed";
+  }
+  const bool timed = std::find(names.begin(), names.end(), "t") != names.end();
+  if (path == run_layout::kTrajectory && !timed) return path + " has no time axis t";
+  hsize_t times = 0;
+  if (timed) {
+    Id t(H5Dopen2(file, (path + "/t").c_str(), H5P_DEFAULT), H5Dclose);
+    const auto extent = t.valid() ? Extent(t.get()) : std::vector<hsize_t>{};
+    if (extent.size() != 1) return path + "/t is not a time axis";
+    times = extent[0];
   }
   for (const auto& name : names) {
     const std::string child = path + "/" + name;
@@ -84,6 +107,9 @@ std::string UnreadableGroup(hid_t file, const std::string& path) {
     }
     Id dataset(H5Dopen2(file, child.c_str(), H5P_DEFAULT), H5Dclose);
     if (!dataset.valid()) return child + " cannot be opened";
+    if (const auto extent = Extent(dataset.get()); timed && extent.size() >= 2 && extent[0] != times) {
+      return fmt::format("{} has {} rows for the {} output times", child, extent[0], times);
+    }
     const std::string row = LastRowUnreadable(dataset.get(), child);
     if (!row.empty()) return row;
   }

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include "design_checksum.h"
+#include "isolated_read.h"
+
 #include <sstream>
 #include <variant>
 
@@ -185,11 +188,10 @@ const char* ToString(ControllerRealization::Output output) {
   return output == ControllerRealization::Output::kControl ? "control" : "plant_estimate";
 }
 
-synthesis::DesignResult Read(const std::filesystem::path& path, const synthesis::DesignMadeFor& made_for,
-                             std::int64_t max_states) {
-  if (!std::filesystem::is_regular_file(path)) {
-    throw InputError(fmt::format("--design {}: no such file", path.string()));
-  }
+namespace {
+
+synthesis::DesignResult ReadHere(const std::filesystem::path& path, const synthesis::DesignMadeFor& made_for,
+                                 std::int64_t max_states) {
   const H5File file(path, H5File::Mode::kReadOnly);
   if (!file.Exists(run_layout::kDesign)) {
     throw InputError(fmt::format("--design {}: the file has no /design group (an open-loop run, or not a pdeode file)",
@@ -222,10 +224,52 @@ synthesis::DesignResult Read(const std::filesystem::path& path, const synthesis:
                                  "design section it was made for)",
                                  path.string(), difference));
   }
+  if (!file.HasAttribute(group, "payload_checksum")) {
+    throw InputError(fmt::format("--design {}: the design has no payload_checksum (a file from an earlier pdeode, "
+                                 "or a damaged one); make it again with `pdeode design -o`",
+                                 path.string()));
+  }
+  const std::string stored_checksum = file.GetStringAttribute(group, "payload_checksum");
   design.realization = ReadRealization(file, max_states);
   design.promise = ReadPromise(file, max_values);
   design.record = ReadRecord(file, max_values);
+  if (const std::string checksum = storage_detail::DesignChecksum(design); checksum != stored_checksum) {
+    throw IoError(fmt::format("--design {}: the design reads back with checksum {}, but {} was stored: the file "
+                              "is damaged; make it again with `pdeode design -o`",
+                              path.string(), checksum, stored_checksum));
+  }
   return design;
+}
+
+}  // namespace
+
+synthesis::DesignResult Read(const std::filesystem::path& path, const synthesis::DesignMadeFor& made_for,
+                             std::int64_t max_states) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(fmt::format("--design {}: no such file", path.string()));
+  }
+  // A damaged file can make libhdf5 itself crash or loop before any check here sees a value: the
+  // file is read once in a child process, and only a file that read back whole there (the same
+  // library, the same bytes) is read again here.
+  const auto probe = storage_detail::RunIsolated(
+      [&]() -> std::string {
+        try {
+          ReadHere(path, made_for, max_states);
+          return "ok";
+        } catch (const InputError& error) {
+          return std::string("I") + error.what();
+        } catch (const std::exception& error) {
+          return std::string("O") + error.what();
+        }
+      },
+      std::chrono::seconds(120));
+  if (!probe.ok) throw IoError(fmt::format("--design {}: {}", path.string(), probe.failure));
+  if (probe.payload != "ok") {
+    const std::string message = probe.payload.empty() ? "the design could not be read" : probe.payload.substr(1);
+    if (!probe.payload.empty() && probe.payload[0] == 'I') throw InputError(message);
+    throw IoError(message);
+  }
+  return ReadHere(path, made_for, max_states);
 }
 
 std::string FirstDifference(const synthesis::DesignMadeFor& stored, const synthesis::DesignMadeFor& expected) {

@@ -54,6 +54,8 @@ class H5File {
   /// file from elsewhere is checked against what the reader expects before anything is allocated.
   std::int64_t ElementCount(const std::string& path) const;
   bool Exists(const std::string& path) const;
+  /// Whether the existing object `object` ("/" for the file) has the attribute `name`.
+  bool HasAttribute(const std::string& object, const std::string& name) const;
   /// Writes every row appended so far (waiting for their compression) and flushes the file.
   void Flush();
   /// Writes the full chunks whose compression has finished and flushes: what a kill leaves
