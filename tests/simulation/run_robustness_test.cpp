@@ -169,6 +169,24 @@ TEST(BadScenario, NegativeEndTime) {
   ExpectNothingComplete(file);
 }
 
+// The integration's least work is estimated before it starts (docs/promises.md): above a day it is
+// refused, naming the key to change, and nothing is written. Here RK4 at N = 1000 to t = 10^4 (its
+// stable step is about 6e-7: 7e10 products of a 2006-state loop, days at any plausible speed), and
+// a max_step that asks for 1e13 steps.
+TEST(BadScenario, AnIntegrationOfMoreThanADayIsRefusedBeforeItStarts) {
+  const ScratchDir scratch;
+  const auto file = scratch / "out.h5";
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "pde.resolution=1000", "--set",
+                      "simulation.integrator=rk4", "--set", "simulation.t_end=10000", "--set",
+                      "simulation.dt_output=0.5"},
+                     {"simulation.integrator", "more than the day a run may take", "bdf"});
+  EXPECT_FALSE(fs::exists(file));
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "pde.resolution=50", "--set",
+                      "simulation.max_step=1e-12", "--set", "simulation.t_end=10"},
+                     {"simulation.max_step", "more than the day a run may take", "raise simulation.max_step"});
+  EXPECT_FALSE(fs::exists(file));
+}
+
 TEST(TransportRk4, AnOpenDelayLineWithAProfileStaysBoundedAndMatchesBdf) {
   // Second-order upwind transport is non-normal: at N = 50 the step from its spectral radius
   // (Courant number 1.57, capped to 1.0 by dt_output) blew the profile up to 9e7; the stability

@@ -256,7 +256,9 @@ SimulationSection ReadSimulation(const ScenarioNode& node) {
   positive("dt_output", &simulation.dt_output);
   positive("rtol", &simulation.rtol);
   positive("atol", &simulation.atol);
+  simulation.max_step_at = node.Locate();
   if (auto value = node.Optional("max_step")) {
+    simulation.max_step_at = value->Locate();
     simulation.max_step = value->AsReal();
     if (simulation.max_step < 0) value->Fail("expected a non-negative number (0: no limit)");
   }

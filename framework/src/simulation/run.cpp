@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "pdeode/analysis/regulation_check.h"
@@ -528,7 +530,70 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
   return options;
 }
 
-/// Integrates to t_end, recording every output time; flushes what is compressed twice a second so
+/// Work bounds of an integration, known before it starts (docs/promises.md, "Limits").
+constexpr double kWarnIntegrationSeconds = 600.0;
+constexpr double kMaxIntegrationSeconds = 24.0 * 3600.0;
+
+/// Seconds of one product A x of the loop, measured here (the cost of a right-hand side).
+double SecondsPerProduct(const numerics::SparsePlusLowRank& a) {
+  const Eigen::VectorXd x = Eigen::VectorXd::Ones(a.cols());
+  Eigen::VectorXd y(a.rows());
+  a.Apply(x.data(), y.data());  // warm: the first product pays for the caches and y's pages
+  double fastest = std::numeric_limits<double>::infinity();
+  for (int batch = 0; batch < 3; ++batch) {  // the fastest of three: what a long loop of them costs
+    const auto start = Clock::now();
+    int products = 0;
+    do {
+      a.Apply(x.data(), y.data());
+      ++products;
+    } while (products < 64 && Seconds(start) < 0.002);
+    fastest = std::min(fastest, Seconds(start) / products);
+  }
+  return fastest;
+}
+
+std::string Duration(double seconds) {
+  if (seconds < 120) return fmt::format("{:.0f} s", seconds);
+  if (seconds < 7200) return fmt::format("{:.0f} min", seconds / 60);
+  if (seconds < 172800) return fmt::format("{:.1f} h", seconds / 3600);
+  return fmt::format("{:.0f} days", seconds / 86400);
+}
+
+/// The least work the integration will do: RK4 takes 4 right-hand sides a fixed step, the
+/// characteristic stepper one shift a step, and any integrator at least one right-hand side per
+/// simulation.max_step. Above 10 minutes of it the run says so before it starts; above a day it
+/// is refused, naming what to change (a run of a day is not something to discover by waiting).
+void BoundIntegrationWork(const Scenario& scenario, const IntegratorOptions& integrator, const ClosedLoop& loop,
+                          const std::shared_ptr<spdlog::logger>& logger) {
+  const double t_end = scenario.simulation.t_end;
+  double products = 0.0;
+  std::string advice;
+  if (integrator.method == Method::kRk4 && integrator.fixed_step > 0) {
+    products = 4.0 * t_end / integrator.fixed_step;
+    advice = "choose simulation.integrator: bdf, or lower pde.resolution (RK4's step shrinks with the grid)";
+  } else if (integrator.method == Method::kCharacteristic && integrator.fixed_step > 0) {
+    products = t_end / integrator.fixed_step;
+    advice = "lower pde.resolution (the step along the characteristics is h/c)";
+  }
+  if (integrator.max_step > 0 && t_end / integrator.max_step > products) {
+    products = t_end / integrator.max_step;
+    advice = "raise simulation.max_step";
+  }
+  if (products < 1e5) return;  // milliseconds whatever the loop
+  const double seconds = products * SecondsPerProduct(loop.A);
+  if (seconds <= kWarnIntegrationSeconds) return;
+  const std::string estimate =
+      fmt::format("the integration needs at least {:.3g} products with the {}-state loop, roughly {} on this machine",
+                  products, loop.A.rows(), Duration(seconds));
+  if (seconds > kMaxIntegrationSeconds) {
+    const bool by_max_step = advice == "raise simulation.max_step";
+    (by_max_step ? scenario.simulation.max_step_at : scenario.simulation.integrator_at)
+        .Fail(fmt::format("{} (more than the day a run may take): {}", estimate, advice));
+  }
+  logger->warn("{}; to shorten it, {}", estimate, advice);
+}
+
+/// Integrates to t_end, recording every output time; flushes/// Integrates to t_end, recording every output time; flushes what is compressed twice a second so
 /// a killed run leaves a readable prefix (and short runs don't pay for recompressing partial
 /// chunks), without waiting for the compression of the rest.
 IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, const Signals& signals,
@@ -717,6 +782,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   RefuseOversizedOutput(scenario, loop, simulated, stored_nodes.index.size(), options.max_output_bytes);
   const IntegratorOptions integrator =
       IntegratorOptionsOf(scenario, ChooseMethod(scenario, prepared.pde->info().stiffness), loop, logger);
+  BoundIntegrationWork(scenario, integrator, loop, logger);
   result.method = integrator.method;
   result.fixed_step = FixedStepOf(integrator);
 

@@ -123,6 +123,7 @@ struct SimulationSection {
   std::map<std::string, std::string> initial_profiles;  ///< profile name → expression in x
   InputLocation input_at, disturbance_at;  ///< `simulation.input`, `simulation.disturbance`
   InputLocation integrator_at;             ///< `simulation.integrator` (or the section when absent)
+  InputLocation max_step_at;               ///< `simulation.max_step` (or the section when absent)
 };
 const char* ToString(SimulationSection::Integrator integrator);
 
