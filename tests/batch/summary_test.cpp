@@ -83,6 +83,21 @@ TEST(SummaryCsv, RefusesWhatIsNotASummaryWithFileAndLine) {
   fs::remove(file);
 }
 
+// `pdeode report` reads a summary whole: one larger than any batch writes is refused by its size
+// before a byte is read (a sparse file: no disk is used).
+TEST(SummaryCsv, RefusesAFileLargerThanAnyBatchWrites) {
+  const fs::path file = TemporaryFile("huge-summary.csv");
+  { std::ofstream(file) << "run_id,k,status,message,m\n"; }
+  fs::resize_file(file, kMaxSummaryBytes + 1);
+  try {
+    ReadSummaryCsv(file);
+    ADD_FAILURE() << "read";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr(file.string() + ": 1.07 GB, more than the 1.07 GB a batch summary may have"));
+  }
+  fs::remove(file);
+}
+
 TEST(RunFingerprint, IgnoresTheSweepSectionAndLayoutButNotValues) {
   const std::string base = "name: x\nsimulation: {t_end: 2}\nsweep:\n  values: {pde.parameters.a: [1, 2]}\n";
   const std::string grown =

@@ -7,6 +7,7 @@
 //    place, and no file that claims completeness (an existing file is left byte-identical).
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <cstdio>
@@ -185,6 +186,30 @@ TEST(BadScenario, AnIntegrationOfMoreThanADayIsRefusedBeforeItStarts) {
                       "simulation.max_step=1e-12", "--set", "simulation.t_end=10"},
                      {"simulation.max_step", "more than the day a run may take", "raise simulation.max_step"});
   EXPECT_FALSE(fs::exists(file));
+}
+
+// A named pipe as the scenario is read when a writer comes; until then the wait is said (it used
+// to hang in open() without a word).
+TEST(BadScenario, APipeWithoutAWriterSaysItWaits) {
+  const ScratchDir scratch;
+  const auto pipe = scratch / "scenario.yaml";
+  ASSERT_EQ(mkfifo(pipe.c_str(), 0600), 0);
+  const pid_t pid = SpawnCli({"design", pipe.string(), "--set", "pde.resolution=20"}, scratch / "stdout",
+                             scratch / "stderr");
+  ASSERT_GT(pid, 0);
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (ReadText(scratch / "stderr").find("waiting for a writer") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_NE(ReadText(scratch / "stderr").find(pipe.string() + ": a pipe with no data yet: waiting for a writer"),
+            std::string::npos)
+      << ReadText(scratch / "stderr");
+  { std::ofstream(pipe) << ReadText(Ex51()); }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << ReadText(scratch / "stderr");
 }
 
 TEST(TransportRk4, AnOpenDelayLineWithAProfileStaysBoundedAndMatchesBdf) {

@@ -191,8 +191,8 @@ CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context) {
     conformance.resolutions = options->resolutions;
     double nodes = 0;
     for (int n : options->resolutions) nodes += n;
-    // Measured: 350 MB for the diffusion plugin's checks at N = 4e5 (0.9 kB a node), doubled
-    // for two-state plugins.
+    // The sparse part (the dense spectra are bounded where they are computed, pde/conformance.cpp):
+    // 0.9 kB a node for the diffusion plugin, doubled for two-state plugins.
     RefuseBeyondMemory(2e3 * nodes, fmt::format("-N {}", nodes), "about 2 kB per grid node of the checked resolutions");
 
     std::vector<Configuration> configurations{{options->assignments, {}}};

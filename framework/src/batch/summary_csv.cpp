@@ -12,6 +12,7 @@
 
 #include "pdeode/batch/summary.h"
 #include "pdeode/core/error.h"
+#include "pdeode/core/memory.h"
 
 namespace pdeode::batch {
 
@@ -141,6 +142,15 @@ SummaryTable ReadSummaryCsv(const std::filesystem::path& file) {
     throw InputError(fmt::format("{}: not a regular file (a folder, FIFO or device), expected a pdeode batch summary",
                                  file.string()));
   }
+  // Read whole and parsed into fields, a summary takes about four times its size in memory.
+  const auto size = std::filesystem::file_size(file, error);
+  if (!error && size > kMaxSummaryBytes) {
+    throw InputError(fmt::format("{}: {:.3g} GB, more than the {:.3g} GB a batch summary may have (10^6 runs of "
+                                 "1 kB rows): not a pdeode batch summary, or one to split",
+                                 file.string(), static_cast<double>(size) / 1e9,
+                                 static_cast<double>(kMaxSummaryBytes) / 1e9));
+  }
+  if (!error) RefuseBeyondMemory(4.0 * static_cast<double>(size), file.string(), "four times the summary's size");
   std::ifstream in(file, std::ios::binary);
   if (!in)
     throw InputError(fmt::format("{}: cannot open the summary (written by 'pdeode batch')", file.string()));

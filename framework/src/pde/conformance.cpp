@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "pdeode/core/error.h"
+#include "pdeode/core/memory.h"
 #include "pdeode/numerics/dense_eigenvalues.h"
 #include "pdeode/pde/contract.h"
 // The mode check uses the designs' own projection onto the unstable modes (DesignPde), so it
@@ -241,6 +242,13 @@ ConformanceReport RunConformance(const PdeModel& model, const std::string& plugi
     throw InputError(fmt::format("plugin-check: N = {} gives {} states; the check computes dense spectra, at most {} "
                                  "states (choose smaller -N)", report.resolutions.back(), systems.back().A.rows(),
                                  kMaxDenseStates));
+  }
+  if (!systems.empty()) {
+    // Measured: 670 MB at 4,001 states (the dense matrix, its Gram-norm copy, the eigensolver's
+    // work and the inverse iteration's LU): about 42 bytes per entry of the finest.
+    const double states = static_cast<double>(systems.back().A.rows());
+    RefuseBeyondMemory(42.0 * states * states, fmt::format("plugin-check -N {}", report.resolutions.back()),
+                       "the dense spectrum of the finest resolution, about 42 bytes per entry of its matrix");
   }
   for (const auto& system : systems) {
     try {

@@ -1,17 +1,22 @@
 #include "pdeode/scenario/yaml_document.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <poll.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "pdeode/core/error.h"
+#include "pdeode/core/logging.h"
 
 namespace pdeode {
 
@@ -161,6 +166,39 @@ ScenarioNode ScenarioNode::LoadString(const std::string& text, const std::string
   }
 }
 
+namespace {
+
+/// The text of a named pipe (`mkfifo`, or a shell's `<(...)`), at most `limit` + 1 bytes. Opened
+/// without blocking: a pipe nobody writes to would otherwise hang in open() without a word, so
+/// after a second without data the wait is said.
+std::string ReadPipe(const std::filesystem::path& file, std::size_t limit) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw InputError(fmt::format("{}: cannot open scenario file ({})", file.string(), std::strerror(errno)));
+  std::string text;
+  bool said = false;
+  char buffer[65536];
+  while (text.size() <= limit) {
+    pollfd wait{fd, POLLIN, 0};
+    const int ready = ::poll(&wait, 1, said ? -1 : 1000);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0) {
+      GetLogger("pdeode.scenario")->warn("{}: a pipe with no data yet: waiting for a writer (Ctrl-C to stop)",
+                                         file.string());
+      said = true;
+      continue;
+    }
+    if (ready < 0) break;
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got < 0 && (errno == EAGAIN || errno == EINTR)) continue;
+    if (got <= 0) break;  // the writer closed it
+    text.append(buffer, static_cast<std::size_t>(got));
+  }
+  ::close(fd);
+  return text;
+}
+
+}  // namespace
+
 ScenarioNode ScenarioNode::LoadFile(const std::filesystem::path& file) {
   std::error_code error;
   if (std::filesystem::is_directory(file, error)) {
@@ -170,15 +208,20 @@ ScenarioNode ScenarioNode::LoadFile(const std::filesystem::path& file) {
   if (!error && size > kMaxScenarioBytes) {
     throw InputError(fmt::format("{}: {} bytes; a scenario is at most {} bytes", file.string(), size, kMaxScenarioBytes));
   }
-  std::ifstream stream(file, std::ios::binary);
-  if (!stream) {
-    throw InputError(fmt::format("{}: cannot open scenario file", file.string()));
-  }
   // Read at most one byte more than the limit: a pipe or a device (/dev/zero) has no size to
   // check beforehand, and must not fill the memory.
-  std::string text(kMaxScenarioBytes + 1, '\0');
-  stream.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(stream.gcount()));
+  std::string text;
+  if (std::filesystem::is_fifo(file, error)) {
+    text = ReadPipe(file, kMaxScenarioBytes);
+  } else {
+    std::ifstream stream(file, std::ios::binary);
+    if (!stream) {
+      throw InputError(fmt::format("{}: cannot open scenario file", file.string()));
+    }
+    text.assign(kMaxScenarioBytes + 1, '\0');
+    stream.read(text.data(), static_cast<std::streamsize>(text.size()));
+    text.resize(static_cast<std::size_t>(stream.gcount()));
+  }
   if (text.size() > kMaxScenarioBytes) {
     throw InputError(fmt::format("{}: more than {} bytes; a scenario is at most {} bytes", file.string(),
                                  kMaxScenarioBytes, kMaxScenarioBytes));

@@ -6,6 +6,7 @@
 /// written as DIR/summary.csv and DIR/index.h5 (docs/batch.md, docs/hdf5-layout.md). Both are
 /// written to a temporary file and renamed: a reader never sees half a summary.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -39,8 +40,11 @@ SummaryTable CollectSummary(const BatchPlan& plan);
 /// @throws IoError when the file cannot be written.
 void WriteSummaryCsv(const SummaryTable& table, const std::filesystem::path& file);
 
+/// The largest summary ReadSummaryCsv reads: 10^6 runs (the most a sweep has) of 1 kB rows.
+inline constexpr std::uintmax_t kMaxSummaryBytes = std::uintmax_t{1} << 30;
+
 /// Reads a summary CSV back (`pdeode report`). @throws InputError "file:line: ..." when it is not
-/// one.
+/// one, or larger than kMaxSummaryBytes or the memory available.
 SummaryTable ReadSummaryCsv(const std::filesystem::path& file);
 
 /// The same table as HDF5 (docs/hdf5-layout.md, "Batch index"); written by
