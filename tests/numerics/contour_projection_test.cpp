@@ -170,6 +170,34 @@ TEST(ContourProjection, MimoSensorAgainstRealization) {
   EXPECT_LE((p.value - ref).norm(), 1e-10 * ref.norm());
 }
 
+// A G evaluated with noise (rounding after a cancellation in a plugin, modelled here as a
+// deterministic relative perturbation of size eta that keeps G(conj s) = conj G(s)): the
+// quadrature's estimate stops falling at the noise. At 1e-11 that is the answer (accurate to
+// the noise, not refused after 16,384 nodes); at 1e-5 it is refused at once, saying why.
+TEST(ContourProjection, ANoisyTransferFunctionIsAcceptedAtItsNoiseOrRefusedSayingSo) {
+  Eigen::MatrixXd e1(3, 3);
+  e1 << 0, 1, 0, -1, 0, 1, 0, 0, 0;
+  const Eigen::Vector3d f1(0, 1, 0);
+  const Eigen::Vector3d expected(0.01923660, -0.16463752, 0.0);  // as in Example51PiB
+  const auto noisy = [](double eta) {
+    return Scalar([eta](Complex s) {
+      return Example51Transfer(s) * (1.0 + eta * std::sin(1e7 * s.real() + 3e7 * std::abs(s.imag())));
+    });
+  };
+  const ContourProjection quiet = ProjectedInputFromTransfer(e1, f1, noisy(1e-11), -9.0);
+  EXPECT_LE((quiet.value.col(0) - expected).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LE(quiet.error_estimate, 1e-8 * quiet.value.norm());
+  EXPECT_LT(quiet.nodes_per_circle, 16384);
+  try {
+    ProjectedInputFromTransfer(e1, f1, noisy(1e-5), -9.0);
+    ADD_FAILURE() << "a G with 1e-5 noise was integrated";
+  } catch (const DesignError& error) {
+    EXPECT_NE(std::string(error.what()).find("the contour quadrature stalls at a relative error of"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(ContourProjection, RejectsEigenvalueLeftOfAbscissa) {
   Eigen::MatrixXd e1(1, 1);
   e1 << -2.0;

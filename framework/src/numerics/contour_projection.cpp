@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <vector>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -95,6 +97,12 @@ ContourProjection Integrate(const std::vector<ContourCircle>& circles,
   add_nodes(m, 0, 1);
   Eigen::MatrixXcd q_prev = sum / static_cast<double>(m);
   const double eps = std::numeric_limits<double>::epsilon();
+  // The trapezoidal rule on a circle converges geometrically, and its estimate falls with every
+  // doubling; once it rises again (from 256 nodes on) what is left is the noise of f's own
+  // evaluation, which more nodes do not remove. At most kNoiseFloor of the result, that is the
+  // answer; more is refused at once rather than after 16,384 nodes.
+  constexpr double kNoiseFloor = 1e-8;
+  std::vector<double> estimates;
   while (true) {
     if (2 * m > options.max_nodes) {
       const double size = (sum / static_cast<double>(m)).norm();
@@ -112,7 +120,18 @@ ContourProjection Integrate(const std::vector<ContourCircle>& circles,
     out.error_estimate = (q - q_prev).norm();
     const double rounding = 100.0 * eps * abs_sum / m;
     q_prev = q;
-    if (out.error_estimate <= std::max(options.relative_tolerance * q.norm(), rounding)) {
+    estimates.push_back(out.error_estimate);
+    const std::size_t k = estimates.size();
+    const bool stalled = m >= 256 && k >= 2 && estimates[k - 1] >= estimates[k - 2];
+    if (stalled && out.error_estimate > kNoiseFloor * q.norm()) {
+      throw DesignError(fmt::format(
+          "{}: the contour quadrature stalls at a relative error of {:.1e} with {} nodes per circle: the PDE's "
+          "transfer function is evaluated there with about that much noise, so the design would be no more "
+          "accurate (a PDE whose time scale differs from the plant's by many orders of magnitude: rescale "
+          "pde.parameters, or model the fast part as static)",
+          what, out.error_estimate / q.norm(), m));
+    }
+    if (out.error_estimate <= std::max(options.relative_tolerance * q.norm(), rounding) || stalled) {
       out.nodes_per_circle = m;
       out.value = q.real();
       out.imaginary_part = q.imag().norm();
