@@ -205,7 +205,15 @@ DiffusionModel::DiffusionModel(DiffusionConfig config, std::shared_ptr<spdlog::l
                         "diffusion: {}.a = '{}' is {:g} at x = {:g}; the diffusivity "
                         "must be > 0 on [0, {:g}]",
                         config_.key_path, config_.a, a, x, length);
-    R(x);  // throws InputError if not finite
+    PDEODE_THROW_UNLESS(a >= kMinParameterMagnitude && a <= kMaxParameterMagnitude,
+                        "diffusion: {}.a = '{}' is {:g} at x = {:g}, outside the magnitudes pdeode computes "
+                        "with, {:g} to {:g} (rescale the units of length or time)",
+                        config_.key_path, config_.a, a, x, kMinParameterMagnitude, kMaxParameterMagnitude);
+    const double r = R(x);  // throws InputError if not finite
+    PDEODE_THROW_UNLESS(std::abs(r) <= kMaxParameterMagnitude,
+                        "diffusion: {}.r = '{}' is {:g} at x = {:g}, beyond the magnitudes pdeode computes "
+                        "with, {:g} (rescale the units of time)",
+                        config_.key_path, config_.r, r, x, kMaxParameterMagnitude);
     if (a_expr_.IsConstant() && r_expr_.IsConstant()) break;
   }
   constant_coefficients_ = a_expr_.IsConstant() && r_expr_.IsConstant();

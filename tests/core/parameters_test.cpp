@@ -53,6 +53,13 @@ TEST(Parameters, EachKindOfBadValueHasItsMessage) {
   EXPECT_THAT(ErrorOf({{"left_bc", {"periodic", ""}}}),
               HasSubstr("unknown value 'periodic'; expected one of dirichlet|neumann|robin"));
   EXPECT_THAT(ErrorOf({{"a", {"1 +", ""}}}), HasSubstr("does not parse"));
+  // Beyond 1e-30 .. 1e30 a real is a unit mistake the plugins' numerics cannot follow (1e-300
+  // passed the range (0, inf) and ended in NaN inside the plugin); 0 and the window's ends pass.
+  for (const char* huge : {"1e-300", "1e308", "-1e31", "4e-320"}) {  // 4e-320: subnormal
+    EXPECT_THAT(ErrorOf({{"length", {huge, ""}}}), HasSubstr("is outside the magnitudes pdeode computes with")) << huge;
+  }
+  EXPECT_EQ(ErrorOf({{"length", {"1e-30", ""}}}), "no error");
+  EXPECT_EQ(ErrorOf({{"length", {"1e30", ""}}}), "no error");
   EXPECT_THAT(ErrorOf({{"kappa", {"1", ""}}}),
               HasSubstr("pde.parameters.kappa (plugin 'diffusion'): unknown parameter; accepted: "
                         "length, modes, lumped, left_bc, a"));

@@ -116,6 +116,16 @@ TEST(YamlDocument, NonFiniteNumbersAreRefused) {
             "bad.yaml:3:4: c: expected a finite number, got '1e999'");
 }
 
+// A subnormal is a number (strtod flags it with ERANGE too, and it was refused as "not finite");
+// a literal that underflows to 0 is refused as what it is.
+TEST(YamlDocument, SubnormalNumbersReadAndUnderflowsAreRefused) {
+  const auto root = Parse("a: 4e-320\nb: 1e-400\n");
+  EXPECT_EQ(root.Required("a").AsReal(), 4e-320);
+  EXPECT_EQ(ErrorOf([&] { root.Required("b").AsReal(); }),
+            "bad.yaml:2:4: b: '1e-400' is smaller than any double (it would be 0): write 0, or a number of at "
+            "least 1e-307");
+}
+
 TEST(YamlDocument, WrongVectorSize) {
   const auto root = Parse("w0: [1, 2, 3]\n");
   EXPECT_EQ(ErrorOf([&] { root.Required("w0").AsVector(2); }),

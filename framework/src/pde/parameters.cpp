@@ -145,7 +145,9 @@ bool ParseReal(const std::string& text, double* out) {
   errno = 0;
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || errno == ERANGE) return false;
+  if (end != text.c_str() + text.size()) return false;
+  // ERANGE: an overflow (inf), an underflow to 0 (not what was written), or a subnormal (a number).
+  if (errno == ERANGE && (value == 0.0 || std::abs(value) >= std::numeric_limits<double>::min())) return false;
   *out = value;
   return true;
 }
@@ -187,6 +189,13 @@ ParameterValue Convert(const ParameterSpec& spec, const RawParameter& raw,
       }
       if (!std::isfinite(value)) {
         throw InputError(fmt::format("{}: expected a finite number, got '{}'", where, raw.text));
+      }
+      // A physical parameter beyond these magnitudes is a unit mistake, and the plugins' numerics
+      // (h², its eigenvalues, G(s)) leave double precision long before the schema's range ends.
+      if (value != 0.0 && !(std::abs(value) >= kMinParameterMagnitude && std::abs(value) <= kMaxParameterMagnitude)) {
+        throw InputError(fmt::format("{}: {:g} is outside the magnitudes pdeode computes with, 0 or {:g} to {:g} "
+                                     "(rescale the units of length or time)",
+                                     where, value, kMinParameterMagnitude, kMaxParameterMagnitude));
       }
       CheckRange(spec, value, where);
       return value;

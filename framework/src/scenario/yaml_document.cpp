@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -338,7 +339,13 @@ double ScenarioNode::AsReal() const {
   if (text.empty() || end != text.c_str() + text.size()) {
     Fail(fmt::format("expected a number, got '{}'", text));
   }
-  if (errno == ERANGE || !std::isfinite(value)) {
+  // strtod reports ERANGE for a subnormal too: that is a number; one that underflows to 0 is not
+  // what was written.
+  if (errno == ERANGE && value == 0.0) {
+    Fail(fmt::format("'{}' is smaller than any double (it would be 0): write 0, or a number of at least 1e-307",
+                     text));
+  }
+  if (!std::isfinite(value) || (errno == ERANGE && std::abs(value) >= std::numeric_limits<double>::min())) {
     Fail(fmt::format("expected a finite number, got '{}'", text));
   }
   return value;

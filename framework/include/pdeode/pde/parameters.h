@@ -28,6 +28,12 @@ const char* ToString(ParameterType type);
 
 using ParameterValue = std::variant<double, long long, bool, std::string>;
 
+/// A real parameter is 0 or of a magnitude in [kMinParameterMagnitude, kMaxParameterMagnitude]
+/// (checked before the schema's range): beyond, it is a unit mistake, and a plugin's numerics leave
+/// double precision (a length of 1e-300 has h² = 0).
+inline constexpr double kMinParameterMagnitude = 1e-30;
+inline constexpr double kMaxParameterMagnitude = 1e30;
+
 /// One entry of a schema: the analogue of MOOSE's addParam / Drake's DeclareNumericParameter.
 struct ParameterSpec {
   std::string name;
