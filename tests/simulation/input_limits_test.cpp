@@ -83,14 +83,18 @@ TEST(DesignLimits, StiffOrShortRodsAndAHurwitzPlantEndCleanly) {
   // Used to abort: "lu.info() == Eigen::Success" (1 mm rod, a = 2.5e5) and "schur.info()" after
   // "E is Hurwitz ... K = 0".
   EXPECT_EQ(RunCli({"design", Ex51(), "--set", "pde.parameters.a=2.5e5"}).exit_code, 0);
-  ExpectRefusal({"design", Ex51(), "--set", "pde.parameters.length=0.001"}, {"contour quadrature not converged"});
+  // A micrometre rod: G is evaluated with 1e-5 noise after the cancellation of its mode at 0 (the
+  // quadrature stalls there, and says so at once).
+  ExpectRefusal({"design", Ex51(), "--set", "pde.parameters.length=1e-6"},
+                {"contour quadrature stalls at a relative error of", "rescale pde.parameters"});
   const CliResult hurwitz = RunCli({"design", std::string(PDEODE_SOURCE_DIR) + "/scenarios/compare_transport_delay.yaml",
                                     "--set", "plant.E=[[-1, 0], [0, -2]]"});
   EXPECT_EQ(hurwitz.exit_code, 0) << hurwitz.err;
   EXPECT_NE(hurwitz.err.find("E is Hurwitz"), std::string::npos) << hurwitz.err;
-  // 1e308 overflows the rod's mode normalisation: a plugin-contract error naming the values.
+  // 1e308 overflowed the rod's mode normalisation (a plugin-contract error): a unit mistake,
+  // refused at the key.
   ExpectRefusal({"design", Ex51(), "--set", "pde.parameters.length=1e308"},
-                {"plugin 'diffusion' broke its contract: UnstableModes()", "coupling C phi = [", "more"});
+                {"pde.parameters.length", "outside the magnitudes pdeode computes with"});
 }
 
 TEST(DesignLimits, StringsBeyondWhatCanBeEvaluatedAreRefusedAtOnce) {
@@ -285,6 +289,17 @@ TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
   ExpectRefusal({"report", scratch.path().string(), "--x", "k"}, {"--x requires --y"});
   ExpectRefusal({"report", scratch.path().string(), "--x", "k", "--y", "m", "-o", "/no-such-folder-for-pdeode/p.png"},
                 {"does not exist"});
+  // No command, or an unknown one: named, with the commands there are (it was "A subcommand is
+  // required" for both). The value of a global option is not taken for a command.
+  ExpectRefusal({"frobnicate"}, {"unknown command 'frobnicate'; the commands are plugins, plugin-check, design"});
+  ExpectRefusal({"--log-level", "info"}, {"no command given; the commands are"});
+  // --max-output-gb 0 printed DBL_MAX's 309 digits; --design '' silently designed again; a
+  // folder as -o was "cannot create the HDF5 file".
+  ExpectRefusal({"run", Ex51(), "--max-output-gb", "0"}, {"--max-output-gb: got '0', expected a number of GB above 0"});
+  ExpectRefusal({"run", Ex51(), "--max-output-gb", "-1"}, {"expected a number of GB above 0"});
+  ExpectRefusal({"run", Ex51(), "--design", ""}, {"--design: the file name is empty"});
+  ExpectRefusal({"run", Ex51(), "-o", scratch.path().string(), "--force"}, {"is a folder; name a file in it"});
+  ExpectRefusal({"design", Ex51(), "-o", scratch.path().string()}, {"is a folder; name a file in it"});
   // Global options are accepted after the subcommand too.
   EXPECT_EQ(RunCli({"design", Ex51(), "--log-level", "warn"}).exit_code, 0);
 }

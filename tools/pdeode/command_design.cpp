@@ -40,9 +40,7 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
   command->add_flag("--json", options->json, "print the design as one JSON object (docs/json-output.md)");
   return [&context, options]() {
     const Scenario scenario = LoadScenario(options->scenario, options->overrides);
-    if (!options->output.empty() && std::filesystem::exists(options->output) && !options->force) {
-      throw InputError(fmt::format("{}: output file exists; use --force to overwrite it", options->output));
-    }
+    if (!options->output.empty()) RefuseTakenOutput(options->output, options->force);
     const auto prepared = simulation::PrepareDesign(scenario, context.Registry(), GetLogger("pdeode.design"));
     if (!prepared.design) {
       throw InputError(fmt::format("{}: simulation.loop is 'open': there is no design to make", scenario.source_name));

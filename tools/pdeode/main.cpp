@@ -83,6 +83,28 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
     if (error.get_exit_code() == 0) return app.exit(error);  // --help, --version
+    if (dynamic_cast<const CLI::RequiredError*>(&error) != nullptr && app.get_subcommands().empty()) {
+      // No command was recognised: name what was given instead, and the commands there are.
+      std::string given;
+      for (int i = 1; i < argc && given.empty(); ++i) {
+        const std::string word = argv[i];
+        if (word.empty() || word[0] != '-') {
+          given = word;
+          continue;
+        }
+        // An option followed by its value (--log-level info): the value is not a command.
+        const CLI::Option* option = word.find('=') == std::string::npos ? app.get_option_no_throw(word) : nullptr;
+        if (option != nullptr && option->get_type_size() > 0) ++i;
+      }
+      std::string commands;
+      for (const auto* subcommand : app.get_subcommands({})) {
+        commands += (commands.empty() ? "" : ", ") + subcommand->get_name();
+      }
+      std::fprintf(stderr, "pdeode: error: %s; the commands are %s (see 'pdeode --help')\n",
+                   given.empty() ? "no command given" : OneLine("unknown command '" + given + "'").c_str(),
+                   commands.c_str());
+      return 2;
+    }
     // A command-line error is bad input like any other: one line, exit 2.
     std::fprintf(stderr, "pdeode: error: %s (see 'pdeode --help')\n", OneLine(error.what()).c_str());
     return 2;
@@ -97,6 +119,10 @@ int main(int argc, char** argv) {
       const CLI::Option* output = subcommand->get_option_no_throw("--output");
       if (output != nullptr && output->count() > 0 && output->as<std::string>().empty()) {
         throw InputError("-o: the output name is empty (leave -o out for the default)");
+      }
+      const CLI::Option* design = subcommand->get_option_no_throw("--design");
+      if (design != nullptr && design->count() > 0 && design->as<std::string>().empty()) {
+        throw InputError("--design: the file name is empty (leave --design out to design again)");
       }
       return action();
     }

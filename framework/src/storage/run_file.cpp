@@ -150,6 +150,21 @@ struct QuietHdf5 {
 std::string run_layout::Trajectory(const std::string& name) { return std::string(kTrajectory) + "/" + name; }
 std::string run_layout::Metric(const std::string& name) { return std::string(kMetrics) + "/" + name; }
 
+void RefuseTakenOutput(const std::filesystem::path& output, bool force) {
+  std::error_code error;
+  const auto status = std::filesystem::status(output, error);
+  if (error && error != std::errc::no_such_file_or_directory) {  // too long, a loop of links, no permission
+    throw InputError(fmt::format("{}: {}", output.string(), error.message()));
+  }
+  if (std::filesystem::is_directory(status)) {
+    throw InputError(fmt::format("{}: is a folder; name a file in it (e.g. {})", output.string(),
+                                 (output / "run.h5").string()));
+  }
+  if (std::filesystem::exists(status) && !force) {
+    throw InputError(fmt::format("{}: output file exists; use --force to overwrite it", output.string()));
+  }
+}
+
 RunFileWriter::RunFileWriter(const std::filesystem::path& file, bool overwrite, const RunHeader& header)
     : file_(file, overwrite ? H5File::Mode::kTruncate : H5File::Mode::kCreateNew) {
   const std::string overrides = JoinLines(header.overrides);

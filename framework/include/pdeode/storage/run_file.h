@@ -96,6 +96,10 @@ struct StoredNodes {
   std::vector<int> RowShape() const;
 };
 
+/// Refuses an output that names a folder, or an existing file without `force`, before anything is
+/// computed. @throws InputError naming the path.
+void RefuseTakenOutput(const std::filesystem::path& output, bool force);
+
 class RunFileWriter {
  public:
   /// Creates the file (refusing an existing one unless `overwrite`) with `status = running` and
