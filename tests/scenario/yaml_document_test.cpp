@@ -126,6 +126,17 @@ TEST(YamlDocument, SubnormalNumbersReadAndUnderflowsAreRefused) {
             "least 1e-307");
 }
 
+// CR-only line ends (classic Mac OS) are line breaks, as YAML says (yaml-cpp read one long line,
+// and the scenario was "empty"); CR LF reads as LF, line numbers unchanged.
+TEST(YamlDocument, CrAndCrLfLineEndsAreLineBreaks) {
+  for (const char* text : {"a: 1\rb: [2, 3]\rc: x\r", "a: 1\r\nb: [2, 3]\r\nc: x\r\n"}) {
+    const auto root = Parse(text);
+    EXPECT_EQ(root.Required("a").AsReal(), 1.0);
+    EXPECT_EQ(root.Required("b").AsVector().size(), 2);
+    EXPECT_EQ(ErrorOf([&] { root.Required("c").AsReal(); }), "bad.yaml:3:4: c: expected a number, got 'x'");
+  }
+}
+
 TEST(YamlDocument, WrongVectorSize) {
   const auto root = Parse("w0: [1, 2, 3]\n");
   EXPECT_EQ(ErrorOf([&] { root.Required("w0").AsVector(2); }),

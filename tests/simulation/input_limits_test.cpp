@@ -300,6 +300,9 @@ TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
   ExpectRefusal({"run", Ex51(), "--design", ""}, {"--design: the file name is empty"});
   ExpectRefusal({"run", Ex51(), "-o", scratch.path().string(), "--force"}, {"is a folder; name a file in it"});
   ExpectRefusal({"design", Ex51(), "-o", scratch.path().string()}, {"is a folder; name a file in it"});
+  // design and run check a sweep section as batch would (an unknown key passed them).
+  const std::string swept = WriteIn(scratch, "swept.yaml", ReadFile(Ex51()) + "\nsweep:\n  bogus: 1\n  values:\n    pde.parameters.a: [1, 2]\n");
+  ExpectRefusal({"design", swept}, {"swept.yaml:", "sweep.bogus: unknown key; expected one of: mode, values"});
   // Global options are accepted after the subcommand too.
   EXPECT_EQ(RunCli({"design", Ex51(), "--log-level", "warn"}).exit_code, 0);
 }

@@ -64,7 +64,7 @@ CommandAction AddCompareCommand(CLI::App& app, HostContext& context) {
       compare.designs = methods;
     }
     if (options->output.empty()) {
-      const Scenario scenario = LoadScenario(options->scenario, options->overrides);
+      const Scenario scenario = LoadOneRunScenario(options->scenario, options->overrides);
       compare.output_dir =
           std::filesystem::path("out") / (DefaultOutputStem(scenario.name, options->scenario) + "-compare");
     } else {

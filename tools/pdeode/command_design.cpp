@@ -39,7 +39,7 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
                       "override a scenario value, e.g. --set design.method=backstepping (repeatable)");
   command->add_flag("--json", options->json, "print the design as one JSON object (docs/json-output.md)");
   return [&context, options]() {
-    const Scenario scenario = LoadScenario(options->scenario, options->overrides);
+    const Scenario scenario = LoadOneRunScenario(options->scenario, options->overrides);
     if (!options->output.empty()) RefuseTakenOutput(options->output, options->force);
     const auto prepared = simulation::PrepareDesign(scenario, context.Registry(), GetLogger("pdeode.design"));
     if (!prepared.design) {

@@ -13,6 +13,7 @@
 
 #include "commands.h"
 #include "json_summary.h"
+#include "pdeode/batch/sweep.h"
 #include "pdeode/core/logging.h"
 #include "pdeode/simulation/run.h"
 
@@ -22,6 +23,12 @@ std::string DefaultOutputStem(const std::string& scenario_name, const std::strin
   if (!scenario_name.empty()) return scenario_name;
   const std::string stem = std::filesystem::path(scenario_file).stem().string();
   return stem.empty() || stem == "." || stem == ".." ? std::string("scenario") : stem;
+}
+
+Scenario LoadOneRunScenario(const std::string& file, const std::vector<std::string>& overrides) {
+  Scenario scenario = LoadScenario(file, overrides);
+  if (scenario.sweep) batch::ExpandSweep(*scenario.sweep);
+  return scenario;
 }
 
 namespace {
@@ -167,7 +174,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
                       "reuse the design stored in this run or design file (pdeode design -o) instead of "
                       "designing again; it must have been made for this plugin, PDE, plant and design section");
   return [&context, options]() {
-    const Scenario scenario = LoadScenario(options->scenario, options->overrides);
+    const Scenario scenario = LoadOneRunScenario(options->scenario, options->overrides);
     simulation::RunOptions run;
     run.strict = options->strict;
     run.output = options->output.empty() ? DefaultOutput(scenario) : std::filesystem::path(options->output);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pdeode/plugin/registry.h"
+#include "pdeode/scenario/scenario.h"
 
 namespace pdeode::cli {
 
@@ -42,5 +43,10 @@ std::map<std::string, RawParameter> ParseAssignments(const std::vector<std::stri
 /// loader checks) or else its file's stem, never "", "." or ".." (a file named "...yaml"), so
 /// that the default output stays in out/.
 std::string DefaultOutputStem(const std::string& scenario_name, const std::string& scenario_file);
+
+/// The scenario of a one-run command (design, run, compare), its overrides applied. A `sweep`
+/// section is not used by these commands, but it is checked as `batch` would check it: a mistake
+/// in it is found now, not when the batch starts.
+Scenario LoadOneRunScenario(const std::string& file, const std::vector<std::string>& overrides);
 
 }  // namespace pdeode::cli

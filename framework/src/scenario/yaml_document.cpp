@@ -150,7 +150,28 @@ ScenarioNode& ScenarioNode::operator=(const ScenarioNode& other) {
   return *this;
 }
 
-ScenarioNode ScenarioNode::LoadString(const std::string& text, const std::string& source_name) {
+namespace {
+
+/// Line ends as yaml-cpp reads them: CR LF (Windows) and a lone CR (classic Mac OS, which YAML
+/// counts as a line break too) become LF; yaml-cpp took a file of CR-only lines for one line.
+std::string WithLfLineEnds(const std::string& text) {
+  if (text.find('\r') == std::string::npos) return text;
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\r') {
+      out += text[i];
+    } else if (i + 1 == text.size() || text[i + 1] != '\n') {
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ScenarioNode ScenarioNode::LoadString(const std::string& raw_text, const std::string& source_name) {
+  const std::string text = WithLfLineEnds(raw_text);
   // yaml-cpp reads past a NUL in a comment; YAML allows none, and a batch sends the text to its
   // MPI ranks in NUL-separated fields.
   if (const auto nul = text.find('\0'); nul != std::string::npos) {
