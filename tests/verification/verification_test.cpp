@@ -352,5 +352,29 @@ TEST(VerificationCli, BatchSummaryCarriesTheVerdictAndStrictFailsTheMiss) {
   EXPECT_EQ(rows["true"].first, "failed");
 }
 
+// A scenario's own pde.plugin_path serves a batch as it serves run and design (the batch's plan
+// looked the plugin up before loading it: "unknown plugin").
+TEST(VerificationCli, ABatchLoadsTheScenariosPluginPath) {
+  const ScratchDir scratch;
+  const auto scenario = scratch / "rod_sweep.yaml";
+  {
+    std::ifstream in(Rod());
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    const std::string role = "  role: actuator\n";
+    ASSERT_NE(yaml.find(role), std::string::npos);
+    yaml.replace(yaml.find(role), role.size(), role + "  plugin_path: [" + std::string(VERIFICATION_PLUGIN_DIR) + "]\n");
+    std::ofstream(scenario) << yaml << "sweep:\n  values:\n    pde.parameters.mass: [0.5, 1]\n";
+  }
+  const auto dir = scratch / "batch";
+  const CliResult batch =
+      RunCli({"batch", scenario.string(), "-o", dir.string(), "-j", "2", "--set", "simulation.t_end=1"});
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  const auto rows = batch::ReadSummaryCsv(dir / "summary.csv").rows;
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& row : rows) EXPECT_EQ(row.status, "complete") << row.message;
+}
+
 }  // namespace
 }  // namespace pdeode::testing

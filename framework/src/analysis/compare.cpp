@@ -124,9 +124,7 @@ Comparison CompareDesigns(const std::filesystem::path& scenario_file, PluginRegi
       }
     }
   }
-  for (const auto& path : base.pde.plugin_path) {
-    if (std::filesystem::is_directory(path)) registry.ScanFolder(path); else registry.LoadFile(path);
-  }
+  registry.LoadPluginPaths(base.pde.plugin_path);
   const double nominal = comparison.margin_parameter == kGeneratorScale
                              ? 1.0
                              : NominalParameter(base, registry, comparison.margin_parameter);

@@ -47,6 +47,7 @@ void CheckRun(const BatchPlan& plan, const PlannedRun& run, const ScenarioNode& 
   try {
     const Scenario scenario =
         LoadScenarioText(plan.scenario_text, plan.scenario_file.string(), run.overrides);
+    registry.LoadPluginPaths(scenario.pde.plugin_path);  // as the run itself will
     registry.CreateModel(scenario.pde.plugin, scenario.pde.parameters, "pde.parameters");
   } catch (const InputError& error) {
     throw InputError(fmt::format("{}: sweep run '{}' ({}): {}", sweep_node.Location(), run.sweep_run.id,

@@ -288,6 +288,16 @@ void PluginRegistry::ScanDefaultPath() {
   for (const auto& folder : DefaultSearchPath()) ScanFolder(folder);
 }
 
+void PluginRegistry::LoadPluginPaths(const std::vector<fs::path>& paths) {
+  for (const auto& path : paths) {
+    if (fs::is_directory(path)) {
+      ScanFolder(path);
+    } else {
+      LoadFile(path);
+    }
+  }
+}
+
 std::string PluginRegistry::LoadFile(const fs::path& file) {
   std::error_code error;
   if (!fs::is_regular_file(file, error)) {

@@ -143,9 +143,7 @@ Method ChooseMethod(const Scenario& scenario, StiffnessClass stiffness) {
 
 PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
                              const std::shared_ptr<spdlog::logger>& logger, const std::filesystem::path& stored_design) {
-  for (const auto& path : scenario.pde.plugin_path) {
-    if (std::filesystem::is_directory(path)) registry.ScanFolder(path); else registry.LoadFile(path);
-  }
+  registry.LoadPluginPaths(scenario.pde.plugin_path);
   // The method is looked up first: a misspelt name is refused before any work is done.
   const synthesis::DesignMethodEntry& method = synthesis::FindDesignMethod(scenario.design.method);
   if (!scenario.plant.given && scenario.design.method.name == "backstepping") {

@@ -70,6 +70,8 @@ class PluginRegistry {
   ///         version or struct size, build fingerprint mismatch, missing factory, factory threw.
   /// @returns the plugin name.
   std::string LoadFile(const std::filesystem::path& file);
+  /// A scenario's `pde.plugin_path`: each folder scanned, each file loaded (again is a no-op).
+  void LoadPluginPaths(const std::vector<std::filesystem::path>& paths);
 
   std::vector<PluginListing> List() const;
   bool Has(const std::string& name) const;
