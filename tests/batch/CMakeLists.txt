@@ -9,5 +9,6 @@ find_package(MPI COMPONENTS CXX)
 pdeode_add_test(NAME batch_cli_test SOURCES batch_cli_test.cpp)
 target_compile_definitions(batch_cli_test PRIVATE
   PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"
-  PDEODE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-add_dependencies(batch_cli_test diffusion pdeode_cli)
+  PDEODE_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+  HOSTILE_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugin_abi/hostile")
+add_dependencies(batch_cli_test diffusion pdeode_cli abi_hostile_5)

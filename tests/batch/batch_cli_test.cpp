@@ -198,6 +198,28 @@ TEST(BatchCli, AWorkerKilledInARunFailsThatRunOnly) {
   EXPECT_EQ(killed, 1);
 }
 
+// A worker that ends with status 0 in the middle of a run (plugin code calling exit) reported no
+// result: the run is failed with that reason, not printed and summarised as complete.
+TEST(BatchCli, AWorkerThatExitsInARunWithStatusZeroFailsThatRun) {
+  const ScratchDir scratch;
+  const fs::path scenario = scratch / "exits.yaml";
+  std::ofstream(scenario) << "name: exits\nplant:\n  E: [[0, 1], [-1, 0]]\n  F: [0, 1]\n  G: [[1, 0]]\n"
+                             "pde:\n  plugin: abi_hostile_5\n  role: actuator\n  resolution: 4\n"
+                             "design:\n  method: sylvester\n  type: state\n  controller:\n    poles: [-1, -2]\n"
+                             "simulation:\n  t_end: 1\n"
+                             "sweep:\n  values:\n    pde.parameters.rate: [1, 2]\n";
+  const fs::path dir = scratch / "out";
+  const ProgramResult result = RunProgram(
+      {PDEODE_CLI, "--plugin-path", HOSTILE_PLUGIN_DIR, "batch", scenario.string(), "-o", dir.string(), "-j", "2"});
+  EXPECT_EQ(result.exit_code, 1) << Describe(result);
+  const SummaryTable table = ReadSummaryCsv(dir / "summary.csv");
+  ASSERT_EQ(table.rows.size(), 2u);
+  for (const auto& row : table.rows) {
+    EXPECT_EQ(row.status, "failed") << row.id;
+    EXPECT_NE(row.message.find("exited (status 0) before it reported the run"), std::string::npos) << row.message;
+  }
+}
+
 // The batch alone terminated (SIGTERM to its pid, not to its process group): its workers end
 // with it instead of computing on, holding the folder's lock; the summary of the invocation
 // before is not left to pass for this one's; the next invocation redoes the runs they were in

@@ -16,7 +16,7 @@ set_target_properties(abi_not_a_plugin PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIREC
 # Plugins whose code throws what is not a std::exception, declares a parameter twice or reads one
 # it did not declare (hostile_plugin.cpp, one fault per build), in a folder of their own.
 set(HOSTILE_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/hostile)
-foreach(kind 1 2 3 4)
+foreach(kind 1 2 3 4 5)
   pdeode_add_plugin(NAME abi_hostile_${kind} SOURCES hostile_plugin.cpp OUTPUT_DIRECTORY ${HOSTILE_PLUGIN_DIR})
   target_compile_definitions(abi_hostile_${kind} PRIVATE HOSTILE_KIND=${kind})
 endforeach()
@@ -25,4 +25,4 @@ pdeode_add_test(NAME plugin_abi_test SOURCES registry_test.cpp)
 target_compile_definitions(plugin_abi_test PRIVATE ABI_PLUGIN_DIR="${ABI_PLUGIN_DIR}"
                            HOSTILE_PLUGIN_DIR="${HOSTILE_PLUGIN_DIR}")
 add_dependencies(plugin_abi_test abi_good abi_wrong_version abi_missing_factory
-                 abi_throwing_factory abi_not_a_plugin abi_hostile_1 abi_hostile_2 abi_hostile_3 abi_hostile_4)
+                 abi_throwing_factory abi_not_a_plugin abi_hostile_1 abi_hostile_2 abi_hostile_3 abi_hostile_4 abi_hostile_5)

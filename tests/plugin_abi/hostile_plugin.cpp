@@ -3,6 +3,8 @@
 //   2 CreateModel throws something that is no std::exception (throw 42)
 //   3 CreateModel reads a parameter its schema does not declare
 //   4 the model's TransferFunction throws 42
+//   5 the model's Discretize ends the process with status 0 (std::_Exit(0), in a batch's worker)
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -34,6 +36,7 @@ class HostileModel final : public pdeode::PdeModel {
     return Eigen::MatrixXcd::Constant(1, 1, 1.0 / (s + 1.0));
   }
   pdeode::DiscreteSystem Discretize(int /*resolution*/) const override {
+    if (kKind == 5) std::_Exit(0);
     pdeode::DiscreteSystem system;
     system.A.resize(1, 1);
     system.A.insert(0, 0) = -1.0;

@@ -25,15 +25,19 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// What a worker's exit status (or the status it reported for a run) says about its run.
-batch::RunOutcome OutcomeOf(int status, const batch::RunTask& task) {
+/// What the status a worker reported for a run (`reported`), or its exit status when it ended
+/// with a run unreported, says about that run. An exit 0 with a run unreported (plugin code that
+/// called exit()) is no result: the run's file decides.
+batch::RunOutcome OutcomeOf(int status, bool reported, const batch::RunTask& task) {
   batch::RunOutcome outcome;
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+  if (reported && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
     outcome.complete = true;
     return outcome;
   }
   std::string reason;
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 1) {
+  if (!reported && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    reason = "the worker process exited (status 0) before it reported the run";
+  } else if (WIFEXITED(status) && WEXITSTATUS(status) == 1) {
     // The worker recorded the failure in the file; this is only in case it could not.
     reason = "the worker process gave no reason";
   } else if (WIFEXITED(status)) {
@@ -171,10 +175,10 @@ void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry
     worker.run = index;
     worker.start = Clock::now();
   };
-  const auto finish = [&](Worker& worker, int status) {
+  const auto finish = [&](Worker& worker, int status, bool reported) {
     if (!worker.run) return;
     const auto& run = plan.runs[*worker.run];
-    batch::RunOutcome outcome = OutcomeOf(status, TaskOf(plan, run));
+    batch::RunOutcome outcome = OutcomeOf(status, reported, TaskOf(plan, run));
     outcome.seconds = std::chrono::duration<double>(Clock::now() - worker.start).count();
     progress.Finished(run.sweep_run.id, outcome.complete, outcome.seconds, outcome.message);
     worker.run.reset();
@@ -200,7 +204,7 @@ void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry
       Worker& worker = workers[i];
       char status = 0;
       if (worker.answers >= 0 && ReadAll(worker.answers, &status, 1)) {
-        finish(worker, W_EXITCODE(status == 0 ? 0 : 1, 0));  // as a worker that exited 0 or 1
+        finish(worker, W_EXITCODE(status == 0 ? 0 : 1, 0), true);  // as a worker that exited 0 or 1
         assign(worker);
         if (worker.tasks >= 0) continue;
       }
@@ -209,7 +213,7 @@ void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry
       int exit_status = 0;
       while (waitpid(worker.pid, &exit_status, 0) < 0 && errno == EINTR) {
       }
-      finish(worker, exit_status);
+      finish(worker, exit_status, false);
       workers.erase(workers.begin() + static_cast<std::ptrdiff_t>(i));
       if (!pending.empty() && start_worker()) assign(workers.back());
     }
