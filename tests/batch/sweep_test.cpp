@@ -193,6 +193,22 @@ TEST(CanonicalYaml, DocumentMarkersAreQuotedAndReadBackAsTheString) {
   EXPECT_EQ(FlowScalar("-1.5"), "-1.5");  // numbers stay plain
 }
 
+// A quoted "null" in a sweep is the string null; written plain into the run's override it became
+// YAML's null and the run never saw the string. A plain null stays null (~).
+TEST(CanonicalYaml, AQuotedNullStaysTheStringAndAPlainOneStaysNull) {
+  const auto root = ScenarioNode::LoadString("v: [\"null\", 'Null', NULL, null]\n", "x.yaml");
+  const auto values = root.Required("v").Elements();
+  for (int i = 0; i < 2; ++i) {
+    const std::string flow = CanonicalYaml(values[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(flow.front(), '"') << flow;
+    const auto reread = ScenarioNode::LoadString("w: " + flow, "y.yaml").Required("w");
+    EXPECT_FALSE(reread.IsNull()) << flow;
+    EXPECT_EQ(reread.AsString(), i == 0 ? "null" : "Null");
+  }
+  EXPECT_EQ(CanonicalYaml(values[2]), "~");
+  EXPECT_EQ(CanonicalYaml(values[3]), "~");
+}
+
 TEST(CanonicalYaml, IgnoresLayoutCommentsAndKeyOrderAndCanSkipAKey) {
   const auto one =
       ScenarioNode::LoadString("b: [1,   2]  # note\na: {y: 1, x: 'q'}\nsweep: {values: {}}\n", "one.yaml");

@@ -8,7 +8,10 @@ namespace pdeode::batch {
 
 std::string FlowScalar(const std::string& text) {
   // Characters that end or change a plain scalar inside flow collections, or at its start.
-  const bool needs_quotes = text.empty() || text.find_first_of(",[]{}#:\"'\n\t\\") != std::string::npos ||
+  // A scalar spelt as YAML's null reached here quoted (a plain one is a null node, written ~): it
+  // stays the string it was.
+  const bool null_spelling = text == "null" || text == "Null" || text == "NULL";
+  const bool needs_quotes = text.empty() || null_spelling || text.find_first_of(",[]{}#:\"'\n\t\\") != std::string::npos ||
                             text.front() == ' ' || text.back() == ' ' ||
                             std::string("&*!|>%@`?-~").find(text.front()) != std::string::npos;
   // A leading '-' is fine for numbers (-1.5), which are the common case.
