@@ -6,8 +6,10 @@ their law, diverging colour maps centred on 0, the scenario's name as the title.
 The scripts import it from their own folder (tools/ in a source tree, share/pdeode once built or
 installed). Needs Debian's python3-matplotlib, python3-numpy and, for run files, python3-h5py.
 """
+import faulthandler
 import os
 import re
+import signal
 import sys
 
 import matplotlib
@@ -65,6 +67,31 @@ def fail(script, message):
     """One line on stderr and exit status 2: bad input, as for the pdeode host."""
     print(f"{script}: error: {message}", file=sys.stderr)
     sys.exit(2)
+
+
+def read_isolated(script, path, read):
+    """read(path), done first in a forked child: byte damage can make libhdf5 itself crash or loop
+    (a segmentation fault in its global heap reader), which would take this process down with a
+    traceback-less signal. A child that dies or takes over 60 s is one error line here; otherwise
+    the read is done again here, where its Python-level errors are reported as usual."""
+    if hasattr(os, "fork"):
+        child = os.fork()
+        if child == 0:
+            try:
+                os.dup2(os.open(os.devnull, os.O_WRONLY), 2)  # the parent reports what goes wrong
+                faulthandler.disable()  # (pytest's would print the crash it expects)
+                signal.alarm(60)
+                read(path)
+            except BaseException:  # noqa: B036 - the read here reports these
+                pass
+            os._exit(0)
+        _, status = os.waitpid(child, 0)
+        if os.WIFSIGNALED(status):
+            number = os.WTERMSIG(status)
+            fail(script, f"{path}: " + ("reading it did not finish within 60 s" if number == signal.SIGALRM else
+                                        f"reading it crashed libhdf5 ({signal.Signals(number).name})") +
+                 ": the file is damaged; run the scenario again")
+    return read(path)
 
 
 def output_format(script, path):

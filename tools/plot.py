@@ -495,7 +495,7 @@ def main():
     if times is not None and not (draw_figure and args.panel in ("all", "profile")):
         bad_input("--times picks the profile's snapshots: it needs a figure with the profile panel "
                   "(--panel all or profile)")
-    run = read_run(args.file)
+    run = figures.read_isolated(SCRIPT, args.file, read_run)
     status = "" if run["status"] == "complete" else f"   [status: {run['status']}]"
     if times is not None and not is_plate(run):
         bad_input(f"--times: {args.file} holds no plate profile z(x, y, t); --times picks a plate's snapshots "

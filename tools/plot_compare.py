@@ -53,7 +53,7 @@ def main():
     parser.add_argument("-o", "--output", required=True, help="prefix of the figure files")
     parser.add_argument("--format", choices=figures.FORMATS, default="png", help="file format (default png)")
     args = parser.parse_args()
-    runs = [read_run(path) for path in args.files]
+    runs = [figures.read_isolated(SCRIPT, path, read_run) for path in args.files]
     observer = runs[0]["observer"]
     title = runs[0]["title"]
 

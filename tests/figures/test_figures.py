@@ -234,3 +234,35 @@ def test_a_regulating_run_draws_outputs_against_references(tmp_path):
         assert "reference" in text and "regulated output" in text, name
         assert "e(t)" in text, name  # the norm panel draws |e(t)|
         assert "plant state" not in text, name
+
+
+def test_byte_damage_never_takes_a_plot_script_down(tmp_path, capsys):
+    """Three random bytes changed anywhere in a run file, 300 fixed seeds: a few make libhdf5
+    itself crash on a string attribute (3 of 400 in our measurements), which killed plot.py with a
+    signal. Each is now read first in a forked child: the file plots, or plot.py exits 2 with one
+    line, the crashes among them saying so; never a traceback."""
+    import random
+    good = tmp_path / "good.h5"
+    run(CLI, "run", os.path.join(SCENARIOS, "natarajan_ex51.yaml"), "-o", str(good), "--set", "pde.resolution=10",
+        "--set", "simulation.t_end=2")
+    original = good.read_bytes()
+    outcomes = {"read": 0, "refused": 0, "crash caught": 0}
+    for seed in range(1, 301):
+        damaged = bytearray(original)
+        generator = random.Random(seed)
+        for _ in range(3):
+            damaged[generator.randrange(len(damaged))] = generator.randrange(256)
+        path = tmp_path / "damaged.h5"
+        path.write_bytes(bytes(damaged))
+        capsys.readouterr()
+        try:
+            figures.read_isolated("plot.py", str(path), plot.read_run)
+            outcomes["read"] += 1
+        except SystemExit as exit_:
+            assert exit_.code == 2
+            error = capsys.readouterr().err
+            assert error.count("\n") == 1 and error.startswith("plot.py: error: "), error
+            outcomes["crash caught" if "crashed libhdf5" in error else "refused"] += 1
+    with capsys.disabled():
+        print(outcomes)
+    assert sum(outcomes.values()) == 300
