@@ -87,7 +87,11 @@ std::vector<std::string> InfoViolations(const ModelInfo& info) {
   if (info.roles.empty()) fail("roles is empty (a model supports the actuator role, the sensor role or both)");
   if (info.input_names.empty()) fail("input_names is empty (one name per input, m >= 1)");
   if (info.output_names.empty()) fail("output_names is empty (one name per output, q >= 1)");
-  if (info.default_resolution < 2) fail(fmt::format("default_resolution is {}, expected >= 2", info.default_resolution));
+  // A default beyond pde.resolution's bound would be refused as a scenario value, and 2 N
+  // (plugin-check's finest default) would overflow int.
+  if (info.default_resolution < 2 || info.default_resolution > kMaxResolution) {
+    fail(fmt::format("default_resolution is {}, expected 2 to {}", info.default_resolution, kMaxResolution));
+  }
   if (!(info.declared_order > 0.0) || !std::isfinite(info.declared_order)) {
     fail(fmt::format("declared_order is {}, expected a finite positive order", info.declared_order));
   }

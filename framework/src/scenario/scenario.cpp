@@ -87,7 +87,7 @@ PdeSection ReadPde(const ScenarioNode& node) {
                                                                                  : Role::kSensor;
   if (auto resolution = node.Optional("resolution")) {
     const long long n = resolution->AsInteger();
-    if (n < 2 || n > 10000000) resolution->Fail("expected an integer resolution in [2, 1e7]");
+    if (n < 2 || n > kMaxResolution) resolution->Fail("expected an integer resolution in [2, 1e7]");
     pde.resolution = static_cast<int>(n);
   }
   if (auto paths = node.Optional("plugin_path")) {

@@ -45,13 +45,16 @@ const char* ToString(Role role);
 enum class StiffnessClass { kParabolic, kHyperbolic };
 const char* ToString(StiffnessClass stiffness);
 
+/// The largest resolution N pdeode discretizes with (`pde.resolution`, a plugin's default).
+inline constexpr int kMaxResolution = 10000000;
+
 /// Static facts about a configured model.
 struct ModelInfo {
   std::vector<Role> roles;                ///< roles this configuration supports
   std::vector<std::string> input_names;   ///< m entries, e.g. "z_x(1)"
   std::vector<std::string> output_names;  ///< q entries, e.g. "z(0)"
   StiffnessClass stiffness{StiffnessClass::kParabolic};
-  int default_resolution{100};            ///< N used when a scenario gives none
+  int default_resolution{100};            ///< N used when a scenario gives none (2 to kMaxResolution)
   double declared_order{2.0};             ///< |G_h(s) − G(s)| = O(N^-order) at fixed s
   /// Required: Re of the rightmost point of σ(A) once the unstable modes are removed (< 0: the
   /// stable part is exponentially stable with that margin, Assumption 3.1 / 4.1; −inf for an
