@@ -11,6 +11,9 @@ target_compile_definitions(simulation_test PRIVATE
   PDEODE_SIM_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 add_dependencies(simulation_test diffusion damped_wave transport pdeode_cli)
 
+# The interconnection's checks of a realization against the cascade (a stored one is data).
+pdeode_add_test(NAME closed_loop_test SOURCES closed_loop_test.cpp)
+
 # The run metrics on closed-form signals (docs/metrics.md), no plugins.
 pdeode_add_test(NAME metrics_test SOURCES metrics_test.cpp)
 

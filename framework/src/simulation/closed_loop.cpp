@@ -13,7 +13,8 @@ const StateBlock& ClosedLoop::Block(const std::string& name) const {
   for (const auto& block : blocks) {
     if (block.name == name) return block;
   }
-  PDEODE_DEMAND_MSG(false, "closed loop has no state block '{}'", name);
+  // A realization read from a file can lack a block the run looks up (its list is data there).
+  throw DesignError(fmt::format("the closed loop has no state block '{}' (a stored realization without it?)", name));
 }
 
 Eigen::VectorXd InitialPdeState(const DiscreteSystem& system,
@@ -141,8 +142,14 @@ ClosedLoop AssembleClosedLoop(const synthesis::DiscreteCascade& cascade,
   loop.has_observer = n_c > 0;
 
   if (r.output == ControllerRealization::Output::kControl) {
-    PDEODE_DEMAND_MSG(input_port == nullptr, "a controller cannot read the input it produces");
-    PDEODE_DEMAND(r.outputs() == inputs);
+    // Checked, not assumed: a realization may come from a file (storage/stored_design.h).
+    if (input_port != nullptr) {
+      throw DesignError(fmt::format("the {} reads the input it produces: not a controller's realization", r.law));
+    }
+    if (r.outputs() != inputs) {
+      throw DesignError(fmt::format("the {} puts out {} signals; the cascade has {} inputs", r.law, r.outputs(),
+                                    inputs));
+    }
     // u = K_x x_p + D_y C x_p + C_c x_c + d, fed into the cascade through B.
     SparseMatrix law_on_cascade(inputs, n_p);
     if (state_port != nullptr) law_on_cascade = state_port->D;
@@ -158,7 +165,9 @@ ClosedLoop AssembleClosedLoop(const synthesis::DiscreteCascade& cascade,
   }
 
   // An observer: the plant's input is d(t) alone; the observer reads it too; e = w − ŵ.
-  PDEODE_DEMAND(r.outputs() == n);
+  if (r.outputs() != n) {
+    throw DesignError(fmt::format("the {} estimates {} states; the plant has {}", r.law, r.outputs(), n));
+  }
   if (input_port != nullptr) b_ex.Add(n_p, 0, input_port->B);
   loop.A = close(a.Build());
   loop.B_ex = b_ex.Build();
