@@ -72,15 +72,21 @@ def fail(script, message):
 def read_isolated(script, path, read):
     """read(path), done first in a forked child: byte damage can make libhdf5 itself crash or loop
     (a segmentation fault in its global heap reader), which would take this process down with a
-    traceback-less signal. A child that dies or takes over 60 s is one error line here; otherwise
-    the read is done again here, where its Python-level errors are reported as usual."""
+    traceback-less signal. A child that dies, or takes longer than a minute plus a second per
+    20 MB of file (a read at a fifth of a slow disk's speed), is one error line here; otherwise the
+    read is done again here, where its Python-level errors are reported as usual."""
+    try:
+        limit = 60 + os.path.getsize(path) // 20_000_000
+    except OSError:
+        limit = 60
     if hasattr(os, "fork"):
         child = os.fork()
         if child == 0:
             try:
                 os.dup2(os.open(os.devnull, os.O_WRONLY), 2)  # the parent reports what goes wrong
                 faulthandler.disable()  # (pytest's would print the crash it expects)
-                signal.alarm(60)
+                signal.signal(signal.SIGALRM, signal.SIG_DFL)
+                signal.alarm(limit)
                 read(path)
             except BaseException:  # noqa: B036 - the read here reports these
                 pass
@@ -88,7 +94,7 @@ def read_isolated(script, path, read):
         _, status = os.waitpid(child, 0)
         if os.WIFSIGNALED(status):
             number = os.WTERMSIG(status)
-            fail(script, f"{path}: " + ("reading it did not finish within 60 s" if number == signal.SIGALRM else
+            fail(script, f"{path}: " + (f"reading it did not finish within {limit} s" if number == signal.SIGALRM else
                                         f"reading it crashed libhdf5 ({signal.Signals(number).name})") +
                  ": the file is damaged; run the scenario again")
     return read(path)

@@ -101,7 +101,7 @@ TEST_F(RunRecordTest, FailedAndCompleteFilesAreLeftAlone) {
   {
     H5File file(Task().output, H5File::Mode::kTruncate);
     file.SetAttribute("/", "status", std::string("complete"));
-    file.WriteVector("/trajectory/t", Eigen::VectorXd::Constant(3, 0.5));
+    file.WriteMatrix("/trajectory/t", Eigen::MatrixXd::Constant(3, 1, 0.5));  // layout 1: t as (T, 1)
     file.WriteScalar("/metrics/peak_control", 2.5);
     file.WriteScalar("/metrics/decay_rate", 0.25);
   }

@@ -186,6 +186,11 @@ TEST(BadScenario, AnIntegrationOfMoreThanADayIsRefusedBeforeItStarts) {
                       "simulation.max_step=1e-12", "--set", "simulation.t_end=10"},
                      {"simulation.max_step", "more than the day a run may take", "raise simulation.max_step"});
   EXPECT_FALSE(fs::exists(file));
+  // RK4 whose step max_step sets: the advice is max_step's, not "choose bdf".
+  ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "pde.resolution=50", "--set",
+                      "simulation.integrator=rk4", "--set", "simulation.max_step=1e-9"},
+                     {"--set simulation.max_step:", "sets RK4's step", "raise it"});
+  EXPECT_FALSE(fs::exists(file));
 }
 
 // A named pipe as the scenario is read when a writer comes; until then the wait is said (it used

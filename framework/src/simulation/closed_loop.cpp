@@ -168,6 +168,7 @@ ClosedLoop AssembleClosedLoop(const synthesis::DiscreteCascade& cascade,
   if (r.outputs() != n) {
     throw DesignError(fmt::format("the {} estimates {} states; the plant has {}", r.law, r.outputs(), n));
   }
+  loop.Block("w_hat");  // the run records the estimate from it: a realization without it is refused now
   if (input_port != nullptr) b_ex.Add(n_p, 0, input_port->B);
   loop.A = close(a.Build());
   loop.B_ex = b_ex.Build();

@@ -507,10 +507,16 @@ IntegratorOptions IntegratorOptionsOf(const Scenario& scenario, Method method, c
                    "rtol/atol instead");
       options.method = Method::kErk;
     } else {
-      if (options.max_step > 0 && options.fixed_step > options.max_step) {
-        options.fixed_step = dt / std::ceil(dt / options.max_step);
-      }
+      const double stable = options.fixed_step;
+      const bool capped = options.max_step > 0 && options.fixed_step > options.max_step;
+      if (capped) options.fixed_step = dt / std::ceil(dt / options.max_step);
       const double per_output = std::round(dt / options.fixed_step);
+      if (capped && per_output > static_cast<double>(options.max_steps_per_output)) {
+        scenario.simulation.max_step_at.Fail(fmt::format(
+            "simulation.max_step = {:.3g} sets RK4's step: {:.3g} steps per output interval, more than the {} "
+            "allowed; raise it (RK4's stable step here is {:.3g})",
+            options.max_step, per_output, options.max_steps_per_output, stable));
+      }
       if (per_output > static_cast<double>(options.max_steps_per_output)) {
         scenario.simulation.integrator_at.Fail(fmt::format(
             "rk4 needs {:.3g} steps per output interval (step {:.3g}, |lambda|max {:.3g}), more than the {} "
@@ -566,9 +572,13 @@ void BoundIntegrationWork(const Scenario& scenario, const IntegratorOptions& int
   const double t_end = scenario.simulation.t_end;
   double products = 0.0;
   std::string advice;
+  bool by_max_step = false;
   if (integrator.method == Method::kRk4 && integrator.fixed_step > 0) {
     products = 4.0 * t_end / integrator.fixed_step;
-    advice = "choose simulation.integrator: bdf, or lower pde.resolution (RK4's step shrinks with the grid)";
+    // RK4's step is the stable one, or simulation.max_step's when that is smaller (within 2 of it).
+    by_max_step = integrator.max_step > 0 && integrator.fixed_step >= 0.5 * integrator.max_step;
+    advice = by_max_step ? "raise simulation.max_step (it sets RK4's step)"
+                         : "choose simulation.integrator: bdf, or lower pde.resolution (RK4's step shrinks with the grid)";
   } else if (integrator.method == Method::kCharacteristic && integrator.fixed_step > 0) {
     products = t_end / integrator.fixed_step;
     advice = "lower pde.resolution (the step along the characteristics is h/c)";
@@ -576,6 +586,7 @@ void BoundIntegrationWork(const Scenario& scenario, const IntegratorOptions& int
   if (integrator.max_step > 0 && t_end / integrator.max_step > products) {
     products = t_end / integrator.max_step;
     advice = "raise simulation.max_step";
+    by_max_step = true;
   }
   if (products < 1e5) return;  // milliseconds whatever the loop
   const double seconds = products * SecondsPerProduct(loop.A);
@@ -584,14 +595,13 @@ void BoundIntegrationWork(const Scenario& scenario, const IntegratorOptions& int
       fmt::format("the integration needs at least {:.3g} products with the {}-state loop, roughly {} on this machine",
                   products, loop.A.rows(), Duration(seconds));
   if (seconds > kMaxIntegrationSeconds) {
-    const bool by_max_step = advice == "raise simulation.max_step";
     (by_max_step ? scenario.simulation.max_step_at : scenario.simulation.integrator_at)
         .Fail(fmt::format("{} (more than the day a run may take): {}", estimate, advice));
   }
   logger->warn("{}; to shorten it, {}", estimate, advice);
 }
 
-/// Integrates to t_end, recording every output time; flushes/// Integrates to t_end, recording every output time; flushes what is compressed twice a second so
+/// Integrates to t_end, recording every output time; flushes what is compressed twice a second so
 /// a killed run leaves a readable prefix (and short runs don't pay for recompressing partial
 /// chunks), without waiting for the compression of the rest.
 IntegratorStats Integrate(const Scenario& scenario, const ClosedLoop& loop, const Signals& signals,

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <boost/crc.hpp>
+#include <boost/endian/conversion.hpp>
 #include <cstdint>
+#include <cstring>
 
 #include "pdeode/storage/text_lines.h"
 
@@ -14,23 +16,40 @@ namespace {
 using Crc64 = boost::crc_optimal<64, 0x42F0E1EBA9EA3693ULL, ~0ULL, ~0ULL, true, true>;
 
 /// Feeds values with a kind letter and a length before each, so that no two different designs
-/// feed the same bytes.
+/// feed the same bytes; numbers as little-endian 64-bit words, so that a design read on a machine
+/// of the other byte order (HDF5 converts) has the same checksum.
 class Digest final : public synthesis::RecordSink {
  public:
-  void Bytes(char kind, const void* data, std::size_t size) {
-    crc_.process_byte(static_cast<unsigned char>(kind));
-    const std::uint64_t length = size;
-    crc_.process_bytes(&length, sizeof length);
-    crc_.process_bytes(data, size);
+  void Word(std::uint64_t value) {
+    const std::uint64_t little = boost::endian::native_to_little(value);
+    crc_.process_bytes(&little, sizeof little);
   }
-  void Text(const std::string& value) { Bytes('t', value.data(), value.size()); }
+  void Head(char kind, std::size_t length) {
+    crc_.process_byte(static_cast<unsigned char>(kind));
+    Word(length);
+  }
+  void Reals(char kind, const double* values, std::size_t count) {
+    Head(kind, count);
+    for (std::size_t i = 0; i < count; ++i) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, values + i, sizeof bits);
+      Word(bits);
+    }
+  }
+  void Text(const std::string& value) {
+    Head('t', value.size());
+    crc_.process_bytes(value.data(), value.size());
+  }
   void Lines(const std::vector<std::string>& lines) { Text(JoinLines(SplitLines(JoinLines(lines)))); }
-  void Number(double value) { Bytes('r', &value, sizeof value); }
-  void Count(std::int64_t value) { Bytes('i', &value, sizeof value); }
+  void Number(double value) { Reals('r', &value, 1); }
+  void Count(std::int64_t value) {
+    Head('i', 1);
+    Word(static_cast<std::uint64_t>(value));
+  }
   void Dense(const Eigen::MatrixXd& value) {
     Count(value.rows());
     Count(value.cols());
-    Bytes('m', value.data(), sizeof(double) * static_cast<std::size_t>(value.size()));
+    Reals('m', value.data(), static_cast<std::size_t>(value.size()));
   }
   void Sparse(const Eigen::SparseMatrix<double>& value) {
     Count(value.rows());
@@ -45,7 +64,7 @@ class Digest final : public synthesis::RecordSink {
   }
   void Complexes(const Eigen::VectorXcd& value) {
     Count(value.size());
-    Bytes('c', value.data(), sizeof(Complex) * static_cast<std::size_t>(value.size()));
+    Reals('c', reinterpret_cast<const double*>(value.data()), 2 * static_cast<std::size_t>(value.size()));
   }
 
   // The method's record, entry by entry as it is stored and replayed.

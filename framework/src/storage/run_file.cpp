@@ -91,7 +91,10 @@ std::string UnreadableGroup(hid_t file, const std::string& path) {
   if (timed) {
     Id t(H5Dopen2(file, (path + "/t").c_str(), H5P_DEFAULT), H5Dclose);
     const auto extent = t.valid() ? Extent(t.get()) : std::vector<hsize_t>{};
-    if (extent.size() != 1) return path + "/t is not a time axis";
+    // Layout 1 stored t as (T, 1); pdeode still reads it.
+    if (extent.empty() || extent.size() > 2 || (extent.size() == 2 && extent[1] != 1)) {
+      return path + "/t is not a time axis";
+    }
     times = extent[0];
   }
   for (const auto& name : names) {
@@ -107,7 +110,7 @@ std::string UnreadableGroup(hid_t file, const std::string& path) {
     }
     Id dataset(H5Dopen2(file, child.c_str(), H5P_DEFAULT), H5Dclose);
     if (!dataset.valid()) return child + " cannot be opened";
-    if (const auto extent = Extent(dataset.get()); timed && extent.size() >= 2 && extent[0] != times) {
+    if (const auto extent = Extent(dataset.get()); timed && name != "t" && extent.size() >= 2 && extent[0] != times) {
       return fmt::format("{} has {} rows for the {} output times", child, extent[0], times);
     }
     const std::string row = LastRowUnreadable(dataset.get(), child);
