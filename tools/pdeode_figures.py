@@ -92,11 +92,16 @@ def read_isolated(script, path, read):
                 pass
             os._exit(0)
         _, status = os.waitpid(child, 0)
+        # The child ends with 0 only when the read returned or raised: a signal, or another status
+        # (a sanitizer's runtime turns the crash into exit 1), is the crash.
         if os.WIFSIGNALED(status):
             number = os.WTERMSIG(status)
             fail(script, f"{path}: " + (f"reading it did not finish within {limit} s" if number == signal.SIGALRM else
                                         f"reading it crashed libhdf5 ({signal.Signals(number).name})") +
                  ": the file is damaged; run the scenario again")
+        if os.waitstatus_to_exitcode(status) != 0:
+            fail(script, f"{path}: reading it crashed libhdf5 (the reading process ended with status "
+                         f"{os.waitstatus_to_exitcode(status)}): the file is damaged; run the scenario again")
     return read(path)
 
 

@@ -40,7 +40,12 @@ def _reading_crashes(path):
             pass
         os._exit(0)
     _, status = os.waitpid(child, 0)
-    return signal.Signals(os.WTERMSIG(status)).name if os.WIFSIGNALED(status) else ""
+    if os.WIFSIGNALED(status):
+        return signal.Signals(os.WTERMSIG(status)).name
+    # The child ends with 0 whatever the read raised; another status is a crash that a sanitizer's
+    # runtime turned into an exit.
+    code = os.waitstatus_to_exitcode(status)
+    return f"exit status {code}" if code != 0 else ""
 
 
 def open_run(path):
