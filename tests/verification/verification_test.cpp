@@ -52,6 +52,12 @@ PluginRegistry& Registry() {
 
 std::string Ex51() { return std::string(PDEODE_SOURCE_DIR) + "/scenarios/natarajan_ex51.yaml"; }
 std::string Rod() { return std::string(PDEODE_TEST_DATA_DIR) + "/data/lumped_mass_rod.yaml"; }
+std::string RodText() {
+  std::ifstream in(Rod());
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 simulation::PreparedDesign Prepare(const Scenario& scenario) {
   return simulation::PrepareDesign(scenario, Registry(), GetLogger("pdeode.verification_test"));
@@ -319,12 +325,7 @@ TEST(VerificationCli, BatchSummaryCarriesTheVerdictAndStrictFailsTheMiss) {
   // that missed is redone and fails, naming the verification.
   const ScratchDir scratch;
   const auto scenario = scratch / "rod_sweep.yaml";
-  {
-    std::ifstream in(Rod());
-    std::stringstream text;
-    text << in.rdbuf();
-    std::ofstream(scenario) << text.str() << "sweep:\n  values:\n    pde.parameters.wrong_coupling: [false, true]\n";
-  }
+  std::ofstream(scenario) << RodText() << "sweep:\n  values:\n    pde.parameters.wrong_coupling: [false, true]\n";
   const auto dir = scratch / "batch";
   const std::vector<std::string> args = {"--plugin-path", VERIFICATION_PLUGIN_DIR, "batch", scenario.string(),
                                          "-o", dir.string(), "--set", "simulation.t_end=1"};
@@ -358,10 +359,7 @@ TEST(VerificationCli, ABatchLoadsTheScenariosPluginPath) {
   const ScratchDir scratch;
   const auto scenario = scratch / "rod_sweep.yaml";
   {
-    std::ifstream in(Rod());
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string yaml = text.str();
+    std::string yaml = RodText();
     const std::string role = "  role: actuator\n";
     ASSERT_NE(yaml.find(role), std::string::npos);
     yaml.replace(yaml.find(role), role.size(), role + "  plugin_path: [" + std::string(VERIFICATION_PLUGIN_DIR) + "]\n");
