@@ -15,6 +15,7 @@ add_library(pdeode_framework SHARED
   src/pde/driven_inputs.cpp
   src/plugin/registry.cpp
   src/plugin/checked_model.cpp
+  src/plugin/call_limit.cpp
   src/scenario/scenario.cpp
   src/storage/chunk_codec.cpp
   src/storage/design_checksum.cpp

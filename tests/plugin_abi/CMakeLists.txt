@@ -26,3 +26,16 @@ target_compile_definitions(plugin_abi_test PRIVATE ABI_PLUGIN_DIR="${ABI_PLUGIN_
                            HOSTILE_PLUGIN_DIR="${HOSTILE_PLUGIN_DIR}")
 add_dependencies(plugin_abi_test abi_good abi_wrong_version abi_missing_factory
                  abi_throwing_factory abi_not_a_plugin abi_hostile_1 abi_hostile_2 abi_hostile_3 abi_hostile_4 abi_hostile_5)
+
+# Plugins whose code never returns (hostile_plugin.cpp, kinds 6 and 7), in a folder no scan of
+# the hostile folder reaches, checked through the real command line.
+set(HANGING_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/hanging)
+foreach(kind 6 7)
+  pdeode_add_plugin(NAME abi_hostile_${kind} SOURCES hostile_plugin.cpp OUTPUT_DIRECTORY ${HANGING_PLUGIN_DIR})
+  target_compile_definitions(abi_hostile_${kind} PRIVATE HOSTILE_KIND=${kind})
+endforeach()
+pdeode_add_test(NAME plugin_timeout_test SOURCES plugin_timeout_test.cpp LIBS hdf5::hdf5)
+target_compile_definitions(plugin_timeout_test PRIVATE PDEODE_CLI="$<TARGET_FILE:pdeode_cli>"
+                           HANGING_PLUGIN_DIR="${HANGING_PLUGIN_DIR}"
+                           PDEODE_SIM_FIXTURE_DIR="${PROJECT_SOURCE_DIR}/tests/simulation/fixtures")
+add_dependencies(plugin_timeout_test pdeode_cli abi_hostile_6 abi_hostile_7)

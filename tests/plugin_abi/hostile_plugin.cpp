@@ -4,9 +4,13 @@
 //   3 CreateModel reads a parameter its schema does not declare
 //   4 the model's TransferFunction throws 42
 //   5 the model's Discretize ends the process with status 0 (std::_Exit(0), in a batch's worker)
+//   6 the model's Discretize never returns (it sleeps for an hour)
+//   7 the plugin's constructor (its factory, run when the folder is scanned) never returns
+#include <chrono>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "pdeode/plugin/abi.h"
 
@@ -37,6 +41,7 @@ class HostileModel final : public pdeode::PdeModel {
   }
   pdeode::DiscreteSystem Discretize(int /*resolution*/) const override {
     if (kKind == 5) std::_Exit(0);
+    if (kKind == 6) std::this_thread::sleep_for(std::chrono::hours(1));
     pdeode::DiscreteSystem system;
     system.A.resize(1, 1);
     system.A.insert(0, 0) = -1.0;
@@ -52,6 +57,7 @@ class HostileModel final : public pdeode::PdeModel {
 class HostilePlugin final : public pdeode::PdePlugin {
  public:
   HostilePlugin() {
+    if (kKind == 7) std::this_thread::sleep_for(std::chrono::hours(1));
     schema_.AddReal("rate", 1.0, "1/s", "decay rate", pdeode::Range::Above(0.0));
     if (kKind == 1) schema_.AddReal("rate", 2.0, "1/s", "the same name again");
   }

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "pdeode/core/error.h"
+#include "pdeode/plugin/call_limit.h"
 
 namespace pdeode::cli {
 
@@ -28,14 +30,17 @@ using Clock = std::chrono::steady_clock;
 /// What the status a worker reported for a run (`reported`), or its exit status when it ended
 /// with a run unreported, says about that run. An exit 0 with a run unreported (plugin code that
 /// called exit()) is no result: the run's file decides.
-batch::RunOutcome OutcomeOf(int status, bool reported, const batch::RunTask& task) {
+/// `last_words`: what the worker sent before it ended itself (a plugin call that did not return).
+batch::RunOutcome OutcomeOf(int status, bool reported, const std::string& last_words, const batch::RunTask& task) {
   batch::RunOutcome outcome;
   if (reported && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
     outcome.complete = true;
     return outcome;
   }
   std::string reason;
-  if (!reported && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+  if (!last_words.empty()) {
+    reason = last_words;
+  } else if (!reported && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
     reason = "the worker process exited (status 0) before it reported the run";
   } else if (WIFEXITED(status) && WEXITSTATUS(status) == 1) {
     // The worker recorded the failure in the file; this is only in case it could not.
@@ -57,14 +62,19 @@ batch::RunOutcome OutcomeOf(int status, bool reported, const batch::RunTask& tas
   return outcome;
 }
 
+/// The answers of a worker: one byte per run, or the last words of a worker that ends itself
+/// (kLastWords, a 32-bit length and the message), after which its pipe closes.
+constexpr char kComplete = 0, kFailed = 1, kLastWords = 2;
+
 /// One worker process: it reads run indices from `tasks` and answers each with one byte on
-/// `answers` (0 complete, 1 failed), until its task pipe closes.
+/// `answers`, until its task pipe closes.
 struct Worker {
   pid_t pid{-1};
   int tasks{-1};    ///< the parent's write end
   int answers{-1};  ///< the parent's read end
   std::optional<std::size_t> run;
   Clock::time_point start;
+  std::string last_words;  ///< why it ended itself, if it said so
 };
 
 /// Moves exactly `size` bytes with `io` (read or write), again after a signal; false at end of
@@ -87,11 +97,22 @@ bool WriteAll(int fd, const void* data, std::size_t size) {
 
 bool ReadAll(int fd, void* data, std::size_t size) { return TransferAll(read, fd, static_cast<char*>(data), size); }
 
+/// The answer pipe of this worker, for its last words (a plugin call past --plugin-timeout).
+int answer_pipe = -1;
+
+void SendLastWords(const std::string& message) {
+  const std::uint32_t size = static_cast<std::uint32_t>(std::min<std::size_t>(message.size(), 4096));
+  static_cast<void>(WriteAll(answer_pipe, &kLastWords, 1) && WriteAll(answer_pipe, &size, sizeof size) &&
+                    WriteAll(answer_pipe, message.data(), size));
+}
+
 [[noreturn]] void ServeRuns(const batch::BatchPlan& plan, PluginRegistry& registry, int tasks, int answers) {
+  answer_pipe = answers;
+  SetPluginCallExpiry(SendLastWords);
   std::uint64_t index = 0;
   while (ReadAll(tasks, &index, sizeof index)) {
     const batch::RunOutcome outcome = batch::ExecuteRun(TaskOf(plan, plan.runs[index]), registry);
-    const char status = outcome.complete ? 0 : 1;
+    const char status = outcome.complete ? kComplete : kFailed;
     if (!WriteAll(answers, &status, 1)) break;
   }
   // _exit: the parent's atexit handlers and buffers are not this process's business.
@@ -161,7 +182,7 @@ void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry
       ServeRuns(plan, registry, to_child[0], from_child[1]);
     }
     close(to_child[0]), close(from_child[1]);
-    workers.push_back(Worker{pid, to_child[1], from_child[0], std::nullopt, {}});
+    workers.push_back(Worker{pid, to_child[1], from_child[0], std::nullopt, {}, {}});
     return true;
   };
   const auto assign = [&](Worker& worker) {
@@ -178,7 +199,7 @@ void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry
   const auto finish = [&](Worker& worker, int status, bool reported) {
     if (!worker.run) return;
     const auto& run = plan.runs[*worker.run];
-    batch::RunOutcome outcome = OutcomeOf(status, reported, TaskOf(plan, run));
+    batch::RunOutcome outcome = OutcomeOf(status, reported, worker.last_words, TaskOf(plan, run));
     outcome.seconds = std::chrono::duration<double>(Clock::now() - worker.start).count();
     progress.Finished(run.sweep_run.id, outcome.complete, outcome.seconds, outcome.message);
     worker.run.reset();
@@ -204,9 +225,17 @@ void RunLocally(const batch::BatchPlan& plan, int jobs, PluginRegistry& registry
       Worker& worker = workers[i];
       char status = 0;
       if (worker.answers >= 0 && ReadAll(worker.answers, &status, 1)) {
-        finish(worker, W_EXITCODE(status == 0 ? 0 : 1, 0), true);  // as a worker that exited 0 or 1
-        assign(worker);
-        if (worker.tasks >= 0) continue;
+        if (status == kLastWords) {
+          std::uint32_t size = 0;
+          if (ReadAll(worker.answers, &size, sizeof size) && size <= 4096) {
+            worker.last_words.resize(size);
+            if (!ReadAll(worker.answers, worker.last_words.data(), size)) worker.last_words.clear();
+          }
+        } else {
+          finish(worker, W_EXITCODE(status == kComplete ? 0 : 1, 0), true);  // as a worker that exited 0 or 1
+          assign(worker);
+          if (worker.tasks >= 0) continue;
+        }
       }
       // The worker's answer pipe closed: it ended, after its last run or in the middle of one.
       close_worker_pipes(worker);

@@ -19,6 +19,8 @@ namespace pdeode::cli {
 struct HostContext {
   std::string log_level{"warn"};
   std::vector<std::string> plugin_paths;  ///< --plugin-path, searched after the default path
+  /// --plugin-timeout: seconds one call into plugin code may take (plugin/call_limit.h); 0: none.
+  double plugin_timeout = 600.0;
   /// Scans the default path and --plugin-path folders once; later calls return the same registry.
   PluginRegistry& Registry();
 

@@ -4,7 +4,9 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <new>
@@ -14,6 +16,7 @@
 #include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
 #include "pdeode/core/version.h"
+#include "pdeode/plugin/call_limit.h"
 
 namespace pdeode::cli {
 
@@ -66,6 +69,20 @@ int main(int argc, char** argv) {
   app.add_option("--plugin-path", context.plugin_paths,
                  "extra plugin folder or file, searched after the build folder and "
                  "PDEODE_PLUGIN_PATH (repeatable)");
+  app.add_option("--plugin-timeout", context.plugin_timeout,
+                 "seconds one call into a plugin (loading it, a discretization, a transfer function "
+                 "value) may take before pdeode ends with an error naming the plugin; 0: no limit")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            const bool number = !text.empty() && end == text.c_str() + text.size();
+            return number && std::isfinite(value) && value >= 0
+                       ? std::string()
+                       : "got '" + text + "', expected seconds (0 for no limit)";
+          },
+          "SECONDS"))
+      ->capture_default_str();
 
   std::map<const CLI::App*, cli::CommandAction> actions;
   const auto add = [&](cli::CommandAction action) {
@@ -112,6 +129,7 @@ int main(int argc, char** argv) {
 
   try {
     SetLogLevel(context.log_level);
+    SetPluginCallLimit(context.plugin_timeout);
     LoadLogLevelsFromEnvironment();  // SPDLOG_LEVEL refines --log-level per logger
     for (const auto& [subcommand, action] : actions) {
       if (!subcommand->parsed()) continue;

@@ -6,12 +6,14 @@
 #include <exception>
 
 #include "pdeode/core/error.h"
+#include "pdeode/plugin/call_limit.h"
 #include "pdeode/pde/contract.h"
 
 namespace pdeode {
 
 template <typename Call>
 auto CheckedModel::Guarded(const char* method, Call call) const -> decltype(call()) {
+  const PluginCallTimer timer(plugin_, method);
   try {
     return call();
   } catch (const Error&) {

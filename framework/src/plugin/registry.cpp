@@ -19,6 +19,7 @@
 #include "pdeode/core/logging.h"
 #include "pdeode/pde/contract.h"
 #include "pdeode/plugin/abi.h"
+#include "pdeode/plugin/call_limit.h"
 #include "pdeode/plugin/checked_model.h"
 
 namespace fs = std::filesystem;
@@ -167,7 +168,13 @@ PluginRegistry::~PluginRegistry() = default;
 std::shared_ptr<const LoadedPlugin> PluginRegistry::Load(const fs::path& file) const {
   boost::dll::shared_library library;
   std::string reason;
-  if (!OpenPluginLibrary(file, &library, &reason)) {
+  bool opened = false;
+  {
+    // Loading runs the library's static initialisers: plugin code as much as any call.
+    const PluginCallTimer timer(file.filename().string(), "loading the library " + file.string());
+    opened = OpenPluginLibrary(file, &library, &reason);
+  }
+  if (!opened) {
     throw PluginError(fmt::format("{}: {}", file.string(), reason));
   }
   return Instantiate(std::move(library), file);
@@ -208,6 +215,7 @@ std::shared_ptr<const LoadedPlugin> PluginRegistry::Instantiate(boost::dll::shar
   auto& factory = library.get_alias<PluginFactory>(kFactoryAlias);
   std::unique_ptr<PdePlugin> plugin;
   try {
+    const PluginCallTimer timer(name, "its factory");
     plugin.reset(factory());
   } catch (const std::exception& error) {
     throw PluginError(
@@ -223,6 +231,7 @@ std::shared_ptr<const LoadedPlugin> PluginRegistry::Instantiate(boost::dll::shar
   // construction and the description are plugin code too: whatever they throw names the plugin.
   std::vector<std::string> schema_violations;
   try {
+    const PluginCallTimer timer(name, "Schema() or Description()");
     schema_violations = SchemaViolations(plugin->Schema(), name);
     static_cast<void>(plugin->Description());
   } catch (const std::exception& error) {
@@ -345,6 +354,7 @@ PdeModelPtr PluginRegistry::CreateModel(const std::string& name,
   HostServices services{GetLogger("pdeode.plugin." + name)};
   std::unique_ptr<PdeModel> model;
   try {
+    const PluginCallTimer timer(name, "CreateModel");
     model = loaded->plugin().CreateModel(parameters, services);
   } catch (const PluginError& error) {  // e.g. a parameter read that the schema does not declare
     throw PluginError(fmt::format("plugin '{}' ({}) failed to create a model: {}", name, loaded->file().string(),
