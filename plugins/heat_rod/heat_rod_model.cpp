@@ -189,6 +189,10 @@ HeatRodModel::HeatRodModel(HeatRodConfig config)
     PDEODE_THROW_UNLESS(a > 0.0 && a < 1e12,
                         "heat_rod: {}.a = '{}' is {:g} at x = {:g}; the diffusivity must be in (0, 1e12) on [0, {:g}]",
                         config_.key_path, config_.a, a, x, length);
+    PDEODE_THROW_UNLESS(a >= kMinParameterMagnitude,
+                        "heat_rod: {}.a = '{}' is {:g} at x = {:g}, below the magnitudes pdeode computes with, {:g} "
+                        "(rescale the units of length or time)",
+                        config_.key_path, config_.a, a, x, kMinParameterMagnitude);
     PDEODE_THROW_UNLESS(std::abs(R(x)) < 1e12, "heat_rod: {}.r = '{}' is {:g} at x = {:g}; expected |r| < 1e12",
                         config_.key_path, config_.r, R(x), x);
     a_min_ = std::min(a_min_, a);

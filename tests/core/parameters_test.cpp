@@ -65,5 +65,23 @@ TEST(Parameters, EachKindOfBadValueHasItsMessage) {
                         "length, modes, lumped, left_bc, a"));
 }
 
+// A quoted scalar is text in YAML, and a tag says what the scalar is: a number written "2.5" or
+// !!str 2.5 is refused where a number is wanted; YAML's own tag of the kind, and any tag on text
+// (a choice, an expression), pass.
+TEST(Parameters, QuotedOrTaggedNumbersAreText) {
+  EXPECT_THAT(ErrorOf({{"length", {"2.5", "f.yaml:2:11", "!"}}}),
+              HasSubstr("f.yaml:2:11: pde.parameters.length (plugin 'diffusion'): expected a real number, got the "
+                        "quoted string \"2.5\" (a quoted scalar is text: write it without quotes)"));
+  EXPECT_THAT(ErrorOf({{"modes", {"7", "", "tag:yaml.org,2002:str"}}}),
+              HasSubstr("expected an integer, got '7' tagged !!str (leave the tag out)"));
+  EXPECT_THAT(ErrorOf({{"lumped", {"true", "", "!flag"}}}), HasSubstr("got 'true' tagged !flag"));
+  EXPECT_THAT(ErrorOf({{"modes", {"7", "", "tag:yaml.org,2002:float"}}}), HasSubstr("tagged !!float"));
+  EXPECT_EQ(ErrorOf({{"length", {"2.5", "", "tag:yaml.org,2002:float"}}}), "no error");
+  EXPECT_EQ(ErrorOf({{"length", {"2", "", "tag:yaml.org,2002:int"}}}), "no error");
+  EXPECT_EQ(ErrorOf({{"lumped", {"true", "", "tag:yaml.org,2002:bool"}}}), "no error");
+  EXPECT_EQ(ErrorOf({{"length", {"2.5", "", "?"}}}), "no error");
+  EXPECT_EQ(ErrorOf({{"left_bc", {"robin", "", "!"}}, {"a", {"1 + x", "", "!"}}}), "no error");
+}
+
 }  // namespace
 }  // namespace pdeode

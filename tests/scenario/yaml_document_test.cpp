@@ -137,6 +137,26 @@ TEST(YamlDocument, CrAndCrLfLineEndsAreLineBreaks) {
   }
 }
 
+// "2" and '2' are strings in YAML (JSON's "2" too), and !!str 2 says so: refused where a number,
+// an integer or a boolean is wanted, saying why; YAML's own tags of the kind read.
+TEST(YamlDocument, QuotedOrTaggedNumbersAreRefused) {
+  const auto root = Parse("a: \"2\"\nb: [1, '2']\nc: !!str 3\nd: !unit 4\ne: \"true\"\nf: !!float 5\ng: !!int 6\n"
+                          "h: !!bool false\ni: \"x\"\n");
+  EXPECT_EQ(ErrorOf([&] { root.Required("a").AsReal(); }),
+            "bad.yaml:1:4: a: expected a number, got the quoted string \"2\" (a quoted scalar is text: write it "
+            "without quotes)");
+  EXPECT_THAT(ErrorOf([&] { root.Required("b").AsVector(); }), HasSubstr("b[1]: expected a number, got the quoted"));
+  EXPECT_EQ(ErrorOf([&] { root.Required("c").AsInteger(); }),
+            "bad.yaml:3:4: c: expected an integer, got '3' tagged !!str (leave the tag out)");
+  EXPECT_THAT(ErrorOf([&] { root.Required("d").AsReal(); }), HasSubstr("got '4' tagged !unit"));
+  EXPECT_THAT(ErrorOf([&] { root.Required("e").AsBoolean(); }), HasSubstr("expected true or false, got the quoted"));
+  EXPECT_EQ(root.Required("f").AsReal(), 5.0);
+  EXPECT_EQ(root.Required("g").AsInteger(), 6);
+  EXPECT_EQ(root.Required("g").AsReal(), 6.0);
+  EXPECT_FALSE(root.Required("h").AsBoolean());
+  EXPECT_EQ(root.Required("i").AsString(), "x");  // text stays text
+}
+
 TEST(YamlDocument, WrongVectorSize) {
   const auto root = Parse("w0: [1, 2, 3]\n");
   EXPECT_EQ(ErrorOf([&] { root.Required("w0").AsVector(2); }),

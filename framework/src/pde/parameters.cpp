@@ -124,6 +124,20 @@ const ParameterSpec* ParameterSchema::Find(const std::string& name) const {
   return nullptr;
 }
 
+std::string ScalarTagProblem(const std::string& tag, const std::string& text, const char* expected,
+                             std::initializer_list<const char*> accepted_tags) {
+  if (tag.empty() || tag == "?") return {};  // plain: its text decides
+  for (const char* accepted : accepted_tags) {
+    if (tag == accepted) return {};
+  }
+  if (tag == "!") {
+    return fmt::format("expected {}, got the quoted string \"{}\" (a quoted scalar is text: write it without quotes)",
+                       expected, text);
+  }
+  const std::string shown = tag.rfind("tag:yaml.org,2002:", 0) == 0 ? "!!" + tag.substr(18) : tag;
+  return fmt::format("expected {}, got '{}' tagged {} (leave the tag out)", expected, text, shown);
+}
+
 namespace {
 
 const ParameterValue& Lookup(const std::map<std::string, ParameterValue>& values,
@@ -139,6 +153,10 @@ const T& GetAs(const std::map<std::string, ParameterValue>& values, const std::s
   if (typed == nullptr) throw PluginError(fmt::format("parameter '{}' is read with a type other than its schema's", name));
   return *typed;
 }
+
+constexpr const char* kYamlFloat = "tag:yaml.org,2002:float";
+constexpr const char* kYamlInt = "tag:yaml.org,2002:int";
+constexpr const char* kYamlBool = "tag:yaml.org,2002:bool";
 
 bool ParseReal(const std::string& text, double* out) {
   if (text.empty()) return false;
@@ -183,6 +201,9 @@ ParameterValue Convert(const ParameterSpec& spec, const RawParameter& raw,
                        const std::string& where) {
   switch (spec.type) {
     case ParameterType::kReal: {
+      if (auto problem = ScalarTagProblem(raw.tag, raw.text, "a real number", {kYamlFloat, kYamlInt}); !problem.empty()) {
+        throw InputError(fmt::format("{}: {}", where, problem));
+      }
       double value = 0;
       if (!ParseReal(raw.text, &value)) {
         throw InputError(fmt::format("{}: expected a real number, got '{}'", where, raw.text));
@@ -201,6 +222,9 @@ ParameterValue Convert(const ParameterSpec& spec, const RawParameter& raw,
       return value;
     }
     case ParameterType::kInteger: {
+      if (auto problem = ScalarTagProblem(raw.tag, raw.text, "an integer", {kYamlInt}); !problem.empty()) {
+        throw InputError(fmt::format("{}: {}", where, problem));
+      }
       long long value = 0;
       if (!ParseInteger(raw.text, &value)) {
         throw InputError(fmt::format("{}: expected an integer, got '{}'", where, raw.text));
@@ -209,6 +233,9 @@ ParameterValue Convert(const ParameterSpec& spec, const RawParameter& raw,
       return value;
     }
     case ParameterType::kBoolean: {
+      if (auto problem = ScalarTagProblem(raw.tag, raw.text, "true or false", {kYamlBool}); !problem.empty()) {
+        throw InputError(fmt::format("{}: {}", where, problem));
+      }
       if (raw.text == "true") return true;
       if (raw.text == "false") return false;
       throw InputError(fmt::format("{}: expected true or false, got '{}'", where, raw.text));

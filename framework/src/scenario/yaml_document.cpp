@@ -345,6 +345,8 @@ std::vector<ScenarioNode> ScenarioNode::Elements() const {
   return elements;
 }
 
+std::string ScenarioNode::Tag() const { return node_->Tag(); }
+
 std::string ScenarioNode::AsString() const {
   if (!IsScalar()) Fail(fmt::format("expected a scalar, got {}", Describe()));
   return node_->Scalar();
@@ -353,6 +355,10 @@ std::string ScenarioNode::AsString() const {
 double ScenarioNode::AsReal() const {
   if (!IsScalar()) Fail(fmt::format("expected a number, got {}", Describe()));
   const std::string& text = node_->Scalar();
+  if (auto problem = ScalarTagProblem(Tag(), text, "a number", {"tag:yaml.org,2002:float", "tag:yaml.org,2002:int"});
+      !problem.empty()) {
+    Fail(problem);
+  }
   if (IsNonFiniteSpelling(text)) Fail(fmt::format("expected a finite number, got '{}'", text));
   errno = 0;
   char* end = nullptr;
@@ -375,6 +381,9 @@ double ScenarioNode::AsReal() const {
 long long ScenarioNode::AsInteger() const {
   if (!IsScalar()) Fail(fmt::format("expected an integer, got {}", Describe()));
   const std::string& text = node_->Scalar();
+  if (auto problem = ScalarTagProblem(Tag(), text, "an integer", {"tag:yaml.org,2002:int"}); !problem.empty()) {
+    Fail(problem);
+  }
   errno = 0;
   char* end = nullptr;
   const long long value = std::strtoll(text.c_str(), &end, 10);
@@ -386,6 +395,9 @@ long long ScenarioNode::AsInteger() const {
 
 bool ScenarioNode::AsBoolean() const {
   const std::string text = AsString();
+  if (auto problem = ScalarTagProblem(Tag(), text, "true or false", {"tag:yaml.org,2002:bool"}); !problem.empty()) {
+    Fail(problem);
+  }
   if (text == "true") return true;
   if (text == "false") return false;
   Fail(fmt::format("expected true or false, got '{}'", text));
@@ -498,7 +510,7 @@ std::map<std::string, RawParameter> ScenarioNode::AsRawParameters() const {
   if (IsNull()) return raw;
   for (const auto& [key, value] : Entries()) {
     if (!value.IsScalar()) value.Fail(fmt::format("expected a single value, got {}", value.Describe()));
-    raw[key] = RawParameter{value.AsString(), value.Location()};
+    raw[key] = RawParameter{value.AsString(), value.Location(), value.Tag()};
   }
   return raw;
 }

@@ -307,6 +307,21 @@ double H5File::GetRealAttribute(const std::string& object, const std::string& na
   return value;
 }
 
+std::int64_t H5File::GetIntegerAttribute(const std::string& object, const std::string& name) const {
+  Handle attribute(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose);
+  if (!attribute.valid()) Fail(object, "no attribute " + name);
+  Handle space(H5Aget_space(attribute.get()), H5Sclose);
+  if (!space.valid() || H5Sget_simple_extent_npoints(space.get()) != 1) {
+    Fail(object, "attribute " + name + " is not a single number");
+  }
+  Handle type(H5Aget_type(attribute.get()), H5Tclose);
+  if (!type.valid() || H5Tget_class(type.get()) != H5T_INTEGER) Fail(object, "attribute " + name + " is not an integer");
+  std::int64_t value = 0;
+  if (H5Aread(attribute.get(), H5T_NATIVE_INT64, &value) < 0) Fail(object, "cannot read attribute " + name + " as an integer");
+  return value;
+}
+
 Eigen::MatrixXd H5File::ReadMatrix(const std::string& path) const {
   Handle dataset(H5Dopen2(file_, path.c_str(), H5P_DEFAULT), H5Dclose);
   if (!dataset.valid()) Fail(path, "no such dataset");

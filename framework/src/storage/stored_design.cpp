@@ -77,7 +77,7 @@ std::shared_ptr<const synthesis::DesignRecord> ReadRecord(const H5File& file, st
     } else if (kind == "real") {
       value = file.GetRealAttribute(group, name);
     } else if (kind == "integer") {
-      value = static_cast<std::int64_t>(file.GetRealAttribute(group, name));
+      value = file.GetIntegerAttribute(group, name);
     } else {
       throw IoError(fmt::format("{}: /design: record entry '{}' of unknown kind '{}'", file.path().string(), name, kind));
     }
@@ -114,7 +114,7 @@ ControllerRealization ReadRealization(const H5File& file, std::int64_t max_state
     }
     realization.blocks.push_back(block);
   }
-  const double inputs = file.GetRealAttribute(group, "inputs");
+  const std::int64_t inputs = file.GetIntegerAttribute(group, "inputs");
   if (!(inputs >= 0 && inputs <= 3)) throw IoError(fmt::format("{}: {}: {} inputs", file.path().string(), group, inputs));
   for (int i = 0; i < static_cast<int>(inputs); ++i) {
     const std::string input = fmt::format("{}/input_{}", group, i);
@@ -161,7 +161,7 @@ synthesis::DesignPromise ReadPromise(const H5File& file, std::int64_t max_values
   for (Eigen::Index i = 0; i < targets.size(); ++i) promise.targets.push_back({targets(i), sources[static_cast<std::size_t>(i)]});
   promise.pde_abscissa = file.GetRealAttribute(group, "pde_abscissa");
   promise.pde_what = file.GetStringAttribute(group, "pde_part");
-  const double agreements = file.GetRealAttribute(group, "agreements");
+  const std::int64_t agreements = file.GetIntegerAttribute(group, "agreements");
   if (!(agreements >= 0 && agreements <= 64)) throw IoError(fmt::format("{}: {}: {} agreements", file.path().string(), group, agreements));
   for (int i = 0; i < static_cast<int>(agreements); ++i) {
     const std::string path = fmt::format("{}/agreement_{}", group, i);
@@ -215,7 +215,12 @@ synthesis::DesignResult ReadHere(const std::filesystem::path& path, const synthe
   for (const auto candidate : {DesignType::kState, DesignType::kOutput, DesignType::kObserver}) {
     if (type == ToString(candidate)) design.type = candidate;
   }
-  design.resolution = static_cast<int>(file.GetRealAttribute(group, "resolution"));
+  const std::int64_t resolution = file.GetIntegerAttribute(group, "resolution");
+  if (resolution < 1 || resolution > kMaxResolution) {
+    throw IoError(fmt::format("{}: {}: resolution {} (expected 1 to {})", file.path().string(), group, resolution,
+                              kMaxResolution));
+  }
+  design.resolution = static_cast<int>(resolution);
   design.design_seconds = file.GetRealAttribute(group, "design_seconds");
   design.warnings = SplitLines(file.GetStringAttribute(group, "warnings"));
   design.made_for = ReadMadeFor(file);

@@ -7,6 +7,7 @@
 /// command line obey exactly the same rules. An unknown key, a wrong type, a value out of range
 /// or an expression that does not parse is an InputError naming the plugin and the key path.
 
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <string>
@@ -93,7 +94,16 @@ class ParameterSchema {
 struct RawParameter {
   std::string text;      ///< the scalar as written
   std::string location;  ///< "scenario.yaml:12:5" or "--set"; may be empty
+  /// How a YAML file wrote it: "!" quoted (a string, never a number), a tag such as
+  /// "tag:yaml.org,2002:str", or empty for a plain scalar or text from the command line.
+  std::string tag{};
 };
+
+/// Why a scalar written with `tag` (RawParameter::tag, a YAML node's tag) cannot be read as
+/// `expected` ("a number", "an integer", "true or false"), or empty when it can: a quoted scalar
+/// is a string, and a tag other than YAML's own for that kind makes it something else.
+std::string ScalarTagProblem(const std::string& tag, const std::string& text, const char* expected,
+                             std::initializer_list<const char*> accepted_tags);
 
 /// Validated values, one per schema entry (defaults filled in). Typed getters demand that the
 /// name exists with that type: asking for an undeclared name is a bug in the plugin.

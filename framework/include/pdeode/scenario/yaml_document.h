@@ -71,7 +71,9 @@ class ScenarioNode {
   std::vector<ScenarioNode> Elements() const;
 
   // --- scalars ---
-  double AsReal() const;         ///< finite
+  /// The YAML tag: "?" plain, "!" quoted, or an explicit one (tag:yaml.org,2002:str, !custom).
+  std::string Tag() const;
+  double AsReal() const;         ///< finite; plain (a quoted or tagged-as-text scalar is refused)
   long long AsInteger() const;
   bool AsBoolean() const;
   std::string AsString() const;  ///< any scalar, as written

@@ -47,6 +47,9 @@ class H5File {
   std::string GetStringAttribute(const std::string& object, const std::string& name) const;
   /// A numeric (float or integer) scalar attribute, converted to double.
   double GetRealAttribute(const std::string& object, const std::string& name) const;
+  /// A scalar attribute stored as an integer (SetAttribute's int64), read exactly; a float or
+  /// any other type is refused (a double cannot hold every int64, and NaN none).
+  std::int64_t GetIntegerAttribute(const std::string& object, const std::string& name) const;
   Eigen::MatrixXd ReadMatrix(const std::string& path) const;
   /// An integer dataset of rank 0 or 1, as int64 (HDF5 converts narrower integer types).
   std::vector<std::int64_t> ReadIndexVector(const std::string& path) const;
