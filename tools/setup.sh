@@ -32,6 +32,8 @@ packages=(
   pybind11-dev python3-dev  # the Python module pdeode (python/)
   python3-pytest python3-scipy     # its tests, and independent reference computations
   python3-pil              # GIF animations of profiles (tools/plot.py --animate)
+  paraview python3-paraview xvfb xauth  # tests: ParaView's own readers open a plate's XDMF (pvbatch)
+  python3-meshio           # tests: meshio reads it too
   time                     # GNU time: peak memory in tools/bench
 )
 

@@ -77,40 +77,74 @@ def test_a_plate_run_stores_its_profiles_on_the_grid(tmp_path, scenario):
     np.testing.assert_allclose(derivative, -w[1:-1, 0] + mean[1:-1], atol=5e-3)
 
 
+def plate_run(tmp_path, scenario, cli, *extra):
+    """A small plate run (8 x 8 cells, t = 0 .. 1, every 4th row: 6 profile rows) -> its file."""
+    import subprocess
+
+    output = tmp_path / "plate.h5"
+    command = [cli, "run", scenario("heat_plate_ex51"), "-o", str(output), "--set", "pde.resolution=8",
+               "--set", "simulation.t_end=1", "--set", "storage.profiles.every=4", *extra]
+    subprocess.run(command, check=True, capture_output=True)
+    return output, command
+
+
 def test_a_plate_run_writes_an_xdmf_description_of_its_profiles(tmp_path, scenario, cli):
     import subprocess
     import xml.etree.ElementTree as ElementTree
 
     import h5py
 
-    output = tmp_path / "plate.h5"
-    command = [cli, "run", scenario("heat_plate_ex51"), "-o", str(output), "--set", "pde.resolution=8",
-               "--set", "simulation.t_end=1", "--set", "storage.profiles.every=4"]
-    subprocess.run(command, check=True, capture_output=True)
+    output, command = plate_run(tmp_path, scenario, cli)
     root = ElementTree.parse(tmp_path / "plate.xdmf").getroot()
     grids = root.find("Domain/Grid").findall("Grid")
     with h5py.File(output, "r") as f:
         times, z = f["trajectory/z/t"][:], f["trajectory/z/z"][:]
         x, y = f["trajectory/z/x"][:], f["trajectory/z/y"][:]
-    assert len(grids) == len(times) == 6  # rows 0, 4, ..., 20 of t = 0, 0.05, ..., 1
-    for row, grid in enumerate(grids):
-        assert float(grid.find("Time").get("Value")) == times[row]
-        assert grid.find("Topology").get("Dimensions") == f"{len(y)} {len(x)}"
-        vx, vy = grid.find("Geometry").findall("DataItem")
-        assert (vx.text, vy.text) == ("plate.h5:/trajectory/z/x", "plate.h5:/trajectory/z/y")
-        selection, source = grid.find("Attribute/DataItem").findall("DataItem")
-        start, stride, count = np.array(selection.text.split(), dtype=int).reshape(3, 3)
-        assert source.text == "plate.h5:/trajectory/z/z"
-        assert source.get("Dimensions") == " ".join(map(str, z.shape))
-        # The hyperslab is exactly the stored profile of this row.
-        picked = z[start[0]::stride[0]][: count[0], start[1]: start[1] + count[1], start[2]: start[2] + count[2]]
-        np.testing.assert_array_equal(picked[0], z[row])
+        points, quads = f["xdmf/points"][:], f["xdmf/quads"][:]
+        assert len(grids) == len(times) == 6  # rows 0, 4, ..., 20 of t = 0, 0.05, ..., 1
+        for row, grid in enumerate(grids):
+            assert float(grid.find("Time").get("Value")) == times[row]
+            topology, geometry = grid.find("Topology"), grid.find("Geometry")
+            assert topology.get("TopologyType") == "Quadrilateral" and geometry.get("GeometryType") == "XYZ"
+            assert topology.find("DataItem").text == "plate.h5:/xdmf/quads"
+            assert geometry.find("DataItem").text == "plate.h5:/xdmf/points"
+            item = grid.find("Attribute/DataItem")
+            assert item.text == f"plate.h5:/xdmf/z/{row}"
+            # Each time's dataset views exactly the stored profile of its row, node j * n_x + i.
+            np.testing.assert_array_equal(f[f"xdmf/z/{row}"][()], z[row].ravel())
+    # Node j * n_x + i sits at (x_i, y_j, 0); quads run counter-clockwise around each cell.
+    assert points.shape == (len(x) * len(y), 3) and quads.shape == ((len(x) - 1) * (len(y) - 1), 4)
+    np.testing.assert_array_equal(points[:, 0].reshape(len(y), len(x)), np.tile(x, (len(y), 1)))
+    np.testing.assert_array_equal(points[:, 1].reshape(len(y), len(x)), np.tile(y[:, None], (1, len(x))))
+    assert not points[:, 2].any()
+    corners = points[quads][:, :, :2]  # (cells, 4, 2)
+    signed_area = 0.5 * np.sum(corners[:, :, 0] * np.roll(corners[:, :, 1], -1, axis=1)
+                               - np.roll(corners[:, :, 0], -1, axis=1) * corners[:, :, 1], axis=1)
+    np.testing.assert_allclose(signed_area, (x[1] - x[0]) * (y[1] - y[0]), rtol=1e-12)
     # An existing description is not overwritten without --force, and nothing else is written.
     output.unlink()
     refused = subprocess.run(command, capture_output=True, text=True)
     assert refused.returncode == 2
     assert "plate.xdmf: exists" in refused.stderr and "--force" in refused.stderr
     assert not output.exists()
+
+
+def test_meshio_reads_the_plate_at_every_stored_time(tmp_path, scenario, cli):
+    meshio = pytest.importorskip("meshio")
+    import h5py
+
+    output, _ = plate_run(tmp_path, scenario, cli)
+    with h5py.File(output, "r") as f:
+        times, z = f["trajectory/z/t"][:], f["trajectory/z/z"][:]
+    with meshio.xdmf.TimeSeriesReader(str(tmp_path / "plate.xdmf")) as reader:
+        points, cells = reader.read_points_cells()
+        assert points.shape == (z.shape[1] * z.shape[2], 3)
+        assert cells[0].type == "quad" and len(cells[0].data) == (z.shape[1] - 1) * (z.shape[2] - 1)
+        assert reader.num_steps == len(times)
+        for row in range(reader.num_steps):
+            t, point_data, _ = reader.read_data(row)
+            assert t == times[row]
+            np.testing.assert_array_equal(point_data["z"], z[row].ravel())
 
 
 HALF_EDGES = [("bottom", 0.0, 0.5), ("top", 0.0, 0.5)]  # RORPack's heat_2d_1: inputs = outputs
@@ -136,3 +170,32 @@ def test_two_inputs_and_two_outputs_match_the_series_of_each_pair():
                 assert abs(complex(got[i, j]) - expected) <= 1e-10 * max(1.0, abs(expected)), (i, j, s)
         # Collocated and symmetric: the plate is a passive two-port, G(s) = G(s)^T.
         assert abs(complex(got[0, 1]) - complex(got[1, 0])) <= 1e-12 * abs(complex(got[0, 1]))
+
+
+def test_paraview_reads_the_plate_at_every_stored_time(tmp_path, scenario, cli):
+    """ParaView's own readers (Debian's paraview 5.11: the XDMF reader and both Xdmf3 readers, in
+    pvbatch under xvfb) see the plate's grid and z at every stored time as the run file holds them."""
+    import json
+    import shutil
+    import subprocess
+
+    import h5py
+
+    assert shutil.which("pvbatch") and shutil.which("xvfb-run"), "tools/setup.sh installs paraview and xvfb"
+    output, _ = plate_run(tmp_path, scenario, cli)
+    with h5py.File(output, "r") as f:
+        times, z = f["trajectory/z/t"][:], f["trajectory/z/z"][:]
+        x, y = f["trajectory/z/x"][:], f["trajectory/z/y"][:]
+    script = os.path.join(os.path.dirname(__file__), "paraview_read_plate.py")
+    report, picture = tmp_path / "paraview.json", tmp_path / "plate.png"
+    done = subprocess.run(["xvfb-run", "-a", "pvbatch", script, str(tmp_path / "plate.xdmf"), str(report), str(picture)],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    nodes = np.stack(np.meshgrid(x, y), axis=-1).reshape(-1, 2)  # node j * n_x + i at (x_i, y_j)
+    for reader, seen in json.loads(report.read_text()).items():
+        np.testing.assert_array_equal(seen["times"], times, err_msg=reader)
+        for row, frame in enumerate(seen["frames"]):
+            assert frame["cells"] == (len(x) - 1) * (len(y) - 1), reader
+            np.testing.assert_array_equal(np.asarray(frame["points"])[:, :2], nodes, err_msg=reader)
+            np.testing.assert_array_equal(frame["z"], z[row].ravel(), err_msg=f"{reader} at row {row}")
+    assert picture.stat().st_size > 10_000  # a rendered picture, not an empty canvas

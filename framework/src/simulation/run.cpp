@@ -746,6 +746,12 @@ double FixedStepOf(const IntegratorOptions& integrator) {
   return fixed ? integrator.fixed_step : 0.0;
 }
 
+std::vector<std::string> ProfileNames(const DiscreteSystem& system) {
+  std::vector<std::string> names;
+  for (const auto& profile : system.profiles) names.push_back(profile.name);
+  return names;
+}
+
 RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const IntegratorOptions& integrator) {
   return RunHeader{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin,
                    ToString(integrator.method), FixedStepOf(integrator),
@@ -813,6 +819,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     std::error_code ignored;
     std::filesystem::remove(xdmf, ignored);  // --force: an old description must not outlive its run
   }
+  XdmfMesh xdmf_mesh;
   {
   RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, integrator));
   try {
@@ -836,6 +843,10 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
       WarnIfNotRegulated(*result.regulation, result.metrics, logger);
     }
     result.metrics.decay_rate_spectrum = SimulatedDecayRate(scenario, prepared, loop, integrator.method);
+    if (plate_profiles) {
+      file.Flush();  // every profile row in its dataset before the views of the rows are made
+      xdmf_mesh = file.WriteXdmfMesh(ProfileNames(simulated));
+    }
     file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error(), recorder.tracks_regulation()));
     file.MarkComplete();
   } catch (const std::exception& error) {
@@ -856,11 +867,9 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     throw IoError(fmt::format("{}: {}", options.output.string(), reason));
   }
   if (plate_profiles) {
-    std::vector<std::string> names;
-    for (const auto& profile : simulated.profiles) names.push_back(profile.name);
     const Eigen::MatrixXd times = H5File(options.output, H5File::Mode::kReadOnly).ReadMatrix(run_layout::Trajectory("z/t"));
-    WriteXdmf(xdmf, options.output, std::vector<double>(times.data(), times.data() + times.size()),
-              static_cast<long>(stored_nodes.axes[0].size()), static_cast<long>(stored_nodes.axes[1].size()), names);
+    WriteXdmf(xdmf, options.output, std::vector<double>(times.data(), times.data() + times.size()), xdmf_mesh,
+              ProfileNames(simulated));
     result.xdmf = xdmf;
   }
   return result;

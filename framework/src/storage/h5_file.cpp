@@ -178,6 +178,50 @@ void H5File::WriteIndexVector(const std::string& path, const std::vector<std::in
   }
 }
 
+void H5File::WriteIndexTable(const std::string& path, const std::vector<std::int64_t>& values, int columns) {
+  if (columns <= 0 || values.size() % static_cast<std::size_t>(columns) != 0) Fail(path, "a table needs whole rows");
+  EnsureGroup(Parent(path));
+  const hsize_t dims[2] = {static_cast<hsize_t>(values.size() / static_cast<std::size_t>(columns)),
+                           static_cast<hsize_t>(columns)};
+  Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+  Handle dataset(H5Dcreate2(file_, path.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose);
+  if (!dataset.valid()) Fail(path, "cannot create dataset");
+  if (!values.empty() && H5Dwrite(dataset.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+    Fail(path, "cannot write dataset");
+  }
+}
+
+void H5File::CreateRowView(const std::string& path, const std::string& source, std::int64_t row) {
+  Handle dataset(H5Dopen2(file_, source.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) Fail(source, "no such dataset");
+  Handle source_space(H5Dget_space(dataset.get()), H5Sclose);
+  const int rank = source_space.valid() ? H5Sget_simple_extent_ndims(source_space.get()) : -1;
+  if (rank < 1 || rank > 3) Fail(source, "expected a dataset of one to three axes");
+  std::array<hsize_t, 3> dims{};
+  H5Sget_simple_extent_dims(source_space.get(), dims.data(), nullptr);
+  if (row < 0 || static_cast<hsize_t>(row) >= dims[0]) Fail(source, fmt::format("has no row {}", row));
+  std::array<hsize_t, 3> start{}, count = dims;
+  start[0] = static_cast<hsize_t>(row);
+  count[0] = 1;
+  hsize_t size = 1;
+  for (int i = 1; i < rank; ++i) size *= dims[static_cast<std::size_t>(i)];
+  if (H5Sselect_hyperslab(source_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0) {
+    Fail(source, "cannot select a row");
+  }
+  EnsureGroup(Parent(path));
+  Handle view_space(H5Screate_simple(1, &size, nullptr), H5Sclose);
+  Handle properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  // "." is this file: the view follows the run file wherever it is moved.
+  if (!properties.valid() || H5Pset_virtual(properties.get(), view_space.get(), ".", source.c_str(), source_space.get()) < 0) {
+    Fail(path, "cannot describe a row view");
+  }
+  Handle view(H5Dcreate2(file_, path.c_str(), H5T_IEEE_F64LE, view_space.get(), H5P_DEFAULT, properties.get(),
+                         H5P_DEFAULT),
+              H5Dclose);
+  if (!view.valid()) Fail(path, "cannot create a row view");
+}
+
 void H5File::WriteComplexVector(const std::string& path, const Eigen::VectorXcd& vector) {
   Eigen::MatrixXd pairs(vector.size(), 2);
   pairs.col(0) = vector.real();

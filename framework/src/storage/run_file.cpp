@@ -260,6 +260,10 @@ std::unique_ptr<H5File::RowAppender> RunFileWriter::ProfileAxes(const StoredNode
   return stream;
 }
 
+XdmfMesh RunFileWriter::WriteXdmfMesh(const std::vector<std::string>& profiles) {
+  return pdeode::WriteXdmfMesh(file_, profiles);
+}
+
 std::unique_ptr<H5File::RowAppender> RunFileWriter::Profile(const std::string& name, const StoredNodes& nodes,
                                                             std::int64_t every) {
   const std::string path = run_layout::Trajectory("z/" + name);

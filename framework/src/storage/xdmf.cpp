@@ -2,13 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <system_error>
 
 #include "pdeode/core/error.h"
+#include "pdeode/storage/h5_file.h"
+#include "pdeode/storage/run_file.h"
 
 namespace pdeode {
 
@@ -35,30 +39,66 @@ std::string Escaped(const std::string& text) {
   return out;
 }
 
+constexpr const char* kXdmfGroup = "/xdmf";
+constexpr const char* kXdmfPoints = "/xdmf/points";
+constexpr const char* kXdmfQuads = "/xdmf/quads";
+
 }  // namespace
 
+XdmfMesh WriteXdmfMesh(H5File& file, const std::vector<std::string>& profiles) {
+  const Eigen::MatrixXd x = file.ReadMatrix(run_layout::Trajectory("z/x"));
+  const Eigen::MatrixXd y = file.ReadMatrix(run_layout::Trajectory("z/y"));
+  const long nx = static_cast<long>(x.size()), ny = static_cast<long>(y.size());
+  XdmfMesh mesh;
+  mesh.nodes = nx * ny;
+  mesh.quads = std::max(nx - 1, 0L) * std::max(ny - 1, 0L);
+  mesh.frames = static_cast<long>(file.ElementCount(run_layout::Trajectory("z/t")));
+  // Node j·n_x + i is (x_i, y_j): the C order of a profile row (n_y, n_x).
+  Eigen::MatrixXd points(mesh.nodes, 3);
+  for (long j = 0; j < ny; ++j) {
+    for (long i = 0; i < nx; ++i) points.row(j * nx + i) << x(i), y(j), 0.0;
+  }
+  file.WriteMatrix(kXdmfPoints, points);
+  std::vector<std::int64_t> quads;
+  quads.reserve(static_cast<std::size_t>(4 * mesh.quads));
+  for (long j = 0; j + 1 < ny; ++j) {
+    for (long i = 0; i + 1 < nx; ++i) {
+      const std::int64_t corner = j * nx + i;
+      quads.insert(quads.end(), {corner, corner + 1, corner + 1 + nx, corner + nx});
+    }
+  }
+  file.WriteIndexTable(kXdmfQuads, quads, 4);
+  for (const auto& name : profiles) {
+    for (long row = 0; row < mesh.frames; ++row) {
+      file.CreateRowView(fmt::format("{}/{}/{}", kXdmfGroup, name, row), run_layout::Trajectory("z/" + name), row);
+    }
+  }
+  return mesh;
+}
+
 void WriteXdmf(const std::filesystem::path& xdmf, const std::filesystem::path& run_file,
-               const std::vector<double>& times, long nx, long ny, const std::vector<std::string>& profiles) {
+               const std::vector<double>& times, const XdmfMesh& mesh, const std::vector<std::string>& profiles) {
   const std::string h5 = Escaped(run_file.filename().string());
   const long rows = static_cast<long>(times.size());
   std::string text;
   text += "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n";
   text += "  <Grid Name=\"plate\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (long row = 0; row < rows; ++row) {
-    text += fmt::format("   <Grid Name=\"row {}\" GridType=\"Uniform\">\n    <Time Value=\"{}\"/>\n", row, times[static_cast<std::size_t>(row)]);
-    text += fmt::format("    <Topology TopologyType=\"2DRectMesh\" Dimensions=\"{} {}\"/>\n", ny, nx);
-    text += "    <Geometry GeometryType=\"VXVY\">\n";
-    text += fmt::format("     <DataItem Dimensions=\"{}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:/trajectory/z/x</DataItem>\n", nx, h5);
-    text += fmt::format("     <DataItem Dimensions=\"{}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:/trajectory/z/y</DataItem>\n", ny, h5);
+    // The shortest text that reads back as the stored time.
+    text += fmt::format("   <Grid Name=\"row {}\" GridType=\"Uniform\">\n    <Time Value=\"{}\"/>\n", row,
+                        times[static_cast<std::size_t>(row)]);
+    text += fmt::format("    <Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"{}\">\n", mesh.quads);
+    text += fmt::format("     <DataItem Dimensions=\"{} 4\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">{}:{}</DataItem>\n",
+                        mesh.quads, h5, kXdmfQuads);
+    text += "    </Topology>\n    <Geometry GeometryType=\"XYZ\">\n";
+    text += fmt::format("     <DataItem Dimensions=\"{} 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:{}</DataItem>\n",
+                        mesh.nodes, h5, kXdmfPoints);
     text += "    </Geometry>\n";
     for (const auto& name : profiles) {
-      // Row `row` of the (t, n_y, n_x) dataset: start, stride, count.
       text += fmt::format("    <Attribute Name=\"{}\" AttributeType=\"Scalar\" Center=\"Node\">\n", Escaped(name));
-      text += fmt::format("     <DataItem ItemType=\"HyperSlab\" Dimensions=\"{} {}\" Type=\"HyperSlab\">\n", ny, nx);
-      text += fmt::format("      <DataItem Dimensions=\"3 3\" Format=\"XML\">{} 0 0 1 1 1 1 {} {}</DataItem>\n", row, ny, nx);
-      text += fmt::format("      <DataItem Dimensions=\"{} {} {}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:/trajectory/z/{}</DataItem>\n",
-                          rows, ny, nx, h5, Escaped(name));
-      text += "     </DataItem>\n    </Attribute>\n";
+      text += fmt::format("     <DataItem Dimensions=\"{}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{}:{}/{}/{}</DataItem>\n",
+                          mesh.nodes, h5, kXdmfGroup, Escaped(name), row);
+      text += "    </Attribute>\n";
     }
     text += "   </Grid>\n";
   }

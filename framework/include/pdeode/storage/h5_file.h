@@ -34,6 +34,11 @@ class H5File {
   void WriteMatrix(const std::string& path, const Eigen::MatrixXd& matrix);
   void WriteVector(const std::string& path, const Eigen::VectorXd& vector);
   void WriteIndexVector(const std::string& path, const std::vector<std::int64_t>& indices);  ///< int64
+  /// `values` as an int64 table of `columns` columns (C order: row after row).
+  void WriteIndexTable(const std::string& path, const std::vector<std::int64_t>& values, int columns);
+  /// A virtual dataset at `path`: row `row` of the dataset `source` in this file (its first axis
+  /// indexed), flattened to one axis. Readers see the row's values; nothing is copied.
+  void CreateRowView(const std::string& path, const std::string& source, std::int64_t row);
   void WriteComplexVector(const std::string& path, const Eigen::VectorXcd& vector);
   void WriteScalar(const std::string& path, double value);
   /// Makes the 1-D dataset `path` a dimension scale named `name` (a netCDF coordinate variable).

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "pdeode/storage/h5_file.h"
+#include "pdeode/storage/xdmf.h"
 
 namespace pdeode {
 
@@ -126,6 +127,8 @@ class RunFileWriter {
   /// z/x); attribute `every`. Append takes the stored nodes' values in their order.
   std::unique_ptr<H5File::RowAppender> Profile(const std::string& name, const StoredNodes& nodes,
                                                std::int64_t every);
+  /// A plate's mesh and row views for XDMF readers (storage/xdmf.h), after the last profile row.
+  XdmfMesh WriteXdmfMesh(const std::vector<std::string>& profiles);
   void WriteMetrics(const RunMetricsRecord& metrics);
   void MarkComplete();
   /// Records the failure and flushes what was written; never throws (it runs while unwinding).
