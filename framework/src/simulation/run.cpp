@@ -819,7 +819,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     std::error_code ignored;
     std::filesystem::remove(xdmf, ignored);  // --force: an old description must not outlive its run
   }
-  XdmfMesh xdmf_mesh;
+  std::optional<XdmfMesh> xdmf_mesh;
   {
   RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, integrator));
   try {
@@ -846,6 +846,11 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     if (plate_profiles) {
       file.Flush();  // every profile row in its dataset before the views of the rows are made
       xdmf_mesh = file.WriteXdmfMesh(ProfileNames(simulated));
+      if (!xdmf_mesh) {
+        logger->warn("{}: more than {} stored profile rows; no XDMF description is written (raise "
+                     "storage.profiles.every to store fewer)",
+                     options.output.string(), kMaxXdmfFrames);
+      }
     }
     file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error(), recorder.tracks_regulation()));
     file.MarkComplete();
@@ -866,9 +871,9 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     }
     throw IoError(fmt::format("{}: {}", options.output.string(), reason));
   }
-  if (plate_profiles) {
+  if (plate_profiles && xdmf_mesh) {
     const Eigen::MatrixXd times = H5File(options.output, H5File::Mode::kReadOnly).ReadMatrix(run_layout::Trajectory("z/t"));
-    WriteXdmf(xdmf, options.output, std::vector<double>(times.data(), times.data() + times.size()), xdmf_mesh,
+    WriteXdmf(xdmf, options.output, std::vector<double>(times.data(), times.data() + times.size()), *xdmf_mesh,
               ProfileNames(simulated));
     result.xdmf = xdmf;
   }

@@ -260,7 +260,7 @@ std::unique_ptr<H5File::RowAppender> RunFileWriter::ProfileAxes(const StoredNode
   return stream;
 }
 
-XdmfMesh RunFileWriter::WriteXdmfMesh(const std::vector<std::string>& profiles) {
+std::optional<XdmfMesh> RunFileWriter::WriteXdmfMesh(const std::vector<std::string>& profiles) {
   return pdeode::WriteXdmfMesh(file_, profiles);
 }
 

@@ -45,7 +45,8 @@ constexpr const char* kXdmfQuads = "/xdmf/quads";
 
 }  // namespace
 
-XdmfMesh WriteXdmfMesh(H5File& file, const std::vector<std::string>& profiles) {
+std::optional<XdmfMesh> WriteXdmfMesh(H5File& file, const std::vector<std::string>& profiles) {
+  if (file.ElementCount(run_layout::Trajectory("z/t")) > kMaxXdmfFrames) return std::nullopt;
   const Eigen::MatrixXd x = file.ReadMatrix(run_layout::Trajectory("z/x"));
   const Eigen::MatrixXd y = file.ReadMatrix(run_layout::Trajectory("z/y"));
   const long nx = static_cast<long>(x.size()), ny = static_cast<long>(y.size());

@@ -127,8 +127,9 @@ class RunFileWriter {
   /// z/x); attribute `every`. Append takes the stored nodes' values in their order.
   std::unique_ptr<H5File::RowAppender> Profile(const std::string& name, const StoredNodes& nodes,
                                                std::int64_t every);
-  /// A plate's mesh and row views for XDMF readers (storage/xdmf.h), after the last profile row.
-  XdmfMesh WriteXdmfMesh(const std::vector<std::string>& profiles);
+  /// A plate's mesh and row views for XDMF readers (storage/xdmf.h), after the last profile row;
+  /// nullopt (nothing written) beyond kMaxXdmfFrames rows.
+  std::optional<XdmfMesh> WriteXdmfMesh(const std::vector<std::string>& profiles);
   void WriteMetrics(const RunMetricsRecord& metrics);
   void MarkComplete();
   /// Records the failure and flushes what was written; never throws (it runs while unwinding).

@@ -11,6 +11,7 @@
 /// the run file by its file name only, so the two files can be moved together.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,9 +26,14 @@ struct XdmfMesh {
   long frames{0};  ///< stored profile rows (/trajectory/z/t)
 };
 
+/// The most stored profile rows a description is written for: each is a grid in the XML (about
+/// 700 bytes) and a view per profile in the run file.
+inline constexpr long kMaxXdmfFrames = 100000;
+
 /// Writes /xdmf (points, quads, and a row view per profile and stored time) into the open run
-/// file, from its /trajectory/z axes x, y and t. @throws IoError when it cannot be written.
-XdmfMesh WriteXdmfMesh(H5File& file, const std::vector<std::string>& profiles);
+/// file, from its /trajectory/z axes x, y and t; nothing and nullopt beyond kMaxXdmfFrames rows.
+/// @throws IoError when it cannot be written.
+std::optional<XdmfMesh> WriteXdmfMesh(H5File& file, const std::vector<std::string>& profiles);
 
 /// The description's path beside `run_file`: its extension replaced by ".xdmf".
 std::filesystem::path XdmfPathFor(const std::filesystem::path& run_file);
