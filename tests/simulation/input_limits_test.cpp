@@ -275,6 +275,19 @@ TEST(DiskFull, ABatchOntoAFullDiskRecordsFailuresAndNoFileClaimsWhatItLacks) {
   std::printf("  %d run(s) complete before the disk filled\n", claimed);
 }
 
+// `run -o out/x.h5` and `design -o` write into folders that do not exist yet, as the default
+// output (out/<name>.h5) always did.
+TEST(CommandLine, OutputFoldersAreCreated) {
+  const ScratchDir scratch;
+  const fs::path run = scratch / "new" / "deeper" / "run.h5";
+  RunOk(Ex51(), run, {"simulation.t_end=1"});
+  EXPECT_EQ(ReadRunRecord(run).state, RunRecord::State::kComplete);
+  const fs::path design = scratch / "designs" / "ex51.h5";
+  const CliResult result = RunCli({"design", Ex51(), "-o", design.string()});
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(fs::is_regular_file(design));
+}
+
 TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
   // CLI11's own exit codes (105-109) and a Python traceback with exit 0 used to leak out.
   ExpectRefusal({"run"}, {"scenario is required"});
@@ -282,9 +295,12 @@ TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
   ExpectRefusal({"batch", Ex51(), "-j", "0"}, {"--jobs"});
   ExpectRefusal({"run", Ex51(), "-o", ""}, {"-o: the output name is empty"});
   ExpectRefusal({"run", Ex51(), "-o", std::string(300, 'a') + ".h5"}, {"File name too long"});
-  ExpectRefusal({"run", Ex51(), "-o", "/no-such-folder-for-pdeode/run.h5"},
-                {"cannot create the HDF5 file", "the folder '/no-such-folder-for-pdeode' does not exist"});
   const ScratchDir scratch;
+  // A missing folder is created (as mkdir -p); one that cannot be, because a file is in the way, is named.
+  std::ofstream(scratch / "a-file") << "not a folder\n";
+  ExpectRefusal({"run", Ex51(), "-o", (scratch / "a-file" / "deeper" / "run.h5").string()},
+                {"cannot create the folder", "a-file/deeper", "Not a directory"});
+  EXPECT_FALSE(fs::exists(scratch / "a-file" / "deeper"));
   std::ofstream(scratch / "summary.csv") << "run_id,k,status,message,verification,m\nx,1,complete,,ok,0.5\n";
   ExpectRefusal({"report", scratch.path().string(), "--x", "k"}, {"--x requires --y"});
   ExpectRefusal({"report", scratch.path().string(), "--x", "k", "--y", "m", "-o", "/no-such-folder-for-pdeode/p.png"},

@@ -40,7 +40,7 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
   command->add_flag("--json", options->json, "print the design as one JSON object (docs/json-output.md)");
   return [&context, options]() {
     const Scenario scenario = LoadOneRunScenario(options->scenario, options->overrides);
-    if (!options->output.empty()) RefuseTakenOutput(options->output, options->force);
+    if (!options->output.empty()) PrepareOutputPath(options->output, options->force);
     const auto prepared = simulation::PrepareDesign(scenario, context.Registry(), GetLogger("pdeode.design"));
     if (!prepared.design) {
       throw InputError(fmt::format("{}: simulation.loop is 'open': there is no design to make", scenario.source_name));

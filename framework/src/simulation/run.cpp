@@ -763,7 +763,7 @@ RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const In
 RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const RunOptions& options,
                       const std::shared_ptr<spdlog::logger>& logger) {
   // 1. Nothing is written until every input was checked: a refused run leaves nothing behind.
-  RefuseTakenOutput(options.output, options.force);
+  PrepareOutputPath(options.output, options.force);
   // 2. Design (or reuse the caller's) and its verification.
   std::optional<PreparedDesign> own;
   if (options.prepared == nullptr) {

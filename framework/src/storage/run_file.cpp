@@ -153,10 +153,11 @@ struct QuietHdf5 {
 std::string run_layout::Trajectory(const std::string& name) { return std::string(kTrajectory) + "/" + name; }
 std::string run_layout::Metric(const std::string& name) { return std::string(kMetrics) + "/" + name; }
 
-void RefuseTakenOutput(const std::filesystem::path& output, bool force) {
+void PrepareOutputPath(const std::filesystem::path& output, bool force) {
   std::error_code error;
   const auto status = std::filesystem::status(output, error);
-  if (error && error != std::errc::no_such_file_or_directory) {  // too long, a loop of links, no permission
+  // Too long, a loop of links, no permission; a file where a folder should be is named below.
+  if (error && error != std::errc::no_such_file_or_directory && error != std::errc::not_a_directory) {
     throw InputError(fmt::format("{}: {}", output.string(), error.message()));
   }
   if (std::filesystem::is_directory(status)) {
@@ -165,6 +166,14 @@ void RefuseTakenOutput(const std::filesystem::path& output, bool force) {
   }
   if (std::filesystem::exists(status) && !force) {
     throw InputError(fmt::format("{}: output file exists; use --force to overwrite it", output.string()));
+  }
+  const std::filesystem::path folder = output.parent_path();
+  if (!folder.empty() && !std::filesystem::is_directory(folder, error)) {
+    std::filesystem::create_directories(folder, error);
+    if (error) {
+      throw InputError(fmt::format("{}: cannot create the folder {} ({})", output.string(), folder.string(),
+                                   error.message()));
+    }
   }
 }
 

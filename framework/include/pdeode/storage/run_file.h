@@ -97,9 +97,10 @@ struct StoredNodes {
   std::vector<int> RowShape() const;
 };
 
-/// Refuses an output that names a folder, or an existing file without `force`, before anything is
-/// computed. @throws InputError naming the path.
-void RefuseTakenOutput(const std::filesystem::path& output, bool force);
+/// Before anything is computed: refuses an output that names a folder, or an existing file
+/// without `force`, and creates the folders it is to be written in (as `mkdir -p`).
+/// @throws InputError naming the path.
+void PrepareOutputPath(const std::filesystem::path& output, bool force);
 
 class RunFileWriter {
  public:
