@@ -229,6 +229,11 @@ TEST(Concurrency, AFileBeingWrittenIsNotOverwrittenAndAFolderHoldsOneBatch) {
                  folder.string()},
                 {"another pdeode batch is running in this folder"});
   ::close(fd);
+  // A batch that ends removes its lock: nothing stale is left in the folder.
+  const CliResult done = RunCli({"batch", std::string(PDEODE_SOURCE_DIR) + "/scenarios/sweep_heat_dirichlet_robustness.yaml",
+                                 "-o", folder.string(), "--set", "simulation.t_end=0.2"});
+  EXPECT_EQ(done.exit_code, 0) << done.err;
+  EXPECT_FALSE(fs::exists(folder / "batch.lock"));
 }
 
 TEST(ReaderMessages, TheyPointWhereTheMistakeIs) {
@@ -303,8 +308,13 @@ TEST(CommandLine, ErrorsAreOneLineAndExitTwo) {
   EXPECT_FALSE(fs::exists(scratch / "a-file" / "deeper"));
   std::ofstream(scratch / "summary.csv") << "run_id,k,status,message,verification,m\nx,1,complete,,ok,0.5\n";
   ExpectRefusal({"report", scratch.path().string(), "--x", "k"}, {"--x requires --y"});
-  ExpectRefusal({"report", scratch.path().string(), "--x", "k", "--y", "m", "-o", "/no-such-folder-for-pdeode/p.png"},
-                {"does not exist"});
+  ExpectRefusal({"report", scratch.path().string(), "--x", "k", "--y", "m", "-o", (scratch / "a-file" / "p.png").string()},
+                {"cannot create the folder", "Not a directory"});
+  // A misspelt key is one line, not the table and then the error.
+  const CliResult typo = RunCli({"report", scratch.path().string(), "--x", "kk", "--y", "m"});
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_EQ(typo.out, "");
+  EXPECT_NE(typo.err.find("--x kk: not a swept key"), std::string::npos) << typo.err;
   // No command, or an unknown one: named, with the commands there are (it was "A subcommand is
   // required" for both). The value of a global option is not taken for a command.
   ExpectRefusal({"frobnicate"}, {"unknown command 'frobnicate'; the commands are plugins, plugin-check, design"});

@@ -8,6 +8,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "batch_local.h"
 #include "batch_mpi.h"
@@ -43,18 +45,52 @@ std::filesystem::path DefaultDirectory(const std::string& scenario) {
   return std::filesystem::path("out") / DefaultOutputStem("", scenario);
 }
 
-/// Holds DIR/batch.lock (flock) for the rest of the process: a second batch into the same folder
-/// is refused instead of interleaving its runs and summaries with this one's.
-void LockFolder(const std::filesystem::path& directory) {
-  const auto file = directory / "batch.lock";
-  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError(fmt::format("{}: cannot create the batch lock ({})", file.string(), std::strerror(errno)));
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd);
-    throw InputError(fmt::format("{}: another pdeode batch is running in this folder (it holds {})",
-                                 directory.string(), file.string()));
+/// DIR/batch.lock (flock), held for the rest of the process: a second batch into the same folder
+/// is refused instead of interleaving its runs and summaries with this one's. The file is removed
+/// when the process ends normally (a killed batch leaves it, and the next one takes it over).
+class FolderLock {
+ public:
+  explicit FolderLock(std::filesystem::path file) : file_(std::move(file)) {
+    // A batch that ends removes the file while it holds the lock; one that opened the file just
+    // before then locks a removed file, so the lock counts only on the file still at the path.
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      fd_ = ::open(file_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (fd_ < 0) {
+        throw IoError(fmt::format("{}: cannot create the batch lock ({})", file_.string(), std::strerror(errno)));
+      }
+      if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+        ::close(fd_);
+        fd_ = -1;
+        throw InputError(fmt::format("{}: another pdeode batch is running in this folder (it holds {})",
+                                     file_.parent_path().string(), file_.string()));
+      }
+      struct stat held {}, named {};
+      if (::fstat(fd_, &held) == 0 && ::stat(file_.c_str(), &named) == 0 && held.st_ino == named.st_ino &&
+          held.st_dev == named.st_dev) {
+        return;
+      }
+      ::close(fd_);
+      fd_ = -1;
+    }
+    throw IoError(fmt::format("{}: the batch lock keeps being replaced", file_.string()));
   }
-  // The descriptor stays open, and the lock held, until the process ends.
+  ~FolderLock() {
+    if (fd_ < 0) return;
+    ::unlink(file_.c_str());  // still holding it: no other batch can have taken it
+    ::close(fd_);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  std::filesystem::path file_;
+  int fd_ = -1;
+};
+
+void LockFolder(const std::filesystem::path& directory) {
+  // Static: released (and the file removed) at exit, never in a forked worker, which ends with _exit.
+  static std::optional<FolderLock> lock;
+  if (!lock) lock.emplace(directory / "batch.lock");
 }
 
 batch::BatchPlan Plan(const BatchCommandOptions& options, HostContext& context) {

@@ -90,8 +90,11 @@ CommandAction AddReportCommand(CLI::App& app, HostContext& /*context*/) {
     std::filesystem::path csv = options->directory;
     if (std::filesystem::is_directory(csv)) csv /= "summary.csv";
     const batch::SummaryTable table = batch::ReadSummaryCsv(csv);
-    PrintTable(table);
-    if (options->x.empty()) return 0;
+    if (options->x.empty()) {
+      PrintTable(table);
+      return 0;
+    }
+    // The plot's keys are checked before anything is printed: a typo is one line, not a table and then an error.
     if (std::find(table.key_paths.begin(), table.key_paths.end(), options->x) == table.key_paths.end()) {
       throw InputError(fmt::format("--x {}: not a swept key of {}; expected one of: {}", options->x,
                                    csv.string(), Joined(table.key_paths)));
@@ -107,9 +110,14 @@ CommandAction AddReportCommand(CLI::App& app, HostContext& /*context*/) {
             ? (csv.parent_path() / fmt::format("{}_vs_{}.png", options->y, options->x)).string()
             : options->output;
     const std::filesystem::path folder = std::filesystem::path(output).parent_path();
-    if (!folder.empty() && !std::filesystem::is_directory(folder)) {
-      throw InputError(fmt::format("-o {}: the folder '{}' does not exist", output, folder.string()));
+    std::error_code error;
+    if (!folder.empty() && !std::filesystem::is_directory(folder, error)) {
+      std::filesystem::create_directories(folder, error);  // as run -o does
+      if (error) {
+        throw InputError(fmt::format("-o {}: cannot create the folder '{}' ({})", output, folder.string(), error.message()));
+      }
     }
+    PrintTable(table);
     // A missing matplotlib is a warning with the command to run: the table was printed.
     RunPlotScript(PlotScriptPath("PDEODE_PLOT_REPORT_SCRIPT", "plot_report.py"),
                   {csv.string(), "--x", options->x, "--y", options->y, "-o", output});
