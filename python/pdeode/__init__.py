@@ -203,14 +203,20 @@ def load_design(path, scenario=None, overrides=None, strict=False):
 # Runs
 
 
-def run(scenario, output=None, overrides=None, force=False, strict=False, max_output_gb=4.0):
+def run(scenario, output=None, overrides=None, force=False, strict=False, max_output_gb=4.0, progress=None):
     """Designs, verifies and integrates the closed loop; returns the run as an xarray.Dataset.
 
     scenario: a path, dict, Scenario, or a Design (its design is reused, not made again).
     output: the HDF5 run file to keep (None: a temporary file, deleted after reading it back);
     an existing file is refused unless force=True. The summary (integrator statistics,
     verification, metrics, timings) is `dataset.attrs["summary"]`.
+    progress: None, or a callable progress(t, t_end) called during the integration (at most
+    every 0.05 s, and at t_end); an exception it raises stops the run and is raised here.
+    Ctrl-C (KeyboardInterrupt) stops the integration too; a kept output file is then marked
+    `failed: interrupted ...`, never complete.
     """
+    if progress is not None and not callable(progress):
+        raise TypeError(f"run: progress must be a callable progress(t, t_end) or None, not {progress!r}")
     prepared = None
     if isinstance(scenario, Design):
         if overrides:
@@ -228,24 +234,24 @@ def run(scenario, output=None, overrides=None, force=False, strict=False, max_ou
     if output is None:
         with tempfile.TemporaryDirectory(prefix="pdeode-") as folder:
             path = os.path.join(folder, "run.h5")
-            summary = _run_keeping_partial(loaded, path, False, strict, max_bytes, prepared)
+            summary = _run_keeping_partial(loaded, path, False, strict, max_bytes, prepared, progress)
             dataset = open_run(path)
     else:
         path = path_text(output, "run: output")
         if os.path.exists(path) and not force and not os.path.isdir(path):
             raise InputError(f"{path}: output file exists; pass force=True to overwrite it")
-        summary = _run_keeping_partial(loaded, path, force, strict, max_bytes, prepared)
+        summary = _run_keeping_partial(loaded, path, force, strict, max_bytes, prepared, progress)
         dataset = open_run(path)
     summary["verification"] = _verification(summary["verification"])
     dataset.attrs["summary"] = summary
     return dataset
 
 
-def _run_keeping_partial(loaded, path, force, strict, max_bytes, prepared):
+def _run_keeping_partial(loaded, path, force, strict, max_bytes, prepared, progress=None):
     """_pdeode._run; a failed integration carries what was written before it failed as
     `error.dataset` (the run file's prefix, or None), since a temporary file is deleted."""
     try:
-        return _pdeode._run(loaded, path, force, strict, max_bytes, prepared)
+        return _pdeode._run(loaded, path, force, strict, max_bytes, prepared, progress)
     except IntegrationError as error:
         try:
             error.dataset = open_run(path)

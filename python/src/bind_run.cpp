@@ -6,6 +6,11 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+
 #include "bindings.h"
 #include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
@@ -49,13 +54,43 @@ py::dict SummaryDict(const simulation::RunResult& result) {
   return out;
 }
 
+/// Thrown from the progress hook when Python has a pending signal (Ctrl-C): the run file is marked
+/// failed on the way out (RunScenario), and the binding raises the pending KeyboardInterrupt.
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(const std::string& why) : std::runtime_error("interrupted: " + why) {}
+};
+
+/// The run's progress hook: at most every 0.05 s of wall time it takes the GIL, lets Python handle
+/// its signals (PyErr_CheckSignals) and calls the user's `progress(t, t_end)` if there is one.
+std::function<void(double, double)> PythonProgress(py::object progress) {
+  using Clock = std::chrono::steady_clock;
+  auto next = std::make_shared<Clock::time_point>(Clock::now());
+  return [progress = std::make_shared<py::object>(std::move(progress)), next](double t, double t_end) {
+    const auto now = Clock::now();
+    if (now < *next && t < t_end) return;
+    *next = now + std::chrono::milliseconds(50);
+    const py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw Interrupted("a signal (e.g. Ctrl-C) reached Python");
+    if (!progress->is_none()) {
+      try {
+        (*progress)(t, t_end);
+      } catch (py::error_already_set& error) {
+        const std::string why = std::string("the progress callback raised ") + error.what();
+        error.restore();  // the callback's own exception is what the caller gets
+        throw Interrupted(why);
+      }
+    }
+  };
+}
+
 }  // namespace
 
 void BindRun(py::module_& module) {
   module.def(
       "_run",
       [](std::shared_ptr<const LoadedScenario> given, const std::filesystem::path& output, bool force,
-         bool strict, double max_output_bytes, const DesignHandle* design) {
+         bool strict, double max_output_bytes, const DesignHandle* design, py::object progress) {
         // A design drives the scenario it was made with, whatever else is passed.
         const std::shared_ptr<const LoadedScenario> scenario = design ? design->scenario : given;
         if (!scenario) throw InputError("run: no scenario");
@@ -66,18 +101,21 @@ void BindRun(py::module_& module) {
         options.max_output_bytes = max_output_bytes;
         options.overrides = scenario->overrides;
         options.prepared = design ? design->prepared.get() : nullptr;
+        options.progress = PythonProgress(std::move(progress));
         simulation::RunResult result;
-        {
+        try {
           const FrameworkCall call;
           const auto logger = GetLogger("pdeode.run");
           // RunScenario verifies only designs it makes; a given one is held to `strict` here.
           if (design) simulation::ReportVerification(*design->prepared, strict, logger);
           result = simulation::RunScenario(scenario->scenario, Registry(), options, logger);
+        } catch (const Interrupted&) {
+          throw py::error_already_set();  // the KeyboardInterrupt (or the callback's exception) pending
         }
         return SummaryDict(result);
       },
       py::arg("scenario").none(true), py::arg("output"), py::arg("force"), py::arg("strict"), py::arg("max_output_bytes"),
-      py::arg("design").none(true));
+      py::arg("design").none(true), py::arg("progress").none(true));
 
   module.def(
       "_closed_loop",

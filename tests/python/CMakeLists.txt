@@ -1,7 +1,7 @@
 # The Python module pdeode (python/, docs/python.md) under pytest, one ctest entry per file, with
 # the build's package on PYTHONPATH. Built only where the module is (not in the ASan preset: a
 # sanitized extension cannot be loaded into an uninstrumented interpreter).
-foreach(part design run model errors examples heat_plate heat_rod beam delay)
+foreach(part design run model errors examples heat_plate heat_rod beam delay interrupt)
   add_test(NAME python.${part}
     COMMAND ${PDEODE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_${part}.py)
