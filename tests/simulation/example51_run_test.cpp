@@ -181,6 +181,26 @@ TEST(Example51Run, DecaysAndMatchesAnIndependentModalComputation) {
   EXPECT_GT(error50, 1.5 * error100);
 }
 
+// The README, docs/compare.md and docs/metrics.md quote Example 5.1's verified spectral abscissa
+// (the file's N = 200); they must quote what the build prints.
+TEST(Example51Run, TheDocsQuoteTheAbscissaTheBuildPrints) {
+  const ScratchDir scratch;
+  const CliResult result = RunCli({"run", Ex51(), "-o", (scratch / "ex51.h5").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string marker = "spectral abscissa -";
+  const auto at = result.out.find(marker);
+  ASSERT_NE(at, std::string::npos) << result.out;
+  const std::string digits = result.out.substr(at + marker.size(), result.out.find(' ', at + marker.size()) - at - marker.size());
+  ASSERT_EQ(digits.size(), 8u) << digits;  // 0.499962: six digits
+  const std::string source = PDEODE_SOURCE_DIR;
+  EXPECT_NE(ReadText(source + "/README.md").find("spectral abscissa -" + digits + " (promised -0.5)"), std::string::npos)
+      << "README.md does not quote " << digits;
+  EXPECT_NE(ReadText(source + "/docs/compare.md").find("abscissa \u2212" + digits), std::string::npos)
+      << "docs/compare.md does not quote " << digits;
+  EXPECT_NE(ReadText(source + "/docs/metrics.md").find("the spectrum gives " + digits), std::string::npos)
+      << "docs/metrics.md does not quote " << digits;
+}
+
 TEST(Example51Run, OpenLoopDoesNotDecay) {
   // u = 0: the rod stays at rest (z = 0 initially) and the plant oscillates with poles ±i, so
   // |w| = |w(0)|; the rod's mode 0 is marginal as well. Any decay would be a wrong open loop.
