@@ -110,6 +110,39 @@ TEST(JsonOutput, CompareListsEachDesignWithItsRunFilesMetrics) {
   EXPECT_GE(complete, 1);
 }
 
+// plugins --json lists what plugins --verbose prints, as data: each plugin's name, version and
+// file on its line, each parameter's row of the schema table.
+TEST(JsonOutput, PluginsListsEachSchemaAsTheTableDoes) {
+  const json listing = ParseOneLine(RunCli({"plugins", "--json"}));
+  const CliResult table = RunCli({"plugins", "--verbose"});
+  ASSERT_EQ(table.exit_code, 0);
+  ASSERT_GE(listing["plugins"].size(), 5u);
+  for (const auto& plugin : listing["plugins"]) {
+    const std::string name = plugin["name"];
+    const auto line = table.out.find(name + " ");
+    ASSERT_NE(line, std::string::npos) << name;
+    EXPECT_NE(table.out.find(plugin["file"].get<std::string>(), line), std::string::npos) << name;
+    for (const auto& parameter : plugin["parameters"]) {
+      // The table's row: name, type, default, ... unit, doc, in that order on one line.
+      const std::string row_start = "    " + parameter["name"].get<std::string>() + " ";
+      auto at = table.out.find(row_start, line);
+      ASSERT_NE(at, std::string::npos) << name << "." << parameter["name"];
+      const std::string row = table.out.substr(at, table.out.find('\n', at) - at);
+      for (const char* field : {"type", "default", "allowed", "doc"}) {
+        EXPECT_NE(row.find(parameter[field].get<std::string>()), std::string::npos) << name << " " << field << ": " << row;
+      }
+    }
+  }
+  const auto diffusion = std::find_if(listing["plugins"].begin(), listing["plugins"].end(),
+                                      [](const json& plugin) { return plugin["name"] == "diffusion"; });
+  ASSERT_NE(diffusion, listing["plugins"].end());
+  const auto length = std::find_if((*diffusion)["parameters"].begin(), (*diffusion)["parameters"].end(),
+                                   [](const json& parameter) { return parameter["name"] == "length"; });
+  ASSERT_NE(length, (*diffusion)["parameters"].end());
+  EXPECT_EQ((*length)["unit"], "m");
+  EXPECT_EQ((*length)["type"], "real");
+}
+
 TEST(JsonOutput, RefusedInputPrintsNoJson) {
   const CliResult result = RunCli({"design", Ex51(), "--json", "--set", "pde.resolution=-3"});
   EXPECT_EQ(result.exit_code, 2);

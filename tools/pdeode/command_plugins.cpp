@@ -1,11 +1,12 @@
-// `pdeode plugins [--verbose]`: every plugin found, with version and file; --verbose adds the
-// parameter schema (name, type, default, allowed values, unit, doc).
+// `pdeode plugins [--verbose] [--json]`: every plugin found, with version and file; --verbose adds
+// the parameter schema (name, type, default, allowed values, unit, doc); --json prints all of it.
 
 #include <fmt/format.h>
 
 #include <cstdio>
 
 #include "commands.h"
+#include "json_summary.h"
 
 namespace pdeode::cli {
 
@@ -13,8 +14,14 @@ CommandAction AddPluginsCommand(CLI::App& app, HostContext& context) {
   auto* command = app.add_subcommand("plugins", "list the PDE plugins found and what they offer");
   auto verbose = std::make_shared<bool>(false);
   command->add_flag("-v,--verbose", *verbose, "also print each plugin's parameter schema");
-  return [&context, verbose]() {
+  auto json = std::make_shared<bool>(false);
+  command->add_flag("--json", *json, "print the plugins and their schemas as one JSON object (docs/json-output.md)");
+  return [&context, verbose, json]() {
     const auto listing = context.Registry().List();
+    if (*json) {
+      std::fputs(PluginsJson(listing).c_str(), stdout);
+      return listing.empty() ? 1 : 0;
+    }
     if (listing.empty()) {
       std::printf("no plugins found (searched %s and PDEODE_PLUGIN_PATH)\n",
                   PluginRegistry::BuiltInFolder().string().c_str());

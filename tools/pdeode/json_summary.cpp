@@ -206,4 +206,36 @@ std::string ComparisonJson(const analysis::Comparison& comparison) {
   return Dump(object);
 }
 
+std::string PluginsJson(const std::vector<PluginListing>& plugins) {
+  Json list = Json::array();
+  for (const auto& plugin : plugins) {
+    Json parameters = Json::array();
+    if (plugin.schema != nullptr) {
+      for (const auto& spec : plugin.schema->specs()) {
+        Json parameter;
+        parameter["name"] = spec.name;
+        parameter["type"] = ToString(spec.type);
+        parameter["default"] = spec.DefaultText();
+        parameter["allowed"] = spec.AllowedText();
+        parameter["choices"] = spec.choices;
+        parameter["minimum"] = spec.minimum ? Number(*spec.minimum) : Json(nullptr);
+        parameter["maximum"] = spec.maximum ? Number(*spec.maximum) : Json(nullptr);
+        parameter["unit"] = spec.unit;
+        parameter["doc"] = spec.doc;
+        parameters.push_back(std::move(parameter));
+      }
+    }
+    Json entry;
+    entry["name"] = plugin.name;
+    entry["version"] = plugin.version;
+    entry["file"] = plugin.file.string();
+    entry["description"] = plugin.description;
+    entry["parameters"] = std::move(parameters);
+    list.push_back(std::move(entry));
+  }
+  Json out;
+  out["plugins"] = std::move(list);
+  return Dump(out);
+}
+
 }  // namespace pdeode::cli
