@@ -369,12 +369,14 @@ TEST(BadScenario, PluginMessagesNameTheKeyTheyWereGiven) {
   ExpectNothingComplete(file);
 }
 
+// A folder that cannot be made (in /proc, whoever runs the test: root too) is a clean failure
+// naming the path; a missing folder that can be made is created (input_limits_test).
 TEST(BadOutput, PathThatCannotBeWritten) {
-  const fs::path file = "/nonexistent-dir/x.h5";
+  const fs::path file = "/proc/pdeode-cannot-write/x.h5";
   ASSERT_FALSE(fs::exists(file.parent_path()));
   ExpectCleanFailure({"run", Ex51(), "-o", file.string(), "--set", "pde.resolution=20", "--set",
                       "simulation.t_end=0.1"},
-                     {"/nonexistent-dir/x.h5"});
+                     {"/proc/pdeode-cannot-write/x.h5", "cannot create the folder"});
   EXPECT_FALSE(fs::exists(file.parent_path()));
 }
 
