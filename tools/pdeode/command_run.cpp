@@ -154,18 +154,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
   command->add_flag("--force", options->force, "overwrite an existing output file");
   command->add_option("--max-output-gb", options->max_output_gb,
                       "refuse a run whose trajectory would store more than this many GB (uncompressed)")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            // One check with its own message (CLI::PositiveNumber prints DBL_MAX's 309 digits and
-            // lets "nan" through).
-            char* end = nullptr;
-            const double value = std::strtod(text.c_str(), &end);
-            const bool number = !text.empty() && end == text.c_str() + text.size();
-            return number && std::isfinite(value) && value > 0
-                       ? std::string()
-                       : fmt::format("got '{}', expected a number of GB above 0", text);
-          },
-          "GB > 0"))
+      ->check(FiniteNumberAbove(0.0, false, "a number of GB above 0", "GB > 0"))
       ->capture_default_str();
   command->add_flag("--strict", options->strict,
                     "refuse (exit 2, nothing written) a design whose closed loop misses the eigenvalues it promised");

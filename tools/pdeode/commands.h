@@ -4,10 +4,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pdeode/plugin/registry.h"
@@ -29,6 +32,21 @@ struct HostContext {
 };
 
 using CommandAction = std::function<int()>;
+
+/// A check of a finite number above `floor` (or at it, with `floor_allowed`), with its own
+/// message "got 'TEXT', expected EXPECTED" (CLI::PositiveNumber prints DBL_MAX's 309 digits and
+/// lets "nan" through); `name` is the value's name in --help.
+inline CLI::Validator FiniteNumberAbove(double floor, bool floor_allowed, std::string expected, std::string name) {
+  return CLI::Validator(
+      [floor, floor_allowed, expected](std::string& text) {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        const bool number = !text.empty() && end == text.c_str() + text.size();
+        const bool above = floor_allowed ? value >= floor : value > floor;
+        return number && std::isfinite(value) && above ? std::string() : "got '" + text + "', expected " + expected;
+      },
+      std::move(name));
+}
 
 CommandAction AddPluginsCommand(CLI::App& app, HostContext& context);
 CommandAction AddPluginCheckCommand(CLI::App& app, HostContext& context);

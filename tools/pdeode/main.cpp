@@ -4,9 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <new>
@@ -72,16 +70,7 @@ int main(int argc, char** argv) {
   app.add_option("--plugin-timeout", context.plugin_timeout,
                  "seconds one call into a plugin (loading it, a discretization, a transfer function "
                  "value) may take before pdeode ends with an error naming the plugin; 0: no limit")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            char* end = nullptr;
-            const double value = std::strtod(text.c_str(), &end);
-            const bool number = !text.empty() && end == text.c_str() + text.size();
-            return number && std::isfinite(value) && value >= 0
-                       ? std::string()
-                       : "got '" + text + "', expected seconds (0 for no limit)";
-          },
-          "SECONDS"))
+      ->check(cli::FiniteNumberAbove(0.0, true, "seconds (0 for no limit)", "SECONDS"))
       ->capture_default_str();
 
   std::map<const CLI::App*, cli::CommandAction> actions;

@@ -872,9 +872,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     throw IoError(fmt::format("{}: {}", options.output.string(), reason));
   }
   if (plate_profiles && xdmf_mesh) {
-    const Eigen::MatrixXd times = H5File(options.output, H5File::Mode::kReadOnly).ReadMatrix(run_layout::Trajectory("z/t"));
-    WriteXdmf(xdmf, options.output, std::vector<double>(times.data(), times.data() + times.size()), *xdmf_mesh,
-              ProfileNames(simulated));
+    WriteXdmf(xdmf, options.output, *xdmf_mesh, ProfileNames(simulated));
     result.xdmf = xdmf;
   }
   return result;

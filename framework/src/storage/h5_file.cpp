@@ -337,28 +337,33 @@ bool ReadStringAttribute(hid_t attribute, hid_t type, std::string* value) {
   return true;
 }
 
-double H5File::GetRealAttribute(const std::string& object, const std::string& name) const {
-  Handle attribute(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-                   H5Aclose);
-  if (!attribute.valid()) Fail(object, "no attribute " + name);
-  // H5Aread writes every element: an array attribute would overrun `value`.
-  Handle space(H5Aget_space(attribute.get()), H5Sclose);
+namespace {
+
+/// The attribute `name` of `object` (to be closed by the caller), refused unless it holds exactly
+/// one value: H5Aread writes every element, and an array attribute would overrun a scalar.
+hid_t OpenSingleValueAttribute(hid_t file, const std::filesystem::path& path, const std::string& object,
+                               const std::string& name) {
+  const hid_t attribute = H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (attribute < 0) throw IoError(fmt::format("{}: {}: no attribute {}", path.string(), object, name));
+  Handle space(H5Aget_space(attribute), H5Sclose);
   if (!space.valid() || H5Sget_simple_extent_npoints(space.get()) != 1) {
-    Fail(object, "attribute " + name + " is not a single number");
+    H5Aclose(attribute);
+    throw IoError(fmt::format("{}: {}: attribute {} is not a single number", path.string(), object, name));
   }
+  return attribute;
+}
+
+}  // namespace
+
+double H5File::GetRealAttribute(const std::string& object, const std::string& name) const {
+  Handle attribute(OpenSingleValueAttribute(file_, path_, object, name), H5Aclose);
   double value = 0.0;
   if (H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0) Fail(object, "cannot read attribute " + name + " as a number");
   return value;
 }
 
 std::int64_t H5File::GetIntegerAttribute(const std::string& object, const std::string& name) const {
-  Handle attribute(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-                   H5Aclose);
-  if (!attribute.valid()) Fail(object, "no attribute " + name);
-  Handle space(H5Aget_space(attribute.get()), H5Sclose);
-  if (!space.valid() || H5Sget_simple_extent_npoints(space.get()) != 1) {
-    Fail(object, "attribute " + name + " is not a single number");
-  }
+  Handle attribute(OpenSingleValueAttribute(file_, path_, object, name), H5Aclose);
   Handle type(H5Aget_type(attribute.get()), H5Tclose);
   if (!type.valid() || H5Tget_class(type.get()) != H5T_INTEGER) Fail(object, "attribute " + name + " is not an integer");
   std::int64_t value = 0;

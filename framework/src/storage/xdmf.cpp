@@ -53,7 +53,9 @@ std::optional<XdmfMesh> WriteXdmfMesh(H5File& file, const std::vector<std::strin
   XdmfMesh mesh;
   mesh.nodes = nx * ny;
   mesh.quads = std::max(nx - 1, 0L) * std::max(ny - 1, 0L);
-  mesh.frames = static_cast<long>(file.ElementCount(run_layout::Trajectory("z/t")));
+  const Eigen::MatrixXd times = file.ReadMatrix(run_layout::Trajectory("z/t"));
+  mesh.times.assign(times.data(), times.data() + times.size());
+  const long frames = static_cast<long>(mesh.times.size());
   // Node j·n_x + i is (x_i, y_j): the C order of a profile row (n_y, n_x).
   Eigen::MatrixXd points(mesh.nodes, 3);
   for (long j = 0; j < ny; ++j) {
@@ -70,16 +72,17 @@ std::optional<XdmfMesh> WriteXdmfMesh(H5File& file, const std::vector<std::strin
   }
   file.WriteIndexTable(kXdmfQuads, quads, 4);
   for (const auto& name : profiles) {
-    for (long row = 0; row < mesh.frames; ++row) {
+    for (long row = 0; row < frames; ++row) {
       file.CreateRowView(fmt::format("{}/{}/{}", kXdmfGroup, name, row), run_layout::Trajectory("z/" + name), row);
     }
   }
   return mesh;
 }
 
-void WriteXdmf(const std::filesystem::path& xdmf, const std::filesystem::path& run_file,
-               const std::vector<double>& times, const XdmfMesh& mesh, const std::vector<std::string>& profiles) {
+void WriteXdmf(const std::filesystem::path& xdmf, const std::filesystem::path& run_file, const XdmfMesh& mesh,
+               const std::vector<std::string>& profiles) {
   const std::string h5 = Escaped(run_file.filename().string());
+  const std::vector<double>& times = mesh.times;
   const long rows = static_cast<long>(times.size());
   std::string text;
   text += "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n <Domain>\n";

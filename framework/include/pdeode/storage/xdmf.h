@@ -23,7 +23,7 @@ class H5File;
 struct XdmfMesh {
   long nodes{0};   ///< P = n_x · n_y
   long quads{0};   ///< M = (n_x − 1)(n_y − 1)
-  long frames{0};  ///< stored profile rows (/trajectory/z/t)
+  std::vector<double> times;  ///< the stored profile rows' times (/trajectory/z/t)
 };
 
 /// The most stored profile rows a description is written for: each is a grid in the XML (about
@@ -42,10 +42,10 @@ std::filesystem::path XdmfPathFor(const std::filesystem::path& run_file);
 /// @throws InputError or IoError naming the path.
 void CheckXdmfWritable(const std::filesystem::path& xdmf);
 
-/// Writes the description of the plate profiles `profiles` of `run_file` at the stored times
-/// `times` on the mesh WriteXdmfMesh stored (written to a temporary name and renamed, so a
-/// reader never sees half a file). @throws IoError when it cannot be written.
-void WriteXdmf(const std::filesystem::path& xdmf, const std::filesystem::path& run_file,
-               const std::vector<double>& times, const XdmfMesh& mesh, const std::vector<std::string>& profiles);
+/// Writes the description of the plate profiles `profiles` of `run_file` on the mesh, at the
+/// times, that WriteXdmfMesh stored (written to a temporary name and renamed, so a reader never
+/// sees half a file). @throws IoError when it cannot be written.
+void WriteXdmf(const std::filesystem::path& xdmf, const std::filesystem::path& run_file, const XdmfMesh& mesh,
+               const std::vector<std::string>& profiles);
 
 }  // namespace pdeode
