@@ -43,20 +43,27 @@ def test_an_exception_in_the_callback_stops_the_run(scenario, tmp_path):
 
 
 def test_ctrl_c_stops_a_long_run_at_once(source_dir, tmp_path):
-    # A run of about 8 s on this machine (Example 5.1, N = 2000, t_end = 3000); SIGINT 2 s in.
+    # Example 5.1 at N = 2000 to t_end = 3000: its integration takes about 3.7 s here. SIGINT comes
+    # 0.3 s after the integration started (the first progress call), so it lands inside it
+    # whatever the design took; a timer from the start could land after the run, while the
+    # finished file is read back.
     child = textwrap.dedent(f"""
         import os, signal, threading, time
         import pdeode
-        start = time.perf_counter()
         sent = []
         def interrupt():
             sent.append(time.perf_counter())
             os.kill(os.getpid(), signal.SIGINT)
-        threading.Timer(2.0, interrupt).start()
+        timer = []
+        def progress(t, t_end):
+            if not timer:
+                timer.append(threading.Timer(0.3, interrupt))
+                timer[0].start()
         try:
             pdeode.run({str(source_dir / "scenarios" / "natarajan_ex51.yaml")!r}, output={str(tmp_path / "run.h5")!r},
-                       overrides={{"simulation.t_end": 3000, "pde.resolution": 2000}})
-            print("FINISHED", time.perf_counter() - start)
+                       overrides={{"simulation.t_end": 3000, "pde.resolution": 2000, "storage.profiles.nodes": "none"}},
+                       progress=progress)
+            print("FINISHED", 0)
         except KeyboardInterrupt:
             print("INTERRUPTED", time.perf_counter() - sent[0])
     """)
@@ -65,8 +72,8 @@ def test_ctrl_c_stops_a_long_run_at_once(source_dir, tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     word, seconds = done.stdout.split()[-2:]
     assert word == "INTERRUPTED", done.stdout
-    # Measured 0.4 s (the next output time, then the file is closed); 3 s leaves room for a loaded machine
-    # and still tells an interrupt from a run that went on to its end (about 6 s more).
-    assert float(seconds) < 3.0, seconds
+    # Measured 0.006-0.09 s (the next output time, then the file is closed); 2 s leaves room for a loaded
+    # machine and still tells an interrupt from a run that went on to its end.
+    assert float(seconds) < 2.0, seconds
     with h5py.File(tmp_path / "run.h5", "r") as f:
         assert f.attrs["status"] == "failed: interrupted: a signal (e.g. Ctrl-C) reached Python"
