@@ -32,6 +32,7 @@ function(pdeode_add_plugin)
   if(DEFINED PDEODE_PLUGIN_INSTALL_DIR AND NOT ARG_OUTPUT_DIRECTORY STREQUAL "" AND
      ARG_OUTPUT_DIRECTORY STREQUAL PDEODE_PLUGIN_BUILD_DIR)
     install(TARGETS ${ARG_NAME} LIBRARY DESTINATION ${PDEODE_PLUGIN_INSTALL_DIR})
+    set_property(GLOBAL APPEND PROPERTY PDEODE_BUILT_IN_PLUGINS ${ARG_NAME})  # for the wheel (python/)
   endif()
   if(TARGET pdeode::framework)
     target_link_libraries(${ARG_NAME} PRIVATE pdeode::framework)

@@ -34,7 +34,7 @@ def main():
     for method in ("sylvester", "backstepping"):
         design = pdeode.design(SCENARIO, overrides={"design.method": method})
         run = pdeode.run(design)
-        metrics = run.attrs["metrics"]
+        metrics = run.pdeode.metrics
         print(f"{method:<13} {design.verification.spectral_abscissa:9.4f} "
               f"{metrics['decay_rate_fit']:9.4f} {metrics['control_energy']:8.4f}  {design.law}")
         runs[method] = (design, run)

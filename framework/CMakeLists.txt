@@ -8,6 +8,7 @@ add_library(pdeode_framework SHARED
   src/core/expression.cpp
   src/core/logging.cpp
   src/core/memory.cpp
+  src/core/spelling.cpp
   src/pde/parameters.cpp
   src/pde/conformance.cpp
   src/pde/contract.cpp

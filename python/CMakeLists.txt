@@ -38,16 +38,18 @@ pybind11_add_module(pdeode_python MODULE
   src/bind_model.cpp)
 target_link_libraries(pdeode_python PRIVATE pdeode_framework pdeode_warnings)
 file(RELATIVE_PATH pdeode_lib_from_python_build ${pdeode_python_build_dir} ${PDEODE_LIBRARY_BUILD_DIR})
+set(pdeode_wheel_lib_dir _libs)  # libpdeode's folder inside the package, in a wheel (below)
 file(RELATIVE_PATH pdeode_lib_from_python_install
      ${CMAKE_INSTALL_PREFIX}/${pdeode_python_install_dir} ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
 set_target_properties(pdeode_python PROPERTIES
   OUTPUT_NAME _pdeode
   LIBRARY_OUTPUT_DIRECTORY ${pdeode_python_build_dir}
   BUILD_RPATH "$ORIGIN/${pdeode_lib_from_python_build}"
-  INSTALL_RPATH "$ORIGIN/${pdeode_lib_from_python_install}")
+  # The wheel's folder first (it exists only in a wheel, below), then the prefix's libdir.
+  INSTALL_RPATH "$ORIGIN/${pdeode_wheel_lib_dir};$ORIGIN/${pdeode_lib_from_python_install}")
 
 # The pure-Python files, copied at build time (an edited file is picked up by the next build).
-set(pdeode_python_sources __init__.py _runfile.py _convert.py)
+set(pdeode_python_sources __init__.py _runfile.py _convert.py _batch.py figures.py)
 set(pdeode_python_copies)
 foreach(source ${pdeode_python_sources})
   add_custom_command(OUTPUT ${pdeode_python_build_dir}/${source}
@@ -62,3 +64,21 @@ add_dependencies(pdeode_python pdeode_python_sources)
 install(TARGETS pdeode_python LIBRARY DESTINATION ${pdeode_python_install_dir})
 list(TRANSFORM pdeode_python_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/pdeode/)
 install(FILES ${pdeode_python_sources} DESTINATION ${pdeode_python_install_dir})
+
+# A wheel (pyproject.toml, python/build_backend/pdeode_build.py) is one folder, pdeode/, holding
+# the package, libpdeode in pdeode/_libs and the built-in plugins beside it by the one rule
+# (_libs/pdeode/plugins). Its own component, left out of a plain install, so the same build tree
+# installs both ways with no reconfiguration:
+#   cmake --build <build> --target pdeode_python_wheel
+#   cmake --install <build> --component python_wheel --prefix <staging>
+# NAMELINK_SKIP: a wheel holds no symbolic links; the backend stores the soname link as a file.
+get_property(pdeode_built_in_plugins GLOBAL PROPERTY PDEODE_BUILT_IN_PLUGINS)
+install(TARGETS pdeode_python LIBRARY DESTINATION pdeode COMPONENT python_wheel EXCLUDE_FROM_ALL)
+install(FILES ${pdeode_python_sources} DESTINATION pdeode COMPONENT python_wheel EXCLUDE_FROM_ALL)
+install(TARGETS pdeode_framework LIBRARY DESTINATION pdeode/${pdeode_wheel_lib_dir} NAMELINK_SKIP
+        COMPONENT python_wheel EXCLUDE_FROM_ALL)
+install(TARGETS ${pdeode_built_in_plugins}
+        LIBRARY DESTINATION pdeode/${pdeode_wheel_lib_dir}/${PDEODE_PLUGIN_SUBDIR}
+        COMPONENT python_wheel EXCLUDE_FROM_ALL)
+add_custom_target(pdeode_python_wheel)
+add_dependencies(pdeode_python_wheel pdeode_python ${pdeode_built_in_plugins})

@@ -38,9 +38,8 @@ endif()
 # install puts them, so the build tree's host finds them by the same rule.
 target_compile_definitions(pdeode_cli PRIVATE PDEODE_DATA_FROM_BINDIR="${pdeode_data_from_bin}")
 set(pdeode_scripts plot_report.py plot_compare.py plot.py)
-set(pdeode_script_modules pdeode_figures.py)  # imported by the scripts from their own folder
 set(pdeode_script_copies)
-foreach(script ${pdeode_scripts} ${pdeode_script_modules})
+foreach(script ${pdeode_scripts})
   add_custom_command(OUTPUT ${PDEODE_DATA_BUILD_DIR}/${script}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${script}
             ${PDEODE_DATA_BUILD_DIR}/${script}
@@ -48,14 +47,21 @@ foreach(script ${pdeode_scripts} ${pdeode_script_modules})
     COMMENT "Copying ${script} to the build's data folder")
   list(APPEND pdeode_script_copies ${PDEODE_DATA_BUILD_DIR}/${script})
 endforeach()
+# The scripts draw with pdeode's figure library, python/pdeode/figures.py (also pdeode.plot):
+# beside them as pdeode_figures.py, loaded by its file, so they need no pdeode package.
+set(pdeode_figures_library ${PROJECT_SOURCE_DIR}/python/pdeode/figures.py)
+add_custom_command(OUTPUT ${PDEODE_DATA_BUILD_DIR}/pdeode_figures.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${pdeode_figures_library} ${PDEODE_DATA_BUILD_DIR}/pdeode_figures.py
+  DEPENDS ${pdeode_figures_library}
+  COMMENT "Copying python/pdeode/figures.py to the build's data folder as pdeode_figures.py")
+list(APPEND pdeode_script_copies ${PDEODE_DATA_BUILD_DIR}/pdeode_figures.py)
 add_custom_target(pdeode_scripts ALL DEPENDS ${pdeode_script_copies})
 add_dependencies(pdeode_cli pdeode_scripts)
 
 install(TARGETS pdeode_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 list(TRANSFORM pdeode_scripts PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 install(PROGRAMS ${pdeode_scripts} DESTINATION ${PDEODE_DATA_INSTALL_DIR})
-list(TRANSFORM pdeode_script_modules PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
-install(FILES ${pdeode_script_modules} DESTINATION ${PDEODE_DATA_INSTALL_DIR})
+install(FILES ${pdeode_figures_library} DESTINATION ${PDEODE_DATA_INSTALL_DIR} RENAME pdeode_figures.py)
 
 if(PDEODE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

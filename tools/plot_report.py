@@ -2,34 +2,48 @@
 """Plot a metric of a pdeode batch against a swept key.
 
     tools/plot_report.py DIR/summary.csv --x KEY.PATH --y METRIC [-o FIGURE.{png,pdf,svg}]
+                         [--no-title] [--size W,H] [--font-size PT] [--window X0,X1] [--log]
 
 Reads the summary written by `pdeode batch` (docs/batch.md) and draws METRIC against the swept
-key KEY.PATH, one line per combination of the other swept keys. Only complete runs are drawn;
-the title says how many are left out. Numeric values are placed on a numeric axis, anything else
-(lists of poles, names) in the order of the file. Usually started by `pdeode report`.
-Uses Debian's python3-matplotlib (installed by tools/setup.sh); figure conventions docs/figures.md.
+key KEY.PATH, one line per combination of the other swept keys (at most 12, each its own colour,
+line style and marker). Only complete runs are drawn; the title says how many are left out.
+Numeric values are placed on a numeric axis, anything else (lists of poles, names) in the order
+of the file; --window limits a numeric swept key, --log puts the metric on a log scale. Usually
+started by `pdeode report`. The drawing is pdeode's figure library (python/pdeode/figures.py,
+Debian's python3-matplotlib, installed by tools/setup.sh); figure conventions docs/figures.md.
 """
 import argparse
 import csv
+import importlib.util
 import os
 import sys
 
 MISSING_MODULES = 3  # a distinct exit status for "matplotlib is not installed"
+SCRIPT = "plot_report.py"
+
+
+def load_figures():
+    """pdeode's figure library by its file, without the pdeode package and its native module:
+    pdeode_figures.py beside this script (the build's and an install's share/pdeode), else
+    python/pdeode/figures.py of the source tree this script is in."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for path in (os.path.join(here, "pdeode_figures.py"), os.path.join(here, "..", "python", "pdeode", "figures.py")):
+        if os.path.isfile(path):
+            spec = importlib.util.spec_from_file_location("pdeode_figures", path)
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
+            return module
+    sys.exit(f"{SCRIPT}: error: pdeode's figure library (pdeode_figures.py) is not in {here}")
+
 
 try:
-    import matplotlib.pyplot as plt
+    import matplotlib
 
-    import pdeode_figures as figures
+    matplotlib.use("Agg")
+    figures = load_figures()
 except ImportError as error:
-    print(f"plot_report.py: {error}; install python3-matplotlib", file=sys.stderr)
+    print(f"{SCRIPT}: {error}; install python3-matplotlib", file=sys.stderr)
     sys.exit(MISSING_MODULES)
-
-
-def as_number(text):
-    try:
-        return float(text)
-    except ValueError:
-        return None
 
 
 def main():
@@ -38,56 +52,34 @@ def main():
     parser.add_argument("--x", required=True, help="a swept key path (a column before 'status')")
     parser.add_argument("--y", required=True, help="a metric (a column after 'message')")
     parser.add_argument("-o", "--output", help="figure to write, .png, .pdf or .svg (default: a PNG beside the summary)")
+    figures.add_paper_arguments(parser)
     args = parser.parse_args()
+    try:
+        options = figures.options_from_arguments(args)
+    except figures.BadInput as error:
+        figures.fail(SCRIPT, str(error))
     try:
         with open(args.summary, newline="", encoding="utf-8") as stream:
             rows = list(csv.reader(stream))
     except OSError as error:
-        sys.exit(f"plot_report.py: error: {args.summary}: {error}")
+        sys.exit(f"{SCRIPT}: error: {args.summary}: {error}")
     if not rows or rows[0][0] != "run_id" or "status" not in rows[0]:
-        sys.exit(f"plot_report.py: error: {args.summary}:1: not a pdeode batch summary")
+        sys.exit(f"{SCRIPT}: error: {args.summary}:1: not a pdeode batch summary")
     header, rows = rows[0], rows[1:]
     status_column = header.index("status")
     keys = header[1:status_column]
     if args.x not in keys:
-        sys.exit(f"plot_report.py: error: --x {args.x}: not a swept key; expected one of {', '.join(keys)}")
+        sys.exit(f"{SCRIPT}: error: --x {args.x}: not a swept key; expected one of {', '.join(keys)}")
     if args.y not in header[status_column + 2:]:
-        sys.exit(f"plot_report.py: error: --y {args.y}: not a metric column of {args.summary}")
-    x_column, y_column = header.index(args.x), header.index(args.y)
-    others = [header.index(key) for key in keys if key != args.x]
-
-    complete = [row for row in rows if row[status_column] == "complete" and row[y_column] != ""]
-    numeric = all(as_number(row[x_column]) is not None for row in complete)
-    categories = []
-    for row in rows:
-        if row[x_column] not in categories:
-            categories.append(row[x_column])
-    groups = {}
-    for row in complete:
-        label = ", ".join(f"{header[c]}={row[c]}" for c in others)
-        x = as_number(row[x_column]) if numeric else categories.index(row[x_column])
-        groups.setdefault(label, []).append((x, float(row[y_column])))
-
+        sys.exit(f"{SCRIPT}: error: --y {args.y}: not a metric column of {args.summary}")
     output = args.output or os.path.join(os.path.dirname(args.summary), f"{args.y}_vs_{args.x}.png")
-    figures.output_format("plot_report.py", output)
-    fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    for index, (label, points) in enumerate(groups.items()):
-        points.sort()
-        style = figures.design_style(index)
-        ax.plot([p[0] for p in points], [p[1] for p in points], color=style["color"], linestyle=style["linestyle"],
-                marker=style["marker"] or "o", label=label or None)
-    if not numeric:
-        ax.set_xticks(range(len(categories)))
-        ax.set_xticklabels(categories, rotation=30, ha="right")
-    left_out = len(rows) - len(complete)
-    note = f" ({left_out} run{'s' if left_out != 1 else ''} not complete, not shown)" if left_out else ""
-    ax.set_title(f"{figures.metric_label(args.y)} against {figures.key_label(args.x)}{note}")
-    ax.set_xlabel(figures.key_label(args.x))
-    ax.set_ylabel(figures.metric_label(args.y))
-    if any(groups) and len(groups) > 1:
-        ax.legend(fontsize="small")
-    figures.save(fig, output, "plot_report.py")
-    print(f"plot_report.py: wrote {output}")
+    try:
+        figures.output_format(output)
+        figure = figures.report_figure(header, rows, args.x, args.y, options)
+    except figures.BadInput as error:
+        figures.fail(SCRIPT, str(error))
+    figures.save(figure, output, options)
+    print(f"{SCRIPT}: wrote {output}")
 
 
 if __name__ == "__main__":

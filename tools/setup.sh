@@ -30,6 +30,7 @@ packages=(
   python3 python3-numpy python3-h5py python3-matplotlib
   python3-xarray python3-h5netcdf  # run files opened as xarray Datasets (pdeode.open_run)
   pybind11-dev python3-dev  # the Python module pdeode (python/)
+  python3-venv             # venvs to pip-install the module into (ensurepip; tests/python/test_pip_install.py)
   python3-pytest python3-scipy     # its tests, and independent reference computations
   python3-pil              # GIF animations of profiles (tools/plot.py --animate)
   paraview python3-paraview xvfb xauth  # tests: ParaView's own readers open a plate's XDMF (pvbatch)

@@ -20,15 +20,17 @@ import tempfile
 import numpy as np
 
 from . import _pdeode
-from ._convert import is_path, override_list, parameter_texts, path_text, scenario_text, whole_number
+from ._convert import Replace, is_path, override_list, parameter_texts, path_text, scenario_text, whole_number
 from ._pdeode import (DesignError, Error, InputError, IntegrationError, IoError, NumericalError, PluginError,
                       Scenario, __version__)
-from ._runfile import open_run
+from ._runfile import attribute_text, open_run
+from ._batch import batch, open_batch
 
 __all__ = [
     "Design", "DesignError", "ClosedLoop", "Discretization", "Error", "InputError", "IntegrationError", "IoError",
-    "Model", "NumericalError", "Plugin", "PluginError", "Scenario", "Verification", "__version__", "closed_loop",
-    "design", "load_design", "load_scenario", "model", "open_run", "plugins", "run", "set_log_level",
+    "Model", "NumericalError", "Plugin", "PluginError", "Scenario", "StateSpace", "Verification", "__version__", "closed_loop", "replace",
+    "batch", "design", "load_design", "load_scenario", "model", "open_batch", "open_run", "plot", "plugins", "run",
+    "set_log_level",
 ]
 
 
@@ -43,7 +45,7 @@ class Plugin:
     version: str
     file: str
     description: str
-    parameters: list  # [{name, allowed, default, unit, doc}, ...]
+    parameters: list  # [{name, type, allowed, default (typed), default_text, unit, doc}, ...]
 
 
 def set_log_level(level):
@@ -60,10 +62,18 @@ def plugins():
                    parameters=p["parameters"]) for p in _pdeode._plugins()]
 
 
+def replace(value):
+    """In overrides: `value` (a dict) replaces the subtree at its key whole, as `--set key={...}`
+    does, e.g. {"design.controller": pdeode.replace({"lqr": {"Q": q, "R": r}})}; a plain dict
+    value is merged into the subtree key by key."""
+    return Replace(value)
+
+
 def load_scenario(source, overrides=None):
     """A checked scenario from a YAML file, a dict (the YAML's structure) or another Scenario.
 
-    overrides: {"key.path": value} or ["key.path=value", ...], applied as `--set` is, e.g.
+    overrides: {"key.path": value}, nested dicts {"pde": {"resolution": 400}}, or
+    ["key.path=value", ...], applied as `--set` is, e.g.
     {"pde.resolution": 400, "design.controller.poles": [-1, -2, -3]}.
     Raises pdeode.InputError (a ValueError) naming the file, line and key of what is wrong.
     """
@@ -112,7 +122,11 @@ class Verification:
 
 
 def _verification(values):
-    return None if values is None else Verification(**values)
+    if values is None:
+        return None
+    values = dict(values)
+    values["eigenvalues"] = np.asarray(values["eigenvalues"], dtype=complex)  # a list, read back from JSON
+    return Verification(**values)
 
 
 class Design:
@@ -152,12 +166,34 @@ class Design:
     def __dir__(self):
         return sorted(set(super().__dir__()) | set(self.record))
 
+    def __reduce__(self):
+        # Pickled as its scenario and the design file `pdeode design -o` writes; unpickling reads
+        # the design back (pdeode.load_design: not made again, verified again on its loop).
+        with tempfile.TemporaryDirectory(prefix="pdeode-") as folder:
+            path = os.path.join(folder, "design.h5")
+            _pdeode._write_design(self._handle, path)
+            with open(path, "rb") as stored:
+                return _unpickle_design, (self.scenario, stored.read())
+
     def __repr__(self):
         return f"<pdeode.Design {self.method}: {self.law}>"
 
     def __str__(self):
         verdict = f"\n  verification: {self.verification.summary}" if self.verification else ""
         return self.summary.rstrip("\n") + verdict
+
+
+def _check_flag(function, name, value):
+    if not isinstance(value, bool):
+        raise TypeError(f"{function}: {name} must be True or False, not {value!r}")
+
+
+def _unpickle_design(scenario, data):
+    with tempfile.TemporaryDirectory(prefix="pdeode-") as folder:
+        path = os.path.join(folder, "design.h5")
+        with open(path, "wb") as stored:
+            stored.write(data)
+        return Design(scenario, _pdeode._design(scenario, False, path))
 
 
 def design(scenario, overrides=None, strict=False):
@@ -167,6 +203,7 @@ def design(scenario, overrides=None, strict=False):
     the eigenvalues the design promised (as `pdeode design --strict`); otherwise a miss is a
     warning on stderr and `Design.verification.ok` is False.
     """
+    _check_flag("design", "strict", strict)
     loaded = _scenario(scenario, overrides)
     return Design(loaded, _pdeode._design(loaded, strict))
 
@@ -180,6 +217,7 @@ def load_design(path, scenario=None, overrides=None, strict=False):
     differs. Everything else (simulation, perturb, storage, w0) may differ. The design is
     verified on the loop it drives, as a new one is.
     """
+    _check_flag("load_design", "strict", strict)
     path = path_text(path, "load_design")
     if scenario is None:
         import h5py
@@ -209,7 +247,8 @@ def run(scenario, output=None, overrides=None, force=False, strict=False, max_ou
     scenario: a path, dict, Scenario, or a Design (its design is reused, not made again).
     output: the HDF5 run file to keep (None: a temporary file, deleted after reading it back);
     an existing file is refused unless force=True. The summary (integrator statistics,
-    verification, metrics, timings) is `dataset.attrs["summary"]`.
+    verification, metrics, timings) is `dataset.pdeode.summary` (a dict; the attribute
+    `summary` holds it as JSON text, as `metrics` holds `dataset.pdeode.metrics`).
     progress: None, or a callable progress(t, t_end) called during the integration (at most
     every 0.05 s, and at t_end); an exception it raises stops the run and is raised here.
     Ctrl-C (KeyboardInterrupt) stops the integration too; a kept output file is then marked
@@ -228,8 +267,7 @@ def run(scenario, output=None, overrides=None, force=False, strict=False, max_ou
             or not math.isfinite(max_output_gb) or max_output_gb <= 0:
         raise InputError(f"run: max_output_gb = {max_output_gb!r}: expected a positive number of GB")
     for flag, value in (("force", force), ("strict", strict)):
-        if not isinstance(value, bool):
-            raise TypeError(f"run: {flag} must be True or False, not {value!r}")
+        _check_flag("run", flag, value)
     max_bytes = float(max_output_gb) * 1e9
     if output is None:
         with tempfile.TemporaryDirectory(prefix="pdeode-") as folder:
@@ -242,8 +280,7 @@ def run(scenario, output=None, overrides=None, force=False, strict=False, max_ou
             raise InputError(f"{path}: output file exists; pass force=True to overwrite it")
         summary = _run_keeping_partial(loaded, path, force, strict, max_bytes, prepared, progress)
         dataset = open_run(path)
-    summary["verification"] = _verification(summary["verification"])
-    dataset.attrs["summary"] = summary
+    dataset.attrs["summary"] = attribute_text(summary)  # ds.pdeode.summary: the dict (Verification inside)
     return dataset
 
 
@@ -258,6 +295,17 @@ def _run_keeping_partial(loaded, path, force, strict, max_bytes, prepared, progr
         except Exception:  # noqa: BLE001 - nothing readable was written
             error.dataset = None
         raise
+
+
+def plot(dataset, output=None, **options):
+    """The figure tools/plot.py draws of a run, from its Dataset (pdeode.run, pdeode.open_run), as a
+    matplotlib Figure; saved to `output` (.png, .pdf, .svg) when given. options: panel, times,
+    title, size, font_size, window, log, scale (docs/python.md, docs/figures.md)."""
+    from . import figures  # matplotlib is loaded on the first plot, not on `import pdeode`
+    try:
+        return figures.plot_dataset(dataset, output, **options)
+    except figures.BadInput as error:
+        raise InputError(str(error)) from None
 
 
 # ----------------------------------------------------------------------------------------------
@@ -290,9 +338,75 @@ class ClosedLoop:
         """(A, B, C, D) as dense numpy arrays."""
         return tuple(m.toarray() for m in (self.A, self.B, self.C, self.D))
 
-    def eigenvalues(self):
-        """All eigenvalues of A (dense; for small loops)."""
-        return np.linalg.eigvals(self.A.toarray())
+    def eigenvalues(self, k=None, near=0.0):
+        """The eigenvalues of A by decreasing real part: all of them (k=None; dense, for small
+        loops), or the k nearest to `near` (sparse shift-invert ARPACK, any size)."""
+        if k is None:
+            values = np.linalg.eigvals(self.A.toarray())
+        else:
+            import scipy.sparse.linalg
+            checked = whole_number(k, "eigenvalues", 1, self.A.shape[0] - 2)
+            if checked is None:
+                raise InputError(f"eigenvalues: k = {k!r}: expected an integer in [1, {self.A.shape[0] - 2}] "
+                                 "(ARPACK finds at most n - 2; k=None gives all)")
+            if isinstance(near, bool) or not isinstance(near, numbers.Number) or not np.isfinite(near):
+                raise InputError(f"eigenvalues: near = {near!r}: expected a finite number")
+            values = scipy.sparse.linalg.eigs(self.A.tocsc(), k=checked, sigma=complex(near),
+                                              return_eigenvectors=False)
+        return values[np.argsort(-values.real, kind="stable")]
+
+    def to_statespace(self):
+        """(A, B, C, D) with the control among the outputs, as python-control or MATLAB take them:
+        the outputs are the measured y, then u (u = U x + U_ex d); `outputs` names the rows."""
+        import scipy.sparse
+        outputs = [f"y{i + 1}" for i in range(self.C.shape[0])] + [f"u{i + 1}" for i in range(self.U.shape[0])]
+        return StateSpace(self.A, self.B, scipy.sparse.vstack([self.C, self.U]).tocsr(),
+                          scipy.sparse.vstack([self.D, self.U_ex]).tocsr(), outputs)
+
+    def frequency_response(self, omega):
+        """H(i omega) = C_s (i omega I - A)^-1 B + D_s of to_statespace() for each omega (a number
+        or an array): an array of shape omega.shape + (outputs, inputs), by one sparse LU each."""
+        import scipy.sparse
+        import scipy.sparse.linalg
+        omega = np.asarray(omega, dtype=float)
+        if not np.isfinite(omega).all():
+            raise InputError("frequency_response: omega must be finite")
+        system = self.to_statespace()
+        identity = scipy.sparse.identity(self.A.shape[0], dtype=complex, format="csc")
+        b = system.B.toarray().astype(complex)
+        response = np.empty(omega.shape + (system.C.shape[0], system.B.shape[1]), dtype=complex)
+        for index in np.ndindex(omega.shape):
+            try:
+                lu = scipy.sparse.linalg.splu((1j * omega[index] * identity - self.A).tocsc())
+            except RuntimeError:  # singular: i omega is an eigenvalue of A
+                raise InputError(f"frequency_response: i*{omega[index]:g} is an eigenvalue of A") from None
+            response[index] = system.C @ lu.solve(b) + system.D.toarray()
+        return response
+
+    def savemat(self, path):
+        """The loop in a MATLAB .mat file (scipy.io.savemat; sparse matrices stay sparse): A, B, C,
+        D (to_statespace: y then u), U, U_ex, x0 and the block offsets, for ss(A, B, C, D) there."""
+        import scipy.io
+        system = self.to_statespace()
+        blocks = {name: np.array([part.start, part.stop]) for name, part in self.blocks.items()}
+        scipy.io.savemat(path_text(path, "savemat"), {
+            "A": self.A.tocsc(), "B": self.B.tocsc(), "C": system.C.tocsc(), "D": system.D.tocsc(),
+            "U": self.U.tocsc(), "U_ex": self.U_ex.tocsc(), "x0": np.asarray(self.x0).reshape(-1, 1),
+            "outputs": np.array(system.outputs, dtype=object), "blocks": blocks}, do_compression=True)
+
+
+@dataclass(frozen=True)
+class StateSpace:
+    """x' = A x + B d, [y; u] = C x + D d (scipy.sparse); `outputs` names C's rows.
+    For python-control: control.ss(A.toarray(), B.toarray(), C.toarray(), D.toarray())."""
+    A: object
+    B: object
+    C: object
+    D: object
+    outputs: list
+
+    def dense(self):
+        return tuple(m.toarray() for m in (self.A, self.B, self.C, self.D))
 
 
 def closed_loop(scenario, overrides=None):
@@ -341,10 +455,16 @@ class Model:
         self.info = _pdeode._model_info(self._handle)
 
     def transfer_function(self, s):
-        """G(s), a q x m complex numpy array (the exact, not the discretised, transfer function).
-        Raises pdeode.InputError at a pole (an eigenvalue of the PDE) or a non-finite s."""
+        """G(s), a q x m complex numpy array (the exact, not the discretised, transfer function);
+        for an array of s, an array of shape s.shape + (q, m). Raises pdeode.InputError at a pole
+        (an eigenvalue of the PDE) or a non-finite s."""
         if isinstance(s, bool) or not isinstance(s, numbers.Number):
-            raise InputError(f"transfer_function: s = {s!r}: expected a number")
+            points = np.asarray(s)
+            if points.dtype == bool or not (np.issubdtype(points.dtype, np.number)) or points.ndim == 0:
+                raise InputError(f"transfer_function: s = {s!r}: expected a number or an array of numbers")
+            values = [_pdeode._transfer_function(self._handle, complex(point)) for point in points.ravel()]
+            q, m = values[0].shape if values else (0, 0)
+            return np.array(values, dtype=complex).reshape(points.shape + (q, m))
         return _pdeode._transfer_function(self._handle, complex(s))
 
     def eigenvalues(self, count):

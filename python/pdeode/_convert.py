@@ -39,8 +39,10 @@ def assignment_text(value, key):
     A str is passed as written, exactly as on the command line (so it is YAML: "x: y" is a map;
     quote it, "'x: y'", to mean the string); everything else is written as JSON, which is YAML:
     True -> true, 1e-3 -> 0.001, [-0.5, -1] -> [-0.5, -1], numpy arrays as lists, complex poles
-    as [re, im]. A dict replaces the whole subtree at `key`, as on the command line.
+    as [re, im]. A Replace(dict) replaces the whole subtree at `key`, as on the command line.
     """
+    if isinstance(value, Replace):
+        value = value.value
     if isinstance(value, str):
         return value
     value = plain(value, key)
@@ -49,12 +51,39 @@ def assignment_text(value, key):
     return json.dumps(value)
 
 
+class Replace:
+    """pdeode.replace(value): in overrides, `value` (a dict) replaces the subtree at its key whole,
+    as `--set key={...}` does, instead of being merged into it key by key."""
+
+    def __init__(self, value):
+        self.value = value
+
+    def __repr__(self):
+        return f"pdeode.replace({self.value!r})"
+
+
+def leaf_overrides(overrides, prefix=""):
+    """{"pde": {"resolution": 400}} -> [("pde.resolution", 400)]: nested dicts merge key by key;
+    a dotted key is a path already; pdeode.replace(...) and non-dict values are leaves."""
+    leaves = []
+    for key, value in overrides.items():
+        if not isinstance(key, str):
+            raise TypeError(f"override key {key!r}: expected a string (a key or a dotted key.path)")
+        path = prefix + key
+        if isinstance(value, dict) and value:
+            leaves += leaf_overrides(value, path + ".")
+        else:
+            leaves.append((path, value))
+    return leaves
+
+
 def override_list(overrides):
-    """{key.path: value} or an iterable of "key.path=value" strings -> ["key.path=value", ...]."""
+    """{key.path: value}, nested {key: {path: value}}, or an iterable of "key.path=value" strings
+    -> ["key.path=value", ...]."""
     if overrides is None:
         return []
     if isinstance(overrides, dict):
-        return [f"{key}={assignment_text(value, key)}" for key, value in overrides.items()]
+        return [f"{key}={assignment_text(value, key)}" for key, value in leaf_overrides(overrides)]
     if isinstance(overrides, str):
         return [overrides]
     result = []

@@ -1,4 +1,5 @@
-"""Run files (docs/hdf5-layout.md, layout 2) as xarray Datasets."""
+"""Run files (docs/hdf5-layout.md, layout 2) as xarray Datasets, and the `ds.pdeode` accessor."""
+import json
 import os
 import signal
 
@@ -8,6 +9,64 @@ import xarray as xr
 
 from ._convert import path_text
 from ._pdeode import InputError, IoError
+
+
+# Components of the small signals are named (w1, w2, ...; u1, ...; y1, ...) so that a selection or
+# a legend says which; the PDE's and the controller's long state vectors keep their indices.
+_COMPONENT_NAMES = {"state": "w", "input": "u", "output": "y", "plant_input": "u"}
+
+
+def _complex_as_pair(value):
+    if isinstance(value, complex):
+        return {"__complex__": [value.real, value.imag]}
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if hasattr(value, "__dataclass_fields__"):  # a pdeode.Verification
+        return {name: getattr(value, name) for name in value.__dataclass_fields__}
+    raise TypeError(f"{type(value).__name__} is not stored in a run's attributes")
+
+
+def _pair_as_complex(entry):
+    return complex(*entry["__complex__"]) if set(entry) == {"__complex__"} else entry
+
+
+def attribute_text(value):
+    """A dict as the JSON text a netCDF attribute can hold (complex numbers as {"__complex__": [re, im]})."""
+    return json.dumps(value, default=_complex_as_pair)
+
+
+def attribute_dict(text, name):
+    if isinstance(text, dict):
+        return text
+    if not isinstance(text, str):
+        raise KeyError(f"this Dataset has no pdeode {name} (it was not made by pdeode.run or pdeode.open_run)")
+    return json.loads(text, object_hook=_pair_as_complex)
+
+
+@xr.register_dataset_accessor("pdeode")
+class RunAccessor:
+    """`ds.pdeode.metrics` and `ds.pdeode.summary`: the dicts a run's attributes hold as JSON text
+    (netCDF attributes hold no dicts), so they survive `ds.to_netcdf()` and `xr.open_dataset()`."""
+
+    def __init__(self, dataset):
+        self._dataset = dataset
+
+    @property
+    def metrics(self):
+        """The run's /metrics (docs/metrics.md) as a dict."""
+        return attribute_dict(self._dataset.attrs.get("metrics"), "metrics")
+
+    @property
+    def summary(self):
+        """What pdeode.run reported: integrator statistics, the verification (a pdeode.Verification),
+        metrics and timings."""
+        summary = attribute_dict(self._dataset.attrs.get("summary"), "summary")
+        if isinstance(summary.get("verification"), dict):
+            from . import _verification  # pdeode/__init__.py imports this module first
+            summary["verification"] = _verification(summary["verification"])
+        return summary
 
 
 def _read_scalars(group):
@@ -51,14 +110,17 @@ def _reading_crashes(path):
 def open_run(path):
     """The run file at `path` as an xarray.Dataset, loaded into memory (the file is closed).
 
-    Coordinates: t (the output times), x (the stored profile nodes), the integer indices
-    state / input / output / controller_state, and t_profile when the profiles are stored at
+    Coordinates: t (the output times, units "s" or the scenario's simulation.time_unit), x (the
+    stored profile nodes, in the plugin's length unit), the named components state = w1, w2, ...,
+    input = u1, ..., output = y1, ..., the integer indices of controller_state and the other long
+    vectors, and t_profile when the profiles are stored at
     every k-th output only (storage.profiles.every = k > 1).
     Variables: w, u, y (and w_hat, error, controller, filter_input where the run has them) on
     (t, ...); each PDE profile (z, or displacement and velocity, ...) on (t or t_profile, x), a
     plate's on (t or t_profile, profile_y, x): its axis y is renamed, y is the measured output.
-    Attributes: the file's root attributes (status, scenario_yaml, plugin, integrator, ...),
-    `metrics` (a dict of /metrics) and `verification` (the verdict) where present.
+    Attributes (all netCDF-safe, so `to_netcdf` writes them): the file's root attributes (status,
+    scenario_yaml, plugin, integrator, ...), `verification` (the verdict) and `metrics` (/metrics
+    as JSON text; `ds.pdeode.metrics` gives the dict).
     """
     path = path_text(path, "open_run")
     if not os.path.isfile(path):
@@ -119,7 +181,12 @@ def _read_run(raw, path):
     dataset.attrs.clear()
     dataset.attrs.update(attributes)
     if metrics is not None:
-        dataset.attrs["metrics"] = metrics
+        dataset.attrs["metrics"] = attribute_text(metrics)
+    for dimension, symbol in _COMPONENT_NAMES.items():
+        if dimension in dataset.dims:
+            long_name = dataset[dimension].attrs.get("long_name", dimension)
+            dataset = dataset.assign_coords({dimension: [f"{symbol}{i + 1}" for i in range(dataset.sizes[dimension])]})
+            dataset[dimension].attrs["long_name"] = long_name.replace(" index (from 0)", "")
     if verdict is not None:
         dataset.attrs["verification"] = verdict
     return dataset

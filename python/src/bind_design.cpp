@@ -5,10 +5,12 @@
 #include <pybind11/complex.h>
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "bindings.h"
 #include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
+#include "pdeode/storage/run_file.h"
 
 namespace pdeode::python {
 
@@ -102,6 +104,22 @@ void BindDesign(py::module_& module) {
     }
     return record;
   });
+
+  // The design file `pdeode design -o` writes (read back by _design(..., stored)): how a Design
+  // is pickled, so that unpickling reads the design instead of making it again.
+  module.def(
+      "_write_design",
+      [](const DesignHandle& handle, const std::filesystem::path& path) {
+        const FrameworkCall call;
+        const Scenario& scenario = handle.scenario->scenario;
+        RunFileWriter file(path, /*overwrite=*/true,
+                           RunHeader{scenario.text, scenario.source_name, handle.scenario->overrides,
+                                     scenario.pde.plugin, "", 0.0, true, scenario.name});
+        file.WriteDesign(*handle.prepared->design);
+        if (handle.prepared->verification) file.WriteVerification(*handle.prepared->verification);
+        file.MarkComplete();
+      },
+      py::arg("handle"), py::arg("path"));
 
   module.def("_design_info", [](const DesignHandle& handle) {
     const auto& design = *handle.prepared->design;

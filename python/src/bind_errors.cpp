@@ -45,11 +45,19 @@ void BindErrors(py::module_& module) {
   static PyObject* integration = derived("IntegrationError", PyExc_RuntimeError,
       "The time integrator failed; the run file says `failed: <reason>`.");
   static PyObject* any = error;
+  // The reader names an assignment as the command line writes it ("--set key: ..."); from Python
+  // it is one of the `overrides` passed.
+  static const auto AsOverride = [](std::string message) {
+    for (std::size_t at = message.find("--set "); at != std::string::npos; at = message.find("--set ", at)) {
+      message.replace(at, 6, "override ");
+    }
+    return message;
+  };
   py::register_exception_translator([](std::exception_ptr thrown) {
     try {
       if (thrown) std::rethrow_exception(thrown);
     } catch (const InputError& e) {
-      PyErr_SetString(input, e.what());
+      PyErr_SetString(input, AsOverride(e.what()).c_str());
     } catch (const PluginError& e) {
       PyErr_SetString(plugin, e.what());
     } catch (const DesignError& e) {

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <variant>
 
 #include "bindings.h"
 #include "pdeode/core/error.h"
@@ -30,7 +31,10 @@ py::dict SchemaEntry(const ParameterSpec& spec) {
   py::dict entry;
   entry["name"] = spec.name;
   entry["allowed"] = spec.AllowedText();
-  entry["default"] = spec.DefaultText();
+  // The default as its type (float, int, bool, or str for choices and expressions), its text beside.
+  entry["default"] = std::visit([](const auto& value) { return py::cast(value); }, spec.default_value);
+  entry["default_text"] = spec.DefaultText();
+  entry["type"] = std::string(ToString(spec.type));
   entry["unit"] = spec.unit;
   entry["doc"] = spec.doc;
   return entry;

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "bindings.h"
+#include "pdeode/scenario/yaml_document.h"
 
 namespace pdeode::python {
 
@@ -14,6 +15,47 @@ namespace {
 
 std::shared_ptr<const LoadedScenario> Loaded(Scenario scenario, std::vector<std::string> overrides) {
   return std::make_shared<const LoadedScenario>(LoadedScenario{std::move(scenario), std::move(overrides)});
+}
+
+bool IsIntegerText(const std::string& text) {
+  std::size_t i = text.size() > 1 && (text[0] == '-' || text[0] == '+') ? 1 : 0;
+  if (i == text.size()) return false;
+  for (; i < text.size(); ++i) {
+    if (text[i] < '0' || text[i] > '9') return false;
+  }
+  return true;
+}
+
+/// A YAML value as Python: maps dicts, sequences lists; a plain scalar a bool, int or float when
+/// YAML's core schema reads it so (and the reader accepts it as one), a str otherwise; a quoted
+/// or !!str scalar is a str. Non-finite numbers (.nan, .inf) stay text, as the reader refuses them.
+py::object ToPython(const ScenarioNode& node) {
+  if (node.IsMap()) {
+    py::dict out;
+    for (const auto& [key, value] : node.Entries()) out[py::str(key)] = ToPython(value);
+    return out;
+  }
+  if (node.IsSequence()) {
+    py::list out;
+    for (const auto& element : node.Elements()) out.append(ToPython(element));
+    return out;
+  }
+  if (node.IsNull()) return py::none();
+  const std::string tag = node.Tag(), text = node.AsString();
+  if (tag != "?") {
+    if (tag == "tag:yaml.org,2002:int") return py::int_(node.AsInteger());
+    if (tag == "tag:yaml.org,2002:float") return py::float_(node.AsReal());
+    if (tag == "tag:yaml.org,2002:bool") return py::bool_(node.AsBoolean());
+    return py::str(text);
+  }
+  if (text == "true" || text == "True" || text == "TRUE") return py::bool_(true);
+  if (text == "false" || text == "False" || text == "FALSE") return py::bool_(false);
+  try {
+    if (IsIntegerText(text)) return py::int_(node.AsInteger());
+    return py::float_(node.AsReal());
+  } catch (const InputError&) {
+    return py::str(text);  // an expression, a choice, a name
+  }
 }
 
 }  // namespace
@@ -45,7 +87,24 @@ void BindScenario(py::module_& module) {
       .def_property_readonly("dt_output", [](const LoadedScenario& s) { return s.scenario.simulation.dt_output; })
       .def("__repr__", [](const LoadedScenario& s) {
         return "<pdeode.Scenario " + (s.scenario.name.empty() ? s.scenario.source_name : s.scenario.name) + ">";
-      });
+      })
+      .def("to_dict",
+           [](const LoadedScenario& s) {
+             ScenarioNode root = ScenarioNode::LoadString(s.scenario.text, s.scenario.source_name);
+             for (const auto& assignment : s.overrides) root.Override(assignment);
+             return ToPython(root);
+           },
+           "The scenario with its overrides applied, as the dict pdeode.load_scenario(dict) reads "
+           "(numbers as int or float, booleans as bool, everything else as str).")
+      // Pickled as its text, source name and overrides; unpickling reads and checks it again.
+      .def(py::pickle(
+          [](const LoadedScenario& s) { return py::make_tuple(s.scenario.text, s.scenario.source_name, s.overrides); },
+          [](const py::tuple& state) {
+            if (state.size() != 3) throw InputError("pdeode.Scenario: not a pickled Scenario");
+            auto overrides = state[2].cast<std::vector<std::string>>();
+            Scenario scenario = LoadScenarioText(state[0].cast<std::string>(), state[1].cast<std::string>(), overrides);
+            return std::make_shared<LoadedScenario>(LoadedScenario{std::move(scenario), std::move(overrides)});
+          }));
 
   module.def(
       "_load_scenario_file",

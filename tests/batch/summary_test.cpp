@@ -98,6 +98,27 @@ TEST(SummaryCsv, RefusesAFileLargerThanAnyBatchWrites) {
   fs::remove(file);
 }
 
+// The type of a swept key's column in index.h5 and --json: numbers only when every value is one.
+TEST(SweptColumnType, NumbersOnlyWhenEveryValueIsOne) {
+  EXPECT_EQ(SweptColumnType({"20", "-30", "+40"}), ColumnType::kInteger);
+  EXPECT_EQ(SweptColumnType({"1", "1.5"}), ColumnType::kReal);  // mixed: every value a real
+  EXPECT_EQ(SweptColumnType({"1.0e-8", ".5", "3.", "-.inf", ".nan"}), ColumnType::kReal);
+  EXPECT_EQ(SweptColumnType({"99999999999999999999"}), ColumnType::kReal);  // beyond int64
+  EXPECT_EQ(SweptColumnType({"1", "[-1, -2]"}), ColumnType::kText);       // one list: text
+  EXPECT_EQ(SweptColumnType({"sylvester", "backstepping"}), ColumnType::kText);
+  EXPECT_EQ(SweptColumnType({"\"1\"", "2"}), ColumnType::kText);  // a quoted string is a string
+  EXPECT_EQ(SweptColumnType({"0x10", "1"}), ColumnType::kText);
+  EXPECT_EQ(SweptColumnType({"1e", "1"}), ColumnType::kText);
+  EXPECT_EQ(SweptColumnType({}), ColumnType::kText);
+
+  EXPECT_EQ(SweptInteger("-30"), -30);
+  EXPECT_EQ(SweptReal("1.0e-8"), 1.0e-8);
+  EXPECT_EQ(SweptReal("0.3"), 0.3);
+  EXPECT_EQ(SweptReal("-.inf"), -HUGE_VAL);
+  EXPECT_EQ(SweptReal(".Inf"), HUGE_VAL);
+  EXPECT_TRUE(std::isnan(SweptReal(".NaN")));
+}
+
 TEST(RunFingerprint, IgnoresTheSweepSectionAndLayoutButNotValues) {
   const std::string base = "name: x\nsimulation: {t_end: 2}\nsweep:\n  values: {pde.parameters.a: [1, 2]}\n";
   const std::string grown =

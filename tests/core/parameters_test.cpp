@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "pdeode/core/error.h"
+#include "pdeode/core/spelling.h"
 #include "pdeode/pde/parameters.h"
 
 using ::testing::HasSubstr;
@@ -85,3 +86,16 @@ TEST(Parameters, QuotedOrTaggedNumbersAreText) {
 
 }  // namespace
 }  // namespace pdeode
+
+TEST(DidYouMean, NamesTheOneNearKnownNameAndStaysQuietOtherwise) {
+  const std::vector<std::string> keys{"t_end", "dt_output", "rtol", "atol", "max_step", "integrator"};
+  EXPECT_EQ(pdeode::DidYouMean("intgerator", keys), " (did you mean 'integrator'?)");  // a swap
+  EXPECT_EQ(pdeode::DidYouMean("t_ned", keys), " (did you mean 't_end'?)");
+  EXPECT_EQ(pdeode::DidYouMean("dt_outptu", keys), " (did you mean 'dt_output'?)");
+  EXPECT_EQ(pdeode::DidYouMean("xtol", keys), "");       // rtol and atol are both one edit away
+  EXPECT_EQ(pdeode::DidYouMean("duration", keys), "");   // no slip of any
+  EXPECT_EQ(pdeode::DidYouMean("t_end", keys), "");      // known: nothing to suggest
+  EXPECT_EQ(pdeode::EditDistance("kitten", "sitting"), 3u);
+  EXPECT_EQ(pdeode::EditDistance("ab", "ba"), 1u);
+  EXPECT_EQ(pdeode::EditDistance("", "abc"), 3u);
+}

@@ -1,9 +1,11 @@
-"""The plot scripts (tools/plot.py, plot_compare.py, plot_report.py) and their shared conventions
-(tools/pdeode_figures.py, docs/figures.md), on run files written by the build's pdeode.
+"""The plot scripts (tools/plot.py, plot_compare.py, plot_report.py) and the figure library they
+share with pdeode.plot (python/pdeode/figures.py, docs/figures.md), on run files written by the
+build's pdeode.
 
 SVG output keeps its text as text, so what a reader sees (titles, axis labels, legend entries)
 is checked in the file itself; line styles are checked as the dash patterns of the curves.
 A plate's snapshots and the animations are checked on a small plate (10 x 5 cells, t_end = 2).
+The curve styles, plate scales and paper options have their own file, test_paper_options.py.
 """
 import csv
 import os
@@ -17,8 +19,9 @@ import pytest
 
 TOOLS = os.path.join(os.environ["PDEODE_SOURCE_DIR"], "tools")
 sys.path.insert(0, TOOLS)
-import pdeode_figures as figures  # noqa: E402
-import plot  # noqa: E402
+import plot  # noqa: E402  (loads the library by its file, as the installed scripts do)
+
+figures = plot.figures
 
 CLI = os.environ["PDEODE_CLI"]
 SCENARIOS = os.path.join(os.environ["PDEODE_SOURCE_DIR"], "scenarios")
@@ -145,7 +148,7 @@ def assert_refused(result, *words):
         assert word in message, (word, message)
 
 
-def test_plate_snapshots_on_one_centred_scale(small, tmp_path):
+def test_plate_snapshots_each_on_its_own_centred_scale(small, tmp_path):
     svg = tmp_path / "snapshots.svg"
     result = plot_py(small["plate"], "--panel", "profile", "-o", svg)
     assert result.returncode == 0 and not result.stderr, result.stderr  # no layout warnings either
@@ -153,9 +156,16 @@ def test_plate_snapshots_on_one_centred_scale(small, tmp_path):
     assert "heat_plate_ex51" in text and SCENARIOS not in text
     for time in ("0", "0.2", "0.5", "1", "2"):  # the default snapshots: 0, 1/10, 1/4, 1/2 and all of t_end = 2
         assert f"<!-- $t = {time}$ -->" in text, time
+    assert "z = 0" in text and text.count("|z| ≤ ") == 4  # at rest at t = 0; each other one states its max
+    assert "z / max |z|" in text  # the one colour bar is the scale relative to each snapshot's max
+    assert "<!-- position $x$" in text and "<!-- position $y$" in text  # (with the units the file states)
+    assert axes_count(text) == 5 + 1  # five snapshots and one colour bar
+
+    shared = tmp_path / "shared.svg"
+    assert plot_py(small["plate"], "--panel", "profile", "--scale", "shared", "-o", shared).returncode == 0
+    text = shared.read_text()
     assert "<!-- z$(x, y, t)$ -->" in text  # the colour bar: the profile's name; units "1" add nothing
-    assert "<!-- position $x$ -->" in text and "<!-- position $y$ -->" in text
-    assert axes_count(text) == 5 + 1  # five snapshots and one shared colour bar
+    assert "|z| ≤ " not in text
 
 
 def test_plate_grid_keeps_the_time_panels(small, tmp_path):
@@ -163,7 +173,7 @@ def test_plate_grid_keeps_the_time_panels(small, tmp_path):
     result = plot_py(small["plate"], "-o", svg)
     assert result.returncode == 0 and not result.stderr, result.stderr
     text = svg.read_text()
-    for label in ("plant state", "control", "time $t$", "$t = 0.5$", "z$(x, y, t)$", "position $y$",
+    for label in ("plant state", "control", "time $t$", "$t = 0.5$", "z / max |z|", "position $y$",
                   "heat_plate_ex51 — Sylvester: Theorem 3.7 output feedback"):
         assert label in text, label
     assert axes_count(text) == 3 + 5 + 1
@@ -187,10 +197,10 @@ def test_plate_snapshot_times_are_chosen_and_checked(small, tmp_path):
 
 
 def test_animation_frames_are_capped_and_told_apart():
-    assert list(plot.frame_rows(41)) == list(range(41))
-    rows = plot.frame_rows(401)
-    assert len(rows) == plot.MAX_FRAMES == 200 and rows[0] == 0 and rows[-1] == 400
-    assert len(set(plot.frame_times(np.linspace(0.0, 20.0, 401)[rows]))) == 200
+    assert list(figures.frame_rows(41)) == list(range(41))
+    rows = figures.frame_rows(401)
+    assert len(rows) == figures.MAX_FRAMES == 200 and rows[0] == 0 and rows[-1] == 400
+    assert len(set(figures.frame_times(np.linspace(0.0, 20.0, 401)[rows]))) == 200
 
 
 @pytest.mark.parametrize("case, frames", [("plate", 41), ("rod", 21)])
@@ -256,8 +266,11 @@ def test_byte_damage_never_takes_a_plot_script_down(tmp_path, capsys):
         path.write_bytes(bytes(damaged))
         capsys.readouterr()
         try:
-            figures.read_isolated("plot.py", str(path), plot.read_run)
+            figures.read_isolated("plot.py", str(path), figures.run_from_file)
             outcomes["read"] += 1
+        except figures.BadInput as refusal:  # plot.py prints it as its one line and exits 2
+            assert "\n" not in str(refusal), refusal
+            outcomes["refused"] += 1
         except SystemExit as exit_:
             assert exit_.code == 2
             error = capsys.readouterr().err

@@ -228,7 +228,8 @@ TEST(PluginRegistry, ParametersAreValidatedStrictly) {
   };
   EXPECT_THAT(error_of("rat", "1"),
               AllOf(HasSubstr("s.yaml:4:9"), HasSubstr("pde.parameters.rat"),
-                    HasSubstr("plugin 'abi_good'"), HasSubstr("unknown parameter; accepted: rate")));
+                    HasSubstr("plugin 'abi_good'"),
+                    HasSubstr("unknown parameter (did you mean 'rate'?); accepted: rate")));
   EXPECT_THAT(error_of("rate", "fast"),
               AllOf(HasSubstr("pde.parameters.rate"), HasSubstr("expected a real number, got 'fast'")));
   EXPECT_THAT(error_of("rate", "-1"),

@@ -28,7 +28,7 @@ def exact(t):
 def max_error(scenario, overrides):
     ds = pdeode.run(scenario("compare_transport_delay"), overrides=overrides)
     reference = np.array([exact(t) for t in ds["t"].values])
-    return float(np.abs(ds["w"].values - reference).max()), ds.attrs["summary"]
+    return float(np.abs(ds["w"].values - reference).max()), ds.pdeode.summary
 
 
 def test_the_exact_loop_places_the_poles():
@@ -65,7 +65,7 @@ def test_characteristic_asked_for_a_loop_without_a_line_names_the_key(scenario):
 def test_a_max_step_below_the_cell_transit_leaves_characteristic_stepping(scenario):
     sets = {"pde.resolution": 40, "pde.parameters.scheme": "upwind1", "simulation.max_step": 0.01}
     ds = pdeode.run(scenario("compare_transport_delay"), overrides={**sets, "simulation.integrator": "auto"})
-    assert ds.attrs["summary"]["integrator"]["method"] == "rk4"
+    assert ds.pdeode.summary["integrator"]["method"] == "rk4"
     with pytest.raises(pdeode.InputError,
                        match=r"max_step = 0\.01 is below the step along the characteristics, h/c = 0\.025"):
         pdeode.run(scenario("compare_transport_delay"), overrides={**sets, "simulation.integrator": "characteristic"})

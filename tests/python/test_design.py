@@ -105,7 +105,7 @@ def test_lqr_stores_the_riccati_solution(scenario):
     # X_K solves the CARE of (E1, Pi B1 + J1, Q, R) and K = -R^-1 B' X (pdeode's sign: E1 + B K).
     q = np.diag([1.0, 2.0, 3.0])
     d = pdeode.design(scenario("natarajan_ex51"),
-                      overrides={"design.controller": {"lqr": {"Q": q.tolist(), "R": [[0.5]]}}})
+                      overrides={"design.controller": pdeode.replace({"lqr": {"Q": q.tolist(), "R": [[0.5]]}})})
     b = (independent_pib() + J1).reshape(3, 1)
     x = scipy.linalg.solve_continuous_are(E1, b, q, np.array([[0.5]]))
     np.testing.assert_allclose(d.X_K, x, rtol=1e-9, atol=1e-12)
@@ -140,3 +140,35 @@ def test_a_regulating_design_reports_its_transfer_at_each_frequency(scenario):
     assert all(at["relative"] < 1e-10 for at in design.verification.regulation)
     # The design saw the plant, the internal model (3 states) and the rod's mode 0.
     assert design.record["K"].shape == (1, 6)
+
+
+def test_scenario_and_design_pickle_and_cross_processes(scenario):
+    import concurrent.futures
+    import multiprocessing
+    import pickle
+    loaded = pdeode.load_scenario(scenario("natarajan_ex51"), {"pde.resolution": 80})
+    again = pickle.loads(pickle.dumps(loaded))
+    assert again.text == loaded.text and again.overrides == loaded.overrides and again.resolution == 80
+    d = pdeode.design(loaded)
+    back = pickle.loads(pickle.dumps(d))
+    # Read back from the stored design, not made again: the gains are the same numbers.
+    np.testing.assert_array_equal(back.K, d.K)
+    np.testing.assert_array_equal(back.L, d.L)
+    assert back.law == d.law and back.verification.ok
+    # Designs made in worker processes come back whole (what joblib and multiprocessing need).
+    context = multiprocessing.get_context("fork")
+    with concurrent.futures.ProcessPoolExecutor(2, mp_context=context) as pool:
+        designs = list(pool.map(pdeode.design, [loaded, pdeode.load_scenario(loaded, {"pde.resolution": 60})]))
+    np.testing.assert_array_equal(designs[0].K, d.K)
+    assert designs[1].resolution == 60
+
+
+def test_to_dict_reads_back_as_the_same_scenario(scenario):
+    loaded = pdeode.load_scenario(scenario("natarajan_ex51"), {"pde.resolution": 70, "simulation.t_end": 3})
+    spec = loaded.to_dict()
+    assert spec["pde"]["resolution"] == 70 and isinstance(spec["pde"]["resolution"], int)
+    assert spec["simulation"]["t_end"] == 3 and spec["pde"]["plugin"] == "diffusion"
+    assert spec["plant"]["E"] == [[0, 1], [-1, 0]] and spec["simulation"]["rtol"] == 1e-8
+    assert spec["pde"]["parameters"]["input_type"] == "flux" and spec["design"]["controller"]["poles"] == [-0.5, -1, -1.5]
+    from_dict = pdeode.design(spec)
+    np.testing.assert_array_equal(from_dict.K, pdeode.design(loaded).K)

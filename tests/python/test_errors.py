@@ -28,7 +28,8 @@ def test_same_message_as_the_command_line(cli, scenario, key, value):
     expected = cli_error(cli, "design", scenario("natarajan_ex51"), "--set", f"{key}={value}")
     with pytest.raises(pdeode.InputError) as raised:
         pdeode.design(scenario("natarajan_ex51"), overrides=[f"{key}={value}"])
-    assert str(raised.value) == expected
+    # The same line, naming the override as Python passes it.
+    assert str(raised.value) == expected.replace("--set ", "override ")
     assert isinstance(raised.value, ValueError) and isinstance(raised.value, pdeode.Error)
 
 
@@ -189,3 +190,26 @@ def test_numpy_and_complex_values_in_dict_scenarios(scenario):
                                atol=1e-9)
     same = pdeode.design(scenario("natarajan_ex51"), overrides={"pde.resolution": 40})
     np.testing.assert_array_equal(d.K, same.K)
+
+
+def test_nested_overrides_merge_key_by_key_and_a_misspelt_key_gets_the_nearest(scenario):
+    nested = pdeode.load_scenario(scenario("natarajan_ex51"), {"pde": {"resolution": 123}, "simulation": {"t_end": 4}})
+    dotted = pdeode.load_scenario(scenario("natarajan_ex51"), {"pde.resolution": 123, "simulation.t_end": 4})
+    assert nested.overrides == dotted.overrides == ["pde.resolution=123", "simulation.t_end=4"]
+    assert nested.resolution == 123 and nested.t_end == 4 and nested.plugin == "diffusion"
+    with pytest.raises(pdeode.InputError,
+                       match=r"override pde\.resolutoin: unknown key \(did you mean 'resolution'\?\); expected one of"):
+        pdeode.load_scenario(scenario("natarajan_ex51"), {"pde": {"resolutoin": 40}})
+    with pytest.raises(pdeode.InputError, match=r"unknown parameter \(did you mean 'free_end_bc'\?\)"):
+        pdeode.design(scenario("natarajan_ex51"), {"pde": {"parameters": {"free_end_b": "neumann"}}})
+
+
+@pytest.mark.parametrize("call", [
+    lambda path: pdeode.design(path, strict="yes"),
+    lambda path: pdeode.load_design(path, strict=1),
+    lambda path: pdeode.run(path, force="no"),
+])
+def test_a_flag_that_is_not_a_bool_is_named_not_a_signature_dump(scenario, call):
+    with pytest.raises(TypeError, match=r"must be True or False, not") as raised:
+        call(scenario("natarajan_ex51"))
+    assert "Invoked with" not in str(raised.value) and "incompatible function arguments" not in str(raised.value)

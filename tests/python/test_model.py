@@ -105,3 +105,24 @@ def test_unstable_modes_carry_the_residue_of_g():
     claimed = complex(pair["output_coupling"][0] * pair["input_coupling"][0])
     assert abs(contour - claimed) < 1e-10 * abs(claimed)
     assert pdeode.model("heat_two_port", reaction=-1).unstable_modes() == []
+
+
+def test_transfer_function_takes_arrays_and_schema_defaults_are_typed():
+    rod = pdeode.model("diffusion", ROD)
+    s = np.array([[1.0, 2.0 + 3.0j, -0.5 + 4.0j], [0.5j, 3.0, 1.0 - 1.0j]])
+    values = rod.transfer_function(s)
+    assert values.shape == (2, 3, 1, 1)
+    for index in np.ndindex(s.shape):
+        assert values[index][0, 0] == rod.transfer_function(complex(s[index]))[0, 0]
+        assert values[index][0, 0] == pytest.approx(exact_rod(s[index]), rel=1e-12)
+    with pytest.raises(pdeode.InputError, match="expected a number"):
+        rod.transfer_function(["1"])
+    # The defaults have their parameter's type: what `pdeode plugins --verbose` prints as text.
+    parameters = {p["name"]: p for p in {p.name: p for p in pdeode.plugins()}["diffusion"].parameters}
+    assert parameters["length"]["type"] == "real" and isinstance(parameters["length"]["default"], float)
+    assert parameters["length"]["default"] == float(parameters["length"]["default_text"])
+    assert parameters["a"]["type"] == "expression in x" and parameters["a"]["default"] == "1"
+    assert parameters["input_type"]["type"] == "choice" and isinstance(parameters["input_type"]["default"], str)
+    for entry in parameters.values():
+        expected = {"real": float, "integer": int, "boolean": bool, "choice": str, "expression in x": str}[entry["type"]]
+        assert type(entry["default"]) is expected, entry

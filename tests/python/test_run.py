@@ -42,11 +42,12 @@ def test_run_is_the_command_lines_run(cli, scenario, tmp_path):
         metrics = {key: f["metrics"][key][()] for key in f["metrics"]}
     assert ds.attrs["status"] == "complete"
     assert ds.attrs["overrides"] == "pde.resolution=60\nsimulation.t_end=4"
-    summary = ds.attrs["summary"]
+    summary = ds.pdeode.summary
     assert summary["verification"].ok and summary["output_rows"] == ds.sizes["t"] == 81
     for key, value in metrics.items():
         assert summary["metrics"][key] == pytest.approx(value, rel=0, abs=0) or np.isnan(value), key
-    assert ds.attrs["metrics"].keys() == metrics.keys()
+        assert ds.pdeode.metrics[key] == pytest.approx(value, rel=0, abs=0) or np.isnan(value), key
+    assert ds.pdeode.metrics.keys() == metrics.keys()
 
 
 def test_output_file_kept_and_refused_without_force(scenario, tmp_path):
@@ -76,7 +77,7 @@ def test_thinned_profiles_have_their_own_time(scenario):
     np.testing.assert_array_equal(ds["t_profile"].values, ds["t"].values[::4])
     assert ds["displacement"].dims == ("t_profile", "x") and ds.sizes["x"] == 11
     assert ds["error"].dims == ("t", "state")
-    assert ds["w_hat"].attrs["units"] == "1"
+    assert "units" not in ds["w_hat"].attrs and ds["t"].attrs["units"] == "s" and ds["x"].attrs["units"] == "m"
 
 
 def test_open_run_refuses_a_design_only_file(cli, scenario, tmp_path):
@@ -170,7 +171,7 @@ def test_no_method_evaluates_the_disturbance_past_t_end(scenario, integrator):
     sets = {"pde.resolution": 40, "pde.parameters.scheme": "upwind1", "simulation.integrator": integrator,
             "simulation.t_end": 0.3, "simulation.dt_output": 0.1, "simulation.disturbance": '["sqrt(0.3 - t)"]'}
     ds = pdeode.run(scenario("compare_transport_delay"), overrides=sets)
-    assert ds.attrs["summary"]["integrator"]["method"] == integrator
+    assert ds.pdeode.summary["integrator"]["method"] == integrator
     assert ds["t"].values[-1] == 0.3
     assert np.isfinite(ds["u"].values).all()
 
@@ -192,3 +193,77 @@ def test_a_solver_that_gives_up_says_what_that_usually_means(scenario):
     with pytest.raises(pdeode.IntegrationError, match=r"CV_CONV_FAILURE; .*simulation\.disturbance"):
         pdeode.run(scenario("compare_transport_delay"),
                    overrides={"simulation.integrator": "bdf", "simulation.disturbance": '["1e308*t*t"]'})
+
+
+def test_a_run_dataset_is_netcdf_with_cf_units_named_components_and_its_disturbance(scenario, tmp_path):
+    # The disturbance is the expression evaluated at the output times, stored as it entered u.
+    sets = dict(SMALL, **{"simulation.disturbance": '["(t > 1) ? 0.2 : 0"]'})
+    ds = pdeode.run(scenario("natarajan_ex51"), overrides=sets)
+    t = ds["t"].values
+    np.testing.assert_array_equal(ds["disturbance"].values[:, 0], np.where(t > 1, 0.2, 0.0))
+    assert ds["disturbance"].dims == ("t", "input")
+    assert list(ds["state"].values) == ["w1", "w2"] and list(ds["input"].values) == ["u1"]
+    assert list(ds["output"].values) == ["y1"]
+    np.testing.assert_array_equal(ds["w"].sel(state="w2").values, ds["w"].values[:, 1])
+    # CF: t in seconds (the default time unit), x in the plugin's length unit; labels say so.
+    assert ds["t"].attrs["units"] == "s" and ds["x"].attrs["units"] == "m"
+    import xarray as xr
+    assert xr.plot.utils.label_from_attrs(ds["t"]) == "time [s]"
+    # Every attribute is netCDF-safe: the Dataset writes and reads back whole.
+    path = tmp_path / "run.nc"
+    ds.to_netcdf(path, engine="h5netcdf")
+    back = xr.open_dataset(path, engine="h5netcdf").load()
+    for name in ds.variables:
+        np.testing.assert_array_equal(back[name].values, ds[name].values, err_msg=name)
+    for key, value in ds.pdeode.metrics.items():
+        assert back.pdeode.metrics[key] == value or (np.isnan(value) and np.isnan(back.pdeode.metrics[key])), key
+    assert back.pdeode.summary["verification"].spectral_abscissa == ds.pdeode.summary["verification"].spectral_abscissa
+    assert back["t"].attrs["units"] == "s" and back.attrs["status"] == "complete"
+
+
+def test_the_time_unit_is_the_scenarios(scenario):
+    ds = pdeode.run(scenario("natarajan_ex51"), overrides=dict(SMALL, **{"simulation.time_unit": "min"}))
+    assert ds["t"].attrs["units"] == "min"
+    with pytest.raises(pdeode.InputError, match=r"simulation\.time_unit.*fortnight"):
+        pdeode.load_scenario(scenario("natarajan_ex51"), {"simulation.time_unit": "fortnight"})
+
+
+def test_frequency_response_of_the_exported_statespace_is_the_cascades(scenario, tmp_path):
+    # As above, T(i w) = G(i w) / (1 - w^2) from the disturbance to y = w1; the control of the open
+    # loop is the disturbance itself (u = d), so its row of H is exactly 1.
+    loop = pdeode.closed_loop(scenario("natarajan_ex51"), overrides={"simulation.loop": "open"})
+    system = loop.to_statespace()
+    assert system.outputs == ["y1", "u1"] and system.C.shape == (2, loop.A.shape[0])
+    omega = np.array([[0.3, 2.0], [0.5, 3.0]])
+    response = loop.frequency_response(omega)
+    assert response.shape == (2, 2, 2, 1)
+    for index in np.ndindex(omega.shape):
+        root = np.sqrt(1j * omega[index])
+        exact = 1.0 / (root * np.sinh(root)) / (1.0 - omega[index] ** 2)
+        assert abs(response[index][0, 0] - exact) < 1e-4 * abs(exact), omega[index]
+        assert response[index][1, 0] == 1.0
+    with pytest.raises(pdeode.InputError, match="eigenvalue"):
+        loop.frequency_response(1.0)  # i is an eigenvalue of the oscillator
+    # The .mat file holds the same matrices (sparse), for MATLAB's ss(A, B, C, D).
+    import scipy.io
+    loop.savemat(tmp_path / "loop.mat")
+    stored = scipy.io.loadmat(tmp_path / "loop.mat")
+    assert (stored["A"] != loop.A).nnz == 0 and (stored["C"] != system.C).nnz == 0
+    np.testing.assert_array_equal(stored["x0"].ravel(), loop.x0)
+
+
+def test_sparse_eigenvalues_are_the_dense_ones_nearest_the_shift(scenario):
+    # The cascade alone: simple eigenvalues (+-i, the rod's -(k pi)^2), so both methods give them to
+    # near machine precision. (The closed loop places the controller's and the observer's poles at
+    # the same points: double eigenvalues, which any two methods give only to about sqrt(eps).)
+    loop = pdeode.closed_loop(scenario("natarajan_ex51"), overrides=dict(SMALL, **{"simulation.loop": "open"}))
+    dense = loop.eigenvalues()
+    assert np.all(np.diff(dense.real) <= 0)  # by decreasing real part
+    for near in (0.1, -20.0):
+        nearest = dense[np.argsort(np.abs(dense - near))[:6]]
+        sparse = loop.eigenvalues(6, near=near)
+        assert len(sparse) == 6 and np.all(np.diff(sparse.real) <= 0)
+        for value in nearest:
+            assert np.min(np.abs(sparse - value)) < 1e-8 * max(1.0, abs(value)), (near, value)
+    with pytest.raises(pdeode.InputError, match="k = 0"):
+        loop.eigenvalues(0)

@@ -9,7 +9,8 @@ wave's two profiles, an open loop, thinned profiles, no profiles):
   - xr.open_dataset(f, group="trajectory") has the coordinate t (1-D, the output times) and an
     integer index coordinate on axis 1 of every dataset, and its values are h5py's;
   - group="trajectory/z" has coordinates t (= t[::every]) and x (= /grid/x);
-  - every trajectory dataset has `units` and `long_name`; every string attribute of the file is a
+  - every trajectory dataset has a `long_name` and no `units` (a signal's unit is the model's),
+    t has units "s" and x the plugin's length unit "m"; every string attribute of the file is a
     variable-length string (h5py gives str, not bytes; the dimension-scale markers
     CLASS and NAME are fixed-length by that standard); the root says layout_version 2;
   - tools/plot.py draws them.
@@ -81,15 +82,18 @@ def check_file(name, path, expect_variables, expect_profiles, every=1):
         check(index in trajectory.coords and np.array_equal(trajectory[index].values, np.arange(variable.shape[1])),
               f"{name}: {key}'s axis 1 has no index coordinate 0..{variable.shape[1] - 1}")
         check(np.array_equal(variable.values, raw_values[key]), f"{name}: {key} differs from h5py's")
-        check(variable.attrs.get("units") == "1" and variable.attrs.get("long_name"),
+        check("units" not in variable.attrs and variable.attrs.get("long_name"),
               f"{name}: {key} attributes {dict(variable.attrs)}")
-    check(trajectory["t"].attrs.get("long_name") == "time", f"{name}: t attributes {dict(trajectory['t'].attrs)}")
+    check(trajectory["t"].attrs.get("long_name") == "time" and trajectory["t"].attrs.get("units") == "s",
+          f"{name}: t attributes {dict(trajectory['t'].attrs)}")
 
     if expect_profiles:
         profiles = xr.open_dataset(path, engine="h5netcdf", group="trajectory/z")
         check(set(profiles.coords) == {"t", "x"}, f"{name}: profile coordinates {sorted(profiles.coords)}")
         check(np.array_equal(profiles["t"].values, t_raw[::every]), f"{name}: z/t is not t[::{every}]")
         check(np.array_equal(profiles["x"].values, grid_x), f"{name}: z/x is not /grid/x")
+        check(profiles["x"].attrs.get("units") == "m" and profiles["t"].attrs.get("units") == "s",
+              f"{name}: z/x, z/t units {profiles['x'].attrs.get('units')}, {profiles['t'].attrs.get('units')}")
         for key in expect_profiles:
             check(profiles[key].dims == ("t", "x"), f"{name}: {key} has dims {profiles[key].dims}")
             check(np.array_equal(profiles[key].values, raw_profiles[key]), f"{name}: profile {key} differs")

@@ -1,4 +1,4 @@
-// `pdeode batch SCENARIO [-j N] [-o DIR] [--set key.path=value ...] [--force]`: every run of the
+// `pdeode batch SCENARIO [-j N] [-o DIR] [--set key.path=value ...] [--force] [--json]`: every run of the
 // scenario's sweep, N at a time on this machine or spread over the ranks of `mpirun -n P`; each
 // run writes DIR/<run id>.h5; failures are recorded and the batch goes on; a second invocation
 // keeps the complete runs and redoes the rest; DIR/summary.csv and DIR/index.h5 at the end.
@@ -24,6 +24,7 @@
 #include "batch_mpi.h"
 #include "batch_progress.h"
 #include "commands.h"
+#include "json_summary.h"
 #include "pdeode/batch/batch_plan.h"
 #include "pdeode/batch/summary.h"
 #include "pdeode/core/error.h"
@@ -39,6 +40,7 @@ struct BatchCommandOptions {
   std::vector<std::string> overrides;
   bool force{false};
   bool strict{false};
+  bool json{false};  ///< the final summary as one JSON object on stdout (docs/json-output.md)
 };
 
 std::filesystem::path DefaultDirectory(const std::string& scenario) {
@@ -144,8 +146,9 @@ void RemoveEarlierSummary(const batch::BatchPlan& plan) {
   std::filesystem::remove(plan.directory / "index.h5", ignored);
 }
 
-/// Writes the summary from the run files and prints the result; the exit code of the batch.
-int Finish(const batch::BatchPlan& plan, const BatchProgress& progress) {
+/// Writes the summary from the run files and prints the result (as JSON with `json`); the exit
+/// code of the batch.
+int Finish(const batch::BatchPlan& plan, const BatchProgress& progress, bool json) {
   const batch::SummaryTable table = batch::CollectSummary(plan);
   const auto csv = plan.directory / "summary.csv";
   const auto index = plan.directory / "index.h5";
@@ -153,6 +156,11 @@ int Finish(const batch::BatchPlan& plan, const BatchProgress& progress) {
   batch::WriteSummaryIndex(table, plan.scenario_file.string(), index);
   const std::size_t complete = table.CountWithStatus("complete");
   const std::size_t kept = plan.runs.size() - plan.CountToRun();
+  if (json) {
+    const BatchInvocation invocation{progress.done(), progress.failed(), kept, progress.elapsed()};
+    std::fputs(BatchJson(table, plan.scenario_file.string(), plan.directory, csv, index, invocation).c_str(), stdout);
+    return complete == table.rows.size() ? 0 : 1;
+  }
   std::printf("batch      %s\n", plan.scenario_file.c_str());
   std::printf("runs       %zu: %zu complete, %zu failed, %zu other\n", table.rows.size(), complete,
               table.CountWithStatus("failed"),
@@ -213,7 +221,7 @@ int RunUnderMpi(const BatchCommandOptions& options, HostContext& context) {
     std::fprintf(stderr, "pdeode: error: %s (aborting the MPI job)\n", error.what());
     world.Abort();
   }
-  return Finish(plan, progress);
+  return Finish(plan, progress, options.json);
 }
 
 }  // namespace
@@ -239,6 +247,9 @@ CommandAction AddBatchCommand(CLI::App& app, HostContext& context) {
   command->add_flag("--strict", options->strict,
                     "fail a run whose closed loop misses the eigenvalues its design promised (and "
                     "redo kept runs that did); without it the summary's verification column says so");
+  command->add_flag("--json", options->json,
+                    "print the final summary (counts, folder, one row per run with its status and metrics) as "
+                    "one JSON object (docs/json-output.md)");
   return [&context, options]() {
     if (MpiWorld::Launched()) return RunUnderMpi(*options, context);
     const batch::BatchPlan plan = Plan(*options, context);
@@ -247,7 +258,7 @@ CommandAction AddBatchCommand(CLI::App& app, HostContext& context) {
     RemoveEarlierSummary(plan);
     BatchProgress progress(plan.CountToRun());
     RunLocally(plan, options->jobs, context.Registry(), progress);
-    return Finish(plan, progress);
+    return Finish(plan, progress, options->json);
   };
 }
 

@@ -1,5 +1,6 @@
-// `pdeode report DIR [--x key.path --y metric] [-o plot.png]`: the summary of a batch as an
-// aligned table, and a metric drawn against a swept key (tools/plot_report.py, matplotlib).
+// `pdeode report DIR [--x key.path --y metric] [-o plot.png] [--json]`: the summary of a batch as
+// an aligned table (or one JSON object), and a metric drawn against a swept key
+// (tools/plot_report.py, matplotlib).
 
 #include <fmt/format.h>
 
@@ -8,6 +9,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "json_summary.h"
 #include "pdeode/batch/summary.h"
 #include "pdeode/core/error.h"
 #include "plot_script.h"
@@ -72,6 +74,7 @@ CommandAction AddReportCommand(CLI::App& app, HostContext& /*context*/) {
     std::string directory;
     std::string x, y;
     std::string output;
+    bool json{false};
   };
   auto options = std::make_shared<Options>();
   auto* command = app.add_subcommand(
@@ -86,12 +89,23 @@ CommandAction AddReportCommand(CLI::App& app, HostContext& /*context*/) {
   x->needs(y);
   y->needs(x);
   command->add_option("-o,--output", options->output, "PNG to write (default DIR/<metric>_vs_<key>.png)");
+  command->add_flag("--json", options->json,
+                    "print the table's rows (swept values, status, metrics) as one JSON object instead of "
+                    "the table (docs/json-output.md)");
   return [options]() {
     std::filesystem::path csv = options->directory;
     if (std::filesystem::is_directory(csv)) csv /= "summary.csv";
     const batch::SummaryTable table = batch::ReadSummaryCsv(csv);
+    // With --json, stdout holds the JSON object alone; the plot script's messages go to stderr.
+    const auto print = [&]() {
+      if (options->json) {
+        std::fputs(ReportJson(table, csv).c_str(), stdout);
+      } else {
+        PrintTable(table);
+      }
+    };
     if (options->x.empty()) {
-      PrintTable(table);
+      print();
       return 0;
     }
     // The plot's keys are checked before anything is printed: a typo is one line, not a table and then an error.
@@ -117,10 +131,10 @@ CommandAction AddReportCommand(CLI::App& app, HostContext& /*context*/) {
         throw InputError(fmt::format("-o {}: cannot create the folder '{}' ({})", output, folder.string(), error.message()));
       }
     }
-    PrintTable(table);
+    print();
     // A missing matplotlib is a warning with the command to run: the table was printed.
     RunPlotScript(PlotScriptPath("PDEODE_PLOT_REPORT_SCRIPT", "plot_report.py"),
-                  {csv.string(), "--x", options->x, "--y", options->y, "-o", output});
+                  {csv.string(), "--x", options->x, "--y", options->y, "-o", output}, options->json);
     return 0;
   };
 }

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -106,10 +107,92 @@ Json MetricsJson(const simulation::RunMetrics& m) {
 
 std::string NameOf(const Scenario& scenario) { return scenario.name.empty() ? scenario.source_name : scenario.name; }
 
+/// A swept value as data: a number when its whole column is numbers (as in DIR/index.h5), else
+/// its canonical YAML text.
+Json SweptValue(const std::string& text, batch::ColumnType type) {
+  switch (type) {
+    case batch::ColumnType::kInteger:
+      return batch::SweptInteger(text);
+    case batch::ColumnType::kReal:
+      return Number(batch::SweptReal(text));
+    case batch::ColumnType::kText:
+      break;
+  }
+  return text;
+}
+
+/// The table's rows: run_id, file (beside the summary), values {key: value}, status, message,
+/// verification (null when there is none), metrics {name: number or null}.
+Json SummaryRowsJson(const batch::SummaryTable& table, const std::filesystem::path& directory) {
+  std::vector<batch::ColumnType> types;
+  for (std::size_t k = 0; k < table.key_paths.size(); ++k) {
+    types.push_back(batch::SweptColumnType(batch::SweptColumn(table, k)));
+  }
+  Json rows = Json::array();
+  for (const auto& row : table.rows) {
+    Json values = Json::object();
+    for (std::size_t k = 0; k < table.key_paths.size(); ++k) {
+      values[table.key_paths[k]] = SweptValue(row.values.at(k), types[k]);
+    }
+    Json metrics = Json::object();
+    for (std::size_t m = 0; m < table.metric_names.size(); ++m) {
+      const auto& value = row.metrics.at(m);
+      metrics[table.metric_names[m]] = value ? Number(*value) : Json(nullptr);
+    }
+    rows.push_back({{"run_id", row.id},
+                    {"file", (directory / (row.id + ".h5")).string()},
+                    {"values", std::move(values)},
+                    {"status", row.status},
+                    {"message", row.message},
+                    {"verification", row.verification.empty() ? Json(nullptr) : Json(row.verification)},
+                    {"metrics", std::move(metrics)}});
+  }
+  return rows;
+}
+
 /// One line; a plugin's or the user's text that is not UTF-8 gets U+FFFD instead of an exception.
 std::string Dump(const Json& object) { return object.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n"; }
 
 }  // namespace
+
+std::string BatchJson(const batch::SummaryTable& table, const std::string& scenario_file,
+                      const std::filesystem::path& directory, const std::filesystem::path& csv,
+                      const std::filesystem::path& index, const BatchInvocation& invocation) {
+  const std::size_t complete = table.CountWithStatus("complete");
+  const std::size_t failed = table.CountWithStatus("failed");
+  const auto missed = static_cast<std::size_t>(std::count_if(
+      table.rows.begin(), table.rows.end(), [](const auto& row) { return row.verification == "missed"; }));
+  Json object = {{"scenario_file", scenario_file},
+                 {"directory", directory.string()},
+                 {"sweep_mode", table.sweep_mode},
+                 {"summary_csv", csv.string()},
+                 {"index", index.string()},
+                 {"runs", table.rows.size()},
+                 {"complete", complete},
+                 {"failed", failed},
+                 {"other", table.rows.size() - complete - failed},
+                 {"verification_missed", missed}};
+  object["this_time"] = {{"done", invocation.done},
+                         {"failed", invocation.failed},
+                         {"skipped", invocation.skipped},
+                         {"seconds", Number(invocation.seconds)}};
+  object["swept_keys"] = table.key_paths;
+  object["metric_names"] = table.metric_names;
+  object["rows"] = SummaryRowsJson(table, directory);
+  return Dump(object);
+}
+
+std::string ReportJson(const batch::SummaryTable& table, const std::filesystem::path& csv) {
+  Json object = {{"summary_csv", csv.string()},
+                 {"runs", table.rows.size()},
+                 {"complete", table.CountWithStatus("complete")},
+                 {"failed", table.CountWithStatus("failed")},
+                 {"other", table.rows.size() - table.CountWithStatus("complete") - table.CountWithStatus("failed")}};
+  object["swept_keys"] = table.key_paths;
+  object["metric_names"] = table.metric_names;
+  object["rows"] = SummaryRowsJson(table, csv.parent_path());
+  return Dump(object);
+}
 
 std::string DesignJson(const Scenario& scenario, const synthesis::DesignResult& design,
                        const analysis::Verification* verification) {

@@ -7,4 +7,5 @@ target_sources(pdeode_framework PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/run_id.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/summary.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/summary_csv.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/swept_values.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sweep.cpp)

@@ -17,6 +17,7 @@ std::size_t SummaryTable::CountWithStatus(const std::string& status) const {
 SummaryTable CollectSummary(const BatchPlan& plan) {
   SummaryTable table;
   table.key_paths = plan.sweep.key_paths;
+  table.sweep_mode = plan.sweep.mode == SweepMode::kGrid ? "grid" : "zip";
   std::vector<RunRecord> records;
   std::set<std::string> names;
   for (const auto& run : plan.runs) {

@@ -10,6 +10,7 @@
 
 #include "pdeode/core/error.h"
 #include "pdeode/core/expression.h"
+#include "pdeode/core/spelling.h"
 
 namespace pdeode {
 
@@ -286,9 +287,13 @@ ParameterSet ValidateParameters(const ParameterSchema& schema,
   for (const auto& [name, value] : raw) {
     if (schema.Find(name) == nullptr) {
       std::string known;
-      for (const auto& spec : schema.specs()) known += (known.empty() ? "" : ", ") + spec.name;
-      throw InputError(fmt::format("{}: unknown parameter; accepted: {}",
-                                   Where(plugin, key_path, name, value), known));
+      std::vector<std::string> names;
+      for (const auto& spec : schema.specs()) {
+        known += (known.empty() ? "" : ", ") + spec.name;
+        names.push_back(spec.name);
+      }
+      throw InputError(fmt::format("{}: unknown parameter{}; accepted: {}",
+                                   Where(plugin, key_path, name, value), DidYouMean(name, names), known));
     }
   }
   ParameterSet result;

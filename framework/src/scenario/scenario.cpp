@@ -242,8 +242,9 @@ DesignSection ReadDesign(const ScenarioNode& node) {
 
 SimulationSection ReadSimulation(const ScenarioNode& node) {
   node.ExpectKeys({"t_end", "dt_output", "rtol", "atol", "max_step", "integrator", "loop", "input",
-                   "disturbance", "initial_profiles"});
+                   "disturbance", "initial_profiles", "time_unit"});
   SimulationSection simulation;
+  if (auto value = node.Optional("time_unit")) simulation.time_unit = value->AsChoice({"s", "ms", "min", "h", "d", "1"});
   if (auto input = node.Optional("input")) simulation.input_at = input->Locate();
   if (auto disturbance = node.Optional("disturbance")) simulation.disturbance_at = disturbance->Locate();
   const auto positive = [&](const char* key, double* target) {

@@ -18,6 +18,7 @@
 
 #include "pdeode/core/error.h"
 #include "pdeode/core/logging.h"
+#include "pdeode/core/spelling.h"
 
 namespace pdeode {
 
@@ -313,7 +314,9 @@ void ScenarioNode::ExpectKeys(std::initializer_list<const char*> allowed) const 
     const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "?";
     const ScenarioNode key_node = Child(entry.first, JoinKey(path_, key));
     if (allowed_set.count(key) == 0) {
-      key_node.Fail(fmt::format("unknown key; expected one of: {}", allowed_text));
+      key_node.Fail(fmt::format("unknown key{}; expected one of: {}",
+                                DidYouMean(key, std::vector<std::string>(allowed.begin(), allowed.end())),
+                                allowed_text));
     }
     if (!seen.insert(key).second) key_node.Fail("duplicate key");
   }

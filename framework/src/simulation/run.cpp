@@ -310,11 +310,12 @@ class TrajectoryRecorder {
  public:
   TrajectoryRecorder(RunFileWriter& file, const ClosedLoop& loop, const DiscreteSystem& simulated,
                      const Signals& signals, bool filtered, double absolute_tolerance,
-                     const StorageSection& storage, const StoredNodes& stored_nodes)
+                     const StorageSection& storage, const StoredNodes& stored_nodes, Eigen::Index disturbance_columns)
       : loop_(loop), signals_(signals), metrics_(absolute_tolerance),
         regulation_metrics_(loop.regulation ? loop.regulation->frequencies : std::vector<double>{},
                             100.0 * absolute_tolerance),
         d_(loop.B_ex.cols()),
+        disturbance_columns_(disturbance_columns),
         profile_every_(storage.profile_every) {
     const bool actuator = loop.role == Role::kActuator;
     const Eigen::Index n = PlantStates(loop);
@@ -353,6 +354,11 @@ class TrajectoryRecorder {
     // PDE states); the law's output v is its input. /trajectory/u and the metrics report the
     // signal the PDE receives, so filtered and unfiltered designs are compared on the same signal.
     if (filtered && actuator) filter_ = file.Trajectory("filter_input", m, "input", "output v of the control law (input of the Remark 3.8 filter)");
+    // simulation.disturbance, d(t) added to the control: the exogenous vector's first m entries.
+    if (disturbance_columns > 0) {
+      disturbance_ = file.Trajectory("disturbance", static_cast<int>(disturbance_columns), "input",
+                                     "disturbance d(t) added to the control u");
+    }
     if (loop.has_observer && actuator && storage.store_controller) {
       controller_ = file.Trajectory("controller", static_cast<int>(loop.controller.size), "controller_state",
                                     "state of the output-feedback controller");
@@ -374,6 +380,7 @@ class TrajectoryRecorder {
     const Eigen::VectorXd u = filter_ ? Eigen::VectorXd(x.segment(z.offset + z.size - inputs, inputs)) : law;
     u_->Append(u.transpose());
     if (filter_) filter_->Append(law.transpose());
+    if (disturbance_) disturbance_->Append(d_.head(disturbance_columns_).transpose());
     y_->Append((loop_.Y * x + loop_.Y_ex * d_).head(Measurements(loop_)).transpose());
     if (row_ % profile_every_ == 0 && profile_t_) {
       profile_t_->Append(Eigen::RowVectorXd::Constant(1, t));
@@ -433,9 +440,10 @@ class TrajectoryRecorder {
   MetricsAccumulator metrics_;
   RegulationMetricsAccumulator regulation_metrics_;
   Eigen::VectorXd d_;
+  Eigen::Index disturbance_columns_;  ///< simulation.disturbance's: the first entries of d
   long long profile_every_;
   long long row_{0};
-  std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, controller_, w_hat_, error_, profile_t_;
+  std::unique_ptr<H5File::RowAppender> t_, w_, u_, y_, filter_, disturbance_, controller_, w_hat_, error_, profile_t_;
   std::unique_ptr<H5File::RowAppender> reference_, regulation_error_, internal_model_, plant_disturbance_,
       pde_disturbance_;
   std::vector<SparseMatrix> profile_maps_;  ///< the stored rows of each profile map
@@ -752,10 +760,29 @@ std::vector<std::string> ProfileNames(const DiscreteSystem& system) {
   return names;
 }
 
-RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const IntegratorOptions& integrator) {
-  return RunHeader{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin,
+/// The unit the plugin's schema gives its parameter `name` ("" without one).
+std::string SchemaUnit(const PluginRegistry& registry, const std::string& plugin, const char* name) {
+  for (const auto& listing : registry.List()) {
+    if (listing.name != plugin || listing.schema == nullptr) continue;
+    const ParameterSpec* spec = listing.schema->Find(name);
+    return spec != nullptr ? spec->unit : std::string();
+  }
+  return {};
+}
+
+RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const IntegratorOptions& integrator,
+                   const PluginRegistry& registry) {
+  RunHeader header{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin,
                    ToString(integrator.method), FixedStepOf(integrator),
                    scenario.storage.compression == StorageSection::Compression::kDeflate, scenario.name};
+  header.time_unit = scenario.simulation.time_unit;
+  // x is measured in the unit of the domain's length (docs/writing-a-plugin.md): `length` on an
+  // interval, `length_x` and `length_y` on a plate.
+  const std::string& plugin = scenario.pde.plugin;
+  header.x_unit = SchemaUnit(registry, plugin, "length");
+  if (header.x_unit.empty()) header.x_unit = SchemaUnit(registry, plugin, "length_x");
+  header.y_unit = SchemaUnit(registry, plugin, "length_y");
+  return header;
 }
 
 }  // namespace
@@ -821,7 +848,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   }
   std::optional<XdmfMesh> xdmf_mesh;
   {
-  RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, integrator));
+  RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, integrator, registry));
   try {
     if (prepared.design) file.WriteDesign(*prepared.design);
     if (prepared.verification) file.WriteVerification(*prepared.verification);
@@ -830,8 +857,10 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     file.WriteGrid(with_index ? stored_nodes : StoredProfileNodes(simulated, StorageSection::kAllNodes),
                    simulated.node_count(), with_index);
     file.Flush();
+    const bool disturbed = scenario.pde.role == Role::kActuator && !scenario.simulation.disturbance.empty();
     TrajectoryRecorder recorder(file, loop, simulated, signals, prepared.pde->filtered(), scenario.simulation.atol,
-                                scenario.storage, stored_nodes);
+                                scenario.storage, stored_nodes,
+                                disturbed ? (loop.regulation ? loop.regulation->input_disturbances : loop.B_ex.cols()) : 0);
     const auto simulation_start = Clock::now();
     result.stats = Integrate(scenario, loop, signals, integrator, recorder, file, options);
     result.simulation_seconds = Seconds(simulation_start);

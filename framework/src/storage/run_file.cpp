@@ -178,7 +178,10 @@ void PrepareOutputPath(const std::filesystem::path& output, bool force) {
 }
 
 RunFileWriter::RunFileWriter(const std::filesystem::path& file, bool overwrite, const RunHeader& header)
-    : file_(file, overwrite ? H5File::Mode::kTruncate : H5File::Mode::kCreateNew) {
+    : file_(file, overwrite ? H5File::Mode::kTruncate : H5File::Mode::kCreateNew),
+      time_unit_(header.time_unit),
+      x_unit_(header.x_unit),
+      y_unit_(header.y_unit) {
   const std::string overrides = JoinLines(header.overrides);
   file_.SetAttribute(run_layout::kRoot, run_layout::kStatus, std::string("running"));
   file_.SetRowCompression(header.compress);
@@ -217,11 +220,10 @@ void RunFileWriter::WriteGrid(const StoredNodes& nodes, std::int64_t plugin_node
 }
 
 namespace {
-/// pdeode's models are nondimensional: every quantity has the CF unit "1".
-constexpr const char* kUnits = "1";
-
-void Describe(H5File& file, const std::string& path, const std::string& long_name) {
-  file.SetAttribute(path, "units", std::string(kUnits));
+/// CF attributes: `long_name` always; `units` where pdeode knows it (the axes). The signals' units
+/// (w, u, y, z) are the user's model's, which pdeode is not told: they get none rather than a guess.
+void Describe(H5File& file, const std::string& path, const std::string& long_name, const std::string& units = {}) {
+  if (!units.empty()) file.SetAttribute(path, "units", units);
   file.SetAttribute(path, "long_name", long_name);
 }
 }  // namespace
@@ -230,7 +232,7 @@ std::unique_ptr<H5File::RowAppender> RunFileWriter::TimeAxis() {
   const std::string path = run_layout::Trajectory("t");
   auto stream = std::make_unique<H5File::RowAppender>(file_, path, 1, 0, /*one_dimensional=*/true);
   file_.MakeDimensionScale(path, "t");
-  Describe(file_, path, "time");
+  Describe(file_, path, "time", time_unit_);
   return stream;
 }
 
@@ -256,7 +258,8 @@ std::unique_ptr<H5File::RowAppender> RunFileWriter::ProfileAxes(const StoredNode
   const std::string t = run_layout::Trajectory("z/t");
   auto stream = std::make_unique<H5File::RowAppender>(file_, t, 1, 0, /*one_dimensional=*/true);
   file_.MakeDimensionScale(t, "t");
-  Describe(file_, t, every == 1 ? "time" : fmt::format("time of output rows 0, k, 2k, ... (k = {})", every));
+  Describe(file_, t, every == 1 ? "time" : fmt::format("time of output rows 0, k, 2k, ... (k = {})", every),
+           time_unit_);
   const char* names[2] = {"x", "y"};
   const char* meanings[2] = {"position along the PDE domain", "second coordinate of the plate"};
   if (nodes.axes.size() == 2) meanings[0] = "first coordinate of the plate";
@@ -264,7 +267,7 @@ std::unique_ptr<H5File::RowAppender> RunFileWriter::ProfileAxes(const StoredNode
     const std::string axis = run_layout::Trajectory(std::string("z/") + names[i]);
     file_.WriteVector(axis, nodes.axes[i]);
     file_.MakeDimensionScale(axis, names[i]);
-    Describe(file_, axis, meanings[i]);
+    Describe(file_, axis, meanings[i], i == 0 ? x_unit_ : y_unit_);
   }
   return stream;
 }
@@ -282,7 +285,7 @@ std::unique_ptr<H5File::RowAppender> RunFileWriter::Profile(const std::string& n
   if (plate) file_.AttachDimensionScale(path, run_layout::Trajectory("z/y"), 1);
   file_.AttachDimensionScale(path, run_layout::Trajectory("z/x"), plate ? 2 : 1);
   file_.SetAttribute(path, "every", every);
-Describe(file_, path, "PDE profile " + name + (plate ? "(x, y, t)" : "(x, t)"));
+  Describe(file_, path, "PDE profile " + name + (plate ? "(x, y, t)" : "(x, t)"));
   return stream;
 }
 

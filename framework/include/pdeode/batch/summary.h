@@ -18,6 +18,7 @@ struct BatchPlan;
 
 struct SummaryTable {
   std::vector<std::string> key_paths;     ///< the swept keys, in the sweep's order
+  std::string sweep_mode;                 ///< grid or zip (empty when read back from a CSV)
   std::vector<std::string> metric_names;  ///< every metric found in any run file, sorted
   struct Row {
     std::string id;
@@ -31,6 +32,20 @@ struct SummaryTable {
 
   std::size_t CountWithStatus(const std::string& status) const;
 };
+
+/// How a swept key's column is stored as data (DIR/index.h5, `--json`): int64 when every value
+/// is an integer literal, float64 when every value is a number, the canonical YAML text otherwise.
+enum class ColumnType { kInteger, kReal, kText };
+
+/// The type of a column of canonical YAML values (framework/src/batch/swept_values.cpp).
+ColumnType SweptColumnType(const std::vector<std::string>& values);
+
+/// The values of the column of `key` (its index in key_paths).
+std::vector<std::string> SweptColumn(const SummaryTable& table, std::size_t key);
+
+/// A value of a kInteger or kReal column as a number; only for values SweptColumnType accepted.
+long long SweptInteger(const std::string& value);
+double SweptReal(const std::string& value);
 
 /// Reads the record of every run file of the plan.
 SummaryTable CollectSummary(const BatchPlan& plan);
@@ -46,6 +61,11 @@ inline constexpr std::uintmax_t kMaxSummaryBytes = std::uintmax_t{1} << 30;
 /// Reads a summary CSV back (`pdeode report`). @throws InputError "file:line: ..." when it is not
 /// one, or larger than kMaxSummaryBytes or the memory available.
 SummaryTable ReadSummaryCsv(const std::filesystem::path& file);
+
+/// The layout of DIR/index.h5 (its root attribute `layout_version`): 2 puts every column in the
+/// root group on the dimension scale `run`, with numeric swept values as numbers; layout 1 (no
+/// attribute) had text values under /values and the metrics under /metrics, without dimensions.
+inline constexpr long long kSummaryIndexLayout = 2;
 
 /// The same table as HDF5 (docs/hdf5-layout.md, "Batch index"); written by
 /// framework/src/storage/batch_index.cpp, with the rest of pdeode's HDF5.

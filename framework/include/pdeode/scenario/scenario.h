@@ -121,6 +121,9 @@ struct SimulationSection {
   std::vector<std::string> input;        ///< sensor: plant input u(t), one expression per column of F
   std::vector<std::string> disturbance;  ///< actuator: added to the control u(t)
   std::map<std::string, std::string> initial_profiles;  ///< profile name → expression in x
+  /// `time_unit`: the unit of t in the run file (CF `units` of /trajectory/t): s, ms, min, h, d,
+  /// or 1 for a nondimensional time. It names what t_end and dt_output count; nothing is scaled.
+  std::string time_unit{"s"};
   InputLocation input_at, disturbance_at;  ///< `simulation.input`, `simulation.disturbance`
   InputLocation integrator_at;             ///< `simulation.integrator` (or the section when absent)
   InputLocation max_step_at;               ///< `simulation.max_step` (or the section when absent)

@@ -64,6 +64,10 @@ struct RunHeader {
   double integrator_step{0.0};  ///< rk4: its fixed step (0: adaptive)
   bool compress{true};          ///< the trajectory's filter (storage.compression)
   std::string scenario_name;    ///< the scenario's `name` (titles of figures and tables)
+  /// CF `units` of the axes (docs/hdf5-layout.md): t in `simulation.time_unit`; x (and a plate's
+  /// y) in the plugin's length unit, empty when it declares none (then no `units` is written).
+  std::string time_unit{"s"};
+  std::string x_unit, y_unit;
 };
 
 /// The scalars of `/metrics` and their attributes.
@@ -115,8 +119,8 @@ class RunFileWriter {
   void WriteGrid(const StoredNodes& nodes, std::int64_t plugin_nodes, bool with_index);
   /// The output times `/trajectory/t`: 1-D, the dimension scale `t` of every trajectory.
   std::unique_ptr<H5File::RowAppender> TimeAxis();
-  /// A row stream `/trajectory/<name>` of `columns` values per output time, with `units` and
-  /// `long_name`; axis 0 is `t`, axis 1 the integer coordinate `/trajectory/<index>` (0, 1, ...:
+  /// A row stream `/trajectory/<name>` of `columns` values per output time, with a `long_name`
+  /// (no `units`: a signal's unit is the model's); axis 0 is `t`, axis 1 the integer coordinate `/trajectory/<index>` (0, 1, ...:
   /// created by the first stream that names it). TimeAxis() first.
   std::unique_ptr<H5File::RowAppender> Trajectory(const std::string& name, int columns, const std::string& index,
                                                   const std::string& long_name);
@@ -141,6 +145,7 @@ class RunFileWriter {
 
  private:
   H5File file_;
+  std::string time_unit_, x_unit_, y_unit_;
 };
 
 /// Adds (or replaces) the `/analysis` group of an existing run file.
