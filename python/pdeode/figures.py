@@ -317,7 +317,7 @@ def time_label(run):
 
 
 def with_units(label, units):
-    """'w(t)' with units '1' (nondimensional, pdeode's models) stays 'w(t)'; others get ' [units]'."""
+    """'w(t)' without units or with '1' (nondimensional) stays 'w(t)'; others get ' [units]'."""
     units = text(units or "")
     return label if units in ("", "1") else f"{label} [{units}]"
 
@@ -472,7 +472,8 @@ def _read_open_run(run, path):
             values = profile[:]
             rows = min(t_profile.size, values.shape[0])  # a killed run's datasets may differ by a chunk
             data["profile"] = {"name": names[0], "t": t_profile[:rows], "x": run["grid/x"][:], "values": values[:rows],
-                               "units": profile.attrs.get("units", "")}
+                               "units": profile.attrs.get("units", ""),
+                               "x_units": text(group["x"].attrs.get("units", "")) if "x" in group else ""}
             if values.ndim == 3:  # a plate: (t, y, x) on the dimension scales z/y and z/x
                 axis_x = group["x"] if "x" in group else run["grid/x"]
                 axis_y = group["y"] if "y" in group else run["grid/y"]
@@ -530,7 +531,7 @@ def run_from_dataset(dataset):
         profile = dataset[names[0]]
         data["profile"] = {"name": names[0], "t": np.asarray(dataset[profile.dims[0]].values),
                            "x": np.asarray(dataset["x"].values), "values": np.asarray(profile.values),
-                           "units": profile.attrs.get("units", "")}
+                           "units": profile.attrs.get("units", ""), "x_units": units("x")}
         if profile.ndim == 3:
             axis_y = dataset[profile.dims[1]]
             data["profile"].update({"plate": True, "y": np.asarray(axis_y.values),
@@ -1044,7 +1045,7 @@ def animate(run, path, fps, options=PaperOptions()):
             (curve,) = axes.plot(profile["x"], values[0], color="C0")
             axes.set_xlim(profile["x"][0], profile["x"][-1])
             axes.set_ylim(-1.05 * halfrange, 1.05 * halfrange)  # fixed, centred on 0
-            axes.set_xlabel("position $x$")
+            axes.set_xlabel(with_units("position $x$", profile.get("x_units", "")))
             axes.set_ylabel(profile_label(profile))
 
             def update(frame):
