@@ -1,5 +1,6 @@
 // What `pdeode run` leaves behind when things go wrong, and that it is reproducible:
-//  - a run killed with SIGKILL leaves a readable prefix whose status is not `complete`;
+//  - a run killed with SIGKILL leaves a readable prefix whose status is not `complete` (or, when
+//    the kill lands inside an HDF5 flush, a file the reader refuses with an IoError);
 //  - two runs of one scenario write bitwise identical trajectories (BDF+KLU and RK4);
 //  - RK4 on a non-normal transport line stays bounded (the stability probe of its step);
 //  - storage.compression none and deflate store the same numbers;
@@ -12,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <thread>
 
 #include "sim_test_util.h"
@@ -21,32 +23,72 @@ namespace {
 
 using namespace std::chrono_literals;
 
-TEST(KilledRun, LeavesAReadablePrefixNotMarkedComplete) {
-  const ScratchDir scratch;
-  const auto file = scratch / "killed.h5";
+/// One run of Example 5.2 killed with SIGKILL ~2.5 s into its integration: the file it left, and
+/// whether it reads (docs/promises.md: a prefix of whole rows, unless the kill landed inside one of
+/// HDF5's flushes, a few milliseconds of each half second, when HDF5 may refuse the metadata).
+struct KilledFile {
+  fs::path file;
+  std::optional<RunFile> run;   ///< empty: refused, with the reader's message in `refused`
+  std::string refused;
+};
+
+KilledFile KillARun(const ScratchDir& scratch, int attempt) {
+  KilledFile killed{scratch / ("killed" + std::to_string(attempt) + ".h5"), std::nullopt, ""};
   // Example 5.2 on a horizon it cannot finish in the test (~2000 / 0.02 = 1e5 output rows).
-  const pid_t pid = SpawnCli({"run", Ex52(), "-o", file.string(), "--set", "simulation.t_end=2000"},
+  const pid_t pid = SpawnCli({"run", Ex52(), "-o", killed.file.string(), "--set", "simulation.t_end=2000"},
                              scratch / "stdout", scratch / "stderr");
-  ASSERT_GT(pid, 0);
+  EXPECT_GT(pid, 0);
   // The file is created only after the design; then give the integration ~2.5 s (the run
   // flushes twice a second, so that is several flushes even on a loaded or sanitized build).
   const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (!fs::exists(file) && std::chrono::steady_clock::now() < deadline) {
+  while (!fs::exists(killed.file) && std::chrono::steady_clock::now() < deadline) {
     int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) FAIL() << "the run ended early:\n" << ReadText(scratch / "stderr");
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      ADD_FAILURE() << "the run ended early:\n" << ReadText(scratch / "stderr");
+      return killed;
+    }
     std::this_thread::sleep_for(20ms);
   }
-  ASSERT_TRUE(fs::exists(file)) << "no output file after 60 s";
+  EXPECT_TRUE(fs::exists(killed.file)) << "no output file after 60 s";
   std::this_thread::sleep_for(2500ms);
   int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the run ended before it was killed";
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the run ended before it was killed";
+  EXPECT_EQ(kill(pid, SIGKILL), 0);
+  EXPECT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  try {
+    killed.run = ReadRun(killed.file);
+  } catch (const std::exception& error) {  // pdeode's IoError, or the test's own attribute reader
+    killed.refused = error.what();
+  }
+  return killed;
+}
 
-  // HDF5 (1.10) must still open what a killed writer left behind.
-  RunFile run;
-  ASSERT_NO_THROW(run = ReadRun(file)) << "the killed run's file cannot be read back";
+TEST(KilledRun, LeavesAReadablePrefixNotMarkedComplete) {
+  const ScratchDir scratch;
+  // A kill inside a flush is rare (0 of 490 measured kills; it has been seen once in CI): each
+  // attempt's file must read or be refused cleanly (an error naming it, never a crash or a `complete`),
+  // and within three attempts one must read, so the test fails when killed files stop reading.
+  std::optional<KilledFile> killed;
+  for (int attempt = 0; attempt < 3 && !killed; ++attempt) {
+    KilledFile next = KillARun(scratch, attempt);
+    if (::testing::Test::HasFailure()) return;
+    if (next.run) {
+      killed = std::move(next);
+    } else {
+      std::printf("attempt %d: the kill landed inside a flush; HDF5 refuses the file: %s\n", attempt,
+                  next.refused.c_str());
+      EXPECT_NE(next.refused.find(next.file.string()), std::string::npos) << next.refused;
+      try {
+        EXPECT_NE(ReadStringAttribute(next.file, "/", "status"), "complete");
+      } catch (const std::exception&) {
+        // the status is part of what the interrupted flush left unreadable
+      }
+    }
+  }
+  ASSERT_TRUE(killed) << "three killed runs in a row left files that cannot be read back";
+  const RunFile& run = *killed->run;
+  const fs::path& file = killed->file;
   std::printf("killed run: status '%s', %ld rows, t from %g to %g, file %ju bytes\n", run.status.c_str(),
               static_cast<long>(run.t.size()), run.t.size() ? run.t(0) : -1.0,
               run.t.size() ? run.t(run.t.size() - 1) : -1.0, static_cast<std::uintmax_t>(fs::file_size(file)));
