@@ -111,10 +111,8 @@ void BindDesign(py::module_& module) {
       "_write_design",
       [](const DesignHandle& handle, const std::filesystem::path& path) {
         const FrameworkCall call;
-        const Scenario& scenario = handle.scenario->scenario;
         RunFileWriter file(path, /*overwrite=*/true,
-                           RunHeader{scenario.text, scenario.source_name, handle.scenario->overrides,
-                                     scenario.pde.plugin, "", 0.0, true, scenario.name});
+                           simulation::DesignFileHeader(handle.scenario->scenario, handle.scenario->overrides));
         file.WriteDesign(*handle.prepared->design);
         if (handle.prepared->verification) file.WriteVerification(*handle.prepared->verification);
         file.MarkComplete();

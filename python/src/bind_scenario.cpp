@@ -17,15 +17,6 @@ std::shared_ptr<const LoadedScenario> Loaded(Scenario scenario, std::vector<std:
   return std::make_shared<const LoadedScenario>(LoadedScenario{std::move(scenario), std::move(overrides)});
 }
 
-bool IsIntegerText(const std::string& text) {
-  std::size_t i = text.size() > 1 && (text[0] == '-' || text[0] == '+') ? 1 : 0;
-  if (i == text.size()) return false;
-  for (; i < text.size(); ++i) {
-    if (text[i] < '0' || text[i] > '9') return false;
-  }
-  return true;
-}
-
 /// A YAML value as Python: maps dicts, sequences lists; a plain scalar a bool, int or float when
 /// YAML's core schema reads it so (and the reader accepts it as one), a str otherwise; a quoted
 /// or !!str scalar is a str. Non-finite numbers (.nan, .inf) stay text, as the reader refuses them.
@@ -51,7 +42,7 @@ py::object ToPython(const ScenarioNode& node) {
   if (text == "true" || text == "True" || text == "TRUE") return py::bool_(true);
   if (text == "false" || text == "False" || text == "FALSE") return py::bool_(false);
   try {
-    if (IsIntegerText(text)) return py::int_(node.AsInteger());
+    if (IsYamlIntegerLiteral(text)) return py::int_(node.AsInteger());
     return py::float_(node.AsReal());
   } catch (const InputError&) {
     return py::str(text);  // an expression, a choice, a name

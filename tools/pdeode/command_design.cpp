@@ -60,8 +60,7 @@ CommandAction AddDesignCommand(CLI::App& app, HostContext& context) {
     simulation::ReportVerification(prepared, options->strict, GetLogger("pdeode.design"));
     if (!options->output.empty()) {
       RunFileWriter file(options->output, /*overwrite=*/true,
-                         RunHeader{scenario.text, scenario.source_name, options->overrides, scenario.pde.plugin, "", 0.0,
-                                   true, scenario.name});
+                         simulation::DesignFileHeader(scenario, options->overrides));
       file.WriteDesign(design);
       if (prepared.verification) file.WriteVerification(*prepared.verification);
       file.MarkComplete();

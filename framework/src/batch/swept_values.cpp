@@ -3,40 +3,20 @@
 // as float64 rather than as text to parse. Values are the canonical YAML text of the sweep.
 
 #include <cctype>
-#include <cerrno>
 #include <cstdlib>
 #include <limits>
-#include <regex>
 
 #include "pdeode/batch/summary.h"
+#include "pdeode/scenario/yaml_document.h"
 
 namespace pdeode::batch {
-
-namespace {
-
-bool IsIntegerLiteral(const std::string& value) {
-  static const std::regex integer("[-+]?[0-9]+");
-  if (!std::regex_match(value, integer)) return false;
-  errno = 0;
-  (void)std::strtoll(value.c_str(), nullptr, 10);
-  return errno != ERANGE;  // beyond int64: a real, as the scenario reader would take it
-}
-
-/// A YAML 1.2 float: decimal or exponent notation, or .inf / .nan in the spellings YAML allows.
-bool IsRealLiteral(const std::string& value) {
-  static const std::regex real("[-+]?([0-9]+(\\.[0-9]*)?|\\.[0-9]+)([eE][-+]?[0-9]+)?");
-  static const std::regex special("[-+]?\\.(inf|Inf|INF)|\\.(nan|NaN|NAN)");
-  return std::regex_match(value, real) || std::regex_match(value, special);
-}
-
-}  // namespace
 
 ColumnType SweptColumnType(const std::vector<std::string>& values) {
   if (values.empty()) return ColumnType::kText;
   bool integers = true;
   for (const auto& value : values) {
-    if (!IsRealLiteral(value)) return ColumnType::kText;
-    integers = integers && IsIntegerLiteral(value);
+    if (!IsYamlRealLiteral(value)) return ColumnType::kText;
+    integers = integers && IsYamlIntegerLiteral(value);
   }
   return integers ? ColumnType::kInteger : ColumnType::kReal;
 }

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -516,6 +517,20 @@ std::map<std::string, RawParameter> ScenarioNode::AsRawParameters() const {
     raw[key] = RawParameter{value.AsString(), value.Location(), value.Tag()};
   }
   return raw;
+}
+
+bool IsYamlIntegerLiteral(const std::string& text) {
+  static const std::regex integer("[-+]?[0-9]+");
+  if (!std::regex_match(text, integer)) return false;
+  errno = 0;
+  (void)std::strtoll(text.c_str(), nullptr, 10);
+  return errno != ERANGE;  // beyond int64: a real, as the scenario reader takes it
+}
+
+bool IsYamlRealLiteral(const std::string& text) {
+  static const std::regex real("[-+]?([0-9]+(\\.[0-9]*)?|\\.[0-9]+)([eE][-+]?[0-9]+)?");
+  static const std::regex special("[-+]?\\.(inf|Inf|INF)|\\.(nan|NaN|NAN)");
+  return std::regex_match(text, real) || std::regex_match(text, special);
 }
 
 }  // namespace pdeode

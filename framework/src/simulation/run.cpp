@@ -772,9 +772,10 @@ std::string SchemaUnit(const PluginRegistry& registry, const std::string& plugin
 
 RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const IntegratorOptions& integrator,
                    const PluginRegistry& registry) {
-  RunHeader header{scenario.text, scenario.source_name, options.overrides, scenario.pde.plugin,
-                   ToString(integrator.method), FixedStepOf(integrator),
-                   scenario.storage.compression == StorageSection::Compression::kDeflate, scenario.name};
+  RunHeader header = DesignFileHeader(scenario, options.overrides);
+  header.integrator = ToString(integrator.method);
+  header.integrator_step = FixedStepOf(integrator);
+  header.compress = scenario.storage.compression == StorageSection::Compression::kDeflate;
   header.time_unit = scenario.simulation.time_unit;
   // x is measured in the unit of the domain's length (docs/writing-a-plugin.md): `length` on an
   // interval, `length_x` and `length_y` on a plate.
@@ -786,6 +787,16 @@ RunHeader HeaderOf(const Scenario& scenario, const RunOptions& options, const In
 }
 
 }  // namespace
+
+RunHeader DesignFileHeader(const Scenario& scenario, const std::vector<std::string>& overrides) {
+  RunHeader header;
+  header.scenario_yaml = scenario.text;
+  header.scenario_file = scenario.source_name;
+  header.overrides = overrides;
+  header.plugin = scenario.pde.plugin;
+  header.scenario_name = scenario.name;
+  return header;
+}
 
 RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const RunOptions& options,
                       const std::shared_ptr<spdlog::logger>& logger) {

@@ -113,4 +113,9 @@ class ScenarioNode {
   std::string path_;
 };
 
+/// Whether a plain scalar's text is a YAML 1.2 core-schema integer that fits int64 ("-12").
+bool IsYamlIntegerLiteral(const std::string& text);
+/// Whether it is a YAML 1.2 float: decimal or exponent notation, or .inf / .nan in YAML's spellings.
+bool IsYamlRealLiteral(const std::string& text);
+
 }  // namespace pdeode

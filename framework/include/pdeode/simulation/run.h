@@ -23,6 +23,10 @@ namespace spdlog {
 class logger;
 }
 
+namespace pdeode {
+struct RunHeader;  // storage/run_file.h
+}
+
 namespace pdeode::simulation {
 
 /// The design half of a run: the plugin's model, the PDE as the design sees it, the bound
@@ -56,6 +60,10 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
 /// Logs the verification's verdict and findings (warnings when missed); with `strict` a missed
 /// verdict is a DesignError naming the findings.
 void ReportVerification(const PreparedDesign& prepared, bool strict, const std::shared_ptr<spdlog::logger>& logger);
+
+/// The header of a design-only file (`pdeode design -o`, a pickled Python Design): the scenario
+/// and its `overrides`, no integrator (storage/run_file.h).
+RunHeader DesignFileHeader(const Scenario& scenario, const std::vector<std::string>& overrides);
 
 /// The discretised closed loop of the scenario around `prepared`: the plant's PDE is the one of
 /// `perturb` (parameters, generator scale), the controller's / observer's copy the nominal one.
