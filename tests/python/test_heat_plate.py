@@ -188,7 +188,10 @@ def test_paraview_reads_the_plate_at_every_stored_time(tmp_path, scenario, cli):
         x, y = f["trajectory/z/x"][:], f["trajectory/z/y"][:]
     script = os.path.join(os.path.dirname(__file__), "paraview_read_plate.py")
     report, picture = tmp_path / "paraview.json", tmp_path / "plate.png"
-    done = subprocess.run(["xvfb-run", "-a", "pvbatch", script, str(tmp_path / "plate.xdmf"), str(report), str(picture)],
+    # A 24-bit screen: xvfb-run's default is 8 bits deep, where VTK's OpenGL window can fail to start
+    # (seen as a SIGABRT in vtkXOpenGLRenderWindow::Initialize, before any file is read).
+    done = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "pvbatch", script,
+                           str(tmp_path / "plate.xdmf"), str(report), str(picture)],
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
     nodes = np.stack(np.meshgrid(x, y), axis=-1).reshape(-1, 2)  # node j * n_x + i at (x_i, y_j)
