@@ -2,7 +2,7 @@
 ParaView's XDMF readers, writes what they read at every stored time as JSON, and renders the last
 time to a PNG with the default reader.
 
-    xvfb-run -a pvbatch paraview_read_plate.py RUN.xdmf OUT.json OUT.png
+    xvfb-run -a -s "-screen 0 1280x1024x24" pvbatch paraview_read_plate.py RUN.xdmf OUT.json OUT.png
 """
 import json
 import sys
