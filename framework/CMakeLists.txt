@@ -55,12 +55,16 @@ target_link_libraries(pdeode_framework
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 
-# KLU (SuiteSparse) directly: shifted solves with a low-rank update (src/numerics/shifted_low_rank_solver.cpp),
+# KLU and CHOLMOD (SuiteSparse) directly: shifted solves with a low-rank update
+# (src/numerics/shifted_low_rank_solver.cpp) and by the loop's blocks (src/numerics/block_shifted_solver.cpp),
 # for the shift-invert spectra of the closed loop and BDF's Newton matrices.
 find_path(PDEODE_KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(PDEODE_KLU_LIBRARY klu REQUIRED)
+find_library(PDEODE_CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(PDEODE_SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 target_include_directories(pdeode_framework PRIVATE ${PDEODE_KLU_INCLUDE_DIR})
-target_link_libraries(pdeode_framework PRIVATE ${PDEODE_KLU_LIBRARY})
+target_link_libraries(pdeode_framework PRIVATE ${PDEODE_KLU_LIBRARY} ${PDEODE_CHOLMOD_LIBRARY}
+                      ${PDEODE_SUITESPARSECONFIG_LIBRARY})
 
 add_subdirectory(src/analysis)
 add_subdirectory(src/batch)

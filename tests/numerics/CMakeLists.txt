@@ -1,5 +1,6 @@
 # Unit tests of framework/include/pdeode/numerics (owned with that folder).
 pdeode_add_test(NAME numerics_test SOURCES
+  block_solver_test.cpp
   contour_projection_test.cpp
   dense_eigenvalues_test.cpp
   dense_sylvester_test.cpp

@@ -134,16 +134,18 @@ TEST(Verification, PlateLoopsKeepTheirGainTermsFactoredAndShiftInvertSeesTheAsse
   const auto rorpack = PlateLoop("heat_plate_rorpack", 24, 1);
   std::string how;
   const Eigen::VectorXcd near = analysis::DecisiveEigenvalues(rorpack.A, 18, 0.5, 0, &how);
-  EXPECT_NE(how.find("rank-1 part by Woodbury"), std::string::npos) << how;
+  // The solves by the loop's structure: the plate's 625 nodes one block, the ODE's states coupling.
+  EXPECT_NE(how.find("by the loop's blocks: 1 block of 625 states (Cholesky)"), std::string::npos) << how;
   ExpectAmong(near, analysis::ClosedLoopEigenvalues(rorpack.A.Assembled()), 1e-9);
   // Example 5.1 through the plate at 48 x 24: B K, L C and the feed of u are kept (rank 3). The
   // loop holds the poles of K and of L, −0.5, −1, −1.5, twice, 1e-4 apart: such a pair moves
   // like the square root of a perturbation, so the dense QR of the assembled loop (backward
   // error ε‖A‖, ‖A‖ ≈ 1e4) places them only to about 1e-4. The reference is the same Arnoldi
-  // with KLU on the assembled loop, the Woodbury solves' only difference; 1e-6 ≈ √ε.
+  // with KLU on the assembled loop, which differs only in how the solves are done; 1e-6 ≈ √ε.
   const auto ex51 = PlateLoop("heat_plate_ex51", 48, 3);
   const Eigen::VectorXcd factored = analysis::DecisiveEigenvalues(ex51.A, 18, 0.5, 0, &how);
-  EXPECT_NE(how.find("rank-3 part by Woodbury"), std::string::npos) << how;
+  // The plate and the observer's copy of it: one factorization for both.
+  EXPECT_NE(how.find("by the loop's blocks: 2 blocks of 1225 states (Cholesky)"), std::string::npos) << how;
   const Eigen::VectorXcd assembled = analysis::DecisiveEigenvalues(ex51.A.Assembled(), 18, 0.5, 0, &how);
   EXPECT_EQ(how.find("Woodbury"), std::string::npos) << how;
   ExpectAmong(factored, assembled, 1e-6);

@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include "pdeode/core/error.h"
+#include "pdeode/numerics/block_shifted_solver.h"
 #include "pdeode/numerics/dense_eigenvalues.h"
 #include "pdeode/numerics/shifted_low_rank_solver.h"
 
@@ -34,29 +36,45 @@ Eigen::VectorXcd ClosedLoopEigenvalues(const SparseMatrix& a, Eigen::Index max_s
 
 namespace {
 
-/// y = (A − σI)⁻¹ x for Spectra. KLU orders the loop's few dense rows and columns last (Eigen's
-/// SparseLU, Spectra's own operator, fills in on them: 3 GB at 4·10⁴ states), and a low-rank part
-/// (a plate's gains) never enters the LU at all.
+/// y = (A − σI)⁻¹ x for Spectra. A loop with a low-rank part (a plate's gains) is solved by its
+/// blocks where it has them (numerics/block_shifted_solver.h); otherwise KLU on the whole loop,
+/// which orders its few dense rows and columns last (Eigen's SparseLU, Spectra's own operator,
+/// fills in on them: 3 GB at 4·10⁴ states), the low-rank part by Woodbury.
 class ShiftInvert {
  public:
   using Scalar = double;
-  explicit ShiftInvert(const numerics::SparsePlusLowRank& a) : solver_(a) {}
-  Eigen::Index rows() const { return solver_.rows(); }
-  Eigen::Index cols() const { return solver_.rows(); }
+  explicit ShiftInvert(const numerics::SparsePlusLowRank& a)
+      : blocks_(a.rank() > 0 ? numerics::BlockShiftedSolver::Create(a) : nullptr),
+        whole_(blocks_ ? nullptr : std::make_unique<numerics::ShiftedLowRankSolver>(a)),
+        rows_(a.rows()) {}
+  Eigen::Index rows() const { return rows_; }
+  Eigen::Index cols() const { return rows_; }
   void set_shift(double sigma) {
     try {
-      solver_.Factor(-sigma, 1.0);
+      if (blocks_) {
+        blocks_->Factor(-sigma, 1.0);
+      } else {
+        whole_->Factor(-sigma, 1.0);
+      }
     } catch (const NumericalError& error) {
       throw std::invalid_argument(error.what());
     }
   }
   void perform_op(const double* x_in, double* y_out) const {
     std::copy(x_in, x_in + rows(), y_out);
-    solver_.Solve(y_out, /*refine=*/true);
+    if (blocks_) {
+      blocks_->Solve(y_out, /*refine=*/true);
+    } else {
+      whole_->Solve(y_out, /*refine=*/true);
+    }
   }
+  /// How the solves are done, for the verification's record.
+  std::string Describe() const { return blocks_ ? "by the loop's blocks: " + blocks_->Describe() : ""; }
 
  private:
-  numerics::ShiftedLowRankSolver solver_;
+  std::unique_ptr<numerics::BlockShiftedSolver> blocks_;
+  std::unique_ptr<numerics::ShiftedLowRankSolver> whole_;
+  Eigen::Index rows_;
 };
 
 }  // namespace
@@ -141,7 +159,9 @@ Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen
       if (solver.info() == Spectra::CompInfo::Successful) {
         if (how != nullptr) {
           *how = fmt::format("shift-invert Arnoldi: the {} eigenvalues nearest to {:g} of {}{}", attempt.nev, attempt.shift, n,
-                             a.rank() > 0 ? fmt::format(" (a rank-{} part by Woodbury)", a.rank()) : "");
+                             !op.Describe().empty() ? fmt::format(" ({})", op.Describe())
+                             : a.rank() > 0         ? fmt::format(" (a rank-{} part by Woodbury)", a.rank())
+                                                    : "");
         }
         return solver.eigenvalues();
       }

@@ -1,5 +1,7 @@
 # Numerical building blocks (free functions on Eigen types); see framework/include/pdeode/numerics.
 target_sources(pdeode_framework PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/block_partition.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/block_shifted_solver.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/contour_projection.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/dense_eigenvalues.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/dense_sylvester.cpp

@@ -1,6 +1,7 @@
-/// CVODE: BDF with KLU and the exact constant Jacobian (parabolic loops), or with GMRES and an exact
-/// Woodbury preconditioner when the loop has a low-rank part; or Adams–Moulton with fixed-point
-/// iteration (kept for comparison; RK4 is the default for hyperbolic loops).
+/// CVODE: BDF with KLU and the exact constant Jacobian (parabolic loops); when the loop has a
+/// low-rank part, with a solver of its own that factors the loop's blocks (numerics/
+/// block_shifted_solver.h), or else GMRES with an exact Woodbury preconditioner; or Adams–Moulton
+/// with fixed-point iteration (kept for comparison; RK4 is the default for hyperbolic loops).
 #include <cvode/cvode.h>
 #include <fmt/format.h>
 #include <sunlinsol/sunlinsol_klu.h>
@@ -8,6 +9,9 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <cmath>
+
+#include "pdeode/numerics/block_shifted_solver.h"
 #include "pdeode/numerics/shifted_low_rank_solver.h"
 #include "stepper.h"
 
@@ -48,6 +52,13 @@ class CvodeStepper final : public Stepper {
     if (options.t_end > 0) Check(CVodeSetStopTime(memory, options.t_end), "CVodeSetStopTime");
 
     if (method_ == Method::kBdf && rhs_.a.rank() > 0) {
+      blocks_ = numerics::BlockShiftedSolver::Create(rhs_.a);
+    }
+    if (blocks_) {
+      // I − γ(S + P Q) solved directly at the γ it was last factored at (see EmbeddedSolve).
+      linear_solver_.reset(MakeEmbeddedSolver(context));
+      Check(CVodeSetLinearSolver(memory, linear_solver_.get(), nullptr), "CVodeSetLinearSolver");
+    } else if (method_ == Method::kBdf && rhs_.a.rank() > 0) {
       // I − γ(S + P Q): GMRES on it, preconditioned by its exact inverse at the last setup's γ
       // (KLU on I − γS, Woodbury for P Q); between setups γ drifts and GMRES makes up the rest.
       newton_ = std::make_unique<numerics::ShiftedLowRankSolver>(rhs_.a);
@@ -100,7 +111,9 @@ class CvodeStepper final : public Stepper {
     CVodeGetNumErrTestFails(memory, &stats.error_test_failures);
     CVodeGetNumNonlinSolvIters(memory, &stats.nonlinear_iterations);
     CVodeGetLastStep(memory, &stats.last_step);
-    if (method_ == Method::kBdf) {
+    if (blocks_) {
+      stats.linear_setups = factorizations_;
+    } else if (method_ == Method::kBdf) {
       CVodeGetNumLinSolvSetups(memory, &stats.linear_setups);
       if (newton_) {
         CVodeGetNumLinIters(memory, &stats.linear_iterations);
@@ -114,6 +127,65 @@ class CvodeStepper final : public Stepper {
  private:
   static int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     return LinearRhs::Evaluate(t, y, ydot, &static_cast<CvodeStepper*>(user)->rhs_);
+  }
+
+  /// A SUNDIALS linear solver of the matrix-embedded kind: CVODE hands it the Newton systems
+  /// (I − γA) x = b and γ; it decides itself when to factor.
+  SUNLinearSolver MakeEmbeddedSolver(SUNContext context) {
+    SUNLinearSolver solver = SUNLinSolNewEmpty(context);
+    if (solver == nullptr) throw IntegrationError("SUNLinSolNewEmpty failed");
+    solver->content = this;
+    solver->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_MATRIX_EMBEDDED; };
+    solver->ops->solve = &CvodeStepper::EmbeddedSolve;
+    solver->ops->free = [](SUNLinearSolver s) {
+      s->content = nullptr;
+      SUNLinSolFreeEmpty(s);
+      return 0;
+    };
+    return solver;
+  }
+
+  /// The Newton system at CVODE's current γ, by the factorization at γ_f. The loop is linear
+  /// and A constant, so I − γA changes only with γ; it is refactored by CVODE's own rules for a
+  /// direct solver (below), and in between the solution is scaled by 2/(1 + γ/γ_f), as CVODE
+  /// scales a direct solver's: exact for the slowest and the stiffest modes, and Newton
+  /// converges at the rate |γ − γ_f|/(γ + γ_f) at worst. Without the 20-step rule a γ 45 %
+  /// off was seen to pin the step (Example 5.1's plate at 100 × 100: the inexact Newton
+  /// solutions kept the error estimate just above what a larger step allows, 238,326 steps
+  /// instead of 480).
+  static int EmbeddedSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+    auto* self = static_cast<CvodeStepper*>(solver->content);
+    double gamma = 0.0;
+    if (CVodeGetCurrentGamma(self->cvode_.get(), &gamma) != CV_SUCCESS) return SUNLS_PACKAGE_FAIL_UNREC;
+    // CVODE's own rules for a new setup of a direct solver: γ has moved by more than 30 %, a
+    // Newton iteration has failed to converge since (the failure has cut the step), or 20
+    // steps have passed (which also keeps a stale γ from pinning the step size).
+    long convergence_failures = 0, steps = 0;
+    CVodeGetNumNonlinSolvConvFails(self->cvode_.get(), &convergence_failures);
+    CVodeGetNumSteps(self->cvode_.get(), &steps);
+    const bool stale = self->factored_gamma_ <= 0 ||
+                       std::abs(gamma / self->factored_gamma_ - 1.0) > kRefactorGamma ||
+                       (gamma != self->factored_gamma_ &&
+                        (convergence_failures > self->failures_at_factorization_ ||
+                         steps >= self->steps_at_factorization_ + kRefactorSteps));
+    if (stale) {
+      self->steps_at_factorization_ = steps;
+      self->failures_at_factorization_ = convergence_failures;
+      try {
+        self->blocks_->Factor(1.0, -gamma);
+      } catch (const std::exception& error) {
+        // Recoverable: CVODE retries with a smaller step, so another γ.
+        self->logger_->debug("Newton matrix at gamma {:.3g}: {}", gamma, error.what());
+        self->factored_gamma_ = 0.0;
+        return SUNLS_PACKAGE_FAIL_REC;
+      }
+      if (self->factorizations_++ == 0) self->logger_->debug("BDF's Newton systems: {}", self->blocks_->Describe());
+      self->factored_gamma_ = gamma;
+    }
+    N_VScale(1.0, b, x);
+    self->blocks_->Solve(N_VGetArrayPointer(x));
+    if (gamma != self->factored_gamma_) N_VScale(2.0 / (1.0 + gamma / self->factored_gamma_), x, x);
+    return SUNLS_SUCCESS;
   }
 
   static int PreconditionerSetup(sunrealtype, N_Vector, N_Vector, sunbooleantype, sunbooleantype* current,
@@ -175,7 +247,14 @@ class CvodeStepper final : public Stepper {
   std::unique_ptr<_generic_SUNMatrix, MatrixDeleter> jacobian_;
   std::unique_ptr<_generic_SUNLinearSolver, LinearSolverDeleter> linear_solver_;
   std::unique_ptr<_generic_SUNNonlinearSolver, NonlinearSolverDeleter> nonlinear_solver_;
-  std::unique_ptr<numerics::ShiftedLowRankSolver> newton_;  ///< BDF with a low-rank part
+  std::unique_ptr<numerics::ShiftedLowRankSolver> newton_;  ///< BDF with a low-rank part, no block structure
+  std::unique_ptr<numerics::BlockShiftedSolver> blocks_;    ///< BDF with a low-rank part, by blocks
+  static constexpr double kRefactorGamma = 0.3;
+  double factored_gamma_{0.0};
+  long factorizations_{0};
+  static constexpr long kRefactorSteps = 20;
+  long failures_at_factorization_{0};  ///< CVODE's count of Newton convergence failures then
+  long steps_at_factorization_{0};
   std::unique_ptr<void, CvodeDeleter> cvode_;
 };
 

@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// Solves (α I + β M) x = b for a closed loop M = S + P Q by its structure
+/// (numerics/block_partition.h): the large blocks of S (a PDE's grid, its copy in the controller)
+/// factored one by one, a block that repeats another factored once, and everything else, the
+/// coupling states Σ and the low-rank part, by the Sherman–Morrison–Woodbury identity. With
+/// D = blockdiag(α I + β S_bb over the blocks, I on Σ) and α I + β M = D + U V,
+///     (D + U V)⁻¹ = D⁻¹ − Z (I_R + V Z)⁻¹ V D⁻¹,   Z = D⁻¹ U,
+/// where U V holds Σ's columns (α I + β S)[:, Σ] − I[:, Σ], Σ's rows outside Σ's columns and
+/// β P Q: rank R = 2|Σ| + rank P. The blocks do not touch one another once Σ is set aside, so
+/// this is exact.
+///
+/// A block whose S_bb is symmetric after a diagonal scaling D_b (a lumped-mass diffusion
+/// operator) is factored as the symmetric α D_b + β D_b S_bb by CHOLMOD (Cholesky, nested
+/// dissection ordering), or its negative; otherwise, or when that is not definite, by KLU.
+/// Against one KLU LU of the whole loop (numerics/shifted_low_rank_solver.h) on Example 5.1's
+/// plate loop at 500 × 500 cells this factors one 251,001-state plate instead of a 502,006-state
+/// loop and solves the two copies together (docs/integrators.md has the measurements).
+
+#include <Eigen/Dense>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pdeode/numerics/block_partition.h"
+#include "pdeode/numerics/sparse_plus_low_rank.h"
+
+namespace pdeode::numerics {
+
+class BlockShiftedSolver {
+ public:
+  /// The solver for `m` (which must outlive it), or null when `m` has no such structure.
+  static std::unique_ptr<BlockShiftedSolver> Create(const SparsePlusLowRank& m,
+                                                    const BlockPartitionLimits& limits = {});
+  BlockShiftedSolver(const BlockShiftedSolver&) = delete;
+  BlockShiftedSolver& operator=(const BlockShiftedSolver&) = delete;
+  ~BlockShiftedSolver();
+
+  /// Factors α I + β M (each block's sparsity analysis once, at the first call).
+  /// @throws NumericalError when a block is singular or the capacitance is (rcond < 1e-14).
+  void Factor(double alpha, double beta);
+  /// x ← (α I + β M)⁻¹ x for the last factorization; `refine` adds one step of iterative
+  /// refinement (Woodbury is as accurate as D is conditioned).
+  void Solve(double* x, bool refine = false) const;
+  Eigen::Index rows() const { return m_.rows(); }
+  /// One line: the blocks, which are shared, how each is factored, |Σ| and the rank R.
+  std::string Describe() const;
+
+ private:
+  struct Block;
+  BlockShiftedSolver(const SparsePlusLowRank& m, BlockPartition partition);
+  void ApplyBlockInverse(Eigen::Ref<Eigen::MatrixXd> x) const;  ///< D⁻¹, column by column
+
+  const SparsePlusLowRank& m_;
+  BlockPartition partition_;
+  std::vector<std::unique_ptr<Block>> blocks_;  ///< the distinct block matrices
+  SparseMatrix coupling_columns_;               ///< S[:, Σ], n × |Σ|
+  SparseMatrix coupling_rows_;                  ///< S[Σ, not Σ], |Σ| × n (zero in Σ's columns)
+  SparseMatrix v_;                              ///< V, R × n
+  Eigen::MatrixXd z_;                           ///< Z = D⁻¹ U, n × R
+  Eigen::PartialPivLU<Eigen::MatrixXd> capacitance_;
+  double alpha_{0.0}, beta_{0.0};
+  bool factored_{false};
+};
+
+}  // namespace pdeode::numerics

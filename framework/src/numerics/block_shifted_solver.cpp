@@ -1,0 +1,271 @@
+#include "pdeode/numerics/block_shifted_solver.h"
+
+#include <Eigen/CholmodSupport>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <optional>
+
+#include "pdeode/core/error.h"
+#include "pdeode/numerics/shifted_low_rank_solver.h"
+
+namespace pdeode::numerics {
+
+namespace {
+
+using Index = Eigen::Index;
+using Triplet = Eigen::Triplet<double>;
+
+/// S(I, I) for an ascending index set I, in I's local numbering.
+SparseMatrix Restrict(const SparseMatrix& s, const std::vector<Index>& states) {
+  std::vector<Index> local(static_cast<std::size_t>(s.rows()), -1);
+  for (std::size_t k = 0; k < states.size(); ++k) local[static_cast<std::size_t>(states[k])] = static_cast<Index>(k);
+  std::vector<Triplet> entries;
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    for (SparseMatrix::InnerIterator it(s, states[k]); it; ++it) {
+      const Index i = local[static_cast<std::size_t>(it.row())];
+      if (i >= 0) entries.emplace_back(i, static_cast<Index>(k), it.value());
+    }
+  }
+  SparseMatrix block(static_cast<Index>(states.size()), static_cast<Index>(states.size()));
+  block.setFromTriplets(entries.begin(), entries.end());
+  block.makeCompressed();
+  return block;
+}
+
+bool Identical(const SparseMatrix& a, const SparseMatrix& b) {
+  return a.rows() == b.rows() && a.nonZeros() == b.nonZeros() &&
+         std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.cols() + 1, b.outerIndexPtr()) &&
+         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr()) &&
+         std::equal(a.valuePtr(), a.valuePtr() + a.nonZeros(), b.valuePtr());
+}
+
+}  // namespace
+
+/// One distinct block matrix S_bb and the blocks of the loop that have it.
+struct BlockShiftedSolver::Block {
+  std::vector<std::size_t> members;  ///< indices into partition_.blocks
+  Index size{0};
+  SparsePlusLowRank matrix;          ///< S_bb (for KLU)
+  std::optional<Eigen::VectorXd> scale;  ///< d: diag(d) S_bb symmetric
+  SparseMatrix scaled_lower;         ///< the lower triangle of diag(d) S_bb, every diagonal entry stored
+  Eigen::VectorXd scaled_lower_values;
+  std::vector<Index> diagonal;       ///< where each diagonal entry sits in scaled_lower
+  using Cholesky = Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>;
+  std::unique_ptr<Cholesky> cholesky;
+  bool negated{false};               ///< Cholesky of −(α D + β D S_bb)
+  std::unique_ptr<ShiftedLowRankSolver> lu;  ///< KLU: no symmetrizer, or not definite
+
+  void PrepareSymmetric() {
+    const Eigen::VectorXd& d = *scale;
+    SparseMatrix identity(size, size);
+    identity.setIdentity();
+    SparseMatrix scaled = d.asDiagonal() * matrix.sparse;
+    scaled_lower = SparseMatrix(scaled.triangularView<Eigen::Lower>()) + 0.0 * identity;
+    scaled_lower.makeCompressed();
+    scaled_lower_values = Eigen::Map<const Eigen::VectorXd>(scaled_lower.valuePtr(), scaled_lower.nonZeros());
+    diagonal.assign(static_cast<std::size_t>(size), -1);
+    for (Index j = 0; j < size; ++j) {
+      for (Index k = scaled_lower.outerIndexPtr()[j]; k < scaled_lower.outerIndexPtr()[j + 1]; ++k) {
+        if (scaled_lower.innerIndexPtr()[k] == j) diagonal[static_cast<std::size_t>(j)] = k;
+      }
+    }
+    cholesky = std::make_unique<Cholesky>();
+    // L Lᵀ, not L D Lᵀ: CHOLMOD's L D Lᵀ factors an indefinite matrix without pivoting, and
+    // only L Lᵀ tells that it is not definite (then the block goes to KLU).
+    cholesky->setMode(Eigen::CholmodSimplicialLLt);
+    cholesky->cholmod().print = 0;  // "not positive definite" is an answer here, not a warning
+    // Nested dissection (METIS) only: on a 2-D grid its factor has about a fifth fewer entries
+    // than AMD's, and the analysis is done once.
+    cholesky->cholmod().nmethods = 1;
+    cholesky->cholmod().method[0].ordering = CHOLMOD_METIS;
+    cholesky->analyzePattern(scaled_lower);
+  }
+
+  /// Factors α I + β S_bb; false when the symmetric form is not definite (then use KLU).
+  bool FactorSymmetric(double alpha, double beta) {
+    Eigen::Map<Eigen::VectorXd> values(scaled_lower.valuePtr(), scaled_lower.nonZeros());
+    // The sign that worked last first (a spectrum's shifts repeat it, BDF's never change it).
+    for (const bool negate : {negated, !negated}) {
+      const double sign = negate ? -1.0 : 1.0;
+      values = (sign * beta) * scaled_lower_values;
+      for (Index j = 0; j < size; ++j) values(diagonal[static_cast<std::size_t>(j)]) += sign * alpha * (*scale)(j);
+      cholesky->factorize(scaled_lower);
+      if (cholesky->info() == Eigen::Success) {
+        negated = negate;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void Factor(double alpha, double beta) {
+    if (scale && !lu) {
+      if (!cholesky) PrepareSymmetric();
+      if (FactorSymmetric(alpha, beta)) return;
+      cholesky.reset();  // indefinite at this shift: KLU from now on
+    }
+    if (!lu) lu = std::make_unique<ShiftedLowRankSolver>(matrix);
+    lu->Factor(alpha, beta);
+  }
+
+  /// X ← (α I + β S_bb)⁻¹ X, one column per right-hand side.
+  void Solve(Eigen::MatrixXd& x) const {
+    if (lu) {
+      for (Index c = 0; c < x.cols(); ++c) lu->Solve(x.col(c).data());
+      return;
+    }
+    const Eigen::MatrixXd scaled = scale->asDiagonal() * x;
+    x = cholesky->solve(scaled);
+    if (negated) x = -x;
+  }
+};
+
+std::unique_ptr<BlockShiftedSolver> BlockShiftedSolver::Create(const SparsePlusLowRank& m,
+                                                               const BlockPartitionLimits& limits) {
+  std::optional<BlockPartition> partition = PartitionLoop(m.sparse, limits);
+  if (!partition) return nullptr;
+  return std::unique_ptr<BlockShiftedSolver>(new BlockShiftedSolver(m, std::move(*partition)));
+}
+
+BlockShiftedSolver::BlockShiftedSolver(const SparsePlusLowRank& m, BlockPartition partition)
+    : m_(m), partition_(std::move(partition)) {
+  PDEODE_DEMAND(m.rows() == m.cols());
+  for (std::size_t b = 0; b < partition_.blocks.size(); ++b) {
+    SparseMatrix s = Restrict(m.sparse, partition_.blocks[b]);
+    const auto same = std::find_if(blocks_.begin(), blocks_.end(),
+                                   [&](const std::unique_ptr<Block>& known) { return Identical(known->matrix.sparse, s); });
+    if (same != blocks_.end()) {
+      (*same)->members.push_back(b);
+      continue;
+    }
+    auto block = std::make_unique<Block>();
+    block->members.push_back(b);
+    block->size = s.rows();
+    block->scale = DiagonalSymmetrizer(s);
+    block->matrix = SparsePlusLowRank(std::move(s));
+    blocks_.push_back(std::move(block));
+  }
+  // S's columns and rows at Σ (the rows without Σ's columns, which the columns already hold).
+  const Index n = m.rows();
+  const auto sigma = static_cast<Index>(partition_.coupling.size());
+  std::vector<char> in_coupling(static_cast<std::size_t>(n), 0);
+  for (const Index v : partition_.coupling) in_coupling[static_cast<std::size_t>(v)] = 1;
+  std::vector<Triplet> columns, rows;
+  std::vector<Index> coupling_index(static_cast<std::size_t>(n), -1);
+  for (Index c = 0; c < sigma; ++c) coupling_index[static_cast<std::size_t>(partition_.coupling[c])] = c;
+  for (Index j = 0; j < n; ++j) {
+    for (SparseMatrix::InnerIterator it(m.sparse, j); it; ++it) {
+      const Index row_coupling = coupling_index[static_cast<std::size_t>(it.row())];
+      const Index column_coupling = coupling_index[static_cast<std::size_t>(j)];
+      if (column_coupling >= 0) {
+        columns.emplace_back(it.row(), column_coupling, it.value());
+      } else if (row_coupling >= 0) {
+        rows.emplace_back(row_coupling, j, it.value());
+      }
+    }
+  }
+  coupling_columns_.resize(n, sigma);
+  coupling_columns_.setFromTriplets(columns.begin(), columns.end());
+  coupling_rows_.resize(sigma, n);
+  coupling_rows_.setFromTriplets(rows.begin(), rows.end());
+}
+
+BlockShiftedSolver::~BlockShiftedSolver() = default;
+
+void BlockShiftedSolver::ApplyBlockInverse(Eigen::Ref<Eigen::MatrixXd> x) const {
+  for (const auto& block : blocks_) {
+    // Every member block's part of every column, side by side: one multi-column solve.
+    const auto k = static_cast<Index>(block->members.size());
+    Eigen::MatrixXd gathered(block->size, k * x.cols());
+    for (Index m = 0; m < k; ++m) {
+      const auto& states = partition_.blocks[block->members[static_cast<std::size_t>(m)]];
+      for (Index c = 0; c < x.cols(); ++c) {
+        for (Index i = 0; i < block->size; ++i) gathered(i, m * x.cols() + c) = x(states[static_cast<std::size_t>(i)], c);
+      }
+    }
+    block->Solve(gathered);
+    for (Index m = 0; m < k; ++m) {
+      const auto& states = partition_.blocks[block->members[static_cast<std::size_t>(m)]];
+      for (Index c = 0; c < x.cols(); ++c) {
+        for (Index i = 0; i < block->size; ++i) x(states[static_cast<std::size_t>(i)], c) = gathered(i, m * x.cols() + c);
+      }
+    }
+  }
+}
+
+void BlockShiftedSolver::Factor(double alpha, double beta) {
+  factored_ = false;
+  alpha_ = alpha;
+  beta_ = beta;
+  for (const auto& block : blocks_) block->Factor(alpha, beta);
+  // U V = (α I + β M) − D, D = I on Σ: Σ's columns, Σ's rows, β P Q.
+  const Index n = m_.rows();
+  const auto sigma = static_cast<Index>(partition_.coupling.size());
+  const Index r = 2 * sigma + m_.rank();
+  z_ = Eigen::MatrixXd::Zero(n, r);
+  std::vector<Triplet> v_entries;
+  for (Index c = 0; c < sigma; ++c) {
+    const Index state = partition_.coupling[static_cast<std::size_t>(c)];
+    for (SparseMatrix::InnerIterator it(coupling_columns_, c); it; ++it) z_(it.row(), c) = beta * it.value();
+    z_(state, c) += alpha - 1.0;
+    v_entries.emplace_back(c, state, 1.0);
+    z_(state, sigma + c) = 1.0;
+  }
+  for (Index j = 0; j < n; ++j) {
+    for (SparseMatrix::InnerIterator it(coupling_rows_, j); it; ++it) v_entries.emplace_back(sigma + it.row(), j, beta * it.value());
+  }
+  if (m_.rank() > 0) {
+    z_.rightCols(m_.rank()) = beta * Eigen::MatrixXd(m_.left);
+    for (Index j = 0; j < n; ++j) {
+      for (SparseMatrix::InnerIterator it(m_.right, j); it; ++it) v_entries.emplace_back(2 * sigma + it.row(), j, it.value());
+    }
+  }
+  v_.resize(r, n);
+  v_.setFromTriplets(v_entries.begin(), v_entries.end());
+  ApplyBlockInverse(z_);
+  const Eigen::MatrixXd capacitance = Eigen::MatrixXd::Identity(r, r) + v_ * z_;
+  capacitance_.compute(capacitance);
+  const double rcond = capacitance_.rcond();
+  if (!(rcond > 1e-14)) {
+    throw NumericalError(fmt::format("{:g} I + {:g} M ({} states, {} coupling states, rank-{} part) is singular: the "
+                                     "Woodbury capacitance has reciprocal condition {:.1e}",
+                                     alpha, beta, n, sigma, m_.rank(), rcond));
+  }
+  factored_ = true;
+}
+
+void BlockShiftedSolver::Solve(double* x, bool refine) const {
+  PDEODE_DEMAND(factored_);
+  const Index n = m_.rows();
+  Eigen::Map<Eigen::VectorXd> y(x, n);
+  const auto solve = [&](Eigen::Map<Eigen::VectorXd> v) {
+    ApplyBlockInverse(v);
+    const Eigen::VectorXd reduced = capacitance_.solve(v_ * v);
+    v.noalias() -= z_ * reduced;
+  };
+  if (!refine) {
+    solve(y);
+    return;
+  }
+  const Eigen::VectorXd b = y;
+  solve(y);
+  Eigen::VectorXd residual(n);
+  m_.Apply(y.data(), residual.data());
+  residual = b - alpha_ * y - beta_ * residual;
+  solve(Eigen::Map<Eigen::VectorXd>(residual.data(), n));
+  y += residual;
+}
+
+std::string BlockShiftedSolver::Describe() const {
+  std::string text;
+  for (const auto& block : blocks_) {
+    if (!text.empty()) text += ", ";
+    text += fmt::format("{} {} of {} states ({})", block->members.size(), block->members.size() == 1 ? "block" : "blocks",
+                        block->size, block->lu ? "KLU" : block->cholesky ? "Cholesky" : "not factored yet");
+  }
+  return fmt::format("{}; {} coupling states and a rank-{} part by Woodbury", text, partition_.coupling.size(),
+                     2 * partition_.coupling.size() + static_cast<std::size_t>(m_.rank()));
+}
+
+}  // namespace pdeode::numerics
