@@ -15,10 +15,9 @@ namespace pdeode::synthesis {
 
 namespace {
 
-using ComplexSparse = Eigen::SparseMatrix<Complex>;
-
+std::string FormatComplex(double z) { return fmt::format("{:g}", z); }
 std::string FormatComplex(Complex z) {
-  if (z.imag() == 0.0) return fmt::format("{:g}", z.real());
+  if (z.imag() == 0.0) return FormatComplex(z.real());
   return fmt::format("{:g} {} {:g}i", z.real(), z.imag() < 0 ? "-" : "+", std::abs(z.imag()));
 }
 
@@ -26,11 +25,14 @@ std::string FormatComplex(Complex z) {
 /// [[A − σI, border_col], [border_rowᵀ, 0]]: nonsingular at a simple eigenvalue σ of A as long
 /// as the borders are not orthogonal to its left and right eigenvectors, so it stays well
 /// conditioned where A − σI itself is singular (the Neumann rod's constant mode, or any grid
-/// fine enough that a small shift drowns in ‖A_h‖). Complex, for the pairs of modes.
-ComplexSparse BorderedShift(const SparseMatrix& a, Complex sigma, const Eigen::VectorXcd& border_col,
-                            const Eigen::VectorXcd& border_row) {
+/// fine enough that a small shift drowns in ‖A_h‖). Complex for the pairs of modes, real for a
+/// real mode (a real LU costs a quarter of a complex one).
+template <typename Scalar>
+Eigen::SparseMatrix<Scalar> BorderedShift(const SparseMatrix& a, Scalar sigma,
+                                          const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& border_col,
+                                          const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& border_row) {
   const Eigen::Index n = a.rows();
-  std::vector<Eigen::Triplet<Complex>> entries;
+  std::vector<Eigen::Triplet<Scalar>> entries;
   entries.reserve(static_cast<std::size_t>(a.nonZeros() + 3 * n));
   for (int col = 0; col < a.outerSize(); ++col) {
     for (SparseMatrix::InnerIterator it(a, col); it; ++it) entries.emplace_back(it.row(), it.col(), it.value());
@@ -40,7 +42,7 @@ ComplexSparse BorderedShift(const SparseMatrix& a, Complex sigma, const Eigen::V
     entries.emplace_back(i, n, border_col(i));
     entries.emplace_back(n, i, border_row(i));
   }
-  ComplexSparse bordered(n + 1, n + 1);
+  Eigen::SparseMatrix<Scalar> bordered(n + 1, n + 1);
   bordered.setFromTriplets(entries.begin(), entries.end());
   bordered.makeCompressed();
   return bordered;
@@ -52,10 +54,13 @@ ComplexSparse BorderedShift(const SparseMatrix& a, Complex sigma, const Eigen::V
 /// settles on the discrete eigenvalue nearest the plugin's, not on a larger one the start vector
 /// happens to favour), then with the two-sided Rayleigh quotient as the shift. The start vector
 /// is a fixed non-symmetric profile, so no mode is orthogonal to it by symmetry. A real λ keeps
-/// every iterate real.
+/// every iterate real, and is iterated in real arithmetic (Scalar = double).
 /// @throws NumericalError when the bordered matrix is singular or the iteration stalls.
-void DiscreteModeVectors(const SparseMatrix& a, Complex lambda, Eigen::VectorXcd* right, Eigen::VectorXcd* left,
-                         Complex* discrete_lambda) {
+template <typename Scalar>
+void DiscreteModeVectorsIn(const SparseMatrix& a, Scalar lambda, Eigen::VectorXcd* right, Eigen::VectorXcd* left,
+                           Complex* discrete_lambda) {
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Sparse = Eigen::SparseMatrix<Scalar>;
   const Eigen::Index n = a.rows();
   const SparseMatrix a_t = SparseMatrix(a.transpose());
   double a_norm = 0;  // ‖A‖_1, the scale of the residual test
@@ -64,17 +69,17 @@ void DiscreteModeVectors(const SparseMatrix& a, Complex lambda, Eigen::VectorXcd
     for (SparseMatrix::InnerIterator it(a, col); it; ++it) sum += std::abs(it.value());
     a_norm = std::max(a_norm, sum);
   }
-  Eigen::VectorXcd r(n);
+  Vector r(n);
   for (Eigen::Index i = 0; i < n; ++i) r(i) = 1.0 + 0.5 * std::sin(0.7 * static_cast<double>(i) + 0.3);
   r.normalize();
-  Eigen::VectorXcd l = r;
+  Vector l = r;
   constexpr int kFixedShiftIterations = 6;
-  Complex sigma = lambda;
-  Complex estimate = lambda;
+  Scalar sigma = lambda;
+  Scalar estimate = lambda;
   double residual = std::numeric_limits<double>::infinity();
   for (int iteration = 0; iteration < 40; ++iteration) {
-    Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu(BorderedShift(a, sigma, l, r));
-    Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu_t(BorderedShift(a_t, sigma, r, l));
+    Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> lu(BorderedShift<Scalar>(a, sigma, l, r));
+    Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> lu_t(BorderedShift<Scalar>(a_t, sigma, r, l));
     if (lu.info() != Eigen::Success || lu_t.info() != Eigen::Success) {
       throw NumericalError(fmt::format(
           "moving the unstable PDE mode at {} into the ODE: the bordered eigenvector system of "
@@ -82,17 +87,17 @@ void DiscreteModeVectors(const SparseMatrix& a, Complex lambda, Eigen::VectorXcd
           "multiple or clustered eigenvalue there (try another pde.resolution)",
           FormatComplex(lambda), n, FormatComplex(sigma)));
     }
-    Eigen::VectorXcd unit = Eigen::VectorXcd::Zero(n + 1);
+    Vector unit = Vector::Zero(n + 1);
     unit(n) = 1.0;
-    const Eigen::VectorXcd x = lu.solve(unit).head(n);
-    const Eigen::VectorXcd y = lu_t.solve(unit).head(n);
+    const Vector x = lu.solve(unit).head(n);
+    const Vector y = lu_t.solve(unit).head(n);
     if (!x.allFinite() || !y.allFinite() || x.norm() == 0.0 || y.norm() == 0.0) break;
     r = x.normalized();
     l = y.normalized();
-    const Complex overlap = l.transpose() * r;
+    const Scalar overlap = l.transpose() * r;
     if (std::abs(overlap) < 1e-12) break;
-    const Complex previous = estimate;
-    estimate = Complex(l.transpose() * (a * r)) / overlap;
+    const Scalar previous = estimate;
+    estimate = Scalar(l.transpose() * (a * r)) / overlap;
     residual = (a * r - estimate * r).norm();
     // Done when the residual is at the rounding of A_h, or small and the eigenvalue settled: for a
     // stiff operator (‖A_h‖ ∝ N⁴) a residual of 1e-13 ‖A_h‖ alone leaves the eigenvector, and so the
@@ -104,7 +109,7 @@ void DiscreteModeVectors(const SparseMatrix& a, Complex lambda, Eigen::VectorXcd
     }
     if (iteration + 1 >= kFixedShiftIterations) sigma = estimate;
   }
-  const Complex scale = l.transpose() * r;
+  const Scalar scale = l.transpose() * r;
   if (!(residual <= 1e-8 * std::max(1.0, a_norm)) || std::abs(scale) < 1e-12) {
     throw NumericalError(fmt::format(
         "moving the unstable PDE mode at {} into the ODE: no discrete eigenvector of the "
@@ -112,9 +117,18 @@ void DiscreteModeVectors(const SparseMatrix& a, Complex lambda, Eigen::VectorXcd
         "{:.1e}); check the plugin's UnstableModes() against its Discretize(), or try another "
         "pde.resolution", FormatComplex(lambda), n, residual, a_norm));
   }
-  *right = r;
-  *left = l / scale;
+  *right = r.template cast<Complex>();
+  *left = (l / scale).template cast<Complex>();
   *discrete_lambda = estimate;
+}
+
+void DiscreteModeVectors(const SparseMatrix& a, Complex lambda, Eigen::VectorXcd* right, Eigen::VectorXcd* left,
+                         Complex* discrete_lambda) {
+  if (lambda.imag() == 0.0) {
+    DiscreteModeVectorsIn<double>(a, lambda.real(), right, left, discrete_lambda);
+  } else {
+    DiscreteModeVectorsIn<Complex>(a, lambda, right, left, discrete_lambda);
+  }
 }
 
 /// One moved mode in real form (UnstableMode): Λ (1 × 1 or 2 × 2), output and input couplings.

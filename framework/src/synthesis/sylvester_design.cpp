@@ -9,6 +9,8 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <limits>
+#include <memory>
 
 #include "pdeode/core/error.h"
 #include "pdeode/numerics/pole_placement.h"
@@ -21,12 +23,14 @@ namespace {
 
 using ComplexSparse = Eigen::SparseMatrix<Complex>;
 
-/// [[t I − A (or its transpose), border_a], [border_bᵀ, 0]] as a complex sparse matrix.
-ComplexSparse Bordered(const SparseMatrix& a, Complex t, bool transpose, const Eigen::MatrixXd& border_col,
-                       const Eigen::MatrixXd& border_row) {
+/// [[t I − A (or its transpose), border_a], [border_bᵀ, 0]] as a sparse matrix (complex, or real
+/// for a real t).
+template <typename Scalar>
+Eigen::SparseMatrix<Scalar> Bordered(const SparseMatrix& a, Scalar t, bool transpose, const Eigen::MatrixXd& border_col,
+                                     const Eigen::MatrixXd& border_row) {
   const Eigen::Index n = a.rows();
   const Eigen::Index k = border_col.cols();
-  std::vector<Eigen::Triplet<Complex>> entries;
+  std::vector<Eigen::Triplet<Scalar>> entries;
   entries.reserve(static_cast<std::size_t>(a.nonZeros() + n + 2 * n * k));
   for (int col = 0; col < a.outerSize(); ++col) {
     for (SparseMatrix::InnerIterator it(a, col); it; ++it) {
@@ -42,11 +46,72 @@ ComplexSparse Bordered(const SparseMatrix& a, Complex t, bool transpose, const E
       if (border_row(i, j) != 0.0) entries.emplace_back(n + j, i, border_row(i, j));
     }
   }
-  ComplexSparse matrix(n + k, n + k);
+  Eigen::SparseMatrix<Scalar> matrix(n + k, n + k);
   matrix.setFromTriplets(entries.begin(), entries.end());
   matrix.makeCompressed();
   return matrix;
 }
+
+/// The bordered solves of one Sylvester equation, one sparse LU per distinct shift t = t_ii: the
+/// conjugate shift of a pair reuses it, (t̄ I − A)⁻¹ b = conj((t I − A)⁻¹ b̄) (A and the borders
+/// are real), and a real shift is factored in real arithmetic (a quarter of a complex LU's
+/// cost), its solution taken for the real and imaginary parts of b. Shifts closer than
+/// 1e3·eps·scale, scale = max(1, ‖E1‖), count as equal.
+class BorderedSolves {
+ public:
+  BorderedSolves(const SparseMatrix& a, bool transpose, const Eigen::MatrixXd& border_col,
+                 const Eigen::MatrixXd& border_row, double scale)
+      : a_(a), transpose_(transpose), col_(border_col), row_(border_row),
+        same_(1e3 * std::numeric_limits<double>::epsilon() * scale) {}
+
+  Eigen::VectorXcd Solve(Complex t, const Eigen::VectorXcd& rhs) {
+    for (const Entry& entry : cache_) {
+      if (std::abs(entry.t - t) <= same_) return entry.Solve(rhs);
+      if (std::abs(std::conj(entry.t) - t) <= same_) return entry.Solve(rhs.conjugate()).conjugate();
+    }
+    Entry entry;
+    entry.t = t;
+    bool singular = false;
+    if (std::abs(t.imag()) <= same_) {
+      entry.real = std::make_unique<RealLu>(Bordered<double>(a_, t.real(), transpose_, col_, row_));
+      singular = entry.real->info() != Eigen::Success;
+    } else {
+      entry.complex = std::make_unique<ComplexLu>(Bordered<Complex>(a_, t, transpose_, col_, row_));
+      singular = entry.complex->info() != Eigen::Success;
+    }
+    if (singular) {
+      throw DesignError(fmt::format("t I - A_h is singular at t = {}: an eigenvalue of E1 is an "
+                                    "eigenvalue of the discretised PDE", FormatComplex(t)));
+    }
+    cache_.push_back(std::move(entry));
+    return cache_.back().Solve(rhs);
+  }
+  int factorizations() const { return static_cast<int>(cache_.size()); }
+
+ private:
+  using RealLu = Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>>;
+  using ComplexLu = Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>>;
+  struct Entry {
+    Complex t;
+    std::unique_ptr<RealLu> real;
+    std::unique_ptr<ComplexLu> complex;
+    Eigen::VectorXcd Solve(const Eigen::VectorXcd& rhs) const {
+      if (complex) return complex->solve(rhs);
+      const Eigen::VectorXd re = real->solve(Eigen::VectorXd(rhs.real()));
+      const Eigen::VectorXd im = real->solve(Eigen::VectorXd(rhs.imag()));
+      Eigen::VectorXcd x(re.size());
+      x.real() = re;
+      x.imag() = im;
+      return x;
+    }
+  };
+  const SparseMatrix& a_;
+  bool transpose_;
+  const Eigen::MatrixXd& col_;
+  const Eigen::MatrixXd& row_;
+  double same_;
+  std::vector<Entry> cache_;
+};
 
 void CheckMargins(const numerics::PbhMarginResult& margins, const DesignSection& section,
                   bool observer, std::vector<std::string>* warnings,
@@ -109,19 +174,15 @@ DeflatedSylvester SolveDeflatedSylvester(Role role, const Eigen::MatrixXd& e1, c
     // Y = Q* Π: row i: y_i (t_ii I − A) = r_i − Σ_{j>i} t_ij y_j, y_i V = 0 (bordered, transposed).
     const Eigen::MatrixXcd r = q.adjoint() * coupling.cast<Complex>() * Eigen::MatrixXd(boundary).cast<Complex>();
     Eigen::MatrixXcd y = Eigen::MatrixXcd::Zero(n1, n);
+    BorderedSolves solves(a_h, true, u, v, std::max(1.0, e1.norm()));
     for (Eigen::Index i = n1 - 1; i >= 0; --i) {
       Eigen::RowVectorXcd rhs = r.row(i);
       for (Eigen::Index j = i + 1; j < n1; ++j) rhs -= t(i, j) * y.row(j);
-      Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu(Bordered(a_h, t(i, i), true, u, v));
-      if (lu.info() != Eigen::Success) {
-        throw DesignError(fmt::format("t I - A_h is singular at t = {}: an eigenvalue of E1 is an "
-                                      "eigenvalue of the discretised PDE", FormatComplex(t(i, i))));
-      }
-      ++result.factorizations;
       Eigen::VectorXcd full = Eigen::VectorXcd::Zero(n + k);
       full.head(n) = rhs.transpose();
-      y.row(i) = lu.solve(full).head(n).transpose();
+      y.row(i) = solves.Solve(t(i, i), full).head(n).transpose();
     }
+    result.factorizations = solves.factorizations();
     solution = q * y;
     const Eigen::MatrixXd pi = solution.real();
     Eigen::MatrixXd projected_rhs = coupling * Eigen::MatrixXd(boundary);
@@ -133,19 +194,15 @@ DeflatedSylvester SolveDeflatedSylvester(Role role, const Eigen::MatrixXd& e1, c
     // Z = Π Q: column c: (t_cc I − A) z_c + V μ = rhs_c − Σ_{j<c} t_jc z_j, Uᵀ z_c = 0.
     const Eigen::MatrixXcd r = Eigen::MatrixXd(boundary).cast<Complex>() * coupling.cast<Complex>() * q;
     Eigen::MatrixXcd z = Eigen::MatrixXcd::Zero(n, n1);
+    BorderedSolves solves(a_h, false, v, u, std::max(1.0, e1.norm()));
     for (Eigen::Index c = 0; c < n1; ++c) {
       Eigen::VectorXcd rhs = r.col(c);
       for (Eigen::Index j = 0; j < c; ++j) rhs -= t(j, c) * z.col(j);
-      Eigen::SparseLU<ComplexSparse, Eigen::COLAMDOrdering<int>> lu(Bordered(a_h, t(c, c), false, v, u));
-      if (lu.info() != Eigen::Success) {
-        throw DesignError(fmt::format("t I - A_h is singular at t = {}: an eigenvalue of E1 is an "
-                                      "eigenvalue of the discretised PDE", FormatComplex(t(c, c))));
-      }
-      ++result.factorizations;
       Eigen::VectorXcd full = Eigen::VectorXcd::Zero(n + k);
       full.head(n) = rhs;
-      z.col(c) = lu.solve(full).head(n);
+      z.col(c) = solves.Solve(t(c, c), full).head(n);
     }
+    result.factorizations = solves.factorizations();
     solution = z * q.adjoint();
     const Eigen::MatrixXd pi = solution.real();
     Eigen::MatrixXd projected_rhs = Eigen::MatrixXd(boundary) * coupling;
