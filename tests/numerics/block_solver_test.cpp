@@ -200,6 +200,23 @@ TEST(BlockShiftedSolver, FactorsABlockWithoutSymmetrizerByKlu) {
             "by Woodbury");
 }
 
+TEST(BlockShiftedSolver, SolvesAGridAloneWithoutWoodbury) {
+  std::vector<Triplet> entries;
+  AddGrid(entries, 0, Weights());
+  SparseMatrix s(kNodes, kNodes);
+  s.setFromTriplets(entries.begin(), entries.end());
+  const SparsePlusLowRank m(s);
+  auto solver = BlockShiftedSolver::Create(m, kLimits);
+  ASSERT_NE(solver, nullptr);
+  solver->Factor(-1.0, 1.0);  // S − I: negative definite
+  EXPECT_EQ(solver->Describe(), "1 block of 144 states (Cholesky); 0 coupling states and a rank-0 part by Woodbury");
+  const Eigen::MatrixXd shifted = Eigen::MatrixXd(s) - Eigen::MatrixXd::Identity(kNodes, kNodes);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(kNodes, -1.0, 2.0);
+  Eigen::VectorXd x = b;
+  solver->Solve(x.data());
+  EXPECT_LT((shifted * x - b).norm(), 1e-13 * shifted.norm() * x.norm());
+}
+
 TEST(BlockShiftedSolver, RefusesASingularSumWhoseBlocksAreRegular) {
   // A definite grid (W⁻¹K − I) and one hub state whose column reads 40 nodes and whose row is
   // zero: at α = 0, β = 1 the blocks factor and the capacitance is singular.

@@ -43,8 +43,8 @@ namespace {
 class ShiftInvert {
  public:
   using Scalar = double;
-  explicit ShiftInvert(const numerics::SparsePlusLowRank& a)
-      : blocks_(a.rank() > 0 ? numerics::BlockShiftedSolver::Create(a) : nullptr),
+  ShiftInvert(const numerics::SparsePlusLowRank& a, bool by_blocks)
+      : blocks_(a.rank() > 0 || by_blocks ? numerics::BlockShiftedSolver::Create(a) : nullptr),
         whole_(blocks_ ? nullptr : std::make_unique<numerics::ShiftedLowRankSolver>(a)),
         rows_(a.rows()) {}
   Eigen::Index rows() const { return rows_; }
@@ -80,8 +80,9 @@ class ShiftInvert {
 }  // namespace
 
 Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
-                                     Eigen::Index dense_limit, std::string* how, const std::string& what) {
-  return DecisiveEigenvalues(numerics::SparsePlusLowRank(a), count, shift, dense_limit, how, what);
+                                     Eigen::Index dense_limit, std::string* how, const std::string& what,
+                                     bool by_blocks) {
+  return DecisiveEigenvalues(numerics::SparsePlusLowRank(a), count, shift, dense_limit, how, what, {}, by_blocks);
 }
 
 GramSimilarity GramSimilarity::For(const SparseMatrix& gram,
@@ -123,7 +124,7 @@ Eigen::VectorXcd DenseEigenvaluesIn(const SparseMatrix& a, Eigen::Index max_size
 
 Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen::Index count, double shift,
                                      Eigen::Index dense_limit, std::string* how, const std::string& what,
-                                     const GramSimilarity& similarity) {
+                                     const GramSimilarity& similarity, bool by_blocks) {
   const Eigen::Index n = a.rows();
   if (n <= dense_limit) {
     if (how != nullptr) *how = fmt::format("dense{}: all {} eigenvalues", similarity.empty() ? "" : " (Gram norm)", n);
@@ -152,7 +153,7 @@ Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen
   std::string tried;
   for (const auto& attempt : attempts) {
     try {
-      ShiftInvert op(a);
+      ShiftInvert op(a, by_blocks);
       Spectra::GenEigsRealShiftSolver<ShiftInvert> solver(op, attempt.nev, attempt.ncv, attempt.shift);
       solver.init();
       solver.compute(Spectra::SortRule::LargestMagn, &attempt == &attempts.front() ? 1000 : 300, attempt.tolerance);

@@ -33,7 +33,10 @@ double DiscretePdeAbscissa(const synthesis::DesignPde& pde, const VerificationOp
   const bool parabolic = pde.info().stiffness == StiffnessClass::kParabolic;
   const Eigen::Index dense_limit =
       parabolic ? std::min(options.dense_limit, options.parabolic_pde_dense_limit) : options.dense_limit;
-  Eigen::VectorXcd values = DecisiveEigenvalues(a, moved.size() + 6, shift, dense_limit, nullptr, "the discretised PDE");
+  // A plate's stencil: by its block, a Cholesky factorization (KLU fills a 2-D grid's factors).
+  const bool by_blocks = pde.discrete().dimension() >= 2;
+  Eigen::VectorXcd values =
+      DecisiveEigenvalues(a, moved.size() + 6, shift, dense_limit, nullptr, "the discretised PDE", by_blocks);
   std::vector<bool> removed(static_cast<std::size_t>(values.size()), false);
   for (Eigen::Index j = 0; j < moved.size(); ++j) {
     double best = std::numeric_limits<double>::infinity();

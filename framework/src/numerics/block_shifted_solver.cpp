@@ -101,7 +101,11 @@ struct BlockShiftedSolver::Block {
 
   void Factor(double alpha, double beta) {
     if (scale && !lu) {
-      if (!cholesky) PrepareSymmetric();
+      if (!cholesky) {
+        PrepareSymmetric();
+        // −σI + S_bb of a dissipative block (a spectrum's shift right of it) is negative definite.
+        negated = alpha < 0 && beta > 0;
+      }
       if (FactorSymmetric(alpha, beta)) return;
       cholesky.reset();  // indefinite at this shift: KLU from now on
     }
@@ -224,6 +228,10 @@ void BlockShiftedSolver::Factor(double alpha, double beta) {
   v_.resize(r, n);
   v_.setFromTriplets(v_entries.begin(), v_entries.end());
   ApplyBlockInverse(z_);
+  if (r == 0) {  // one block and nothing else: a PDE's grid alone
+    factored_ = true;
+    return;
+  }
   const Eigen::MatrixXd capacitance = Eigen::MatrixXd::Identity(r, r) + v_ * z_;
   capacitance_.compute(capacitance);
   const double rcond = capacitance_.rcond();
@@ -241,6 +249,7 @@ void BlockShiftedSolver::Solve(double* x, bool refine) const {
   Eigen::Map<Eigen::VectorXd> y(x, n);
   const auto solve = [&](Eigen::Map<Eigen::VectorXd> v) {
     ApplyBlockInverse(v);
+    if (v_.rows() == 0) return;
     const Eigen::VectorXd reduced = capacitance_.solve(v_ * v);
     v.noalias() -= z_ * reduced;
   };

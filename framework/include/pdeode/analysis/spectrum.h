@@ -38,9 +38,11 @@ struct GramSimilarity {
 
 /// The eigenvalues of the sparse A that decide its decay. Up to `dense_limit` states: all of
 /// them (ClosedLoopEigenvalues). Above: the `count` eigenvalues nearest to the real `shift`, by
-/// shift-invert Arnoldi (Spectra; A − shift·I solved by numerics::ShiftedLowRankSolver: a sparse
-/// LU of its sparse part and Woodbury for a low-rank part); with `shift` right of every
-/// eigenvalue that matters, these are the rightmost ones. `how` receives a one-line account.
+/// shift-invert Arnoldi (Spectra; A − shift·I solved by the loop's blocks where A has a low-rank
+/// part or `by_blocks` asks for it and the blocks are there, numerics/block_shifted_solver.h,
+/// otherwise by numerics::ShiftedLowRankSolver: a sparse LU of its sparse part and Woodbury for a
+/// low-rank part); with `shift` right of every eigenvalue that matters, these are the rightmost
+/// ones. `how` receives a one-line account.
 /// A spectrum that accumulates near the shift (a Kelvin–Voigt beam's at −1/β) or a stiff operator
 /// can stall Arnoldi: it is retried for half as many eigenvalues (the last of them may sit in the
 /// cluster) and a Ritz tolerance of 1e-8, with twice the Krylov space, then with the shift moved
@@ -53,10 +55,10 @@ struct GramSimilarity {
 Eigen::VectorXcd DecisiveEigenvalues(const numerics::SparsePlusLowRank& a, Eigen::Index count, double shift,
                                      Eigen::Index dense_limit, std::string* how = nullptr,
                                      const std::string& what = "the closed loop",
-                                     const GramSimilarity& similarity = {});
+                                     const GramSimilarity& similarity = {}, bool by_blocks = false);
 Eigen::VectorXcd DecisiveEigenvalues(const SparseMatrix& a, Eigen::Index count, double shift,
                                      Eigen::Index dense_limit, std::string* how = nullptr,
-                                     const std::string& what = "the closed loop");
+                                     const std::string& what = "the closed loop", bool by_blocks = false);
 
 /// max |λ| of the sparse A: the largest-magnitude Ritz values of Arnoldi on A (Spectra, matrix–
 /// vector products only, relative residual 1e-4), dense below 64 states. NaN when Arnoldi does not
