@@ -124,8 +124,9 @@ def main():
             print(f"{n:>5} {integrator.get('states', 0):>11} {spread(runs):>22} {summary['design_seconds']:>11.1f} "
                   f"{summary['simulation_seconds']:>15.1f} {max(peaks):>14.0f} "
                   f"{statistics.median(runs) / design_wall:>13.1f}  {integrator.get('steps')} steps, "
-                  f"{integrator.get('linear_setups')} factorizations, {integrator.get('linear_iterations')} GMRES "
-                  f"iterations; {verification.get('verdict')}, abscissa {verification.get('spectral_abscissa'):.6f}")
+                  f"{integrator.get('linear_setups')} factorizations"
+                  + (f", {integrator['linear_iterations']} GMRES iterations" if integrator.get('linear_iterations') else "")
+                  + f"; {verification.get('verdict')}, abscissa {verification.get('spectral_abscissa'):.6f}")
             sys.stdout.flush()
 
 

@@ -4,8 +4,9 @@
 ///  - `kBdf` (CVODE): variable-order BDF with the KLU sparse direct solver and the exact constant
 ///    Jacobian A (evaluated once; CVODE refactors I − γA only when the step size changes enough);
 ///    for parabolic problems. When A has a low-rank part (numerics/sparse_plus_low_rank.h), the
-///    Newton systems go to GMRES preconditioned by the exact (I − γA)⁻¹ of the last setup: KLU on
-///    I − γS and Woodbury for the rest, so GMRES converges in one or two iterations.
+///    Newton systems are solved by the loop's blocks (numerics/block_shifted_solver.h: a plate
+///    and its copy factored once, the rest by Woodbury) where it has them, or else go to GMRES
+///    preconditioned by the exact (I − γA)⁻¹ of the last setup (KLU on I − γS, Woodbury).
 ///  - `kRk4`: the classical fourth-order Runge–Kutta method at a fixed step (rk4_stepper.cpp), for
 ///    hyperbolic problems, whose step is bounded by the CFL condition, not by stiffness, and where
 ///    BDF's numerical damping would smear the wave. The caller chooses the step (StableRk4Step);
@@ -68,7 +69,7 @@ struct IntegratorStats {
   long steps{0};
   long rhs_evaluations{0};
   long jacobian_evaluations{0};
-  long linear_setups{0};  ///< factorizations of I − γA (BDF)
+  long linear_setups{0};  ///< factorizations of I − γA (BDF; of its blocks when solved by them)
   long linear_iterations{0};  ///< GMRES iterations (BDF on a loop with a low-rank part)
   long error_test_failures{0};
   long nonlinear_iterations{0};  ///< CVODE only
