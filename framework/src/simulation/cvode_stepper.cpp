@@ -155,36 +155,46 @@ class CvodeStepper final : public Stepper {
   /// instead of 480).
   static int EmbeddedSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
     auto* self = static_cast<CvodeStepper*>(solver->content);
+    try {
+      return self->SolveNewtonSystem(x, b);
+    } catch (...) {
+      // Not through CVODE's C frames: AdvanceTo rethrows it once CVode has returned.
+      self->rhs_.pending = std::current_exception();
+      return SUNLS_PACKAGE_FAIL_UNREC;
+    }
+  }
+
+  int SolveNewtonSystem(N_Vector x, N_Vector b) {
     double gamma = 0.0;
-    if (CVodeGetCurrentGamma(self->cvode_.get(), &gamma) != CV_SUCCESS) return SUNLS_PACKAGE_FAIL_UNREC;
+    if (CVodeGetCurrentGamma(cvode_.get(), &gamma) != CV_SUCCESS) return SUNLS_PACKAGE_FAIL_UNREC;
     // CVODE's own rules for a new setup of a direct solver: γ has moved by more than 30 %, a
     // Newton iteration has failed to converge since (the failure has cut the step), or 20
     // steps have passed (which also keeps a stale γ from pinning the step size).
     long convergence_failures = 0, steps = 0;
-    CVodeGetNumNonlinSolvConvFails(self->cvode_.get(), &convergence_failures);
-    CVodeGetNumSteps(self->cvode_.get(), &steps);
-    const bool stale = self->factored_gamma_ <= 0 ||
-                       std::abs(gamma / self->factored_gamma_ - 1.0) > kRefactorGamma ||
-                       (gamma != self->factored_gamma_ &&
-                        (convergence_failures > self->failures_at_factorization_ ||
-                         steps >= self->steps_at_factorization_ + kRefactorSteps));
+    CVodeGetNumNonlinSolvConvFails(cvode_.get(), &convergence_failures);
+    CVodeGetNumSteps(cvode_.get(), &steps);
+    const bool stale = factored_gamma_ <= 0 ||
+                       std::abs(gamma / factored_gamma_ - 1.0) > kRefactorGamma ||
+                       (gamma != factored_gamma_ &&
+                        (convergence_failures > failures_at_factorization_ ||
+                         steps >= steps_at_factorization_ + kRefactorSteps));
     if (stale) {
-      self->steps_at_factorization_ = steps;
-      self->failures_at_factorization_ = convergence_failures;
+      steps_at_factorization_ = steps;
+      failures_at_factorization_ = convergence_failures;
       try {
-        self->blocks_->Factor(1.0, -gamma);
-      } catch (const std::exception& error) {
-        // Recoverable: CVODE retries with a smaller step, so another γ.
-        self->logger_->debug("Newton matrix at gamma {:.3g}: {}", gamma, error.what());
-        self->factored_gamma_ = 0.0;
+        blocks_->Factor(1.0, -gamma);
+      } catch (const NumericalError& error) {
+        // Singular at this γ, recoverable: CVODE retries with a smaller step, so another γ.
+        logger_->debug("Newton matrix at gamma {:.3g}: {}", gamma, error.what());
+        factored_gamma_ = 0.0;
         return SUNLS_PACKAGE_FAIL_REC;
       }
-      if (self->factorizations_++ == 0) self->logger_->debug("BDF's Newton systems: {}", self->blocks_->Describe());
-      self->factored_gamma_ = gamma;
+      if (factorizations_++ == 0) logger_->debug("BDF's Newton systems: {}", blocks_->Describe());
+      factored_gamma_ = gamma;
     }
     N_VScale(1.0, b, x);
-    self->blocks_->Solve(N_VGetArrayPointer(x));
-    if (gamma != self->factored_gamma_) N_VScale(2.0 / (1.0 + gamma / self->factored_gamma_), x, x);
+    blocks_->Solve(N_VGetArrayPointer(x));
+    if (gamma != factored_gamma_) N_VScale(2.0 / (1.0 + gamma / factored_gamma_), x, x);
     return SUNLS_SUCCESS;
   }
 
