@@ -16,6 +16,8 @@ namespace {
 using Index = Eigen::Index;
 using Triplet = Eigen::Triplet<double>;
 
+constexpr double kMaxWoodburyBytes = 512.0 * 1024 * 1024;
+
 /// S(I, I) for an ascending index set I, in I's local numbering.
 SparseMatrix Restrict(const SparseMatrix& s, const std::vector<Index>& states) {
   std::vector<Index> local(static_cast<std::size_t>(s.rows()), -1);
@@ -129,6 +131,10 @@ std::unique_ptr<BlockShiftedSolver> BlockShiftedSolver::Create(const SparsePlusL
                                                                const BlockPartitionLimits& limits) {
   std::optional<BlockPartition> partition = PartitionLoop(m.sparse, limits);
   if (!partition) return nullptr;
+  // Z = D⁻¹ U is dense, n × R: beyond kMaxWoodburyBytes the whole-loop solver (whose Woodbury
+  // part has only P's r columns) is the better one.
+  const double rank = 2.0 * static_cast<double>(partition->coupling.size()) + static_cast<double>(m.rank());
+  if (rank * static_cast<double>(m.rows()) * sizeof(double) > kMaxWoodburyBytes) return nullptr;
   return std::unique_ptr<BlockShiftedSolver>(new BlockShiftedSolver(m, std::move(*partition)));
 }
 

@@ -30,7 +30,8 @@ namespace pdeode::numerics {
 
 class BlockShiftedSolver {
  public:
-  /// The solver for `m` (which must outlive it), or null when `m` has no such structure.
+  /// The solver for `m` (which must outlive it), or null when `m` has no such structure or the
+  /// dense n × R part Z would take more than 512 MiB (a large internal model on a large grid).
   static std::unique_ptr<BlockShiftedSolver> Create(const SparsePlusLowRank& m,
                                                     const BlockPartitionLimits& limits = {});
   BlockShiftedSolver(const BlockShiftedSolver&) = delete;
