@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "pdeode/core/error.h"
+#include "pdeode/numerics/block_shifted_solver.h"
 #include "pdeode/numerics/shifted_low_rank_solver.h"
 #include "pdeode/synthesis/discrete_cascade.h"
 
@@ -13,9 +14,11 @@ namespace pdeode::analysis {
 
 namespace {
 
-/// [[M, ω I], [−ω I, M]] for M = S + P Q, kept sparse plus low rank (P and Q twice, block-diagonal).
+/// [[M, ω I], [−ω I, M]] for M = S + P Q, kept sparse plus low rank (P and Q twice,
+/// block-diagonal); M itself at ω = 0, where the solution is real.
 numerics::SparsePlusLowRank RealForm(const numerics::SparsePlusLowRank& m, double omega) {
   using synthesis::BlockBuilder;
+  if (omega == 0.0) return m;
   const Eigen::Index n = m.rows();
   const Eigen::Index r = m.rank();
   SparseMatrix identity(n, n);
@@ -23,10 +26,8 @@ numerics::SparsePlusLowRank RealForm(const numerics::SparsePlusLowRank& m, doubl
   BlockBuilder s(2 * n, 2 * n), p(2 * n, 2 * r), q(2 * r, 2 * n);
   s.Add(0, 0, m.sparse);
   s.Add(n, n, m.sparse);
-  if (omega != 0.0) {
-    s.Add(0, n, identity, omega);
-    s.Add(n, 0, identity, -omega);
-  }
+  s.Add(0, n, identity, omega);
+  s.Add(n, 0, identity, -omega);
   numerics::SparsePlusLowRank real_form(s.Build());
   if (r > 0) {
     p.Add(0, 0, m.left);
@@ -38,6 +39,34 @@ numerics::SparsePlusLowRank RealForm(const numerics::SparsePlusLowRank& m, doubl
   }
   return real_form;
 }
+
+/// α I + β M factored by the loop's blocks where it has them (numerics/block_shifted_solver.h:
+/// the real form's blocks are a grid's real and imaginary parts, which ω links, and one
+/// factorization serves the plate and its copy in the controller), else as a whole by KLU.
+class ShiftedSolver {
+ public:
+  explicit ShiftedSolver(const numerics::SparsePlusLowRank& m) : blocks_(numerics::BlockShiftedSolver::Create(m)) {
+    if (!blocks_) whole_ = std::make_unique<numerics::ShiftedLowRankSolver>(m);
+  }
+  void Factor(double alpha, double beta) {
+    if (blocks_) {
+      blocks_->Factor(alpha, beta);
+    } else {
+      whole_->Factor(alpha, beta);
+    }
+  }
+  void Solve(double* x) const {
+    if (blocks_) {
+      blocks_->Solve(x);
+    } else {
+      whole_->Solve(x);
+    }
+  }
+
+ private:
+  std::unique_ptr<numerics::BlockShiftedSolver> blocks_;
+  std::unique_ptr<numerics::ShiftedLowRankSolver> whole_;
+};
 
 double MaxAbsRowSum(const SparseMatrix& m) {
   Eigen::VectorXd sums = Eigen::VectorXd::Zero(m.rows());
@@ -53,13 +82,13 @@ constexpr int kRefinements = 12;
 /// x = (−M)⁻¹ b column by column, refined against M with the factored shifted solver; false
 /// when a column's residual does not fall to 1e-12 (‖b‖ + ‖M‖ ‖x‖), a backward error that rounding
 /// reaches (`norm` bounds ‖S‖, which dominates ‖M‖ for a discretized PDE).
-bool SolveRefined(const numerics::ShiftedLowRankSolver& solver, const numerics::SparsePlusLowRank& m, double norm,
+bool SolveRefined(const ShiftedSolver& solver, const numerics::SparsePlusLowRank& m, double norm,
                   const Eigen::MatrixXd& b, Eigen::MatrixXd* x_re, Eigen::MatrixXd* x_im) {
-  const Eigen::Index n = b.rows();
-  Eigen::VectorXd rhs(2 * n), x(2 * n), residual(2 * n), step(2 * n);
+  const Eigen::Index n = b.rows(), size = m.rows();  // 2 n for a real form, n at ω = 0
+  Eigen::VectorXd rhs(size), x(size), residual(size), step(size);
   for (Eigen::Index j = 0; j < b.cols(); ++j) {
     rhs.head(n) = b.col(j);
-    rhs.tail(n).setZero();
+    rhs.tail(size - n).setZero();
     x = rhs;
     solver.Solve(x.data());
     double last = std::numeric_limits<double>::infinity();
@@ -77,7 +106,7 @@ bool SolveRefined(const numerics::ShiftedLowRankSolver& solver, const numerics::
     }
     if (!(last <= 1e-12 * (rhs.norm() + norm * x.norm()))) return false;
     x_re->col(j) = x.head(n);
-    x_im->col(j) = x.tail(n);
+    x_im->col(j) = size > n ? Eigen::VectorXd(x.tail(n)) : Eigen::VectorXd::Zero(n);
   }
   return true;
 }
@@ -86,9 +115,9 @@ bool SolveRefined(const numerics::ShiftedLowRankSolver& solver, const numerics::
 /// refinement stalls: the loop's gain terms (B_h K, with ‖B_h‖ ∝ 1/h) make the Woodbury solve of
 /// M − σ I lose digits as N grows (a contraction above 1/2 at N = 2000), which a Krylov method
 /// on the preconditioned operator −M P still resolves. Restarted every 40 steps, at most 400.
-bool SolveGmres(const numerics::ShiftedLowRankSolver& solver, const numerics::SparsePlusLowRank& m, double norm,
+bool SolveGmres(const ShiftedSolver& solver, const numerics::SparsePlusLowRank& m, double norm,
                 const Eigen::MatrixXd& b, Eigen::MatrixXd* x_re, Eigen::MatrixXd* x_im) {
-  const Eigen::Index n = b.rows(), size = 2 * n;
+  const Eigen::Index n = b.rows(), size = m.rows();
   constexpr int kRestart = 40, kMaxSteps = 400;
   // y ↦ −M P y
   const auto op = [&](const Eigen::VectorXd& y, Eigen::VectorXd* out) {
@@ -146,7 +175,7 @@ bool SolveGmres(const numerics::ShiftedLowRankSolver& solver, const numerics::Sp
       if (!((rhs - ay).norm() <= 1e-12 * (rhs.norm() + norm * x.norm()))) return false;
     }
     x_re->col(j) = x.head(n);
-    x_im->col(j) = x.tail(n);
+    x_im->col(j) = size > n ? Eigen::VectorXd(x.tail(n)) : Eigen::VectorXd::Zero(n);
   }
   return true;
 }
@@ -174,7 +203,7 @@ std::vector<RegulationTransfer> RegulationTransfers(const simulation::ClosedLoop
     Eigen::MatrixXd x_re(n, b.cols()), x_im(n, b.cols());
     bool solved = false;
     for (const double relative_shift : {1e-8, 1e-6, 1e-4, 1e-2}) {
-      numerics::ShiftedLowRankSolver solver(real_form);
+      ShiftedSolver solver(real_form);
       try {
         solver.Factor(relative_shift * norm, -1.0);
       } catch (const NumericalError&) {

@@ -156,29 +156,91 @@ BlockShiftedSolver::BlockShiftedSolver(const SparsePlusLowRank& m, BlockPartitio
     block->matrix = SparsePlusLowRank(std::move(s));
     blocks_.push_back(std::move(block));
   }
-  // S's columns and rows at Σ (the rows without Σ's columns, which the columns already hold).
+  // U₀ = [S[:, Σ], 0, P] and V₀ = [I[Σ, :]; S[Σ, not Σ]; Q] (the rows without Σ's columns,
+  // which the columns already hold): U V = (α I + β M) − D with U = β U₀ plus, in Σ's rows,
+  // (α − 1) I in the first |Σ| columns and I in the next, and V = diag(1, β, 1) V₀.
   const Index n = m.rows();
   const auto sigma = static_cast<Index>(partition_.coupling.size());
-  std::vector<char> in_coupling(static_cast<std::size_t>(n), 0);
-  for (const Index v : partition_.coupling) in_coupling[static_cast<std::size_t>(v)] = 1;
-  std::vector<Triplet> columns, rows;
+  const Index r = 2 * sigma + m.rank();
   std::vector<Index> coupling_index(static_cast<std::size_t>(n), -1);
   for (Index c = 0; c < sigma; ++c) coupling_index[static_cast<std::size_t>(partition_.coupling[c])] = c;
+  std::vector<Triplet> u_entries, v_entries;
+  for (Index c = 0; c < sigma; ++c) v_entries.emplace_back(c, partition_.coupling[static_cast<std::size_t>(c)], 1.0);
   for (Index j = 0; j < n; ++j) {
+    const Index column_coupling = coupling_index[static_cast<std::size_t>(j)];
     for (SparseMatrix::InnerIterator it(m.sparse, j); it; ++it) {
       const Index row_coupling = coupling_index[static_cast<std::size_t>(it.row())];
-      const Index column_coupling = coupling_index[static_cast<std::size_t>(j)];
       if (column_coupling >= 0) {
-        columns.emplace_back(it.row(), column_coupling, it.value());
+        u_entries.emplace_back(it.row(), column_coupling, it.value());
       } else if (row_coupling >= 0) {
-        rows.emplace_back(row_coupling, j, it.value());
+        v_entries.emplace_back(sigma + row_coupling, j, it.value());
       }
     }
   }
-  coupling_columns_.resize(n, sigma);
-  coupling_columns_.setFromTriplets(columns.begin(), columns.end());
-  coupling_rows_.resize(sigma, n);
-  coupling_rows_.setFromTriplets(rows.begin(), rows.end());
+  for (Index j = 0; j < m.rank(); ++j) {
+    for (SparseMatrix::InnerIterator it(m.left, j); it; ++it) u_entries.emplace_back(it.row(), 2 * sigma + j, it.value());
+  }
+  for (Index j = 0; j < n; ++j) {
+    for (SparseMatrix::InnerIterator it(m.right, j); it; ++it) v_entries.emplace_back(2 * sigma + it.row(), j, it.value());
+  }
+  SparseMatrix u0(n, r);
+  u0.setFromTriplets(u_entries.begin(), u_entries.end());
+  v0_.resize(r, n);
+  v0_.setFromTriplets(v_entries.begin(), v_entries.end());
+  v_scale_ = Eigen::VectorXd::Ones(r);
+
+  // Each block's rows of U₀ (only the columns that reach it) and columns of V₀; Σ's of both.
+  std::vector<Index> owner(static_cast<std::size_t>(n), -1), local(static_cast<std::size_t>(n), -1);
+  for (std::size_t b = 0; b < partition_.blocks.size(); ++b) {
+    const auto& states = partition_.blocks[b];
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      owner[static_cast<std::size_t>(states[k])] = static_cast<Index>(b);
+      local[static_cast<std::size_t>(states[k])] = static_cast<Index>(k);
+    }
+  }
+  const SparseMatrix v0_columns = v0_;  // column-major: V₀'s columns by state
+  z_blocks_.resize(partition_.blocks.size());
+  std::vector<std::vector<Triplet>> block_u(partition_.blocks.size());
+  std::vector<Index> last_column(partition_.blocks.size(), -1);
+  u_coupling_ = Eigen::MatrixXd::Zero(sigma, r);
+  for (Index j = 0; j < r; ++j) {
+    for (SparseMatrix::InnerIterator it(u0, j); it; ++it) {
+      const Index b = owner[static_cast<std::size_t>(it.row())];
+      if (b < 0) {
+        u_coupling_(coupling_index[static_cast<std::size_t>(it.row())], j) = it.value();
+        continue;
+      }
+      auto& block = z_blocks_[static_cast<std::size_t>(b)];
+      if (last_column[static_cast<std::size_t>(b)] != j) {
+        last_column[static_cast<std::size_t>(b)] = j;
+        block.columns.push_back(j);
+      }
+      block_u[static_cast<std::size_t>(b)].emplace_back(local[static_cast<std::size_t>(it.row())],
+                                                        static_cast<Index>(block.columns.size()) - 1, it.value());
+    }
+  }
+  for (std::size_t b = 0; b < partition_.blocks.size(); ++b) {
+    auto& block = z_blocks_[b];
+    const auto size = static_cast<Index>(partition_.blocks[b].size());
+    block.u.resize(size, static_cast<Index>(block.columns.size()));
+    block.u.setFromTriplets(block_u[b].begin(), block_u[b].end());
+    std::vector<Triplet> v_block;
+    for (Index k = 0; k < size; ++k) {
+      for (SparseMatrix::InnerIterator it(v0_columns, partition_.blocks[b][static_cast<std::size_t>(k)]); it; ++it) {
+        v_block.emplace_back(it.row(), k, it.value());
+      }
+    }
+    block.v.resize(r, size);
+    block.v.setFromTriplets(v_block.begin(), v_block.end());
+  }
+  std::vector<Triplet> v_sigma;
+  for (Index c = 0; c < sigma; ++c) {
+    for (SparseMatrix::InnerIterator it(v0_columns, partition_.coupling[static_cast<std::size_t>(c)]); it; ++it) {
+      v_sigma.emplace_back(it.row(), c, it.value());
+    }
+  }
+  v0_coupling_.resize(r, sigma);
+  v0_coupling_.setFromTriplets(v_sigma.begin(), v_sigma.end());
 }
 
 BlockShiftedSolver::~BlockShiftedSolver() = default;
@@ -209,42 +271,53 @@ void BlockShiftedSolver::Factor(double alpha, double beta) {
   alpha_ = alpha;
   beta_ = beta;
   for (const auto& block : blocks_) block->Factor(alpha, beta);
-  // U V = (α I + β M) − D, D = I on Σ: Σ's columns, Σ's rows, β P Q.
-  const Index n = m_.rows();
   const auto sigma = static_cast<Index>(partition_.coupling.size());
-  const Index r = 2 * sigma + m_.rank();
-  z_ = Eigen::MatrixXd::Zero(n, r);
-  std::vector<Triplet> v_entries;
+  const Index r = v0_.rows();
+  // Z = D⁻¹ U: in Σ's rows U itself; in each block the solves of the columns that reach it, all
+  // member blocks of one distinct matrix side by side.
+  z_coupling_ = beta * u_coupling_;
   for (Index c = 0; c < sigma; ++c) {
-    const Index state = partition_.coupling[static_cast<std::size_t>(c)];
-    for (SparseMatrix::InnerIterator it(coupling_columns_, c); it; ++it) z_(it.row(), c) = beta * it.value();
-    z_(state, c) += alpha - 1.0;
-    v_entries.emplace_back(c, state, 1.0);
-    z_(state, sigma + c) = 1.0;
+    z_coupling_(c, c) += alpha - 1.0;
+    z_coupling_(c, sigma + c) = 1.0;
   }
-  for (Index j = 0; j < n; ++j) {
-    for (SparseMatrix::InnerIterator it(coupling_rows_, j); it; ++it) v_entries.emplace_back(sigma + it.row(), j, beta * it.value());
-  }
-  if (m_.rank() > 0) {
-    z_.rightCols(m_.rank()) = beta * Eigen::MatrixXd(m_.left);
-    for (Index j = 0; j < n; ++j) {
-      for (SparseMatrix::InnerIterator it(m_.right, j); it; ++it) v_entries.emplace_back(2 * sigma + it.row(), j, it.value());
+  for (const auto& block : blocks_) {
+    Index width = 0;
+    for (const std::size_t member : block->members) width += z_blocks_[member].u.cols();
+    if (width == 0) continue;
+    Eigen::MatrixXd gathered(block->size, width);
+    Index at = 0;
+    for (const std::size_t member : block->members) {
+      const SparseMatrix& u = z_blocks_[member].u;
+      gathered.middleCols(at, u.cols()) = beta * Eigen::MatrixXd(u);
+      at += u.cols();
+    }
+    block->Solve(gathered);
+    at = 0;
+    for (const std::size_t member : block->members) {
+      auto& part = z_blocks_[member];
+      part.z = gathered.middleCols(at, part.u.cols());
+      at += part.u.cols();
     }
   }
-  v_.resize(r, n);
-  v_.setFromTriplets(v_entries.begin(), v_entries.end());
-  ApplyBlockInverse(z_);
   if (r == 0) {  // one block and nothing else: a PDE's grid alone
     factored_ = true;
     return;
   }
-  const Eigen::MatrixXd capacitance = Eigen::MatrixXd::Identity(r, r) + v_ * z_;
+  v_scale_.segment(sigma, sigma).setConstant(beta);
+  // I + V Z = I + diag(v_scale) (V₀[:, Σ] Z_Σ + Σ_b V₀[:, b] Z_b).
+  Eigen::MatrixXd vz = v0_coupling_ * z_coupling_;
+  for (const auto& part : z_blocks_) {
+    if (part.columns.empty()) continue;
+    const Eigen::MatrixXd product = part.v * part.z;
+    for (std::size_t k = 0; k < part.columns.size(); ++k) vz.col(part.columns[k]) += product.col(static_cast<Index>(k));
+  }
+  const Eigen::MatrixXd capacitance = Eigen::MatrixXd::Identity(r, r) + v_scale_.asDiagonal() * vz;
   capacitance_.compute(capacitance);
   const double rcond = capacitance_.rcond();
   if (!(rcond > 1e-14)) {
     throw NumericalError(fmt::format("{:g} I + {:g} M ({} states, {} coupling states, rank-{} part) is singular: the "
                                      "Woodbury capacitance has reciprocal condition {:.1e}",
-                                     alpha, beta, n, sigma, m_.rank(), rcond));
+                                     alpha, beta, m_.rows(), sigma, m_.rank(), rcond));
   }
   factored_ = true;
 }
@@ -255,9 +328,21 @@ void BlockShiftedSolver::Solve(double* x, bool refine) const {
   Eigen::Map<Eigen::VectorXd> y(x, n);
   const auto solve = [&](Eigen::Map<Eigen::VectorXd> v) {
     ApplyBlockInverse(v);
-    if (v_.rows() == 0) return;
-    const Eigen::VectorXd reduced = capacitance_.solve(v_ * v);
-    v.noalias() -= z_ * reduced;
+    if (v0_.rows() == 0) return;
+    const Eigen::VectorXd reduced = capacitance_.solve(v_scale_.cwiseProduct(v0_ * v));
+    // v −= Z reduced, where Z is not zero.
+    const Eigen::VectorXd at_coupling = z_coupling_ * reduced;
+    for (std::size_t c = 0; c < partition_.coupling.size(); ++c) v(partition_.coupling[c]) -= at_coupling(static_cast<Index>(c));
+    Eigen::VectorXd picked, correction;
+    for (std::size_t b = 0; b < z_blocks_.size(); ++b) {
+      const auto& part = z_blocks_[b];
+      if (part.columns.empty()) continue;
+      picked.resize(static_cast<Index>(part.columns.size()));
+      for (std::size_t k = 0; k < part.columns.size(); ++k) picked(static_cast<Index>(k)) = reduced(part.columns[k]);
+      correction.noalias() = part.z * picked;
+      const auto& states = partition_.blocks[b];
+      for (std::size_t i = 0; i < states.size(); ++i) v(states[i]) -= correction(static_cast<Index>(i));
+    }
   };
   if (!refine) {
     solve(y);
@@ -280,7 +365,7 @@ std::string BlockShiftedSolver::Describe() const {
                         block->size, block->lu ? "KLU" : block->cholesky ? "Cholesky" : "not factored yet");
   }
   return fmt::format("{}; {} coupling states and a rank-{} part by Woodbury", text, partition_.coupling.size(),
-                     2 * partition_.coupling.size() + static_cast<std::size_t>(m_.rank()));
+                     static_cast<std::size_t>(v0_.rows()));
 }
 
 }  // namespace pdeode::numerics

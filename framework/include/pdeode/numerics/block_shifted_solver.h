@@ -8,7 +8,10 @@
 ///     (D + U V)⁻¹ = D⁻¹ − Z (I_R + V Z)⁻¹ V D⁻¹,   Z = D⁻¹ U,
 /// where U V holds Σ's columns (α I + β S)[:, Σ] − I[:, Σ], Σ's rows outside Σ's columns and
 /// β P Q: rank R = 2|Σ| + rank P. The blocks do not touch one another once Σ is set aside, so
-/// this is exact.
+/// this is exact. Z is kept by where it is not zero: a column of U that reaches one block (an ODE
+/// state read by the plate, an input profile of the plate) stays in that block under D⁻¹, and a
+/// row of Σ's is a unit vector, so a factorization solves only the columns that reach a block,
+/// in that block, and a solve's correction Z (I + V Z)⁻¹ V x touches only those parts.
 ///
 /// A block whose S_bb is symmetric after a diagonal scaling D_b (a lumped-mass diffusion
 /// operator) is factored as the symmetric α D_b + β D_b S_bb by CHOLMOD (Cholesky, nested
@@ -49,17 +52,28 @@ class BlockShiftedSolver {
   std::string Describe() const;
 
  private:
+  using Index = Eigen::Index;
   struct Block;
+  /// Z's rows in one large block, for the columns of U that reach it (a coupling state's column
+  /// reaches the blocks it is linked to, a column of P the blocks it enters); zero elsewhere.
+  struct BlockOfZ {
+    std::vector<Index> columns;  ///< U's columns with a nonzero in this block
+    SparseMatrix u;              ///< those columns of U₀ = U / β, the block's rows (size × columns)
+    SparseMatrix v;              ///< V₀'s columns at the block's states (R × size)
+    Eigen::MatrixXd z;           ///< (α I + β S_bb)⁻¹ β u
+  };
   BlockShiftedSolver(const SparsePlusLowRank& m, BlockPartition partition);
   void ApplyBlockInverse(Eigen::Ref<Eigen::MatrixXd> x) const;  ///< D⁻¹, column by column
 
   const SparsePlusLowRank& m_;
   BlockPartition partition_;
   std::vector<std::unique_ptr<Block>> blocks_;  ///< the distinct block matrices
-  SparseMatrix coupling_columns_;               ///< S[:, Σ], n × |Σ|
-  SparseMatrix coupling_rows_;                  ///< S[Σ, not Σ], |Σ| × n (zero in Σ's columns)
-  SparseMatrix v_;                              ///< V, R × n
-  Eigen::MatrixXd z_;                           ///< Z = D⁻¹ U, n × R
+  std::vector<BlockOfZ> z_blocks_;              ///< one per partition_.blocks
+  Eigen::MatrixXd u_coupling_;                  ///< U₀'s rows at Σ, U = β U₀ + unit parts at Σ (|Σ| × R)
+  SparseMatrix v0_coupling_;                    ///< V₀'s columns at Σ (R × |Σ|)
+  SparseMatrix v0_;                             ///< V₀, R × n: V = diag(v_scale_) V₀
+  Eigen::VectorXd v_scale_;                     ///< 1 on Σ's columns and P's, β on Σ's rows
+  Eigen::MatrixXd z_coupling_;                  ///< Z's rows at Σ, where D = I: U's (|Σ| × R)
   Eigen::PartialPivLU<Eigen::MatrixXd> capacitance_;
   double alpha_{0.0}, beta_{0.0};
   bool factored_{false};
