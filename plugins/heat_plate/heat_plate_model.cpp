@@ -242,6 +242,12 @@ SeparatedSeries::SeparatedSeries(const PlateConfig& config, const Segment& input
     decay_distance_ = output_low_;
   }
   kummer_ = decay_distance_ < 40.0 * tangential_length / (kPi * 2048.0);
+  if (output_place_ == OutputPlace::kInputEdge || output_place_ == OutputPlace::kOppositeEdge) {
+    // The segments' factors do not depend on s: every term the series takes at |s| ≲ 10⁴, once.
+    const double terms = kummer_ ? kReferenceTerms : 40.0 * tangential_length / (kPi * decay_distance_) + 64.0;
+    segment_factors_.resize(static_cast<std::size_t>(std::min(terms, static_cast<double>(kReferenceTerms))));
+    for (std::size_t k = 0; k < segment_factors_.size(); ++k) segment_factors_[k] = ComputedSegmentFactor(static_cast<int>(k));
+  }
   if (kummer_) {
     const Complex reference = reaction_ + diffusivity_;  // s_ref: m_k = 1 + κ_k²
     reference_terms_.resize(kReferenceTerms);
@@ -345,18 +351,18 @@ Complex SeparatedSeries::Term(int k, Complex s) const {
   const Opposite at_end = opposite(end);
   const Complex f = at_end.f;
   const Complex denominator = at_end.slope + input_condition_.beta * f;  // × e^{end.exponent}
-  const double input = modes.Integral(k, input_low_, input_high_);
   switch (output_place_) {
     case OutputPlace::kInputEdge:
-      return input * modes.Integral(k, output_low_, output_high_) / (output_high_ - output_low_) * f / denominator;
+      return SegmentFactor(k) * f / denominator;
     case OutputPlace::kOppositeEdge:  // f(0) = 1 (a dirichlet output edge is refused)
-      return input * modes.Integral(k, output_low_, output_high_) / (output_high_ - output_low_) *
-             std::exp(-end.exponent) / denominator;
+      return SegmentFactor(k) * std::exp(-end.exponent) / denominator;
     case OutputPlace::kPoint: {
+      const double input = modes.Integral(k, input_low_, input_high_);
       const NormalProfile at = NormalProfile::At(m, length - point_nu_);  // ξ = L_ν − ν
       return input * modes.Value(k, side_tau_) * std::exp(at.exponent - end.exponent) * opposite(at).f / denominator;
     }
     case OutputPlace::kSideEdge: {
+      const double input = modes.Integral(k, input_low_, input_high_);
       // ∫ ζ_k dν over [ν1, ν2] = c_k (F(L_ν − ν1) − F(L_ν − ν2)), F' = f, F(0) = 0.
       const auto antiderivative = [&](double xi) {
         const NormalProfile at = NormalProfile::At(m, xi);
@@ -367,6 +373,17 @@ Complex SeparatedSeries::Term(int k, Complex s) const {
     }
   }
   return 0.0;
+}
+
+double SeparatedSeries::SegmentFactor(int k) const {
+  if (static_cast<std::size_t>(k) < segment_factors_.size()) return segment_factors_[static_cast<std::size_t>(k)];
+  return ComputedSegmentFactor(k);
+}
+
+double SeparatedSeries::ComputedSegmentFactor(int k) const {
+  const ModeFamily& modes = *tangential_;
+  return modes.Integral(k, input_low_, input_high_) * modes.Integral(k, output_low_, output_high_) /
+         (output_high_ - output_low_);
 }
 
 int SeparatedSeries::TermsNeeded(Complex s) const {

@@ -68,6 +68,10 @@ class SeparatedSeries {
  private:
   /// term_k(s) of the separated series.
   Complex Term(int k, Complex s) const;
+  /// ⟨input segment, X_k⟩ ⟨output segment, X_k⟩ / |output segment| (an output on the input edge
+  /// or the opposite one), from segment_factors_ where it holds k.
+  double SegmentFactor(int k) const;
+  double ComputedSegmentFactor(int k) const;
   /// The number of terms for which the rest of the series is below 1e-16 relative at s.
   int TermsNeeded(Complex s) const;
 
@@ -85,6 +89,7 @@ class SeparatedSeries {
   /// 2048 terms: sum it as G(s_ref) + Σ_k [term_k(s) − term_k(s_ref)].
   bool kummer_{false};
   std::vector<Complex> reference_terms_;       ///< term_k(s_ref), k < 2^16, when kummer_
+  std::vector<double> segment_factors_;        ///< SegmentFactor(k) for the first terms
   Complex reference_sum_{0.0};                 ///< G(s_ref) when kummer_
 };
 
