@@ -4,15 +4,16 @@ peer RORPack on the same problem (its example heat_2d_1: two half-edge inputs, t
 half-edge means as outputs, references (-1, cos pi t), frequencies {0, pi}, zero initial state).
 
     tools/bench/bench_regulation_plate.py [--rorpack DIR] [--repeat 3] [--build build/release]
-                                          [--resolution 100]
+                                          [--resolution 100] [--rtol 1e-8,1e-5]
 
 pdeode: the whole `pdeode run` process (design, verification, simulation to t = 16, run file) on a
-(N + 1)² node plate, N = --resolution. RORPack (when --rorpack names a checkout of it, e.g. v1.0.0):
-the whole process of its example script heat_2d_1.py (a 31 x 31 cosine-modal model, 961 states,
-pre-stabilized by u = -y, the PassiveRC controller, solve_ivp BDF), with its plotting and
-animation calls replaced by no-ops (and, where python-control is missing, as on Debian 12, a
-stand-in for it that refuses every use: PassiveRC does not use it), so that both sides are timed from start to their last
-trajectory sample. Prints min / median / max of --repeat processes each, ||e(16)|| of each side,
+(N + 1)² node plate, N = --resolution, at each of --rtol (atol = rtol / 100). RORPack (when
+--rorpack names a checkout of it, e.g. v1.0.0): the whole process of its example script
+heat_2d_1.py (a 31 x 31 cosine-modal model, 961 states, pre-stabilized by u = -y, the PassiveRC
+controller, solve_ivp BDF at its default rtol 1e-3, atol 1e-6), with its plotting and animation
+calls replaced by no-ops (and, where python-control is missing, as on Debian 12, a stand-in for
+it that refuses every use: PassiveRC does not use it), so that both sides are timed from start
+to their last trajectory sample. Prints min / median / max of --repeat processes each, ||e(16)|| of each side,
 and pdeode's median as a fraction of RORPack's.
 """
 import argparse
@@ -73,21 +74,29 @@ def main():
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
     parser.add_argument("--resolution", type=int, default=100)
+    parser.add_argument("--rtol", type=lambda text: [float(v) for v in text.split(",")], default=[1e-8, 1e-5],
+                        help="pdeode's tolerances, comma-separated (atol = rtol / 100; default 1e-8,1e-5: the "
+                             "scenario's, and one whose ||e(16)|| still lies 20x below RORPack's)")
     args = parser.parse_args()
     cli = os.path.join(args.build, "bin", "pdeode")
     scenario = os.path.join(ROOT, "scenarios", "regulation_plate_alone.yaml")
 
-    pdeode_seconds, errors = [], []
+    n = args.resolution + 1
+    pdeode = {}  # rtol -> (seconds, ||e(16)||)
     with tempfile.TemporaryDirectory() as scratch:
         output = os.path.join(scratch, "plate.h5")
-        for _ in range(args.repeat):
-            seconds, _ = timed([cli, "run", scenario, "-o", output, "--force",
-                                "--set", f"pde.resolution={args.resolution}"])
-            pdeode_seconds.append(seconds)
+        for rtol in args.rtol:
+            seconds = []
+            for _ in range(args.repeat):
+                elapsed, _ = timed([cli, "run", scenario, "-o", output, "--force",
+                                    "--set", f"pde.resolution={args.resolution}",
+                                    "--set", f"simulation.rtol={rtol:g}", "--set", f"simulation.atol={rtol / 100:g}"])
+                seconds.append(elapsed)
             with h5py.File(output, "r") as run:
-                errors.append(float(np.linalg.norm(run["trajectory/regulation_error"][-1])))
-    n = args.resolution + 1
-    print(f"pdeode   {n} x {n} nodes ({2 * n * n} loop states): {spread(pdeode_seconds)}; ||e(16)|| = {errors[-1]:.3g}")
+                error = float(np.linalg.norm(run["trajectory/regulation_error"][-1]))
+            pdeode[rtol] = (seconds, error)
+            print(f"pdeode   {n} x {n} nodes (twice: the plate and the controller's copy), rtol {rtol:g}, atol {rtol / 100:g}: "
+                  f"{spread(seconds)}; ||e(16)|| = {error:.3g}")
     if not args.rorpack:
         print("RORPack  not run (give --rorpack DIR, a checkout of RORPack)")
         return
@@ -99,9 +108,9 @@ def main():
         rorpack_error = float(out.split("ERROR_AT_END")[1].split()[0])
     print(f"RORPack  heat_2d_1 (961-state modal model, PassiveRC): {spread(rorpack_seconds)}; "
           f"||e(16)|| = {rorpack_error:.3g}")
-    ratio = statistics.median(pdeode_seconds) / statistics.median(rorpack_seconds)
-    print(f"pdeode / RORPack (medians): {ratio:.3f} ({1 / ratio:.1f}x faster)")
-
+    for rtol, (seconds, _) in pdeode.items():
+        ratio = statistics.median(seconds) / statistics.median(rorpack_seconds)
+        print(f"pdeode at rtol {rtol:g} / RORPack (medians): {ratio:.3f} ({1 / ratio:.1f}x faster)")
 
 if __name__ == "__main__":
     main()
