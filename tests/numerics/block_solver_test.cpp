@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include <complex>
 #include <random>
 
 #include "pdeode/core/error.h"
@@ -188,6 +189,35 @@ TEST(BlockShiftedSolver, SharesTheRepeatedBlockAndSolvesLikeADenseLu) {
   ExpectSolvesLikeADenseLu(*solver, m, 0.5, 1.0);
   EXPECT_NE(solver->Describe().find("(KLU)"), std::string::npos);
   ExpectSolvesLikeADenseLu(*solver, m, 1.0, -0.01);
+}
+
+TEST(ComplexBlockShiftedSolver, SolvesAComplexShiftLikeADenseLu) {
+  // The regulation check's (σ + i ω) I − M by the blocks, each by KLU's complex LU, against
+  // Eigen's dense complex LU, on both loops (a symmetrizable copy and one without).
+  using Complex = std::complex<double>;
+  for (const bool unsymmetric : {false, true}) {
+    const SparsePlusLowRank m = Loop(unsymmetric);
+    auto solver = ComplexBlockShiftedSolver::Create(m, kLimits);
+    ASSERT_NE(solver, nullptr);
+    const Eigen::MatrixXcd dense = Eigen::MatrixXd(m.Assembled()).cast<Complex>();
+    const Eigen::VectorXcd b = Eigen::VectorXd::LinSpaced(kStates, 1.0, -3.0).cast<Complex>() +
+                               Complex(0.0, 1.0) * Eigen::VectorXd::LinSpaced(kStates, 0.5, 2.0).cast<Complex>();
+    for (const Complex alpha : {Complex(1e-6, 3.14159), Complex(0.1, -0.5)}) {
+      solver->Factor(alpha, -1.0);
+      const Eigen::MatrixXcd shifted = alpha * Eigen::MatrixXcd::Identity(kStates, kStates) - dense;
+      const Eigen::VectorXcd expected = shifted.partialPivLu().solve(b);
+      const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(shifted);
+      const double condition = svd.singularValues()(0) / svd.singularValues()(kStates - 1);
+      for (const bool refine : {false, true}) {
+        Eigen::VectorXcd x = b;
+        solver->Solve(x.data(), refine);
+        EXPECT_LT((shifted * x - b).norm(), 1e-12 * svd.singularValues()(0) * x.norm()) << alpha;
+        EXPECT_LT((x - expected).norm(), 1e-13 * condition * expected.norm()) << alpha;
+      }
+    }
+    EXPECT_NE(solver->Describe().find("(KLU)"), std::string::npos);
+    EXPECT_EQ(solver->Describe().find("(Cholesky)"), std::string::npos);
+  }
 }
 
 TEST(BlockShiftedSolver, FactorsABlockWithoutSymmetrizerByKlu) {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include <complex>
 #include <random>
 
 #include "pdeode/core/error.h"
@@ -90,6 +91,33 @@ TEST(ShiftedLowRankSolver, SolvesTheShiftedSumLikeADenseLu) {
     const double condition = svd.singularValues()(0) / svd.singularValues()(n - 1);
     EXPECT_LT((shifted * x - b).norm(), 1e-13 * svd.singularValues()(0) * x.norm()) << alpha << ", " << beta;
     EXPECT_LT((x - expected).norm(), 1e-14 * condition * expected.norm()) << alpha << ", " << beta;
+  }
+}
+
+TEST(ComplexShiftedLowRankSolver, SolvesTheComplexShiftedSumLikeADenseLu) {
+  // The regulation check's (σ + i ω) I − M: KLU's complex LU against Eigen's dense complex LU.
+  using Complex = std::complex<double>;
+  const Eigen::Index n = 60;
+  const auto [p, q] = GainTerms(n);
+  SparsePlusLowRank m(Laplacian(n));
+  m.Add(p, q, 0.0);
+  const Eigen::MatrixXcd dense = Eigen::MatrixXd(m.Assembled()).cast<Complex>();
+  ComplexShiftedLowRankSolver solver(m);
+  const Eigen::VectorXcd b =
+      Eigen::VectorXd::LinSpaced(n, 1.0, -3.0).cast<Complex>() + Complex(0.0, 1.0) * Eigen::VectorXd::LinSpaced(n, -2.0, 0.5).cast<Complex>();
+  for (const Complex alpha : {Complex(1e-6, 3.14159), Complex(0.5, -20.0), Complex(1.0, 0.0)}) {
+    solver.Factor(alpha, -1.0);
+    for (const bool refine : {false, true}) {
+      Eigen::VectorXcd x = b;
+      solver.Solve(x.data(), refine);
+      const Eigen::MatrixXcd shifted = alpha * Eigen::MatrixXcd::Identity(n, n) - dense;
+      const Eigen::VectorXcd expected = shifted.partialPivLu().solve(b);
+      const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(shifted);
+      const double condition = svd.singularValues()(0) / svd.singularValues()(n - 1);
+      EXPECT_LT((shifted * x - b).norm(), 1e-13 * svd.singularValues()(0) * x.norm()) << alpha;
+      EXPECT_LT((x - expected).norm(), 1e-14 * condition * expected.norm()) << alpha;
+      EXPECT_GT(x.imag().norm(), 1e-3 * x.norm()) << alpha;  // a complex answer, not its real part
+    }
   }
 }
 

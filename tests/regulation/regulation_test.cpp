@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -100,14 +101,37 @@ TEST(Regulation, TheShippedScenarioRegulatesAtBothFrequencies) {
   EXPECT_EQ(prepared.problem.plant.G.rows(), 4);  // y and the internal model's state
 }
 
+TEST(Regulation, TheCheckReachesRoundingOnAFineGrid) {
+  // At N = 2000 the loop's gains are folded into S and its only coupling is the boundary node:
+  // solved by the blocks, the Woodbury capacitance is singular to rounding (rcond 6e-15) at
+  // every shift, so the check must take the whole loop.
+  const Scenario scenario = LoadScenarioText(Edited("  resolution: 200", "  resolution: 2000"), "fine.yaml");
+  const auto prepared = Prepare(scenario);
+  ASSERT_TRUE(prepared.verification.has_value());
+  ASSERT_EQ(prepared.verification->regulation.size(), 2u);
+  for (const auto& transfer : prepared.verification->regulation) {
+    EXPECT_LT(transfer.relative, 1e-10) << "omega = " << transfer.omega;
+  }
+}
+
 TEST(Regulation, TheCheckHasTeethAtAFrequencyTheModelDoesNotHold) {
   const Scenario scenario = LoadScenarioText(ShippedScenario(), "regulation_ex51.yaml");
   const auto prepared = Prepare(scenario);
   simulation::ClosedLoop loop = simulation::AssembleScenarioLoop(scenario, prepared, Plugins());
   ASSERT_TRUE(loop.regulation.has_value());
   loop.regulation->frequencies = {0.6, 2.0};
+  // The same transfer E (i ω − A)⁻¹ B_ex + E_ex by a dense complex LU of the assembled loop
+  // (they agree to 2e-13 here; 1e-10 leaves the loop's conditioning room).
+  const Eigen::MatrixXcd a = Eigen::MatrixXd(loop.A.Assembled()).cast<std::complex<double>>();
+  const Eigen::MatrixXcd b = Eigen::MatrixXd(loop.B_ex).cast<std::complex<double>>();
+  const Eigen::MatrixXd e = Eigen::MatrixXd(loop.regulation->error);
+  const Eigen::MatrixXd e_ex = Eigen::MatrixXd(loop.regulation->error_ex);
   for (const auto& transfer : analysis::RegulationTransfers(loop)) {
     EXPECT_GT(transfer.relative, 1e-3) << "omega = " << transfer.omega;
+    const Eigen::MatrixXcd shifted =
+        std::complex<double>(0.0, transfer.omega) * Eigen::MatrixXcd::Identity(a.rows(), a.cols()) - a;
+    const Eigen::MatrixXcd dense = e * shifted.partialPivLu().solve(b) + e_ex;
+    EXPECT_NEAR(transfer.norm, dense.norm(), 1e-10 * dense.norm()) << "omega = " << transfer.omega;
   }
 }
 

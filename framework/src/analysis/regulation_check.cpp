@@ -3,59 +3,38 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <complex>
 #include <limits>
+#include <optional>
+#include <type_traits>
 
 #include "pdeode/core/error.h"
 #include "pdeode/numerics/block_shifted_solver.h"
 #include "pdeode/numerics/shifted_low_rank_solver.h"
-#include "pdeode/synthesis/discrete_cascade.h"
 
 namespace pdeode::analysis {
 
 namespace {
 
-/// [[M, ω I], [−ω I, M]] for M = S + P Q, kept sparse plus low rank (P and Q twice,
-/// block-diagonal); M itself at ω = 0, where the solution is real.
-numerics::SparsePlusLowRank RealForm(const numerics::SparsePlusLowRank& m, double omega) {
-  using synthesis::BlockBuilder;
-  if (omega == 0.0) return m;
-  const Eigen::Index n = m.rows();
-  const Eigen::Index r = m.rank();
-  SparseMatrix identity(n, n);
-  identity.setIdentity();
-  BlockBuilder s(2 * n, 2 * n), p(2 * n, 2 * r), q(2 * r, 2 * n);
-  s.Add(0, 0, m.sparse);
-  s.Add(n, n, m.sparse);
-  s.Add(0, n, identity, omega);
-  s.Add(n, 0, identity, -omega);
-  numerics::SparsePlusLowRank real_form(s.Build());
-  if (r > 0) {
-    p.Add(0, 0, m.left);
-    p.Add(n, r, m.left);
-    q.Add(0, 0, m.right);
-    q.Add(r, n, m.right);
-    real_form.left = p.Build();
-    real_form.right = q.Build();
-  }
-  return real_form;
-}
-
-/// α I + β M factored by the loop's blocks where it has them (numerics/block_shifted_solver.h:
-/// the real form's blocks are a grid's real and imaginary parts, which ω links, and one
-/// factorization serves the plate and its copy in the controller), else as a whole by KLU.
+/// α I + β M factored by the loop's blocks (numerics/block_shifted_solver.h: one factorization
+/// serves the plate and its copy in the controller) when asked and the loop has them, else as a
+/// whole by KLU; in real arithmetic at ω = 0, in complex arithmetic elsewhere.
+template <typename Scalar>
 class ShiftedSolver {
  public:
-  explicit ShiftedSolver(const numerics::SparsePlusLowRank& m) : blocks_(numerics::BlockShiftedSolver::Create(m)) {
-    if (!blocks_) whole_ = std::make_unique<numerics::ShiftedLowRankSolver>(m);
+  ShiftedSolver(const numerics::SparsePlusLowRank& m, bool by_blocks)
+      : blocks_(by_blocks ? numerics::BasicBlockShiftedSolver<Scalar>::Create(m) : nullptr) {
+    if (!blocks_) whole_ = std::make_unique<numerics::BasicShiftedLowRankSolver<Scalar>>(m);
   }
-  void Factor(double alpha, double beta) {
+  bool by_blocks() const { return blocks_ != nullptr; }
+  void Factor(Scalar alpha, double beta) {
     if (blocks_) {
       blocks_->Factor(alpha, beta);
     } else {
       whole_->Factor(alpha, beta);
     }
   }
-  void Solve(double* x) const {
+  void Solve(Scalar* x) const {
     if (blocks_) {
       blocks_->Solve(x);
     } else {
@@ -64,9 +43,32 @@ class ShiftedSolver {
   }
 
  private:
-  std::unique_ptr<numerics::BlockShiftedSolver> blocks_;
-  std::unique_ptr<numerics::ShiftedLowRankSolver> whole_;
+  std::unique_ptr<numerics::BasicBlockShiftedSolver<Scalar>> blocks_;
+  std::unique_ptr<numerics::BasicShiftedLowRankSolver<Scalar>> whole_;
 };
+
+template <typename Scalar>
+using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+template <typename Scalar>
+using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
+/// The exosystem's point on the imaginary axis: i ω, or 0 in real arithmetic.
+template <typename Scalar>
+Scalar OnTheAxis(double omega) {
+  if constexpr (std::is_same_v<Scalar, double>) {
+    return 0.0;
+  } else {
+    return Scalar(0.0, omega);
+  }
+}
+
+/// out = (i ω I − M) x.
+template <typename Scalar>
+void ApplyShifted(const numerics::SparsePlusLowRank& m, Scalar shift, const Vector<Scalar>& x, Vector<Scalar>* out) {
+  out->resize(m.rows());
+  numerics::ApplyTo(m, x.data(), out->data());
+  *out = shift * x - *out;
+}
 
 double MaxAbsRowSum(const SparseMatrix& m) {
   Eigen::VectorXd sums = Eigen::VectorXd::Zero(m.rows());
@@ -79,22 +81,22 @@ double MaxAbsRowSum(const SparseMatrix& m) {
 /// Refinement steps of the shifted solve; at a contraction of 1e-3 five reach rounding.
 constexpr int kRefinements = 12;
 
-/// x = (−M)⁻¹ b column by column, refined against M with the factored shifted solver; false
+/// x = (i ω − M)⁻¹ b column by column, refined against M with the factored shifted solver; false
 /// when a column's residual does not fall to 1e-12 (‖b‖ + ‖M‖ ‖x‖), a backward error that rounding
 /// reaches (`norm` bounds ‖S‖, which dominates ‖M‖ for a discretized PDE).
-bool SolveRefined(const ShiftedSolver& solver, const numerics::SparsePlusLowRank& m, double norm,
-                  const Eigen::MatrixXd& b, Eigen::MatrixXd* x_re, Eigen::MatrixXd* x_im) {
-  const Eigen::Index n = b.rows(), size = m.rows();  // 2 n for a real form, n at ω = 0
-  Eigen::VectorXd rhs(size), x(size), residual(size), step(size);
+template <typename Scalar>
+bool SolveRefined(const ShiftedSolver<Scalar>& solver, const numerics::SparsePlusLowRank& m, double omega,
+                  double norm, const Eigen::MatrixXd& b, Matrix<Scalar>* x_all) {
+  const Scalar shift = OnTheAxis<Scalar>(omega);
+  Vector<Scalar> rhs, x, residual, step;
   for (Eigen::Index j = 0; j < b.cols(); ++j) {
-    rhs.head(n) = b.col(j);
-    rhs.tail(size - n).setZero();
+    rhs = b.col(j).cast<Scalar>();
     x = rhs;
     solver.Solve(x.data());
     double last = std::numeric_limits<double>::infinity();
     for (int refinement = 0; refinement <= kRefinements; ++refinement) {
-      m.Apply(x.data(), residual.data());  // r = rhs − (−M x)
-      residual += rhs;
+      ApplyShifted(m, shift, x, &residual);  // r = rhs − (i ω − M) x
+      residual = rhs - residual;
       const double now = residual.norm();
       // Refined to rounding, or no longer gaining (a step that does not halve the residual).
       const bool stalled = now > 0.5 * last;
@@ -105,8 +107,7 @@ bool SolveRefined(const ShiftedSolver& solver, const numerics::SparsePlusLowRank
       x += step;
     }
     if (!(last <= 1e-12 * (rhs.norm() + norm * x.norm()))) return false;
-    x_re->col(j) = x.head(n);
-    x_im->col(j) = size > n ? Eigen::VectorXd(x.tail(n)) : Eigen::VectorXd::Zero(n);
+    x_all->col(j) = x;
   }
   return true;
 }
@@ -114,26 +115,25 @@ bool SolveRefined(const ShiftedSolver& solver, const numerics::SparsePlusLowRank
 /// The same solve by GMRES right-preconditioned with the shifted solver, where the stationary
 /// refinement stalls: the loop's gain terms (B_h K, with ‖B_h‖ ∝ 1/h) make the Woodbury solve of
 /// M − σ I lose digits as N grows (a contraction above 1/2 at N = 2000), which a Krylov method
-/// on the preconditioned operator −M P still resolves. Restarted every 40 steps, at most 400.
-bool SolveGmres(const ShiftedSolver& solver, const numerics::SparsePlusLowRank& m, double norm,
-                const Eigen::MatrixXd& b, Eigen::MatrixXd* x_re, Eigen::MatrixXd* x_im) {
-  const Eigen::Index n = b.rows(), size = m.rows();
+/// on the preconditioned operator (i ω − M) P still resolves. Restarted every 40 steps, at most 400.
+template <typename Scalar>
+bool SolveGmres(const ShiftedSolver<Scalar>& solver, const numerics::SparsePlusLowRank& m, double omega,
+                double norm, const Eigen::MatrixXd& b, Matrix<Scalar>* x_all) {
+  const Eigen::Index size = m.rows();
+  const Scalar shift = OnTheAxis<Scalar>(omega);
   constexpr int kRestart = 40, kMaxSteps = 400;
-  // y ↦ −M P y
-  const auto op = [&](const Eigen::VectorXd& y, Eigen::VectorXd* out) {
-    Eigen::VectorXd p = y;
+  // y ↦ (i ω − M) P y
+  const auto op = [&](const Vector<Scalar>& y, Vector<Scalar>* out) {
+    Vector<Scalar> p = y;
     solver.Solve(p.data());
-    out->resize(size);
-    m.Apply(p.data(), out->data());
-    *out = -*out;
+    ApplyShifted(m, shift, p, out);
   };
   for (Eigen::Index j = 0; j < b.cols(); ++j) {
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
-    rhs.head(n) = b.col(j);
-    Eigen::VectorXd y = Eigen::VectorXd::Zero(size), x = Eigen::VectorXd::Zero(size);
+    const Vector<Scalar> rhs = b.col(j).cast<Scalar>();
+    Vector<Scalar> y = Vector<Scalar>::Zero(size), x = Vector<Scalar>::Zero(size);
     bool converged = false;
     for (int steps = 0; steps < kMaxSteps && !converged;) {
-      Eigen::VectorXd r(size), ay(size);
+      Vector<Scalar> r(size), ay(size);
       op(y, &ay);
       r = rhs - ay;
       const double beta = r.norm();
@@ -143,41 +143,74 @@ bool SolveGmres(const ShiftedSolver& solver, const numerics::SparsePlusLowRank& 
         converged = true;
         break;
       }
-      Eigen::MatrixXd basis(size, kRestart + 1);
-      Eigen::MatrixXd hessenberg = Eigen::MatrixXd::Zero(kRestart + 1, kRestart);
+      Matrix<Scalar> basis(size, kRestart + 1);
+      Matrix<Scalar> hessenberg = Matrix<Scalar>::Zero(kRestart + 1, kRestart);
       basis.col(0) = r / beta;
       int k = 0;
       for (; k < kRestart && steps < kMaxSteps; ++k, ++steps) {
-        Eigen::VectorXd w(size);
+        Vector<Scalar> w(size);
         op(basis.col(k), &w);
-        for (int i = 0; i <= k; ++i) {  // modified Gram–Schmidt
+        for (int i = 0; i <= k; ++i) {  // modified Gram–Schmidt (dot conjugates its first factor)
           hessenberg(i, k) = basis.col(i).dot(w);
           w -= hessenberg(i, k) * basis.col(i);
         }
         hessenberg(k + 1, k) = w.norm();
-        if (!(hessenberg(k + 1, k) > 0.0)) {
+        if (!(std::abs(hessenberg(k + 1, k)) > 0.0)) {
           ++k;
           break;
         }
         basis.col(k + 1) = w / hessenberg(k + 1, k);
       }
       // min ‖β e1 − H c‖ by a QR least-squares solve.
-      Eigen::VectorXd target = Eigen::VectorXd::Zero(k + 1);
+      Vector<Scalar> target = Vector<Scalar>::Zero(k + 1);
       target(0) = beta;
-      const Eigen::VectorXd c = hessenberg.topLeftCorner(k + 1, k).colPivHouseholderQr().solve(target);
+      const Vector<Scalar> c = hessenberg.topLeftCorner(k + 1, k).colPivHouseholderQr().solve(target);
       y += basis.leftCols(k) * c;
     }
     if (!converged) {
-      Eigen::VectorXd ay(size);
+      Vector<Scalar> ay(size);
       op(y, &ay);
       x = y;
       solver.Solve(x.data());
       if (!((rhs - ay).norm() <= 1e-12 * (rhs.norm() + norm * x.norm()))) return false;
     }
-    x_re->col(j) = x.head(n);
-    x_im->col(j) = size > n ? Eigen::VectorXd(x.tail(n)) : Eigen::VectorXd::Zero(n);
+    x_all->col(j) = x;
   }
   return true;
+}
+
+/// x = (i ω − A)⁻¹ b, or nothing when no shift of the solver reaches rounding.
+template <typename Scalar>
+std::optional<Matrix<Scalar>> SolveOnTheAxis(const numerics::SparsePlusLowRank& a, double omega,
+                                             const Eigen::MatrixXd& b) {
+  // The sparse part alone is singular at the exosystem's frequencies whenever the feedback is
+  // kept low-rank (the internal model's blocks, an insulated PDE's eigenvalue 0, are moved only
+  // by it), so (σ + i ω) I − A is factored instead and the solve refined against A itself: the
+  // error contracts by σ ‖((σ + i ω) I − A)⁻¹‖ ≈ σ / dist(σ(A), i ω) per step (1e-3 for the plate
+  // of docs/regulation.md). σ starts at 1e-8 ‖S‖ and grows where the Woodbury capacitance of the
+  // nearly singular shifted matrix is itself singular (a MIMO observer's rank-36 update) or the
+  // refinement stalls.
+  //
+  // By the blocks only where the loop keeps a low-rank part (a plate's gains), as the spectrum
+  // and BDF do: in a 1-D loop whose gains are folded into S, Σ holds the boundary node's row,
+  // whose Woodbury solve loses every digit from N ≈ 2000 on (Example 5.1: a capacitance of
+  // reciprocal condition 6e-15). If the blocks fail at every shift, the whole loop is tried.
+  const double norm = MaxAbsRowSum(a.sparse) + 1.0;
+  Matrix<Scalar> x(a.rows(), b.cols());
+  for (const bool by_blocks : {a.rank() > 0, false}) {
+    for (const double relative_shift : {1e-8, 1e-6, 1e-4, 1e-2}) {
+      ShiftedSolver<Scalar> solver(a, by_blocks);
+      if (by_blocks && !solver.by_blocks()) break;  // no blocks: the whole loop is next
+      try {
+        solver.Factor(relative_shift * norm + OnTheAxis<Scalar>(omega), -1.0);
+      } catch (const NumericalError&) {
+        continue;
+      }
+      if (SolveRefined(solver, a, omega, norm, b, &x) || SolveGmres(solver, a, omega, norm, b, &x)) return x;
+    }
+    if (!by_blocks) break;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -191,27 +224,19 @@ std::vector<RegulationTransfer> RegulationTransfers(const simulation::ClosedLoop
   const Eigen::MatrixXd e_ex = Eigen::MatrixXd(regulation.error_ex);
   std::vector<RegulationTransfer> transfers;
   for (const double omega : regulation.frequencies) {
-    const numerics::SparsePlusLowRank real_form = RealForm(loop.A, omega);
-    // −[[A, ω I], [−ω I, A]] [x_r; x_i] = [b; 0]  ⇔  (i ω − A)(x_r + i x_i) = b. The sparse part
-    // alone is singular at the exosystem's frequencies whenever the feedback is kept low-rank (the
-    // internal model's blocks, an insulated PDE's eigenvalue 0, are moved only by it), so M − σ I
-    // is factored instead and the solve refined against M itself: the error contracts by
-    // σ ‖(M − σ I)⁻¹‖ ≈ σ / dist(σ(A), i ω) per step (1e-3 for the plate of docs/regulation.md).
-    // σ starts at 1e-8 ‖S‖ and grows where the Woodbury capacitance of the nearly singular
-    // M − σ I is itself singular (a MIMO observer's rank-36 update) or the refinement stalls.
-    const double norm = MaxAbsRowSum(real_form.sparse) + 1.0;
-    Eigen::MatrixXd x_re(n, b.cols()), x_im(n, b.cols());
+    // (i ω − A)(x_r + i x_i) = b: real at ω = 0.
+    Eigen::MatrixXd x_re, x_im;
     bool solved = false;
-    for (const double relative_shift : {1e-8, 1e-6, 1e-4, 1e-2}) {
-      ShiftedSolver solver(real_form);
-      try {
-        solver.Factor(relative_shift * norm, -1.0);
-      } catch (const NumericalError&) {
-        continue;
+    if (omega == 0.0) {
+      if (auto x = SolveOnTheAxis<double>(loop.A, omega, b)) {
+        x_re = *x;
+        x_im = Eigen::MatrixXd::Zero(n, b.cols());
+        solved = true;
       }
-      solved = SolveRefined(solver, real_form, norm, b, &x_re, &x_im) ||
-               SolveGmres(solver, real_form, norm, b, &x_re, &x_im);
-      if (solved) break;
+    } else if (auto x = SolveOnTheAxis<std::complex<double>>(loop.A, omega, b)) {
+      x_re = x->real();
+      x_im = x->imag();
+      solved = true;
     }
     if (!solved) {
       throw NumericalError(fmt::format(

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <type_traits>
 
 #include "pdeode/core/error.h"
 #include "pdeode/numerics/shifted_low_rank_solver.h"
@@ -17,6 +18,12 @@ using Index = Eigen::Index;
 using Triplet = Eigen::Triplet<double>;
 
 constexpr double kMaxWoodburyBytes = 512.0 * 1024 * 1024;
+
+template <typename Scalar>
+constexpr bool kComplex = !std::is_same_v<Scalar, double>;
+
+std::string Shift(double alpha) { return fmt::format("{:g}", alpha); }
+std::string Shift(std::complex<double> alpha) { return fmt::format("({:g} + {:g} i)", alpha.real(), alpha.imag()); }
 
 /// S(I, I) for an ascending index set I, in I's local numbering.
 SparseMatrix Restrict(const SparseMatrix& s, const std::vector<Index>& states) {
@@ -45,7 +52,8 @@ bool Identical(const SparseMatrix& a, const SparseMatrix& b) {
 }  // namespace
 
 /// One distinct block matrix S_bb and the blocks of the loop that have it.
-struct BlockShiftedSolver::Block {
+template <typename Scalar>
+struct BasicBlockShiftedSolver<Scalar>::Block {
   std::vector<std::size_t> members;  ///< indices into partition_.blocks
   Index size{0};
   SparsePlusLowRank matrix;          ///< S_bb (for KLU)
@@ -56,7 +64,7 @@ struct BlockShiftedSolver::Block {
   using Cholesky = Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>;
   std::unique_ptr<Cholesky> cholesky;
   bool negated{false};               ///< Cholesky of −(α D + β D S_bb)
-  std::unique_ptr<ShiftedLowRankSolver> lu;  ///< KLU: no symmetrizer, or not definite
+  std::unique_ptr<BasicShiftedLowRankSolver<Scalar>> lu;  ///< KLU: complex, no symmetrizer, or not definite
 
   void PrepareSymmetric() {
     const Eigen::VectorXd& d = *scale;
@@ -101,7 +109,16 @@ struct BlockShiftedSolver::Block {
     return false;
   }
 
-  void Factor(double alpha, double beta) {
+  void Factor(Scalar alpha, double beta) {
+    if constexpr (!kComplex<Scalar>) FactorReal(alpha, beta);
+    if (!cholesky) {
+      if (!lu) lu = std::make_unique<BasicShiftedLowRankSolver<Scalar>>(matrix);
+      lu->Factor(alpha, beta);
+    }
+  }
+
+  /// CHOLMOD where the block is symmetrizable and definite at this shift.
+  void FactorReal(double alpha, double beta) {
     if (scale && !lu) {
       if (!cholesky) {
         PrepareSymmetric();
@@ -111,34 +128,36 @@ struct BlockShiftedSolver::Block {
       if (FactorSymmetric(alpha, beta)) return;
       cholesky.reset();  // indefinite at this shift: KLU from now on
     }
-    if (!lu) lu = std::make_unique<ShiftedLowRankSolver>(matrix);
-    lu->Factor(alpha, beta);
   }
 
   /// X ← (α I + β S_bb)⁻¹ X, one column per right-hand side.
-  void Solve(Eigen::MatrixXd& x) const {
+  void Solve(Matrix& x) const {
     if (lu) {
       for (Index c = 0; c < x.cols(); ++c) lu->Solve(x.col(c).data());
       return;
     }
-    const Eigen::MatrixXd scaled = scale->asDiagonal() * x;
-    x = cholesky->solve(scaled);
-    if (negated) x = -x;
+    if constexpr (!kComplex<Scalar>) {
+      const Eigen::MatrixXd scaled = scale->asDiagonal() * x;
+      x = cholesky->solve(scaled);
+      if (negated) x = -x;
+    }
   }
 };
 
-std::unique_ptr<BlockShiftedSolver> BlockShiftedSolver::Create(const SparsePlusLowRank& m,
-                                                               const BlockPartitionLimits& limits) {
+template <typename Scalar>
+std::unique_ptr<BasicBlockShiftedSolver<Scalar>> BasicBlockShiftedSolver<Scalar>::Create(
+    const SparsePlusLowRank& m, const BlockPartitionLimits& limits) {
   std::optional<BlockPartition> partition = PartitionLoop(m.sparse, limits);
   if (!partition) return nullptr;
   // Z = D⁻¹ U is dense, n × R: beyond kMaxWoodburyBytes the whole-loop solver (whose Woodbury
   // part has only P's r columns) is the better one.
   const double rank = 2.0 * static_cast<double>(partition->coupling.size()) + static_cast<double>(m.rank());
-  if (rank * static_cast<double>(m.rows()) * sizeof(double) > kMaxWoodburyBytes) return nullptr;
-  return std::unique_ptr<BlockShiftedSolver>(new BlockShiftedSolver(m, std::move(*partition)));
+  if (rank * static_cast<double>(m.rows()) * sizeof(Scalar) > kMaxWoodburyBytes) return nullptr;
+  return std::unique_ptr<BasicBlockShiftedSolver>(new BasicBlockShiftedSolver(m, std::move(*partition)));
 }
 
-BlockShiftedSolver::BlockShiftedSolver(const SparsePlusLowRank& m, BlockPartition partition)
+template <typename Scalar>
+BasicBlockShiftedSolver<Scalar>::BasicBlockShiftedSolver(const SparsePlusLowRank& m, BlockPartition partition)
     : m_(m), partition_(std::move(partition)) {
   PDEODE_DEMAND(m.rows() == m.cols());
   for (std::size_t b = 0; b < partition_.blocks.size(); ++b) {
@@ -152,7 +171,7 @@ BlockShiftedSolver::BlockShiftedSolver(const SparsePlusLowRank& m, BlockPartitio
     auto block = std::make_unique<Block>();
     block->members.push_back(b);
     block->size = s.rows();
-    block->scale = DiagonalSymmetrizer(s);
+    if constexpr (!kComplex<Scalar>) block->scale = DiagonalSymmetrizer(s);
     block->matrix = SparsePlusLowRank(std::move(s));
     blocks_.push_back(std::move(block));
   }
@@ -243,13 +262,15 @@ BlockShiftedSolver::BlockShiftedSolver(const SparsePlusLowRank& m, BlockPartitio
   v0_coupling_.setFromTriplets(v_sigma.begin(), v_sigma.end());
 }
 
-BlockShiftedSolver::~BlockShiftedSolver() = default;
+template <typename Scalar>
+BasicBlockShiftedSolver<Scalar>::~BasicBlockShiftedSolver() = default;
 
-void BlockShiftedSolver::ApplyBlockInverse(Eigen::Ref<Eigen::MatrixXd> x) const {
+template <typename Scalar>
+void BasicBlockShiftedSolver<Scalar>::ApplyBlockInverse(Eigen::Ref<Matrix> x) const {
   for (const auto& block : blocks_) {
     // Every member block's part of every column, side by side: one multi-column solve.
     const auto k = static_cast<Index>(block->members.size());
-    Eigen::MatrixXd gathered(block->size, k * x.cols());
+    Matrix gathered(block->size, k * x.cols());
     for (Index m = 0; m < k; ++m) {
       const auto& states = partition_.blocks[block->members[static_cast<std::size_t>(m)]];
       for (Index c = 0; c < x.cols(); ++c) {
@@ -266,7 +287,8 @@ void BlockShiftedSolver::ApplyBlockInverse(Eigen::Ref<Eigen::MatrixXd> x) const 
   }
 }
 
-void BlockShiftedSolver::Factor(double alpha, double beta) {
+template <typename Scalar>
+void BasicBlockShiftedSolver<Scalar>::Factor(Scalar alpha, double beta) {
   factored_ = false;
   alpha_ = alpha;
   beta_ = beta;
@@ -275,7 +297,7 @@ void BlockShiftedSolver::Factor(double alpha, double beta) {
   const Index r = v0_.rows();
   // Z = D⁻¹ U: in Σ's rows U itself; in each block the solves of the columns that reach it, all
   // member blocks of one distinct matrix side by side.
-  z_coupling_ = beta * u_coupling_;
+  z_coupling_ = (beta * u_coupling_).template cast<Scalar>();
   for (Index c = 0; c < sigma; ++c) {
     z_coupling_(c, c) += alpha - 1.0;
     z_coupling_(c, sigma + c) = 1.0;
@@ -284,11 +306,11 @@ void BlockShiftedSolver::Factor(double alpha, double beta) {
     Index width = 0;
     for (const std::size_t member : block->members) width += z_blocks_[member].u.cols();
     if (width == 0) continue;
-    Eigen::MatrixXd gathered(block->size, width);
+    Matrix gathered(block->size, width);
     Index at = 0;
     for (const std::size_t member : block->members) {
       const SparseMatrix& u = z_blocks_[member].u;
-      gathered.middleCols(at, u.cols()) = beta * Eigen::MatrixXd(u);
+      gathered.middleCols(at, u.cols()) = (beta * Eigen::MatrixXd(u)).template cast<Scalar>();
       at += u.cols();
     }
     block->Solve(gathered);
@@ -305,35 +327,36 @@ void BlockShiftedSolver::Factor(double alpha, double beta) {
   }
   v_scale_.segment(sigma, sigma).setConstant(beta);
   // I + V Z = I + diag(v_scale) (V₀[:, Σ] Z_Σ + Σ_b V₀[:, b] Z_b).
-  Eigen::MatrixXd vz = v0_coupling_ * z_coupling_;
+  Matrix vz = v0_coupling_ * z_coupling_;
   for (const auto& part : z_blocks_) {
     if (part.columns.empty()) continue;
-    const Eigen::MatrixXd product = part.v * part.z;
+    const Matrix product = part.v * part.z;
     for (std::size_t k = 0; k < part.columns.size(); ++k) vz.col(part.columns[k]) += product.col(static_cast<Index>(k));
   }
-  const Eigen::MatrixXd capacitance = Eigen::MatrixXd::Identity(r, r) + v_scale_.asDiagonal() * vz;
+  const Matrix capacitance = Matrix::Identity(r, r) + v_scale_.asDiagonal() * vz;
   capacitance_.compute(capacitance);
   const double rcond = capacitance_.rcond();
   if (!(rcond > 1e-14)) {
-    throw NumericalError(fmt::format("{:g} I + {:g} M ({} states, {} coupling states, rank-{} part) is singular: the "
+    throw NumericalError(fmt::format("{} I + {:g} M ({} states, {} coupling states, rank-{} part) is singular: the "
                                      "Woodbury capacitance has reciprocal condition {:.1e}",
-                                     alpha, beta, m_.rows(), sigma, m_.rank(), rcond));
+                                     Shift(alpha), beta, m_.rows(), sigma, m_.rank(), rcond));
   }
   factored_ = true;
 }
 
-void BlockShiftedSolver::Solve(double* x, bool refine) const {
+template <typename Scalar>
+void BasicBlockShiftedSolver<Scalar>::Solve(Scalar* x, bool refine) const {
   PDEODE_DEMAND(factored_);
   const Index n = m_.rows();
-  Eigen::Map<Eigen::VectorXd> y(x, n);
-  const auto solve = [&](Eigen::Map<Eigen::VectorXd> v) {
+  Eigen::Map<Vector> y(x, n);
+  const auto solve = [&](Eigen::Map<Vector> v) {
     ApplyBlockInverse(v);
     if (v0_.rows() == 0) return;
-    const Eigen::VectorXd reduced = capacitance_.solve(v_scale_.cwiseProduct(v0_ * v));
+    const Vector reduced = capacitance_.solve(v_scale_.cwiseProduct(v0_ * v));
     // v −= Z reduced, where Z is not zero.
-    const Eigen::VectorXd at_coupling = z_coupling_ * reduced;
+    const Vector at_coupling = z_coupling_ * reduced;
     for (std::size_t c = 0; c < partition_.coupling.size(); ++c) v(partition_.coupling[c]) -= at_coupling(static_cast<Index>(c));
-    Eigen::VectorXd picked, correction;
+    Vector picked, correction;
     for (std::size_t b = 0; b < z_blocks_.size(); ++b) {
       const auto& part = z_blocks_[b];
       if (part.columns.empty()) continue;
@@ -348,16 +371,17 @@ void BlockShiftedSolver::Solve(double* x, bool refine) const {
     solve(y);
     return;
   }
-  const Eigen::VectorXd b = y;
+  const Vector b = y;
   solve(y);
-  Eigen::VectorXd residual(n);
-  m_.Apply(y.data(), residual.data());
+  Vector residual(n);
+  ApplyTo(m_, y.data(), residual.data());
   residual = b - alpha_ * y - beta_ * residual;
-  solve(Eigen::Map<Eigen::VectorXd>(residual.data(), n));
+  solve(Eigen::Map<Vector>(residual.data(), n));
   y += residual;
 }
 
-std::string BlockShiftedSolver::Describe() const {
+template <typename Scalar>
+std::string BasicBlockShiftedSolver<Scalar>::Describe() const {
   std::string text;
   for (const auto& block : blocks_) {
     if (!text.empty()) text += ", ";
@@ -367,5 +391,8 @@ std::string BlockShiftedSolver::Describe() const {
   return fmt::format("{}; {} coupling states and a rank-{} part by Woodbury", text, partition_.coupling.size(),
                      static_cast<std::size_t>(v0_.rows()));
 }
+
+template class BasicBlockShiftedSolver<double>;
+template class BasicBlockShiftedSolver<std::complex<double>>;
 
 }  // namespace pdeode::numerics

@@ -4,101 +4,168 @@
 #include <klu.h>
 
 #include <algorithm>
+#include <type_traits>
 
 #include "pdeode/core/error.h"
 
 namespace pdeode::numerics {
 
-struct ShiftedLowRankSolver::Klu {
+namespace {
+
+template <typename Scalar>
+constexpr bool kComplex = !std::is_same_v<Scalar, double>;
+
+/// KLU keeps a complex array as interleaved real and imaginary parts, as std::complex does.
+template <typename Scalar>
+double* KluValues(Scalar* x) {
+  return reinterpret_cast<double*>(x);
+}
+
+std::string Shift(double alpha) { return fmt::format("{:g}", alpha); }
+std::string Shift(std::complex<double> alpha) { return fmt::format("({:g} + {:g} i)", alpha.real(), alpha.imag()); }
+
+}  // namespace
+
+template <typename Scalar>
+void ApplyTo(const SparsePlusLowRank& m, const Scalar* x, Scalar* y) {
+  if constexpr (kComplex<Scalar>) {
+    // M is real: M (a + i b) = M a + i M b.
+    const Eigen::Index n = m.cols();
+    const Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>> in(x, n);
+    const Eigen::VectorXd re = in.real(), im = in.imag();
+    Eigen::VectorXd out_re(m.rows()), out_im(m.rows());
+    m.Apply(re.data(), out_re.data());
+    m.Apply(im.data(), out_im.data());
+    Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>> out(y, m.rows());
+    out.real() = out_re;
+    out.imag() = out_im;
+  } else {
+    m.Apply(x, y);
+  }
+}
+
+template <typename Scalar>
+struct BasicShiftedLowRankSolver<Scalar>::Klu {
   Klu() { klu_defaults(&common); }
   ~Klu() {
     ReleaseNumeric();
     if (symbolic != nullptr) klu_free_symbolic(&symbolic, &common);
   }
   void ReleaseNumeric() {
-    if (numeric != nullptr) klu_free_numeric(&numeric, &common);
+    if (numeric == nullptr) return;
+    if constexpr (kComplex<Scalar>) {
+      klu_z_free_numeric(&numeric, &common);
+    } else {
+      klu_free_numeric(&numeric, &common);
+    }
   }
   klu_common common{};
   klu_symbolic* symbolic{nullptr};
   klu_numeric* numeric{nullptr};
 };
 
-ShiftedLowRankSolver::ShiftedLowRankSolver(const SparsePlusLowRank& m) : m_(m), klu_(std::make_unique<Klu>()) {
+template <typename Scalar>
+BasicShiftedLowRankSolver<Scalar>::BasicShiftedLowRankSolver(const SparsePlusLowRank& m)
+    : m_(m), klu_(std::make_unique<Klu>()) {
   PDEODE_DEMAND(m.rows() == m.cols());
   // S + 0·I: one pattern for every shift, with the diagonal stored (a wave's [[0, I], ...] has none).
   SparseMatrix identity(m.rows(), m.cols());
   identity.setIdentity();
-  shifted_ = m.sparse + 0.0 * identity;
-  shifted_.makeCompressed();
-  s_values_ = Eigen::Map<const Eigen::VectorXd>(shifted_.valuePtr(), shifted_.nonZeros());
+  pattern_ = m.sparse + 0.0 * identity;
+  pattern_.makeCompressed();
+  s_values_ = Eigen::Map<const Eigen::VectorXd>(pattern_.valuePtr(), pattern_.nonZeros());
   diagonal_.assign(static_cast<std::size_t>(m.rows()), -1);
-  for (Eigen::Index j = 0; j < shifted_.outerSize(); ++j) {
-    for (Eigen::Index k = shifted_.outerIndexPtr()[j]; k < shifted_.outerIndexPtr()[j + 1]; ++k) {
-      if (shifted_.innerIndexPtr()[k] == j) diagonal_[static_cast<std::size_t>(j)] = k;
+  for (Eigen::Index j = 0; j < pattern_.outerSize(); ++j) {
+    for (Eigen::Index k = pattern_.outerIndexPtr()[j]; k < pattern_.outerIndexPtr()[j + 1]; ++k) {
+      if (pattern_.innerIndexPtr()[k] == j) diagonal_[static_cast<std::size_t>(j)] = k;
     }
   }
 }
 
-ShiftedLowRankSolver::~ShiftedLowRankSolver() = default;
+template <typename Scalar>
+BasicShiftedLowRankSolver<Scalar>::~BasicShiftedLowRankSolver() = default;
 
-void ShiftedLowRankSolver::Factor(double alpha, double beta) {
+template <typename Scalar>
+void BasicShiftedLowRankSolver<Scalar>::SolveSparse(Scalar* x, int columns) const {
+  const int n = static_cast<int>(pattern_.rows());
+  if constexpr (kComplex<Scalar>) {
+    klu_z_solve(klu_->symbolic, klu_->numeric, n, columns, KluValues(x), &klu_->common);
+  } else {
+    klu_solve(klu_->symbolic, klu_->numeric, n, columns, x, &klu_->common);
+  }
+}
+
+template <typename Scalar>
+void BasicShiftedLowRankSolver<Scalar>::Factor(Scalar alpha, double beta) {
   klu_->ReleaseNumeric();
   auto& common = klu_->common;
   alpha_ = alpha;
   beta_ = beta;
-  const int n = static_cast<int>(shifted_.rows());
-  Eigen::Map<Eigen::VectorXd> values(shifted_.valuePtr(), shifted_.nonZeros());
-  values = beta * s_values_;
-  for (const Eigen::Index k : diagonal_) values(k) += alpha;
+  const int n = static_cast<int>(pattern_.rows());
+  shifted_values_ = (beta * s_values_).template cast<Scalar>();
+  for (const Eigen::Index k : diagonal_) shifted_values_(k) += alpha;
   if (klu_->symbolic == nullptr) {
-    klu_->symbolic = klu_analyze(n, shifted_.outerIndexPtr(), shifted_.innerIndexPtr(), &common);
+    klu_->symbolic = klu_analyze(n, pattern_.outerIndexPtr(), pattern_.innerIndexPtr(), &common);
     if (klu_->symbolic == nullptr) {
-      throw NumericalError(fmt::format("the sparse analysis of {:g} I + {:g} S ({} states) failed (KLU status {})",
-                                       alpha, beta, n, common.status));
+      throw NumericalError(fmt::format("the sparse analysis of {} I + {:g} S ({} states) failed (KLU status {})",
+                                       Shift(alpha), beta, n, common.status));
     }
   }
-  klu_->numeric = klu_factor(shifted_.outerIndexPtr(), shifted_.innerIndexPtr(), shifted_.valuePtr(), klu_->symbolic, &common);
+  int* const columns = pattern_.outerIndexPtr();
+  int* const rows = pattern_.innerIndexPtr();
+  if constexpr (kComplex<Scalar>) {
+    klu_->numeric = klu_z_factor(columns, rows, KluValues(shifted_values_.data()), klu_->symbolic, &common);
+  } else {
+    klu_->numeric = klu_factor(columns, rows, shifted_values_.data(), klu_->symbolic, &common);
+  }
   if (klu_->numeric == nullptr || common.status != KLU_OK) {
-    throw NumericalError(fmt::format("the sparse LU of {:g} I + {:g} S ({} states) failed (KLU status {}{})", alpha,
+    throw NumericalError(fmt::format("the sparse LU of {} I + {:g} S ({} states) failed (KLU status {}{})", Shift(alpha),
                                      beta, n, common.status, common.status == KLU_SINGULAR ? ": singular" : ""));
   }
   const Eigen::Index r = m_.rank();
   if (r == 0) return;
   // Z = G⁻¹ β P, one column at a time; the capacitance I_r + Q Z.
-  z_ = beta * Eigen::MatrixXd(m_.left);
-  klu_solve(klu_->symbolic, klu_->numeric, n, static_cast<int>(r), z_.data(), &common);
-  const Eigen::MatrixXd capacitance = Eigen::MatrixXd::Identity(r, r) + m_.right * z_;
+  z_ = (beta * Eigen::MatrixXd(m_.left)).template cast<Scalar>();
+  SolveSparse(z_.data(), static_cast<int>(r));
+  const Matrix capacitance = Matrix::Identity(r, r) + m_.right * z_;
   capacitance_.compute(capacitance);
   const double rcond = capacitance_.rcond();
   if (!(rcond > 1e-14)) {
-    throw NumericalError(fmt::format("{:g} I + {:g} M ({} states, rank-{} update) is singular: the Woodbury "
+    throw NumericalError(fmt::format("{} I + {:g} M ({} states, rank-{} update) is singular: the Woodbury "
                                      "capacitance has reciprocal condition {:.1e}",
-                                     alpha, beta, n, r, rcond));
+                                     Shift(alpha), beta, n, r, rcond));
   }
 }
 
-void ShiftedLowRankSolver::Solve(double* x, bool refine) const {
+template <typename Scalar>
+void BasicShiftedLowRankSolver<Scalar>::Solve(Scalar* x, bool refine) const {
   PDEODE_DEMAND(klu_->numeric != nullptr);
   const Eigen::Index n = m_.rows();
-  Eigen::Map<Eigen::VectorXd> y(x, n);
-  const auto solve = [&](Eigen::Map<Eigen::VectorXd> v) {
-    klu_solve(klu_->symbolic, klu_->numeric, static_cast<int>(n), 1, v.data(), &klu_->common);
+  Eigen::Map<Vector> y(x, n);
+  const auto solve = [&](Eigen::Map<Vector> v) {
+    SolveSparse(v.data(), 1);
     if (m_.rank() == 0) return;
-    const Eigen::VectorXd reduced = capacitance_.solve(m_.right * v);
+    const Vector reduced = capacitance_.solve(m_.right * v);
     v.noalias() -= z_ * reduced;
   };
   if (!refine || m_.rank() == 0) {
     solve(y);
     return;
   }
-  const Eigen::VectorXd b = y;
+  const Vector b = y;
   solve(y);
   // r = b − (α I + β M) y; y += (α I + β M)⁻¹ r.
-  Eigen::VectorXd residual(n);
-  m_.Apply(y.data(), residual.data());
+  Vector residual(n);
+  ApplyTo(m_, y.data(), residual.data());
   residual = b - alpha_ * y - beta_ * residual;
-  solve(Eigen::Map<Eigen::VectorXd>(residual.data(), n));
+  solve(Eigen::Map<Vector>(residual.data(), n));
   y += residual;
 }
+
+template void ApplyTo<double>(const SparsePlusLowRank&, const double*, double*);
+template void ApplyTo<std::complex<double>>(const SparsePlusLowRank&, const std::complex<double>*,
+                                            std::complex<double>*);
+template class BasicShiftedLowRankSolver<double>;
+template class BasicShiftedLowRankSolver<std::complex<double>>;
 
 }  // namespace pdeode::numerics

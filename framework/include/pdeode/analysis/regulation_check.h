@@ -6,8 +6,8 @@
 ///     T(i ω_k) = E (i ω_k − A_cl)⁻¹ B_ex + E_ex = 0,
 /// for then every steady state the exosystem drives has e = 0, whatever the amplitudes and
 /// phases (docs/regulation.md). One sparse factorization per frequency, at any N: i ω − A_cl is
-/// solved as the real 2n-system [[−A, −ω I], [ω I, −A]] with the loop's own sparse-plus-low-rank
-/// solver.
+/// solved in complex arithmetic (in real arithmetic at ω = 0) with the loop's own
+/// sparse-plus-low-rank solver, by the loop's blocks where it has them.
 
 #include <vector>
 

@@ -19,9 +19,13 @@
 /// Against one KLU LU of the whole loop (numerics/shifted_low_rank_solver.h) on Example 5.1's
 /// plate loop at 500 × 500 cells this factors one 251,001-state plate instead of a 502,006-state
 /// loop and solves the two copies together (docs/integrators.md has the measurements).
+///
+/// In complex arithmetic (a complex α, the regulation check's i ω − M) each block is factored by
+/// KLU's complex LU.
 
 #include <Eigen/Dense>
 
+#include <complex>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,22 +35,27 @@
 
 namespace pdeode::numerics {
 
-class BlockShiftedSolver {
+/// `Scalar` is double or std::complex<double>; M is real either way.
+template <typename Scalar>
+class BasicBlockShiftedSolver {
  public:
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
   /// The solver for `m` (which must outlive it), or null when `m` has no such structure or the
   /// dense n × R part Z would take more than 512 MiB (a large internal model on a large grid).
-  static std::unique_ptr<BlockShiftedSolver> Create(const SparsePlusLowRank& m,
-                                                    const BlockPartitionLimits& limits = {});
-  BlockShiftedSolver(const BlockShiftedSolver&) = delete;
-  BlockShiftedSolver& operator=(const BlockShiftedSolver&) = delete;
-  ~BlockShiftedSolver();
+  static std::unique_ptr<BasicBlockShiftedSolver> Create(const SparsePlusLowRank& m,
+                                                         const BlockPartitionLimits& limits = {});
+  BasicBlockShiftedSolver(const BasicBlockShiftedSolver&) = delete;
+  BasicBlockShiftedSolver& operator=(const BasicBlockShiftedSolver&) = delete;
+  ~BasicBlockShiftedSolver();
 
   /// Factors α I + β M (each block's sparsity analysis once, at the first call).
   /// @throws NumericalError when a block is singular or the capacitance is (rcond < 1e-14).
-  void Factor(double alpha, double beta);
+  void Factor(Scalar alpha, double beta);
   /// x ← (α I + β M)⁻¹ x for the last factorization; `refine` adds one step of iterative
   /// refinement (Woodbury is as accurate as D is conditioned).
-  void Solve(double* x, bool refine = false) const;
+  void Solve(Scalar* x, bool refine = false) const;
   Eigen::Index rows() const { return m_.rows(); }
   /// One line: the blocks, which are shared, how each is factored, |Σ| and the rank R.
   std::string Describe() const;
@@ -60,10 +69,10 @@ class BlockShiftedSolver {
     std::vector<Index> columns;  ///< U's columns with a nonzero in this block
     SparseMatrix u;              ///< those columns of U₀ = U / β, the block's rows (size × columns)
     SparseMatrix v;              ///< V₀'s columns at the block's states (R × size)
-    Eigen::MatrixXd z;           ///< (α I + β S_bb)⁻¹ β u
+    Matrix z;                    ///< (α I + β S_bb)⁻¹ β u
   };
-  BlockShiftedSolver(const SparsePlusLowRank& m, BlockPartition partition);
-  void ApplyBlockInverse(Eigen::Ref<Eigen::MatrixXd> x) const;  ///< D⁻¹, column by column
+  BasicBlockShiftedSolver(const SparsePlusLowRank& m, BlockPartition partition);
+  void ApplyBlockInverse(Eigen::Ref<Matrix> x) const;  ///< D⁻¹, column by column
 
   const SparsePlusLowRank& m_;
   BlockPartition partition_;
@@ -73,10 +82,14 @@ class BlockShiftedSolver {
   SparseMatrix v0_coupling_;                    ///< V₀'s columns at Σ (R × |Σ|)
   SparseMatrix v0_;                             ///< V₀, R × n: V = diag(v_scale_) V₀
   Eigen::VectorXd v_scale_;                     ///< 1 on Σ's columns and P's, β on Σ's rows
-  Eigen::MatrixXd z_coupling_;                  ///< Z's rows at Σ, where D = I: U's (|Σ| × R)
-  Eigen::PartialPivLU<Eigen::MatrixXd> capacitance_;
-  double alpha_{0.0}, beta_{0.0};
+  Matrix z_coupling_;                           ///< Z's rows at Σ, where D = I: U's (|Σ| × R)
+  Eigen::PartialPivLU<Matrix> capacitance_;
+  Scalar alpha_{0.0};
+  double beta_{0.0};
   bool factored_{false};
 };
+
+using BlockShiftedSolver = BasicBlockShiftedSolver<double>;
+using ComplexBlockShiftedSolver = BasicBlockShiftedSolver<std::complex<double>>;
 
 }  // namespace pdeode::numerics
