@@ -347,7 +347,7 @@ Complex SeparatedSeries::Term(int k, Complex s) const {
     }
     return {};
   };
-  const NormalProfile end = NormalProfile::At(m, length);
+  const NormalProfile end = NormalProfile::At(m, length, false);  // f and f' only: no Q
   const Opposite at_end = opposite(end);
   const Complex f = at_end.f;
   const Complex denominator = at_end.slope + input_condition_.beta * f;  // × e^{end.exponent}
@@ -358,7 +358,7 @@ Complex SeparatedSeries::Term(int k, Complex s) const {
       return SegmentFactor(k) * std::exp(-end.exponent) / denominator;
     case OutputPlace::kPoint: {
       const double input = modes.Integral(k, input_low_, input_high_);
-      const NormalProfile at = NormalProfile::At(m, length - point_nu_);  // ξ = L_ν − ν
+      const NormalProfile at = NormalProfile::At(m, length - point_nu_, false);  // ξ = L_ν − ν
       return input * modes.Value(k, side_tau_) * std::exp(at.exponent - end.exponent) * opposite(at).f / denominator;
     }
     case OutputPlace::kSideEdge: {

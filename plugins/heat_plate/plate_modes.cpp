@@ -109,7 +109,7 @@ double ModeFamily::Integral(int k, double from, double to) const {
          kap;
 }
 
-NormalProfile NormalProfile::At(Complex m, double xi) {
+NormalProfile NormalProfile::At(Complex m, double xi, bool with_integral) {
   NormalProfile out;
   const Complex x = m * xi * xi;
   if (std::abs(x) < 1.0) {
@@ -133,7 +133,7 @@ NormalProfile NormalProfile::At(Complex m, double xi) {
   out.exponent = mu * xi;
   out.c = 0.5 * (1.0 + e);
   out.s = 0.5 * (1.0 - e) / mu;
-  out.q = (0.5 * (1.0 + e) - std::exp(-mu * xi)) / m;
+  if (with_integral) out.q = (0.5 * (1.0 + e) - std::exp(-mu * xi)) / m;
   return out;
 }
 

@@ -60,7 +60,9 @@ class ModeFamily {
 struct NormalProfile {
   Complex exponent;
   Complex c, s, q;
-  static NormalProfile At(Complex m, double xi);
+  /// Q only `with_integral` (left 0 otherwise): only a side edge's output integrates the
+  /// profile, and Q costs a third exponential and a division per term of a transfer series.
+  static NormalProfile At(Complex m, double xi, bool with_integral = true);
 };
 
 }  // namespace pdeode::plugins::heat_plate

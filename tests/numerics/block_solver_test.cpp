@@ -220,6 +220,21 @@ TEST(ComplexBlockShiftedSolver, SolvesAComplexShiftLikeADenseLu) {
   }
 }
 
+TEST(BlockShiftedSolver, CountsOnlyTheDenseSizeOfZAgainstItsMemoryLimit) {
+  // Z is kept only where it is not zero, so a limit just below n × R (the whole dense Z) still
+  // admits the loop; a limit of one byte does not.
+  const SparsePlusLowRank m = Loop(false);
+  auto solver = BlockShiftedSolver::Create(m, kLimits);
+  ASSERT_NE(solver, nullptr);
+  const double rank = 10.0;  // R = 2 |Σ| + rank P, as Describe() counts it
+  ASSERT_NE(solver->Describe().find("a rank-10 part"), std::string::npos) << solver->Describe();
+  BlockPartitionLimits limits = kLimits;
+  limits.max_woodbury_bytes = static_cast<double>(kStates) * rank * sizeof(double) - 1.0;
+  EXPECT_NE(BlockShiftedSolver::Create(m, limits), nullptr);
+  limits.max_woodbury_bytes = 1.0;
+  EXPECT_EQ(BlockShiftedSolver::Create(m, limits), nullptr);
+}
+
 TEST(BlockShiftedSolver, FactorsABlockWithoutSymmetrizerByKlu) {
   const SparsePlusLowRank m = Loop(true);
   auto solver = BlockShiftedSolver::Create(m, kLimits);

@@ -96,7 +96,6 @@ TEST(ShiftedLowRankSolver, SolvesTheShiftedSumLikeADenseLu) {
 
 TEST(ComplexShiftedLowRankSolver, SolvesTheComplexShiftedSumLikeADenseLu) {
   // The regulation check's (σ + i ω) I − M: KLU's complex LU against Eigen's dense complex LU.
-  using Complex = std::complex<double>;
   const Eigen::Index n = 60;
   const auto [p, q] = GainTerms(n);
   SparsePlusLowRank m(Laplacian(n));

@@ -17,8 +17,6 @@ namespace {
 using Index = Eigen::Index;
 using Triplet = Eigen::Triplet<double>;
 
-constexpr double kMaxWoodburyBytes = 512.0 * 1024 * 1024;
-
 template <typename Scalar>
 constexpr bool kComplex = !std::is_same_v<Scalar, double>;
 
@@ -149,11 +147,21 @@ std::unique_ptr<BasicBlockShiftedSolver<Scalar>> BasicBlockShiftedSolver<Scalar>
     const SparsePlusLowRank& m, const BlockPartitionLimits& limits) {
   std::optional<BlockPartition> partition = PartitionLoop(m.sparse, limits);
   if (!partition) return nullptr;
-  // Z = D⁻¹ U is dense, n × R: beyond kMaxWoodburyBytes the whole-loop solver (whose Woodbury
-  // part has only P's r columns) is the better one.
+  // Z = D⁻¹ U is dense where it is not zero: |Σ| × R in Σ's rows (checked first, as U's rows
+  // there are kept dense too), and in each block its size times the columns of U that reach it.
+  // Beyond limits.max_woodbury_bytes the whole-loop solver (whose Woodbury part has only P's r columns)
+  // is the better one.
   const double rank = 2.0 * static_cast<double>(partition->coupling.size()) + static_cast<double>(m.rank());
-  if (rank * static_cast<double>(m.rows()) * sizeof(Scalar) > kMaxWoodburyBytes) return nullptr;
-  return std::unique_ptr<BasicBlockShiftedSolver>(new BasicBlockShiftedSolver(m, std::move(*partition)));
+  const double coupling_bytes = 2.0 * rank * static_cast<double>(partition->coupling.size()) * sizeof(Scalar);
+  if (coupling_bytes > limits.max_woodbury_bytes) return nullptr;
+  std::unique_ptr<BasicBlockShiftedSolver> solver(new BasicBlockShiftedSolver(m, std::move(*partition)));
+  double z_bytes = coupling_bytes;
+  for (std::size_t b = 0; b < solver->z_blocks_.size(); ++b) {
+    z_bytes += static_cast<double>(solver->partition_.blocks[b].size()) *
+               static_cast<double>(solver->z_blocks_[b].columns.size()) * sizeof(Scalar);
+  }
+  if (z_bytes > limits.max_woodbury_bytes) return nullptr;
+  return solver;
 }
 
 template <typename Scalar>
@@ -371,13 +379,7 @@ void BasicBlockShiftedSolver<Scalar>::Solve(Scalar* x, bool refine) const {
     solve(y);
     return;
   }
-  const Vector b = y;
-  solve(y);
-  Vector residual(n);
-  ApplyTo(m_, y.data(), residual.data());
-  residual = b - alpha_ * y - beta_ * residual;
-  solve(Eigen::Map<Vector>(residual.data(), n));
-  y += residual;
+  SolveWithRefinement(m_, alpha_, beta_, x, solve);
 }
 
 template <typename Scalar>

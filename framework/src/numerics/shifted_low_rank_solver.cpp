@@ -27,24 +27,6 @@ std::string Shift(std::complex<double> alpha) { return fmt::format("({:g} + {:g}
 }  // namespace
 
 template <typename Scalar>
-void ApplyTo(const SparsePlusLowRank& m, const Scalar* x, Scalar* y) {
-  if constexpr (kComplex<Scalar>) {
-    // M is real: M (a + i b) = M a + i M b.
-    const Eigen::Index n = m.cols();
-    const Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>> in(x, n);
-    const Eigen::VectorXd re = in.real(), im = in.imag();
-    Eigen::VectorXd out_re(m.rows()), out_im(m.rows());
-    m.Apply(re.data(), out_re.data());
-    m.Apply(im.data(), out_im.data());
-    Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>> out(y, m.rows());
-    out.real() = out_re;
-    out.imag() = out_im;
-  } else {
-    m.Apply(x, y);
-  }
-}
-
-template <typename Scalar>
 struct BasicShiftedLowRankSolver<Scalar>::Klu {
   Klu() { klu_defaults(&common); }
   ~Klu() {
@@ -152,19 +134,9 @@ void BasicShiftedLowRankSolver<Scalar>::Solve(Scalar* x, bool refine) const {
     solve(y);
     return;
   }
-  const Vector b = y;
-  solve(y);
-  // r = b − (α I + β M) y; y += (α I + β M)⁻¹ r.
-  Vector residual(n);
-  ApplyTo(m_, y.data(), residual.data());
-  residual = b - alpha_ * y - beta_ * residual;
-  solve(Eigen::Map<Vector>(residual.data(), n));
-  y += residual;
+  SolveWithRefinement(m_, alpha_, beta_, x, solve);
 }
 
-template void ApplyTo<double>(const SparsePlusLowRank&, const double*, double*);
-template void ApplyTo<std::complex<double>>(const SparsePlusLowRank&, const std::complex<double>*,
-                                            std::complex<double>*);
 template class BasicShiftedLowRankSolver<double>;
 template class BasicShiftedLowRankSolver<std::complex<double>>;
 

@@ -98,4 +98,20 @@ SparsePlusLowRank SparsePlusLowRank::DiagonalBlock(Eigen::Index offset, Eigen::I
   return block;
 }
 
+void ApplyTo(const SparsePlusLowRank& m, const double* x, double* y) {
+  m.Apply(x, y);
+}
+
+void ApplyTo(const SparsePlusLowRank& m, const std::complex<double>* x, std::complex<double>* y) {
+  // M is real: M (a + i b) = M a + i M b.
+  const Eigen::Map<const Eigen::VectorXcd> in(x, m.cols());
+  const Eigen::VectorXd re = in.real(), im = in.imag();
+  Eigen::VectorXd out_re(m.rows()), out_im(m.rows());
+  m.Apply(re.data(), out_re.data());
+  m.Apply(im.data(), out_im.data());
+  Eigen::Map<Eigen::VectorXcd> out(y, m.rows());
+  out.real() = out_re;
+  out.imag() = out_im;
+}
+
 }  // namespace pdeode::numerics

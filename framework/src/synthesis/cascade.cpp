@@ -62,7 +62,6 @@ void DiscreteModeVectorsIn(const SparseMatrix& a, Scalar lambda, Eigen::VectorXc
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using Sparse = Eigen::SparseMatrix<Scalar>;
   const Eigen::Index n = a.rows();
-  const SparseMatrix a_t = SparseMatrix(a.transpose());
   double a_norm = 0;  // ‖A‖_1, the scale of the residual test
   for (int col = 0; col < a.outerSize(); ++col) {
     double sum = 0;
@@ -78,9 +77,9 @@ void DiscreteModeVectorsIn(const SparseMatrix& a, Scalar lambda, Eigen::VectorXc
   Scalar estimate = lambda;
   double residual = std::numeric_limits<double>::infinity();
   for (int iteration = 0; iteration < 40; ++iteration) {
+    // x from [[A − σI, l], [rᵀ, 0]], y from its transpose [[Aᵀ − σI, r], [lᵀ, 0]]: one LU.
     Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> lu(BorderedShift<Scalar>(a, sigma, l, r));
-    Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> lu_t(BorderedShift<Scalar>(a_t, sigma, r, l));
-    if (lu.info() != Eigen::Success || lu_t.info() != Eigen::Success) {
+    if (lu.info() != Eigen::Success) {
       throw NumericalError(fmt::format(
           "moving the unstable PDE mode at {} into the ODE: the bordered eigenvector system of "
           "the discretised PDE ({} states) is singular near {}; the discrete spectrum has a "
@@ -90,7 +89,7 @@ void DiscreteModeVectorsIn(const SparseMatrix& a, Scalar lambda, Eigen::VectorXc
     Vector unit = Vector::Zero(n + 1);
     unit(n) = 1.0;
     const Vector x = lu.solve(unit).head(n);
-    const Vector y = lu_t.solve(unit).head(n);
+    const Vector y = lu.transpose().solve(unit).head(n);
     if (!x.allFinite() || !y.allFinite() || x.norm() == 0.0 || y.norm() == 0.0) break;
     r = x.normalized();
     l = y.normalized();

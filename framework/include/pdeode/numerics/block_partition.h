@@ -24,6 +24,8 @@ struct BlockPartitionLimits {
   Eigen::Index hub_degree{32};   ///< more neighbours make a state a hub
   Eigen::Index min_block{256};   ///< a smaller component joins the coupling set
   Eigen::Index max_coupling{256};  ///< a larger coupling set: no useful structure
+  /// The block solver's dense parts of Z (numerics/block_shifted_solver.h) at most this large.
+  double max_woodbury_bytes{512.0 * 1024 * 1024};
 };
 
 struct BlockPartition {

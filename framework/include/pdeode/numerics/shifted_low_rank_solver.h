@@ -21,10 +21,6 @@
 
 namespace pdeode::numerics {
 
-/// y = M x for a real M and a real or complex x.
-template <typename Scalar>
-void ApplyTo(const SparsePlusLowRank& m, const Scalar* x, Scalar* y);
-
 /// `Scalar` is double or std::complex<double>; M is real either way.
 template <typename Scalar>
 class BasicShiftedLowRankSolver {

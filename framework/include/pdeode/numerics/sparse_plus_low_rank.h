@@ -12,6 +12,8 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
+#include <complex>
+
 namespace pdeode::numerics {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
@@ -50,5 +52,27 @@ struct SparsePlusLowRank {
 
 /// An upper bound of the entries of P Q: Σ_j nnz(P col j) · nnz(Q row j).
 double ProductEntries(const SparseMatrix& p, const SparseMatrix& q);
+
+/// y = M x for a real M and a real or complex x.
+void ApplyTo(const SparsePlusLowRank& m, const double* x, double* y);
+void ApplyTo(const SparsePlusLowRank& m, const std::complex<double>* x, std::complex<double>* y);
+
+/// x ← (α I + β M)⁻¹ x with one step of iterative refinement, for a solver `solve` that
+/// overwrites an Eigen::Map of a vector with its approximate solve: y = solve(b), r = b − (α I + β M) y,
+/// y += solve(r). Woodbury is as accurate as the matrix it inverts exactly is conditioned,
+/// which can be far worse than α I + β M (numerics/shifted_low_rank_solver.h).
+template <typename Scalar, typename Solve>
+void SolveWithRefinement(const SparsePlusLowRank& m, Scalar alpha, double beta, Scalar* x, const Solve& solve) {
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  const Eigen::Index n = m.rows();
+  Eigen::Map<Vector> y(x, n);
+  const Vector b = y;
+  solve(y);
+  Vector residual(n);
+  ApplyTo(m, y.data(), residual.data());
+  residual = b - alpha * y - beta * residual;
+  solve(Eigen::Map<Vector>(residual.data(), n));
+  y += residual;
+}
 
 }  // namespace pdeode::numerics
