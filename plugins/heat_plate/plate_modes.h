@@ -60,8 +60,8 @@ class ModeFamily {
 struct NormalProfile {
   Complex exponent;
   Complex c, s, q;
-  /// Q only `with_integral` (left 0 otherwise): only a side edge's output integrates the
-  /// profile, and Q costs a third exponential and a division per term of a transfer series.
+  /// Q only `with_integral` (otherwise left 0 where |m ξ²| ≥ 1): only a side edge's output
+  /// integrates the profile, and Q costs a third exponential and a division per series term.
   static NormalProfile At(Complex m, double xi, bool with_integral = true);
 };
 

@@ -221,17 +221,17 @@ TEST(ComplexBlockShiftedSolver, SolvesAComplexShiftLikeADenseLu) {
 }
 
 TEST(BlockShiftedSolver, CountsOnlyTheDenseSizeOfZAgainstItsMemoryLimit) {
-  // Z is kept only where it is not zero, so a limit just below n × R (the whole dense Z) still
-  // admits the loop; a limit of one byte does not.
+  // Z is kept only where it is not zero: Σ's rows twice (U's and Z's, |Σ| × R each) and, in each
+  // block, its 144 rows for the columns of U that reach it (three in all here), in doubles:
+  // 2 · 4 · 10 · 8 + 144 · 3 · 8 = 4096 bytes, against 292 · 10 · 8 = 23,360 for a dense n × R.
   const SparsePlusLowRank m = Loop(false);
   auto solver = BlockShiftedSolver::Create(m, kLimits);
   ASSERT_NE(solver, nullptr);
-  const double rank = 10.0;  // R = 2 |Σ| + rank P, as Describe() counts it
-  ASSERT_NE(solver->Describe().find("a rank-10 part"), std::string::npos) << solver->Describe();
+  ASSERT_NE(solver->Describe().find("4 coupling states and a rank-10 part"), std::string::npos) << solver->Describe();
   BlockPartitionLimits limits = kLimits;
-  limits.max_woodbury_bytes = static_cast<double>(kStates) * rank * sizeof(double) - 1.0;
+  limits.max_woodbury_bytes = 4096.0;
   EXPECT_NE(BlockShiftedSolver::Create(m, limits), nullptr);
-  limits.max_woodbury_bytes = 1.0;
+  limits.max_woodbury_bytes = 4095.0;
   EXPECT_EQ(BlockShiftedSolver::Create(m, limits), nullptr);
 }
 

@@ -100,11 +100,11 @@ TEST(ComplexShiftedLowRankSolver, SolvesTheComplexShiftedSumLikeADenseLu) {
   const auto [p, q] = GainTerms(n);
   SparsePlusLowRank m(Laplacian(n));
   m.Add(p, q, 0.0);
-  const Eigen::MatrixXcd dense = Eigen::MatrixXd(m.Assembled()).cast<Complex>();
+  const Eigen::MatrixXcd dense = Eigen::MatrixXd(m.Assembled()).cast<std::complex<double>>();
   ComplexShiftedLowRankSolver solver(m);
   const Eigen::VectorXcd b =
-      Eigen::VectorXd::LinSpaced(n, 1.0, -3.0).cast<Complex>() + Complex(0.0, 1.0) * Eigen::VectorXd::LinSpaced(n, -2.0, 0.5).cast<Complex>();
-  for (const Complex alpha : {Complex(1e-6, 3.14159), Complex(0.5, -20.0), Complex(1.0, 0.0)}) {
+      Eigen::VectorXd::LinSpaced(n, 1.0, -3.0).cast<std::complex<double>>() + std::complex<double>(0.0, 1.0) * Eigen::VectorXd::LinSpaced(n, -2.0, 0.5).cast<std::complex<double>>();
+  for (const std::complex<double> alpha : {std::complex<double>(1e-6, 3.14159), std::complex<double>(0.5, -20.0), std::complex<double>(1.0, 0.0)}) {
     solver.Factor(alpha, -1.0);
     for (const bool refine : {false, true}) {
       Eigen::VectorXcd x = b;

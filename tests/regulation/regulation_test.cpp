@@ -102,9 +102,10 @@ TEST(Regulation, TheShippedScenarioRegulatesAtBothFrequencies) {
 }
 
 TEST(Regulation, TheCheckReachesRoundingOnAFineGrid) {
-  // At N = 2000 the loop's gains are folded into S and its only coupling is the boundary node:
-  // solved by the blocks, the Woodbury capacitance is singular to rounding (rcond 6e-15) at
-  // every shift, so the check must take the whole loop.
+  // At N = 2000 the loop's gains are folded into S (no low-rank part) and its only coupling is
+  // the boundary node: solved by the blocks, the Woodbury capacitance would be singular to
+  // rounding (rcond 6e-15) at every shift, so the check takes the whole loop (a rank-0 loop is
+  // not given to the blocks; refinement stalls there and GMRES finishes).
   const Scenario scenario = LoadScenarioText(Edited("  resolution: 200", "  resolution: 2000"), "fine.yaml");
   const auto prepared = Prepare(scenario);
   ASSERT_TRUE(prepared.verification.has_value());

@@ -113,9 +113,10 @@ bool SolveRefined(const ShiftedSolver<Scalar>& solver, const numerics::SparsePlu
 }
 
 /// The same solve by GMRES right-preconditioned with the shifted solver, where the stationary
-/// refinement stalls: the loop's gain terms (B_h K, with ‖B_h‖ ∝ 1/h) make the Woodbury solve of
-/// M − σ I lose digits as N grows (a contraction above 1/2 at N = 2000), which a Krylov method
-/// on the preconditioned operator (i ω − M) P still resolves. Restarted every 40 steps, at most 400.
+/// refinement stalls: the loop's gain terms (B_h K, with ‖B_h‖ ∝ 1/h, folded into S or kept by
+/// Woodbury) make the shifted solve lose digits as N grows (a contraction above 1/2 at N = 2000 on
+/// Example 5.1), which a Krylov method on the preconditioned operator (i ω − M) P still
+/// resolves. Restarted every 40 steps, at most 400.
 template <typename Scalar>
 bool SolveGmres(const ShiftedSolver<Scalar>& solver, const numerics::SparsePlusLowRank& m, double omega,
                 double norm, const Eigen::MatrixXd& b, Matrix<Scalar>* x_all) {
@@ -195,7 +196,7 @@ std::optional<Matrix<Scalar>> SolveOnTheAxis(const numerics::SparsePlusLowRank& 
   // and BDF do: in a 1-D loop whose gains are folded into S, Σ holds the boundary node's row,
   // whose Woodbury solve loses every digit from N ≈ 2000 on (Example 5.1: a capacitance of
   // reciprocal condition 6e-15). If the blocks fail at every shift, the whole loop is tried.
-  const double norm = MaxAbsRowSum(a.sparse) + 1.0;
+  const double norm = MaxAbsRowSum(a.sparse) + std::abs(omega) + 1.0;  // bounds ‖i ω − A‖
   Matrix<Scalar> x(a.rows(), b.cols());
   for (const bool by_blocks : {a.rank() > 0, false}) {
     for (const double relative_shift : {1e-8, 1e-6, 1e-4, 1e-2}) {

@@ -80,6 +80,7 @@ void BasicShiftedLowRankSolver<Scalar>::SolveSparse(Scalar* x, int columns) cons
 template <typename Scalar>
 void BasicShiftedLowRankSolver<Scalar>::Factor(Scalar alpha, double beta) {
   klu_->ReleaseNumeric();
+  factored_ = false;  // until the capacitance is known regular too
   auto& common = klu_->common;
   alpha_ = alpha;
   beta_ = beta;
@@ -105,7 +106,10 @@ void BasicShiftedLowRankSolver<Scalar>::Factor(Scalar alpha, double beta) {
                                      beta, n, common.status, common.status == KLU_SINGULAR ? ": singular" : ""));
   }
   const Eigen::Index r = m_.rank();
-  if (r == 0) return;
+  if (r == 0) {
+    factored_ = true;
+    return;
+  }
   // Z = G⁻¹ β P, one column at a time; the capacitance I_r + Q Z.
   z_ = (beta * Eigen::MatrixXd(m_.left)).template cast<Scalar>();
   SolveSparse(z_.data(), static_cast<int>(r));
@@ -117,11 +121,12 @@ void BasicShiftedLowRankSolver<Scalar>::Factor(Scalar alpha, double beta) {
                                      "capacitance has reciprocal condition {:.1e}",
                                      Shift(alpha), beta, n, r, rcond));
   }
+  factored_ = true;
 }
 
 template <typename Scalar>
 void BasicShiftedLowRankSolver<Scalar>::Solve(Scalar* x, bool refine) const {
-  PDEODE_DEMAND(klu_->numeric != nullptr);
+  PDEODE_DEMAND(factored_);
   const Eigen::Index n = m_.rows();
   Eigen::Map<Vector> y(x, n);
   const auto solve = [&](Eigen::Map<Vector> v) {

@@ -7,7 +7,7 @@
 /// for then every steady state the exosystem drives has e = 0, whatever the amplitudes and
 /// phases (docs/regulation.md). One sparse factorization per frequency, at any N: i ω − A_cl is
 /// solved in complex arithmetic (in real arithmetic at ω = 0) with the loop's own
-/// sparse-plus-low-rank solver, by the loop's blocks where it has them.
+/// sparse-plus-low-rank solver, by the loop's blocks where it has them and keeps a low-rank part.
 
 #include <vector>
 

@@ -43,7 +43,8 @@ class BasicBlockShiftedSolver {
   using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
 
   /// The solver for `m` (which must outlive it), or null when `m` has no such structure or the
-  /// dense parts of Z would take more than 512 MiB (a large internal model on a large grid).
+  /// dense parts of Z, as they are kept (not the peak of a factorization), would take more than
+  /// `limits.max_woodbury_bytes` (512 MiB by default: a large internal model on a large grid).
   static std::unique_ptr<BasicBlockShiftedSolver> Create(const SparsePlusLowRank& m,
                                                          const BlockPartitionLimits& limits = {});
   BasicBlockShiftedSolver(const BasicBlockShiftedSolver&) = delete;

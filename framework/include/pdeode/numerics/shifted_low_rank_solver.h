@@ -55,6 +55,7 @@ class BasicShiftedLowRankSolver {
   Eigen::PartialPivLU<Matrix> capacitance_;
   Scalar alpha_{0.0};
   double beta_{0.0};
+  bool factored_{false};
   struct Klu;                           ///< KLU's common, symbolic and numeric objects (klu.h stays private)
   std::unique_ptr<Klu> klu_;
 };
