@@ -102,6 +102,7 @@ void BindRun(py::module_& module) {
         options.overrides = scenario->overrides;
         options.prepared = design ? design->prepared.get() : nullptr;
         options.progress = PythonProgress(std::move(progress));
+        options.verify_alongside = true;
         simulation::RunResult result;
         try {
           const FrameworkCall call;

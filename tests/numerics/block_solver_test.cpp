@@ -9,6 +9,8 @@
 
 #include <complex>
 #include <random>
+#include <thread>
+#include <vector>
 
 #include "pdeode/core/error.h"
 #include "pdeode/numerics/block_partition.h"
@@ -260,6 +262,59 @@ TEST(BlockShiftedSolver, SolvesAGridAloneWithoutWoodbury) {
   Eigen::VectorXd x = b;
   solver->Solve(x.data());
   EXPECT_LT((shifted * x - b).norm(), 1e-13 * shifted.norm() * x.norm());
+}
+
+/// The 5-point W⁻¹K of a `side` × `side` grid with cell weights 1 + 0.01 (i + j) (symmetrizable).
+SparseMatrix LargeGrid(Index side) {
+  const Index nodes = side * side;
+  std::vector<Triplet> entries;
+  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(nodes);
+  const auto weight = [&](Index p) { return 1.0 + 0.01 * static_cast<double>(p % side + p / side); };
+  const auto link = [&](Index p, Index q) {
+    entries.emplace_back(p, q, 1.0 / weight(p));
+    entries.emplace_back(q, p, 1.0 / weight(q));
+    diagonal(p) += 1.0, diagonal(q) += 1.0;
+  };
+  for (Index j = 0; j < side; ++j) {
+    for (Index i = 0; i < side; ++i) {
+      if (i + 1 < side) link(i + side * j, i + 1 + side * j);
+      if (j + 1 < side) link(i + side * j, i + side * (j + 1));
+    }
+  }
+  for (Index p = 0; p < nodes; ++p) entries.emplace_back(p, p, -diagonal(p) / weight(p));
+  SparseMatrix s(nodes, nodes);
+  s.setFromTriplets(entries.begin(), entries.end());
+  return s;
+}
+
+TEST(BlockShiftedSolver, GivesTheSameBitsWhenSolversAreMadeOnSeveralThreadsAtOnce) {
+  // A run verifies on a second thread while it simulates, and both threads order a plate's
+  // block by METIS, whose random-number state is the process's: two analyses at once would
+  // race on it, and the orderings (so the rounding of every solve) would change from run to run.
+  const SparsePlusLowRank m(LargeGrid(70));
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m.rows(), -1.0, 2.0);
+  const auto solve = [&] {
+    auto solver = BlockShiftedSolver::Create(m, kLimits);
+    solver->Factor(-0.5, 1.0);
+    Eigen::VectorXd x = b;
+    solver->Solve(x.data());
+    return x;
+  };
+  const Eigen::VectorXd reference = solve();
+  constexpr int kThreads = 4, kRounds = 6;
+  std::vector<std::vector<Eigen::VectorXd>> found(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (int round = 0; round < kRounds; ++round) found[static_cast<std::size_t>(t)].push_back(solve());
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  int differing = 0;
+  for (const auto& answers : found) {
+    for (const auto& x : answers) differing += (x.array() != reference.array()).any() ? 1 : 0;
+  }
+  EXPECT_EQ(differing, 0) << "of " << kThreads * kRounds << " solves";
 }
 
 TEST(BlockShiftedSolver, RefusesASingularSumWhoseBlocksAreRegular) {

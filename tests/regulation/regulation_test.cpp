@@ -16,12 +16,14 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "pdeode/analysis/regulation_check.h"
 #include "pdeode/core/error.h"
 #include "pdeode/plugin/registry.h"
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/simulation/run.h"
+#include "pdeode/storage/h5_file.h"
 #include "pdeode/synthesis/regulation.h"
 
 namespace pdeode {
@@ -242,6 +244,42 @@ TEST(RegulationOfAPdeAlone, ThePlateTracksItsReferencesFromRest) {
   EXPECT_NEAR(result.metrics.initial_norm, std::sqrt(2.0), 1e-12);  // e(0) = -r(0) = (1, -1)
   EXPECT_LT(result.metrics.final_norm, 2.7e-3);
   EXPECT_LT(result.regulation->peak_error, 1.5);
+}
+
+TEST(RegulationOfAPdeAlone, AVerificationBesideTheSimulationWritesTheSameFile) {
+  // `pdeode run` verifies on a second thread while it simulates; the file, verdict and all,
+  // must be the one a verification first would have written.
+  const Scenario scenario =
+      LoadScenarioText(PlateAlone(), "regulation_plate_alone.yaml", {"pde.resolution=40", "simulation.t_end=4"});
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("pdeode_alongside_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  std::vector<std::filesystem::path> files;
+  std::vector<std::string> verdicts;
+  for (const bool alongside : {false, true, true}) {
+    simulation::RunOptions options;
+    options.output = folder / (std::to_string(files.size()) + ".h5");
+    options.force = true;
+    options.verify_alongside = alongside;
+    const auto result = simulation::RunScenario(scenario, Plugins(), options, Quiet());
+    ASSERT_TRUE(result.verification.has_value());
+    verdicts.push_back(result.verification->Summary());
+    files.push_back(options.output);
+  }
+  const H5File first(files[0], H5File::Mode::kReadOnly);
+  for (std::size_t k = 1; k < files.size(); ++k) {
+    EXPECT_EQ(verdicts[k], verdicts[0]);
+    const H5File other(files[k], H5File::Mode::kReadOnly);
+    for (const std::string name : {"/trajectory/controller", "/trajectory/internal_model", "/trajectory/u", "/trajectory/regulation_error",
+                                   "/verification/eigenvalues", "/verification/distance", "/verification/regulation_transfer"}) {
+      const Eigen::MatrixXd x = first.ReadMatrix(name);
+      const Eigen::MatrixXd y = other.ReadMatrix(name);
+      ASSERT_EQ(x.rows(), y.rows()) << name;
+      ASSERT_EQ(x.cols(), y.cols()) << name;
+      EXPECT_TRUE((x.array() == y.array()).all()) << name << ": not bit for bit";
+    }
+  }
+  std::filesystem::remove_all(folder);
 }
 
 TEST(RegulationOfAPdeAlone, RefusesWhatNeedsAPlant) {

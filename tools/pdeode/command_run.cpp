@@ -171,6 +171,7 @@ CommandAction AddRunCommand(CLI::App& app, HostContext& context) {
     run.max_output_bytes = options->max_output_gb * 1e9;
     run.overrides = options->overrides;
     run.stored_design = options->design;
+    run.verify_alongside = true;  // one run on the machine: its second core verifies
     if (run.output.has_parent_path() && !std::filesystem::exists(run.output.parent_path()) &&
         options->output.empty()) {
       std::filesystem::create_directories(run.output.parent_path());

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <mutex>
 #include <optional>
 #include <type_traits>
 
@@ -87,6 +88,11 @@ struct BasicBlockShiftedSolver<Scalar>::Block {
     // than AMD's, and the analysis is done once.
     cholesky->cholmod().nmethods = 1;
     cholesky->cholmod().method[0].ordering = CHOLMOD_METIS;
+    // METIS draws from one random-number state for the whole process (GKlib's): two analyses
+    // on two threads (a verification beside a run) would race on it, and their orderings, so
+    // their results, would change from run to run. One at a time.
+    static std::mutex metis;
+    const std::lock_guard<std::mutex> one_at_a_time(metis);
     cholesky->analyzePattern(scaled_lower);
   }
 

@@ -7,7 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <future>
 #include <limits>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "pdeode/analysis/regulation_check.h"
@@ -142,7 +145,8 @@ Method ChooseMethod(const Scenario& scenario, StiffnessClass stiffness) {
 }
 
 PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
-                             const std::shared_ptr<spdlog::logger>& logger, const std::filesystem::path& stored_design) {
+                             const std::shared_ptr<spdlog::logger>& logger, const std::filesystem::path& stored_design,
+                             Verify verify) {
   registry.LoadPluginPaths(scenario.pde.plugin_path);
   // The method is looked up first: a misspelt name is refused before any work is done.
   const synthesis::DesignMethodEntry& method = synthesis::FindDesignMethod(scenario.design.method);
@@ -201,9 +205,26 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
       }
       nominal = WithRegulation(std::move(nominal), *prepared.problem.regulation, prepared.pde->discrete().C, undriven);
     }
-    prepared.verification = analysis::VerifyLoop(nominal, prepared.design->promise, *prepared.pde);
+    // The thread owns what it reads, but for the PDE, which sits behind a unique_ptr and so
+    // keeps its address when `prepared` is moved.
+    auto loop = std::make_shared<const ClosedLoop>(std::move(nominal));
+    auto promise = std::make_shared<const synthesis::DesignPromise>(prepared.design->promise);
+    const synthesis::DesignPde* pde = prepared.pde.get();
+    if (verify == Verify::kAlongside) {
+      try {
+        prepared.verifying =
+            std::async(std::launch::async, [loop, promise, pde] { return analysis::VerifyLoop(*loop, *promise, *pde); });
+        return prepared;
+      } catch (const std::system_error&) {  // no thread to be had: verify here
+      }
+    }
+    prepared.verification = analysis::VerifyLoop(*loop, *promise, *pde);
   }
   return prepared;
+}
+
+void AwaitVerification(PreparedDesign& prepared) {
+  if (prepared.verifying.valid()) prepared.verification = prepared.verifying.get();
 }
 
 void ReportVerification(const PreparedDesign& prepared, bool strict, const std::shared_ptr<spdlog::logger>& logger) {
@@ -803,9 +824,13 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
   // 1. Nothing is written until every input was checked: a refused run leaves nothing behind.
   PrepareOutputPath(options.output, options.force);
   // 2. Design (or reuse the caller's) and its verification.
+  //    Alongside: the verification runs on a second thread during the simulation (3.) and is
+  //    collected before anything reads it.
   std::optional<PreparedDesign> own;
+  const bool alongside = options.verify_alongside && !options.strict && options.prepared == nullptr &&
+                         std::thread::hardware_concurrency() > 1;
   if (options.prepared == nullptr) {
-    own = PrepareDesign(scenario, registry, logger, options.stored_design);
+    own = PrepareDesign(scenario, registry, logger, options.stored_design, alongside ? Verify::kAlongside : Verify::kNow);
     ReportVerification(*own, options.strict, logger);
   }
   const PreparedDesign& prepared = options.prepared != nullptr ? *options.prepared : *own;
@@ -814,7 +839,6 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     result.design_method = prepared.design->method;
     result.law = prepared.design->law;
   }
-  result.verification = prepared.verification;
   result.design_seconds = prepared.design_seconds;
 
   // 3. The simulated closed loop and the exogenous signals.
@@ -875,6 +899,12 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     const auto simulation_start = Clock::now();
     result.stats = Integrate(scenario, loop, signals, integrator, recorder, file, options);
     result.simulation_seconds = Seconds(simulation_start);
+    if (own && own->verifying.valid()) {
+      AwaitVerification(*own);
+      ReportVerification(*own, /*strict=*/false, logger);
+      if (own->verification) file.WriteVerification(*own->verification);
+    }
+    result.verification = prepared.verification;
     result.output_rows = recorder.rows();
     result.metrics = recorder.Metrics();
     result.regulation = recorder.Regulation();

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,6 +44,16 @@ struct PreparedDesign {
   /// The nominal closed loop checked against the promise (analysis/verification.h).
   std::optional<analysis::Verification> verification;
   double design_seconds{0.0};
+  /// Set instead of `verification` by PrepareDesign(..., Verify::kAlongside) until
+  /// AwaitVerification collects it. Declared last: destroyed first, it waits for its thread,
+  /// which reads *pde.
+  std::future<analysis::Verification> verifying;
+};
+
+/// When PrepareDesign checks the design on its nominal loop.
+enum class Verify {
+  kNow,        ///< before it returns
+  kAlongside,  ///< on a thread of its own while the caller goes on (a run: while it simulates)
 };
 
 /// Loads the scenario's plugin paths, creates the model and runs `design.method`'s design, or,
@@ -55,7 +66,11 @@ struct PreparedDesign {
 ///         the method does not cover, IoError for a stored design that does not read back.
 PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
                              const std::shared_ptr<spdlog::logger>& logger,
-                             const std::filesystem::path& stored_design = {});
+                             const std::filesystem::path& stored_design = {}, Verify verify = Verify::kNow);
+
+/// Waits for a verification started by Verify::kAlongside and stores it in `verification`
+/// (nothing to do otherwise). Rethrows what the verification threw.
+void AwaitVerification(PreparedDesign& prepared);
 
 /// Logs the verification's verdict and findings (warnings when missed); with `strict` a missed
 /// verdict is a DesignError naming the findings.
@@ -84,6 +99,10 @@ struct RunOptions {
   const PreparedDesign* prepared{nullptr};
   /// A run or design file whose stored design is reused (`run --design`); empty: design here.
   std::filesystem::path stored_design;
+  /// Verify the design (when designed here) on a second thread while the loop is simulated:
+  /// on two cores the verification then costs no time. Not with `strict`, whose refusal comes
+  /// before anything is written. A batch leaves it off: its runs already fill the cores.
+  bool verify_alongside{false};
 };
 
 struct RunResult {
