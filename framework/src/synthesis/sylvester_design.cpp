@@ -9,8 +9,11 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <future>
 #include <limits>
 #include <memory>
+#include <system_error>
+#include <thread>
 
 #include "pdeode/core/error.h"
 #include "pdeode/numerics/pole_placement.h"
@@ -149,6 +152,25 @@ void CheckMargins(const numerics::PbhMarginResult& margins, const DesignSection&
   }
 }
 
+/// SolveDeflatedSylvester on a thread of its own where one starts (otherwise when the answer is
+/// asked for): the discrete Π needs neither ΠB1 / C1Π nor the gains, so its bordered solves
+/// overlap the transfer function's contour integrals (on the regulated plate, 0.13 s each).
+/// The matrices passed by reference live in the DesignPde; e1 and coupling are copied.
+std::future<DeflatedSylvester> SolveDeflatedSylvesterAside(Role role, const Eigen::MatrixXd& e1, const SparseMatrix& a_h,
+                                                           const Eigen::MatrixXd& coupling, const SparseMatrix& boundary,
+                                                           const Eigen::MatrixXd& v, const Eigen::MatrixXd& u) {
+  auto job = [role, e1, coupling, &a_h, &boundary, &v, &u] {
+    return SolveDeflatedSylvester(role, e1, a_h, coupling, boundary, v, u);
+  };
+  if (std::thread::hardware_concurrency() > 1) {
+    try {
+      return std::async(std::launch::async, job);
+    } catch (const std::system_error&) {  // no thread to be had
+    }
+  }
+  return std::async(std::launch::deferred, job);
+}
+
 }  // namespace
 
 DeflatedSylvester SolveDeflatedSylvester(Role role, const Eigen::MatrixXd& e1, const SparseMatrix& a_h,
@@ -246,6 +268,9 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
     if (pde.filtered()) design.filter_pole = pde.filter_pole();
     design.J1 = (split.t_inv * plant.J).topRows(n1);
     design.G1 = (plant.G * split.t).leftCols(n1);
+    // 6., begun here: Π on the discretised state, E1 Π = Π A_h + F1 C_h, moved modes deflated.
+    auto discrete_pi = SolveDeflatedSylvesterAside(role, split.e1, discrete.A, design.F1, discrete.C,
+                                                   pde.mode_right(), pde.mode_left());
     // 2. ΠB1 from G alone (Lemma 3.3, eq. act:Pisum, as a Riesz–Dunford integral).
     if (n1 > 0) {
       design.projection = numerics::ProjectedInputFromTransfer(split.e1, design.F1, g_stable,
@@ -277,9 +302,8 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
       design.achieved_eigs_L = Eigenvalues(plant.E + design.L_w * plant.G);
       DemandHurwitz(design.achieved_eigs_L, "E + L G");
     }
-    // 6. Π on the discretised state: E1 Π = Π A_h + F1 C_h, moved modes deflated.
-    const auto solved = SolveDeflatedSylvester(role, split.e1, discrete.A, design.F1, discrete.C,
-                                               pde.mode_right(), pde.mode_left());
+    // 6. Π on the discretised state (begun before step 2).
+    const DeflatedSylvester solved = discrete_pi.get();
     design.Pi_h = solved.pi;
     design.pi_residual = solved.relative_residual;
     design.factorizations = solved.factorizations;
@@ -295,6 +319,9 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
     design.G1 = (plant.G * split.t).leftCols(n1);
     design.J1 = (plant.J * split.t).leftCols(n1);
     design.F1 = (split.t_inv * plant.F).topRows(n1);
+    // Π on the discretised state, Π E1 = A_h Π + B_h G1 (below), begun here.
+    auto discrete_pi = SolveDeflatedSylvesterAside(role, split.e1, discrete.A, design.G1, discrete.B,
+                                                   pde.mode_right(), pde.mode_left());
     // 2. C1Π from G alone (Lemma 4.3, eq. sen:Pisum).
     design.projection = numerics::ProjectedOutputFromTransfer(split.e1, design.G1, g_stable,
                                                              pde.stable_abscissa());
@@ -307,8 +334,7 @@ SylvesterDesign DesignSylvester(const CascadeProblem& problem, const DesignPde& 
     design.achieved_eigs_L = Eigenvalues(split.e1 + design.L * c);
     DemandHurwitz(design.achieved_eigs_L, "E1 + L (C1Pi + J1)");
     design.L_w = split.t.leftCols(n1) * design.L;
-    const auto solved = SolveDeflatedSylvester(role, split.e1, discrete.A, design.G1, discrete.B,
-                                               pde.mode_right(), pde.mode_left());
+    const DeflatedSylvester solved = discrete_pi.get();
     design.Pi_h = solved.pi;
     design.pi_residual = solved.relative_residual;
     design.factorizations = solved.factorizations;
