@@ -210,7 +210,10 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
     auto loop = std::make_shared<const ClosedLoop>(std::move(nominal));
     auto promise = std::make_shared<const synthesis::DesignPromise>(prepared.design->promise);
     const synthesis::DesignPde* pde = prepared.pde.get();
-    if (verify == Verify::kAlongside) {
+    // Only a loop past the dense limit: a dense verification is short, already runs its two
+    // spectra on two threads, and LAPACK's own threads (which wait spinning) would take the
+    // simulation's core (Example 5.2 at N = 400 ran 3 % slower).
+    if (verify == Verify::kAlongside && loop->A.rows() > analysis::VerificationOptions{}.dense_limit) {
       try {
         prepared.verifying =
             std::async(std::launch::async, [loop, promise, pde] { return analysis::VerifyLoop(*loop, *promise, *pde); });

@@ -162,7 +162,8 @@ std::future<DeflatedSylvester> SolveDeflatedSylvesterAside(Role role, const Eige
   auto job = [role, e1, coupling, &a_h, &boundary, &v, &u] {
     return SolveDeflatedSylvester(role, e1, a_h, coupling, boundary, v, u);
   };
-  if (std::thread::hardware_concurrency() > 1) {
+  // Below a few thousand states the solves take milliseconds: not worth a thread.
+  if (a_h.rows() > 2000 && std::thread::hardware_concurrency() > 1) {
     try {
       return std::async(std::launch::async, job);
     } catch (const std::system_error&) {  // no thread to be had

@@ -53,7 +53,8 @@ struct PreparedDesign {
 /// When PrepareDesign checks the design on its nominal loop.
 enum class Verify {
   kNow,        ///< before it returns
-  kAlongside,  ///< on a thread of its own while the caller goes on (a run: while it simulates)
+  kAlongside,  ///< on a thread of its own while the caller goes on (a run: while it simulates),
+               ///< for a loop past the verification's dense limit (600 states); else as kNow
 };
 
 /// Loads the scenario's plugin paths, creates the model and runs `design.method`'s design, or,
