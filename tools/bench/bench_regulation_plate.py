@@ -4,7 +4,7 @@ peer RORPack on the same problem (its example heat_2d_1: two half-edge inputs, t
 half-edge means as outputs, references (-1, cos pi t), frequencies {0, pi}, zero initial state).
 
     tools/bench/bench_regulation_plate.py [--rorpack DIR] [--repeat 3] [--build build/release]
-                                          [--resolution 100] [--rtol 1e-8,1e-5]
+                                          [--resolution 100] [--rtol 1e-8,1e-5,1e-4]
 
 pdeode: the whole `pdeode run` process (design, verification, simulation to t = 16, run file) on a
 (N + 1)² node plate, N = --resolution, at each of --rtol (atol = rtol / 100). RORPack (when
@@ -74,9 +74,9 @@ def main():
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
     parser.add_argument("--resolution", type=int, default=100)
-    parser.add_argument("--rtol", type=lambda text: [float(v) for v in text.split(",")], default=[1e-8, 1e-5],
-                        help="pdeode's tolerances, comma-separated (atol = rtol / 100; default 1e-8,1e-5: the "
-                             "scenario's, and one whose ||e(16)|| still lies 20x below RORPack's)")
+    parser.add_argument("--rtol", type=lambda text: [float(v) for v in text.split(",")], default=[1e-8, 1e-5, 1e-4],
+                        help="pdeode's tolerances, comma-separated (atol = rtol / 100; default 1e-8,1e-5,1e-4: the "
+                             "scenario's, one whose ||e(16)|| lies 20x below RORPack's, and one 3.5x below it)")
     args = parser.parse_args()
     cli = os.path.join(args.build, "bin", "pdeode")
     scenario = os.path.join(ROOT, "scenarios", "regulation_plate_alone.yaml")
