@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 #include "pdeode/core/error.h"
 
@@ -31,8 +33,21 @@ ModeFamily::ModeFamily(double length, EdgeCondition low, EdgeCondition high)
 
 const ModeFamily::Mode& ModeFamily::Get(int k) const {
   PDEODE_DEMAND(k >= 0);
-  while (static_cast<int>(modes_.size()) <= k) modes_.push_back(Compute(static_cast<int>(modes_.size())));
-  return modes_[static_cast<std::size_t>(k)];
+  if (k >= count_.load(std::memory_order_acquire)) Grow(k);
+  return chunks_[static_cast<std::size_t>(k / kChunk)][static_cast<std::size_t>(k % kChunk)];
+}
+
+void ModeFamily::Grow(int k) const {
+  if (k >= kChunk * kChunks) {
+    throw std::out_of_range("heat_plate: more than 2^20 tangential modes asked for (mode " + std::to_string(k) + ")");
+  }
+  const std::lock_guard<std::mutex> lock(growing_);
+  for (int n = count_.load(std::memory_order_relaxed); n <= k; ++n) {
+    auto& chunk = chunks_[static_cast<std::size_t>(n / kChunk)];
+    if (!chunk) chunk = std::make_unique<Mode[]>(kChunk);
+    chunk[static_cast<std::size_t>(n % kChunk)] = Compute(n);
+    count_.store(n + 1, std::memory_order_release);
+  }
 }
 
 double ModeFamily::Wavenumber(int k) const { return Get(k).kappa; }

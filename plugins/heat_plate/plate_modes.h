@@ -6,8 +6,11 @@
 ///  - `NormalProfile`: cosh/sinh functions of μ = √m, m complex, evaluated with their growth
 ///    e^{μξ} kept apart, so that ratios of them stay finite for the fast tangential modes.
 
+#include <array>
+#include <atomic>
 #include <complex>
-#include <vector>
+#include <memory>
+#include <mutex>
 
 namespace pdeode::plugins::heat_plate {
 
@@ -48,10 +51,19 @@ class ModeFamily {
     double q{0.0};
   };
   const Mode& Get(int k) const;
+  void Grow(int k) const;  ///< computes the modes up to k
   Mode Compute(int k) const;
   double length_;
   EdgeCondition low_, high_;
-  mutable std::vector<Mode> modes_;
+  // The modes are computed on demand inside const calls, which the plugin interface lets
+  // several threads make at once (docs/writing-a-plugin.md). They are kept in chunks that never
+  // move, so a reader takes no lock: a mode is written before the count that publishes it is
+  // stored (release), and a reader that loads the count (acquire) sees the mode. Growing is
+  // serialised by `growing_`. Up to 2^20 modes; the series takes at most 2^16.
+  static constexpr int kChunk = 4096, kChunks = 256;
+  mutable std::array<std::unique_ptr<Mode[]>, kChunks> chunks_;
+  mutable std::atomic<int> count_{0};
+  mutable std::mutex growing_;
 };
 
 /// For m ∈ ℂ and ξ ≥ 0, with μ = √m (Re μ ≥ 0): C = cosh μξ, S = sinh(μξ)/μ and

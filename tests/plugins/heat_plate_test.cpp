@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "pdeode/core/error.h"
@@ -123,6 +124,33 @@ TEST(HeatPlateModes, RobinWavenumbersSolveTheirEquationsAndAreOrthonormal) {
       integral *= (1.1 - 0.3) / intervals / 3.0;
       EXPECT_NEAR(family.Integral(j, 0.3, 1.1), integral, 1e-11);
     }
+  }
+}
+
+TEST(HeatPlateModes, ThreadsAskingAtOnceGetTheModesOneThreadGets) {
+  // Modes are computed on demand inside const calls, which the plugin interface lets several
+  // threads make at once (a transfer function at large |s| asks for more of them).
+  const double length = 1.7;
+  const EdgeCondition low{Kind::kRobin, 2.0}, high{Kind::kRobin, 0.5};
+  constexpr int kModes = 20000, kThreads = 4;
+  const ModeFamily alone(length, low, high);
+  std::vector<double> expected(kModes);
+  for (int k = 0; k < kModes; ++k) expected[static_cast<std::size_t>(k)] = alone.Wavenumber(k);
+  for (int round = 0; round < 3; ++round) {
+    const ModeFamily shared(length, low, high);
+    std::vector<int> wrong(kThreads, 0);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t) {
+      threads.emplace_back([&, t] {
+        // Each thread re-reads the earliest modes while the family grows under the others.
+        for (int k = t; k < kModes; k += 7) {
+          if (shared.Wavenumber(k) != expected[static_cast<std::size_t>(k)]) ++wrong[static_cast<std::size_t>(t)];
+          if (shared.Wavenumber(k / 3) != expected[static_cast<std::size_t>(k / 3)]) ++wrong[static_cast<std::size_t>(t)];
+        }
+      });
+    }
+    for (auto& thread : threads) thread.join();
+    for (int t = 0; t < kThreads; ++t) EXPECT_EQ(wrong[static_cast<std::size_t>(t)], 0) << "thread " << t;
   }
 }
 
