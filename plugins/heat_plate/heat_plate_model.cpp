@@ -23,8 +23,8 @@ constexpr int kReferenceTerms = 1 << 16;
 /// More unstable modes than this are refused: each is moved into the ODE.
 constexpr int kMaxUnstableModes = 16;
 /// (N_x + 1)(N_y + 1) above this is refused before anything is allocated: at 500 x 500 cells
-/// Example 5.1's output-feedback run takes about two minutes and 1.1 GB, and the sparse
-/// factors' fill grows faster than the nodes (tools/bench/README.md).
+/// Example 5.1's output-feedback run takes about a minute and 1.2 GB, and the sparse factors'
+/// fill grows faster than the nodes (tools/bench/README.md).
 constexpr double kMaxNodes = 4.0e5;
 
 constexpr const char* kEdgeNames[4] = {"left", "right", "bottom", "top"};

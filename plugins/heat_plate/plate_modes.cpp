@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 
 #include "pdeode/core/error.h"
@@ -39,7 +38,7 @@ const ModeFamily::Mode& ModeFamily::Get(int k) const {
 
 void ModeFamily::Grow(int k) const {
   if (k >= kChunk * kChunks) {
-    throw std::out_of_range("heat_plate: more than 2^20 tangential modes asked for (mode " + std::to_string(k) + ")");
+    throw NumericalError("heat_plate: more than 2^20 tangential modes asked for (mode " + std::to_string(k) + ")");
   }
   const std::lock_guard<std::mutex> lock(growing_);
   for (int n = count_.load(std::memory_order_relaxed); n <= k; ++n) {

@@ -189,10 +189,16 @@ def test_paraview_reads_the_plate_at_every_stored_time(tmp_path, scenario, cli):
     script = os.path.join(os.path.dirname(__file__), "paraview_read_plate.py")
     report, picture = tmp_path / "paraview.json", tmp_path / "plate.png"
     # A 24-bit screen: xvfb-run's default is 8 bits deep, where VTK's OpenGL window can fail to start
-    # (seen as a SIGABRT in vtkXOpenGLRenderWindow::Initialize, before any file is read).
-    done = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "pvbatch", script,
-                           str(tmp_path / "plate.xdmf"), str(report), str(picture)],
-                          capture_output=True, text=True, timeout=300)
+    # (seen as a SIGABRT in vtkXOpenGLRenderWindow::Initialize, before any file is read). Under a
+    # loaded machine (ctest -j2) the window still fails to open now and then, in CreateAWindow, again
+    # before any file is read: that is the X server, not the reader under test, so it is tried again
+    # (at most three times); any other failure fails at once.
+    for attempt in range(3):
+        done = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24", "pvbatch", script,
+                               str(tmp_path / "plate.xdmf"), str(report), str(picture)],
+                              capture_output=True, text=True, timeout=300)
+        if done.returncode == 0 or "vtkXOpenGLRenderWindow::CreateAWindow" not in done.stderr:
+            break
     assert done.returncode == 0, done.stderr[-2000:]
     nodes = np.stack(np.meshgrid(x, y), axis=-1).reshape(-1, 2)  # node j * n_x + i at (x_i, y_j)
     for reader, seen in json.loads(report.read_text()).items():

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "pdeode/analysis/regulation_check.h"
@@ -24,6 +25,7 @@
 #include "pdeode/scenario/scenario.h"
 #include "pdeode/simulation/run.h"
 #include "pdeode/storage/h5_file.h"
+#include "pdeode/storage/run_file.h"
 #include "pdeode/synthesis/regulation.h"
 
 namespace pdeode {
@@ -59,6 +61,19 @@ std::string Edited(const std::string& from, const std::string& to) {
   if (at != std::string::npos) text.replace(at, from.size(), to);
   return text;
 }
+
+/// A folder of its own under the temporary directory, removed with everything in it.
+struct ScratchFolder {
+  explicit ScratchFolder(const std::string& name)
+      : path(std::filesystem::temp_directory_path() / ("pdeode_" + name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+  std::filesystem::path path;
+};
 
 simulation::PreparedDesign Prepare(const Scenario& scenario) {
   return simulation::PrepareDesign(scenario, Plugins(), Quiet());
@@ -249,11 +264,11 @@ TEST(RegulationOfAPdeAlone, ThePlateTracksItsReferencesFromRest) {
 TEST(RegulationOfAPdeAlone, AVerificationBesideTheSimulationWritesTheSameFile) {
   // `pdeode run` verifies on a second thread while it simulates; the file, verdict and all,
   // must be the one a verification first would have written.
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: nothing runs alongside";
   const Scenario scenario =
       LoadScenarioText(PlateAlone(), "regulation_plate_alone.yaml", {"pde.resolution=40", "simulation.t_end=4"});
-  const std::filesystem::path folder =
-      std::filesystem::temp_directory_path() / ("pdeode_alongside_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(folder);
+  const ScratchFolder scratch("alongside");
+  const std::filesystem::path& folder = scratch.path;
   std::vector<std::filesystem::path> files;
   std::vector<std::string> verdicts;
   for (const bool alongside : {false, true, true}) {
@@ -279,7 +294,26 @@ TEST(RegulationOfAPdeAlone, AVerificationBesideTheSimulationWritesTheSameFile) {
       EXPECT_TRUE((x.array() == y.array()).all()) << name << ": not bit for bit";
     }
   }
-  std::filesystem::remove_all(folder);
+}
+
+TEST(RegulationOfAPdeAlone, ARunThatFailsBesideItsVerificationStillStoresTheVerdict) {
+  // The verdict may be what explains a failed run: a run stopped during its simulation (here by
+  // its progress callback, as Python's Ctrl-C does) waits for the verification and writes it.
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: nothing runs alongside";
+  const Scenario scenario = LoadScenarioText(PlateAlone(), "regulation_plate_alone.yaml", {"pde.resolution=40"});
+  const ScratchFolder scratch("stopped");
+  simulation::RunOptions options;
+  options.output = scratch.path / "stopped.h5";
+  options.verify_alongside = true;
+  options.progress = [](double t, double) {
+    if (t > 2.0) throw std::runtime_error("stopped at t = 2");
+  };
+  EXPECT_THROW(simulation::RunScenario(scenario, Plugins(), options, Quiet()), std::runtime_error);
+  const H5File file(options.output, H5File::Mode::kReadOnly);
+  EXPECT_GT(file.ReadMatrix("/verification/eigenvalues").size(), 0);
+  const RunRecord record = ReadRunRecord(options.output);
+  EXPECT_EQ(record.state, RunRecord::State::kFailed);
+  EXPECT_THAT(record.message, HasSubstr("stopped at t = 2"));
 }
 
 TEST(RegulationOfAPdeAlone, RefusesWhatNeedsAPlant) {

@@ -140,10 +140,20 @@ std::string Verification::Summary() const {
                      spectrum_method, regulated);
 }
 
+namespace {
+bool DecidedByTheWholeLoop(const simulation::ClosedLoop& loop) {
+  return loop.role == Role::kActuator || !loop.has_observer;
+}
+}  // namespace
+
 numerics::SparsePlusLowRank DecisiveMatrix(const simulation::ClosedLoop& loop) {
-  if (loop.role == Role::kActuator || !loop.has_observer) return loop.A;
+  if (DecidedByTheWholeLoop(loop)) return loop.A;
   const auto& c = loop.controller;
   return loop.A.DiagonalBlock(c.offset, c.size);
+}
+
+Eigen::Index DecisiveSize(const simulation::ClosedLoop& loop) {
+  return DecidedByTheWholeLoop(loop) ? loop.A.rows() : loop.controller.size;
 }
 
 Verification VerifyLoop(const simulation::ClosedLoop& loop, const synthesis::DesignPromise& promise,

@@ -41,6 +41,14 @@ SparseMatrix Restrict(const SparseMatrix& s, const std::vector<Index>& states) {
   return block;
 }
 
+/// METIS draws from one random-number state for the whole process (GKlib's): two analyses on
+/// two threads (a verification beside a run) would race on it, and their orderings, so their
+/// results, would change from run to run. Every analysis here takes this lock, whatever Scalar.
+std::mutex& MetisAnalyses() {
+  static std::mutex one_for_the_process;
+  return one_for_the_process;
+}
+
 bool Identical(const SparseMatrix& a, const SparseMatrix& b) {
   return a.rows() == b.rows() && a.nonZeros() == b.nonZeros() &&
          std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.cols() + 1, b.outerIndexPtr()) &&
@@ -88,11 +96,7 @@ struct BasicBlockShiftedSolver<Scalar>::Block {
     // than AMD's, and the analysis is done once.
     cholesky->cholmod().nmethods = 1;
     cholesky->cholmod().method[0].ordering = CHOLMOD_METIS;
-    // METIS draws from one random-number state for the whole process (GKlib's): two analyses
-    // on two threads (a verification beside a run) would race on it, and their orderings, so
-    // their results, would change from run to run. One at a time.
-    static std::mutex metis;
-    const std::lock_guard<std::mutex> one_at_a_time(metis);
+    const std::lock_guard<std::mutex> one_at_a_time(MetisAnalyses());
     cholesky->analyzePattern(scaled_lower);
   }
 

@@ -210,10 +210,10 @@ PreparedDesign PrepareDesign(const Scenario& scenario, PluginRegistry& registry,
     auto loop = std::make_shared<const ClosedLoop>(std::move(nominal));
     auto promise = std::make_shared<const synthesis::DesignPromise>(prepared.design->promise);
     const synthesis::DesignPde* pde = prepared.pde.get();
-    // Only a loop past the dense limit: a dense verification is short, already runs its two
-    // spectra on two threads, and LAPACK's own threads (which wait spinning) would take the
-    // simulation's core (Example 5.2 at N = 400 ran 3 % slower).
-    if (verify == Verify::kAlongside && loop->A.rows() > analysis::VerificationOptions{}.dense_limit) {
+    // Only where the loop's spectrum is computed by Arnoldi (past the dense limit): a dense
+    // verification is short, already runs its two spectra on two threads, and LAPACK's own
+    // threads (which wait spinning) would take the simulation's core.
+    if (verify == Verify::kAlongside && analysis::DecisiveSize(*loop) > analysis::VerificationOptions{}.dense_limit) {
       try {
         prepared.verifying =
             std::async(std::launch::async, [loop, promise, pde] { return analysis::VerifyLoop(*loop, *promise, *pde); });
@@ -878,15 +878,31 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     CheckXdmfWritable(xdmf);
   }
 
-  // 4. The run file: header, design, verification, grid; then the trajectory and the metrics.
-  //    Anything that fails from here on marks the file failed before it is reported.
+  // 4. The run file: header, design, verification (or, verified alongside, after the
+  //    trajectory), grid; then the trajectory and the metrics. Anything that fails from here on
+  //    marks the file failed before it is reported, with the verdict where there is one.
   if (plate_profiles) {
     std::error_code ignored;
     std::filesystem::remove(xdmf, ignored);  // --force: an old description must not outlive its run
   }
   std::optional<XdmfMesh> xdmf_mesh;
-  {
+  // A verification alongside that throws would have been refused before the file existed
+  // (PrepareDesign): the file is removed again, so that nothing is left of such a run.
+  bool verification_threw = false;
+  try {
   RunFileWriter file(options.output, options.force, HeaderOf(scenario, options, integrator, registry));
+  // The verdict of a verification alongside: waited for, reported and written.
+  const auto collect_verification = [&](bool* threw) {
+    if (!own || !own->verifying.valid()) return;
+    try {
+      AwaitVerification(*own);
+    } catch (...) {
+      *threw = true;
+      throw;
+    }
+    ReportVerification(*own, /*strict=*/false, logger);
+    if (own->verification) file.WriteVerification(*own->verification);
+  };
   try {
     if (prepared.design) file.WriteDesign(*prepared.design);
     if (prepared.verification) file.WriteVerification(*prepared.verification);
@@ -902,11 +918,7 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     const auto simulation_start = Clock::now();
     result.stats = Integrate(scenario, loop, signals, integrator, recorder, file, options);
     result.simulation_seconds = Seconds(simulation_start);
-    if (own && own->verifying.valid()) {
-      AwaitVerification(*own);
-      ReportVerification(*own, /*strict=*/false, logger);
-      if (own->verification) file.WriteVerification(*own->verification);
-    }
+    collect_verification(&verification_threw);
     result.verification = prepared.verification;
     result.output_rows = recorder.rows();
     result.metrics = recorder.Metrics();
@@ -928,9 +940,24 @@ RunResult RunScenario(const Scenario& scenario, PluginRegistry& registry, const 
     file.WriteMetrics(MetricsRecordOf(result, recorder.tracks_error(), recorder.tracks_regulation()));
     file.MarkComplete();
   } catch (const std::exception& error) {
+    if (!verification_threw) {
+      // A failed or interrupted run keeps the verdict: it may be what explains the failure.
+      try {
+        bool ignored = false;
+        collect_verification(&ignored);
+      } catch (const std::exception&) {
+        // The run's own error is the one reported.
+      }
+    }
     file.MarkFailed(error.what());
     throw;
   }
+  } catch (...) {
+    if (verification_threw) {
+      std::error_code ignored;
+      std::filesystem::remove(options.output, ignored);
+    }
+    throw;
   }
   // 5. `complete` means the closed file reads back (a full disk can fail the last writes).
   const RunRecord written = ReadRunRecord(options.output);

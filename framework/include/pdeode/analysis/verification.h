@@ -75,6 +75,8 @@ struct Verification {
 
 /// The decisive matrix of a loop: the loop (controllers) or the observer block (observers).
 numerics::SparsePlusLowRank DecisiveMatrix(const simulation::ClosedLoop& loop);
+/// Its size, without making it (whether the verification's spectrum is dense or Arnoldi).
+Eigen::Index DecisiveSize(const simulation::ClosedLoop& loop);
 
 /// The shift the decisive eigenvalues are computed around for a loop promised to have spectral
 /// abscissa `promised_abscissa` (0 when not finite): right of it by max(1, |promised| / 2). One rule
