@@ -22,10 +22,11 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr int kReferenceTerms = 1 << 16;
 /// More unstable modes than this are refused: each is moved into the ODE.
 constexpr int kMaxUnstableModes = 16;
-/// (N_x + 1)(N_y + 1) above this is refused before anything is allocated: at 500 x 500 cells
-/// Example 5.1's output-feedback run takes about a minute and 1.2 GB, and the sparse factors'
-/// fill grows faster than the nodes (tools/bench/README.md).
-constexpr double kMaxNodes = 4.0e5;
+/// (N_x + 1)(N_y + 1) above this is refused before anything is allocated: at 1000 x 1000 cells
+/// (10⁶ nodes) Example 5.1's output-feedback run takes 7 minutes and 5.2 GB on two cores (500 x
+/// 500: 50 s and 1.2 GB), and the sparse factors' fill grows faster than the nodes
+/// (tools/bench/README.md). The host's memory check (pde.resolution) comes on top.
+constexpr double kMaxNodes = 1.1e6;
 
 constexpr const char* kEdgeNames[4] = {"left", "right", "bottom", "top"};
 
@@ -503,7 +504,7 @@ DiscreteSystem HeatPlateModel::Discretize(int resolution) const {
   const double ny_real = std::max(2.0, std::round(resolution * ly / lx));
   PDEODE_THROW_UNLESS((resolution + 1.0) * (ny_real + 1.0) <= kMaxNodes,
                       "heat_plate: pde.resolution {} gives {} x {} nodes (L_y/L_x = {:g}); at most {:g} nodes are "
-                      "supported (a run at 500 x 500 cells with an observer takes about two minutes and 1.1 GB)",
+                      "supported (a run at 1000 x 1000 cells with an observer takes 7 minutes and 5.2 GB)",
                       resolution, resolution + 1, ny_real + 1, ly / lx, kMaxNodes);
   const int nx = resolution, ny = static_cast<int>(ny_real);
   const double hx = lx / nx, hy = ly / ny;

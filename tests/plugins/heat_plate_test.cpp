@@ -267,7 +267,7 @@ TEST(HeatPlateRefusals, NamesTheKey) {
           "lies on the dirichlet bottom edge");
   const HeatPlateModel plate = Model({});
   EXPECT_THROW(plate.Discretize(1), InputError);
-  EXPECT_THROW(plate.Discretize(700), InputError);  // 701 x 701 nodes > 4e5
+  EXPECT_THROW(plate.Discretize(1100), InputError);  // 1101 x 1101 nodes > 1.1e6
 }
 
 }  // namespace
